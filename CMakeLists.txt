@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(safepilco VERSION 0.1.0 LANGUAGES C CXX)
+
+# One source tree, two worlds: the host build has everything (runtime, trainer, CLI, tests,
+# benchmarks); a cross build (toolchains/*.cmake) has only the device runtime, the ports and the
+# runtime tests, which run under qemu-system-arm through CMAKE_CROSSCOMPILING_EMULATOR.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SafepilcoWarnings)
+
+option(SAFEPILCO_BUILD_TESTS "Build the tests" ON)
+if(CMAKE_CROSSCOMPILING)
+  set(SAFEPILCO_HOST_TOOLS_DEFAULT OFF)
+else()
+  set(SAFEPILCO_HOST_TOOLS_DEFAULT ON)
+endif()
+option(SAFEPILCO_BUILD_HOST_TOOLS "Build the trainer, environments and CLI" ${SAFEPILCO_HOST_TOOLS_DEFAULT})
+option(SAFEPILCO_BUILD_BENCHMARKS "Build the host benchmarks (Google Benchmark)" ${SAFEPILCO_HOST_TOOLS_DEFAULT})
+
+if(SAFEPILCO_BUILD_TESTS)
+  enable_testing()
+endif()
+
+add_subdirectory(lib)
+add_subdirectory(ports)
+if(SAFEPILCO_BUILD_HOST_TOOLS)
+  add_subdirectory(host_tools)
+endif()
+if(SAFEPILCO_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

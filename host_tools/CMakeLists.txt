@@ -1,0 +1,10 @@
+# The host side: numerical core (GP, moment matching), environments, learning loop, CLI.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP)
+add_subdirectory(core)
+add_subdirectory(envs)
+add_subdirectory(learn)
+add_subdirectory(cli)
+if(SAFEPILCO_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

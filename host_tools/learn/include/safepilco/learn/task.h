@@ -1,0 +1,61 @@
+// A task description: everything the paper's Table 3 varies. The CLI fills it from a TOML task
+// file (host_tools/cli), the learning loop (host_tools/learn) consumes it.
+#ifndef SAFEPILCO_LEARN_TASK_H_
+#define SAFEPILCO_LEARN_TASK_H_
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "safepilco/safe_set.h"
+
+namespace safepilco::learn {
+
+enum class ControllerKind { kLinear, kRbf };
+enum class RewardKind { kExponential, kLinear, kCombined };
+enum class Mode { kPilco, kSafePilco };
+
+struct RewardSpec {
+  RewardKind kind = RewardKind::kExponential;
+  Eigen::VectorXd target;   // exponential reward: t
+  Eigen::MatrixXd weights;  // exponential: W (D x D); linear: a D x 1 weight vector
+  // Combined reward: sum of coefficient_i * reward_i over the parts.
+  std::vector<RewardSpec> parts;
+  std::vector<double> coefficients;
+};
+
+struct TaskConfig {
+  std::string name;          // e.g. "safe-cars"
+  std::string env;           // environment id understood by the env factory
+  int J = 1;                 // random rollouts before learning
+  int N = 1;                 // learning iterations
+  int subs = 1;              // action repeat (SUBS)
+  int horizon = 10;          // planning horizon H
+  int rollout_length = 0;    // decisions per rollout (0 = horizon)
+  int random_rollout_length = 0;  // decisions per random rollout (0 = rollout_length)
+  int data_kept_per_rollout = 0;  // first k transitions stored (0 = all)
+  ControllerKind controller = ControllerKind::kRbf;
+  int basis_functions = 10;
+  Eigen::VectorXd max_action;  // squash bound e per action dim
+  Eigen::VectorXd m_init;
+  Eigen::MatrixXd S_init;
+  RewardSpec reward;
+  Mode mode = Mode::kPilco;
+  SafeSet constraints;       // safe set in raw state coordinates (same language as the gate)
+  double epsilon = 0.05;     // risk threshold
+  double xi0 = 1.0;          // initial safety weight
+  int policy_maxiter = 50;
+  int policy_restarts = 1;
+  int model_maxiter = 100;
+  int model_restarts = 1;
+  std::optional<double> fixed_noise;  // fixed GP noise variance for every output
+  int inducing_points = 0;   // > 0 selects the sparse (FITC) GP
+  bool normalise_states = false;
+  int eval_runs = 5;
+  int eval_length = 0;       // 0 = rollout_length
+};
+
+}  // namespace safepilco::learn
+
+#endif  // SAFEPILCO_LEARN_TASK_H_

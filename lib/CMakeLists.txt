@@ -1,0 +1,1 @@
+# Owned by the lib work; filled in by its issue.

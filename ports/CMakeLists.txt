@@ -1,0 +1,1 @@
+# Owned by the ports work; filled in by its issue.

@@ -1,0 +1,1 @@
+# Owned by the tests/cli work; filled in by its issue.

@@ -1,0 +1,1 @@
+# Owned by the tests/core work; filled in by its issue.

@@ -1,0 +1,1 @@
+# Owned by the tests/envs work; filled in by its issue.

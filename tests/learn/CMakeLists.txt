@@ -1,0 +1,1 @@
+# Owned by the tests/learn work; filled in by its issue.

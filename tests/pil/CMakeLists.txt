@@ -1,0 +1,1 @@
+# Owned by the tests/pil work; filled in by its issue.

@@ -1,0 +1,1 @@
+# Owned by the tests/runtime work; filled in by its issue.
