@@ -1,9 +1,12 @@
-# The host side: numerical core (GP, moment matching), environments, learning loop, CLI.
+# The host side: numerical core (moment matching), GP fitting, environments, learning loop,
+# processor-in-the-loop driver, CLI.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP)
 add_subdirectory(core)
+add_subdirectory(gp)
 add_subdirectory(envs)
 add_subdirectory(learn)
+add_subdirectory(pil)
 add_subdirectory(cli)
 if(SAFEPILCO_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -1,0 +1,1 @@
+# Owned by the tests/gp work; filled in by its issue.
