@@ -1,0 +1,62 @@
+// A user's environment in a child process, driven over JSON lines on its stdin/stdout
+// (protocol: docs/external-env-protocol.md). Typically a Python gymnasium env behind the
+// adapter given there.
+#ifndef SAFEPILCO_ENVS_EXTERNAL_ENV_H_
+#define SAFEPILCO_ENVS_EXTERNAL_ENV_H_
+
+#include <sys/types.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "safepilco/envs/env.h"
+
+namespace safepilco::envs {
+
+struct ExternalEnvConfig {
+  std::vector<std::string> command;  // argv; argv[0] is searched in PATH
+  double timeout_s = 30.0;           // the longest wait for one reply (start-up included)
+};
+
+// Any failure of the child: it could not start, died, hung past the timeout, sent a malformed
+// or inconsistent line, or reported an error. The message names the problem and the request.
+// After such an error the child is killed and reaped; further calls throw again.
+class ExternalEnvError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ExternalEnv final : public Env {
+ public:
+  // Starts the child and asks for its spec (name and spaces).
+  explicit ExternalEnv(ExternalEnvConfig config);
+  ~ExternalEnv() override;  // asks the child to close, kills it if it lingers, reaps it
+  ExternalEnv(const ExternalEnv&) = delete;
+  ExternalEnv& operator=(const ExternalEnv&) = delete;
+
+  Eigen::VectorXd reset(std::optional<std::uint64_t> seed = std::nullopt) override;
+  StepResult step(const Eigen::VectorXd& action) override;
+  Box observation_space() const override { return observation_space_; }
+  Box action_space() const override { return action_space_; }
+  std::string name() const override { return name_; }
+  pid_t pid() const { return pid_; }  // -1 once the child is gone
+
+ private:
+  std::string request(const std::string& line, const std::string& what);
+  [[noreturn]] void fail(const std::string& message);
+  void shut_down(bool polite);
+
+  ExternalEnvConfig config_;
+  pid_t pid_ = -1;
+  int fd_ = -1;  // our end of the socket pair wired to the child's stdin and stdout
+  std::string buffer_;  // bytes read past the last line
+  std::string name_;
+  Box observation_space_;
+  Box action_space_;
+  bool started_ = false;
+};
+
+}  // namespace safepilco::envs
+
+#endif  // SAFEPILCO_ENVS_EXTERNAL_ENV_H_
