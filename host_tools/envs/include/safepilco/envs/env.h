@@ -50,6 +50,8 @@ class Env {
 // Throws std::invalid_argument naming `env_name` if `action` has the wrong size for `space` or
 // a non-finite entry. Every native env calls it at the top of step().
 void check_action(const std::string& env_name, const Box& space, const Eigen::VectorXd& action);
+// Throws std::logic_error naming `env_name` unless reset() has been called.
+void check_started(const std::string& env_name, bool started);
 
 }  // namespace safepilco::envs
 

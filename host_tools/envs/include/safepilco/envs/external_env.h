@@ -6,6 +6,7 @@
 
 #include <sys/types.h>
 
+#include <nlohmann/json_fwd.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -43,7 +44,7 @@ class ExternalEnv final : public Env {
   pid_t pid() const { return pid_; }  // -1 once the child is gone
 
  private:
-  std::string request(const std::string& line, const std::string& what);
+  nlohmann::json request(const std::string& line, const std::string& what);
   [[noreturn]] void fail(const std::string& message);
   void shut_down(bool polite);
 
