@@ -108,7 +108,9 @@ bool boolean(const Json& object, const std::string& key) {
 
 ExternalEnv::ExternalEnv(ExternalEnvConfig config) : config_(std::move(config)) {
   if (config_.command.empty()) throw ExternalEnvError("external env: empty command");
-  if (!(config_.timeout_s > 0.0)) throw ExternalEnvError("external env: timeout must be positive");
+  if (!(config_.timeout_s > 0.0) || !(config_.startup_timeout_s > 0.0)) {
+    throw ExternalEnvError("external env: timeouts must be positive");
+  }
   name_ = config_.command.front();
 
   int fds[2];
@@ -135,7 +137,7 @@ ExternalEnv::ExternalEnv(ExternalEnvConfig config) : config_(std::move(config)) 
                            "': cannot start the child: " + std::strerror(rc));
   }
 
-  const Json spec = request(Json{{"cmd", "spec"}}.dump(), "spec");
+  const Json spec = request(Json{{"cmd", "spec"}}.dump(), "spec", config_.startup_timeout_s);
   try {
     const Json& version = member(spec, "protocol");
     if (!version.is_number_integer() || version.get<int>() != kProtocolVersion) {
@@ -181,7 +183,8 @@ void ExternalEnv::fail(const std::string& message) {
 }
 
 // Sends one line and returns the parsed reply (an error reply is turned into an exception).
-nlohmann::json ExternalEnv::request(const std::string& line, const std::string& what) {
+nlohmann::json ExternalEnv::request(const std::string& line, const std::string& what,
+                                    double timeout_s) {
   if (pid_ < 0) {
     throw ExternalEnvError("external env '" + joined(config_.command) +
                            "': the child process is gone (an earlier error ended it)");
@@ -204,7 +207,7 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
   }
 
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(config_.timeout_s));
+                                           std::chrono::duration<double>(timeout_s));
   while (true) {
     const std::size_t newline = buffer_.find('\n');
     if (newline != std::string::npos) {
@@ -226,7 +229,7 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
     const auto remaining =
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
     if (remaining <= 0) {
-      fail("no reply to '" + what + "' within " + fmt::format("{} s", config_.timeout_s) + " (the child hangs?)");
+      fail("no reply to '" + what + "' within " + fmt::format("{} s", timeout_s) + " (the child hangs?)");
     }
     pollfd pfd{fd_, POLLIN, 0};
     const int ready = ::poll(&pfd, 1, static_cast<int>(std::min<long long>(remaining, 1000)));
@@ -243,7 +246,7 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
 Eigen::VectorXd ExternalEnv::reset(std::optional<std::uint64_t> seed) {
   Json message{{"cmd", "reset"}, {"seed", nullptr}};
   if (seed) message["seed"] = *seed;
-  const Json reply = request(message.dump(), "reset");
+  const Json reply = request(message.dump(), "reset", config_.timeout_s);
   Eigen::VectorXd observation;
   try {
     observation = numbers(member(reply, "observation"), "observation", observation_space_.dim(),
@@ -260,7 +263,7 @@ StepResult ExternalEnv::step(const Eigen::VectorXd& action) {
   check_started(name_, started_);
   const Json message{{"cmd", "step"},
                      {"action", std::vector<double>(action.data(), action.data() + action.size())}};
-  const Json reply = request(message.dump(), "step");
+  const Json reply = request(message.dump(), "step", config_.timeout_s);
   StepResult result;
   try {
     result.observation = numbers(member(reply, "observation"), "observation",

@@ -45,7 +45,10 @@ std::unique_ptr<Env> make_external(const EnvOptions& options) {
   if (!(options.timeout_s > 0.0)) {
     throw std::invalid_argument("env 'external': the timeout must be positive");
   }
-  return std::make_unique<ExternalEnv>(ExternalEnvConfig{options.command, options.timeout_s});
+  ExternalEnvConfig config;
+  config.command = options.command;
+  config.timeout_s = options.timeout_s;
+  return std::make_unique<ExternalEnv>(std::move(config));
 }
 
 template <typename T>

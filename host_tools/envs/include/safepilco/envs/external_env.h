@@ -17,7 +17,8 @@ namespace safepilco::envs {
 
 struct ExternalEnvConfig {
   std::vector<std::string> command;  // argv; argv[0] is searched in PATH
-  double timeout_s = 30.0;           // the longest wait for one reply (start-up included)
+  double timeout_s = 30.0;           // the longest wait for a reply to reset or step
+  double startup_timeout_s = 60.0;   // the longest wait for the first reply (imports are slow)
 };
 
 // Any failure of the child: it could not start, died, hung past the timeout, sent a malformed
@@ -44,7 +45,7 @@ class ExternalEnv final : public Env {
   pid_t pid() const { return pid_; }  // -1 once the child is gone
 
  private:
-  nlohmann::json request(const std::string& line, const std::string& what);
+  nlohmann::json request(const std::string& line, const std::string& what, double timeout_s);
   [[noreturn]] void fail(const std::string& message);
   void shut_down(bool polite);
 
