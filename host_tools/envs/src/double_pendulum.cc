@@ -11,8 +11,7 @@ InvertedDoublePendulum::InvertedDoublePendulum()
     : MujocoEnv("inverted_double_pendulum.xml", models::kInvertedDoublePendulumXml, 5, 11) {}
 
 void InvertedDoublePendulum::reset_model() {
-  const Eigen::VectorXd qpos = rng().uniform_vector(Eigen::VectorXd::Constant(nq(), -0.1),
-                                                    Eigen::VectorXd::Constant(nq(), 0.1));
+  const Eigen::VectorXd qpos = uniform_noise(nq(), 0.1);
   const Eigen::VectorXd qvel = 0.1 * rng().normal_vector(nv());
   set_state(qpos, qvel);
 }

@@ -137,6 +137,15 @@ ExternalEnv::ExternalEnv(ExternalEnvConfig config) : config_(std::move(config)) 
                            "': cannot start the child: " + std::strerror(rc));
   }
 
+  try {
+    read_spec();
+  } catch (...) {
+    shut_down(false);  // the destructor does not run for a failed constructor
+    throw;
+  }
+}
+
+void ExternalEnv::read_spec() {
   const Json spec = request(Json{{"cmd", "spec"}}.dump(), "spec", config_.startup_timeout_s);
   try {
     const Json& version = member(spec, "protocol");
@@ -151,7 +160,6 @@ ExternalEnv::ExternalEnv(ExternalEnvConfig config) : config_(std::move(config)) 
   } catch (const std::runtime_error& e) {
     fail("bad reply to 'spec': " + std::string(e.what()));
   }
-  started_ = false;
 }
 
 ExternalEnv::~ExternalEnv() { shut_down(true); }

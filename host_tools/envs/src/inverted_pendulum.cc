@@ -10,11 +10,8 @@ InvertedPendulum::InvertedPendulum()
     : MujocoEnv("inverted_pendulum.xml", models::kInvertedPendulumXml, 2, 4) {}
 
 void InvertedPendulum::reset_model() {
-  const Eigen::VectorXd qpos = rng().uniform_vector(Eigen::VectorXd::Constant(nq(), -0.01),
-                                                    Eigen::VectorXd::Constant(nq(), 0.01));
-  const Eigen::VectorXd qvel = rng().uniform_vector(Eigen::VectorXd::Constant(nv(), -0.01),
-                                                    Eigen::VectorXd::Constant(nv(), 0.01));
-  set_state(qpos, qvel);
+  const Eigen::VectorXd qpos = uniform_noise(nq(), 0.01);
+  set_state(qpos, uniform_noise(nv(), 0.01));
 }
 
 Eigen::VectorXd InvertedPendulum::observation() const {

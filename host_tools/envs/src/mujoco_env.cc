@@ -34,6 +34,10 @@ void MujocoEnv::simulate(const Eigen::VectorXd& action) {
   sim_->simulate(action, frame_skip_);
 }
 
+Eigen::VectorXd MujocoEnv::uniform_noise(Eigen::Index n, double scale) {
+  return rng_.uniform_vector(Eigen::VectorXd::Constant(n, -scale), Eigen::VectorXd::Constant(n, scale));
+}
+
 Eigen::VectorXd MujocoEnv::qpos() const { return sim_->qpos(); }
 Eigen::VectorXd MujocoEnv::qvel() const { return sim_->qvel(); }
 Eigen::Index MujocoEnv::nq() const { return sim_->model()->nq; }

@@ -51,11 +51,12 @@ std::unique_ptr<Env> make_external(const EnvOptions& options) {
   return std::make_unique<ExternalEnv>(std::move(config));
 }
 
-template <typename T>
-std::function<std::unique_ptr<Env>(const EnvOptions&)> plain(const char* task) {
-  return [task](const EnvOptions& options) -> std::unique_ptr<Env> {
+// A task without parameters, constructed as T(args...).
+template <typename T, typename... Args>
+std::function<std::unique_ptr<Env>(const EnvOptions&)> plain(const char* task, Args... args) {
+  return [task, args...](const EnvOptions& options) -> std::unique_ptr<Env> {
     reject_unknown_params(task, options.params, {});
-    return std::make_unique<T>();
+    return std::make_unique<T>(args...);
   };
 }
 
@@ -75,10 +76,7 @@ const std::vector<Entry>& entries() {
       {{"pendulum-swingup", {"myPendulum"},
         "Pendulum-v0 swing-up from hanging down, the paper's restricted reset (3 states, 1 action)",
         ""},
-       [](const EnvOptions& options) -> std::unique_ptr<Env> {
-         reject_unknown_params("pendulum-swingup", options.params, {});
-         return std::make_unique<Pendulum>(Pendulum::Reset::kSwingUp);
-       }},
+       plain<Pendulum>("pendulum-swingup", Pendulum::Reset::kSwingUp)},
       {{"double-pendulum", {"DoublePendWrapper"},
         "MuJoCo InvertedDoublePendulum, the paper's wrapper: angles from sin/cos, early "
         "termination (6 states, 1 action)",
@@ -99,10 +97,7 @@ const std::vector<Entry>& entries() {
         "Swimmer with the accumulated reward as a pseudo x-position (9 states, 2 actions)", ""},
        plain<SafeSwimmer>("safe-swimmer")},
       {{"Pendulum-v0", {}, "gym Pendulum-v0 with its uniform reset (3 states, 1 action)", ""},
-       [](const EnvOptions& options) -> std::unique_ptr<Env> {
-         reject_unknown_params("Pendulum-v0", options.params, {});
-         return std::make_unique<Pendulum>(Pendulum::Reset::kUniform);
-       }},
+       plain<Pendulum>("Pendulum-v0", Pendulum::Reset::kUniform)},
       {{"InvertedDoublePendulum-v2", {"InvertedDoublePendulum-v4"},
         "MuJoCo InvertedDoublePendulum as in gym, 11-D observation (11 states, 1 action)", ""},
        plain<InvertedDoublePendulum>("InvertedDoublePendulum-v2")},

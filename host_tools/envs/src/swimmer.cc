@@ -9,11 +9,8 @@ namespace safepilco::envs {
 Swimmer::Swimmer() : MujocoEnv("swimmer.xml", models::kSwimmerXml, 4, 8) {}
 
 void Swimmer::reset_model() {
-  const Eigen::VectorXd qpos = rng().uniform_vector(Eigen::VectorXd::Constant(nq(), -0.1),
-                                                    Eigen::VectorXd::Constant(nq(), 0.1));
-  const Eigen::VectorXd qvel = rng().uniform_vector(Eigen::VectorXd::Constant(nv(), -0.1),
-                                                    Eigen::VectorXd::Constant(nv(), 0.1));
-  set_state(qpos, qvel);
+  const Eigen::VectorXd qpos = uniform_noise(nq(), 0.1);
+  set_state(qpos, uniform_noise(nv(), 0.1));
 }
 
 Eigen::VectorXd Swimmer::observation() const {

@@ -46,6 +46,7 @@ class ExternalEnv final : public Env {
 
  private:
   nlohmann::json request(const std::string& line, const std::string& what, double timeout_s);
+  void read_spec();
   [[noreturn]] void fail(const std::string& message);
   void shut_down(bool polite);
 

@@ -37,6 +37,7 @@ class MujocoEnv : public Env {
   void simulate(const Eigen::VectorXd& action);
   const MujocoModel& sim() const { return *sim_; }
   Rng& rng() { return rng_; }
+  Eigen::VectorXd uniform_noise(Eigen::Index n, double scale);  // n draws of U(-scale, scale)
   Eigen::Index nq() const;
   Eigen::Index nv() const;
 
