@@ -103,7 +103,7 @@ const std::vector<Entry>& entries() {
        plain<InvertedDoublePendulum>("InvertedDoublePendulum-v2")},
       {{"external", {},
         "a user's environment in a child process (JSON lines, docs/external-env-protocol.md)",
-        "command (the child's argv), timeout_s"},
+        "(EnvOptions::command: the child's argv; EnvOptions::timeout_s)"},
        make_external},
   };
   return table;
