@@ -25,6 +25,19 @@ if(SAFEPILCO_BUILD_TESTS)
   enable_testing()
 endif()
 
+if(SAFEPILCO_BUILD_HOST_TOOLS)
+  # Host dependencies are found once here, so that their imported targets are visible to both
+  # host_tools/ and tests/ (imported targets are directory-scoped).
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(OpenMP)
+  find_package(Threads REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(fmt REQUIRED)
+  find_package(tomlplusplus REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(mujoco REQUIRED)
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(ports)
 if(SAFEPILCO_BUILD_HOST_TOOLS)
