@@ -1,8 +1,6 @@
 # Environments: the paper's tasks (native C++ and MuJoCo), wrappers, external environments over
 # JSON lines, and transition datasets with their CSV format.
-find_package(mujoco REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(fmt REQUIRED)
+# mujoco, nlohmann_json and fmt are found by the top-level CMakeLists.txt.
 
 # Embed the MJCF model files as strings, so that no file has to be found at run time.
 set(model_dir ${CMAKE_CURRENT_SOURCE_DIR}/models)
