@@ -120,12 +120,13 @@ TEST(ExternalEnv, SlowStartUpIsTimedOut) {
 }
 
 TEST(ExternalEnv, HangingChildTimesOutAndIsKilled) {
-  ExternalEnv env(fake("hang-on-step", 0.5));
+  ExternalEnv env(fake("hang-on-step", 2.0));
   const pid_t pid = env.pid();
   env.reset(0);
   const auto start = std::chrono::steady_clock::now();
-  expect_error([&] { env.step(scalar(0.0)); }, "no reply to 'step' within 0.5 s");
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  expect_error([&] { env.step(scalar(0.0)); }, "no reply to 'step' within 2 s");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(1900));
   EXPECT_TRUE(reaped(pid));
 }
 
