@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <stdlib.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -20,7 +22,8 @@ const std::string kAdapterDir = kTestDir + "/../../host_tools/envs/python";
 
 ExternalEnvConfig fake(const std::string& mode, double timeout_s = 10.0) {
   ExternalEnvConfig config;
-  config.command = {SAFEPILCO_PYTHON, kTestDir + "/fake_env.py", kAdapterDir, mode};
+  // -B: no __pycache__ in the source tree.
+  config.command = {SAFEPILCO_PYTHON, "-B", kTestDir + "/fake_env.py", kAdapterDir, mode};
   config.timeout_s = timeout_s;
   return config;
 }
@@ -65,6 +68,19 @@ TEST(ExternalEnv, SpecResetStepFollowTheChild) {
   StepResult last;
   for (int i = 0; i < 20; ++i) last = env.step(scalar(0.0));
   EXPECT_TRUE(last.truncated);
+}
+
+TEST(ExternalEnv, AdapterCommandLineWithAFactoryFunction) {
+  // The documented quick start: safepilco_env_adapter.py module:function.
+  ASSERT_EQ(::setenv("PYTHONPATH", kTestDir.c_str(), 1), 0);
+  ExternalEnvConfig config;
+  config.command = {SAFEPILCO_PYTHON, "-B", kAdapterDir + "/safepilco_env_adapter.py",
+                    "fake_env:make_env"};
+  ExternalEnv env(config);
+  ::unsetenv("PYTHONPATH");
+  EXPECT_EQ(env.name(), "fake_env:make_env");
+  EXPECT_EQ(env.reset(5).size(), 2);
+  EXPECT_DOUBLE_EQ(env.step(scalar(1.0)).observation[1], 0.1);
 }
 
 TEST(ExternalEnv, CreatedByTheFactory) {

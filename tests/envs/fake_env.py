@@ -2,6 +2,7 @@
 """A standard-library-only environment served through safepilco_env_adapter, with fault modes.
 
 usage: fake_env.py <adapter dir> <mode>
+   or: safepilco_env_adapter.py fake_env:make_env   (mode "ok"; this directory on PYTHONPATH)
 The environment is a double integrator: v' = v + 0.1 u, x' = x + 0.1 v'; reward -x^2;
 terminated when |x| > 5; truncated after 20 steps; reset x ~ U(-1, 1) from the seed, v = 0.
 """
@@ -10,10 +11,7 @@ import random
 import sys
 import time
 
-sys.path.insert(0, sys.argv[1])
-import safepilco_env_adapter  # noqa: E402
-
-MODE = sys.argv[2]
+MODE = "ok"
 INF = float("inf")
 
 
@@ -64,8 +62,17 @@ class DoubleIntegrator:
             time.sleep(3600)
 
 
-if MODE == "crash-on-start":
-    sys.exit(2)
-if MODE == "bad-version":
-    safepilco_env_adapter.PROTOCOL = 2
-safepilco_env_adapter.serve(DoubleIntegrator(), "double-integrator")
+def make_env():
+    return DoubleIntegrator()
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, sys.argv[1])
+    import safepilco_env_adapter
+
+    MODE = sys.argv[2]
+    if MODE == "crash-on-start":
+        sys.exit(2)
+    if MODE == "bad-version":
+        safepilco_env_adapter.PROTOCOL = 2
+    safepilco_env_adapter.serve(make_env(), "double-integrator")
