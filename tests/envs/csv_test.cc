@@ -1,12 +1,12 @@
 // CSV transitions: round trip, the column convention, and every error naming file, line, column.
+#include "safepilco/envs/csv.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-
-#include "safepilco/envs/csv.h"
 
 namespace safepilco::envs {
 namespace {
@@ -134,9 +134,11 @@ TEST(Csv, WriteReadRoundTripIsExact) {
   TransitionDataset data(3, 2);
   for (int k = 0; k < 20; ++k) {
     const Eigen::Vector3d x = Eigen::Vector3d::Random() * 1e3;
-    data.add(k / 7, x, Eigen::Vector2d::Random() / 3.0, x * (1.0 / 7.0) + Eigen::Vector3d::Constant(1e-300));
+    data.add(k / 7, x, Eigen::Vector2d::Random() / 3.0,
+             x * (1.0 / 7.0) + Eigen::Vector3d::Constant(1e-300));
   }
-  const std::string path = ::testing::TempDir() + "/envs_round_trip_" + std::to_string(::getpid()) + ".csv";
+  const std::string path =
+      ::testing::TempDir() + "/envs_round_trip_" + std::to_string(::getpid()) + ".csv";
   write_transitions_csv(path, data);
   const TransitionDataset back = read_transitions_csv(path);
   ASSERT_EQ(back.size(), data.size());
@@ -156,7 +158,8 @@ TEST(Csv, FailedWriteThrowsAndRewriteReplacesTheFile) {
   EXPECT_THROW(write_transitions_csv("/nonexistent/dir/data.csv", one), DataError);
   TransitionDataset two = one;
   two.add(1, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1));
-  const std::string path = ::testing::TempDir() + "/envs_rewrite_" + std::to_string(::getpid()) + ".csv";
+  const std::string path =
+      ::testing::TempDir() + "/envs_rewrite_" + std::to_string(::getpid()) + ".csv";
   write_transitions_csv(path, two);
   write_transitions_csv(path, one);  // a shorter file: no stale rows may remain
   EXPECT_EQ(read_transitions_csv(path).size(), 1);

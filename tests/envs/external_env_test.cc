@@ -1,8 +1,9 @@
 // The external-env bridge against a standard-library Python child (fake_env.py served by the
 // documented adapter), its happy path and every failure mode.
+#include "safepilco/envs/external_env.h"
+
 #include <gtest/gtest.h>
 #include <signal.h>
-
 #include <stdlib.h>
 
 #include <cerrno>
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "safepilco/envs/external_env.h"
 #include "safepilco/envs/registry.h"
 
 namespace safepilco::envs {
@@ -150,7 +150,8 @@ TEST(ExternalEnv, MalformedLineIsReported) {
   ExternalEnv env(fake("malformed-on-step"));
   const pid_t pid = env.pid();
   env.reset(0);
-  expect_error([&] { env.step(scalar(0.0)); }, "malformed reply to 'step' (not a JSON object): this is not json");
+  expect_error([&] { env.step(scalar(0.0)); },
+               "malformed reply to 'step' (not a JSON object): this is not json");
   EXPECT_TRUE(reaped(pid));
 }
 
@@ -176,8 +177,7 @@ TEST(ExternalEnv, ProtocolVersionIsChecked) {
 }
 
 TEST(ExternalEnv, MissingProgramIsReported) {
-  expect_error([] { ExternalEnv env({{"/nonexistent/safepilco-env"}}); },
-               "cannot start the child");
+  expect_error([] { ExternalEnv env({{"/nonexistent/safepilco-env"}}); }, "cannot start the child");
 }
 
 TEST(ExternalEnv, ProgramThatIsNotAnEnvIsReported) {

@@ -133,8 +133,8 @@ TEST(InvertedDoublePendulum, RailLimitProducesConstraintForce) {
 TEST(DoublePendulumTask, StateFromSinCos) {
   Eigen::VectorXd obs(11);
   obs << 0.3, std::sin(2.5), std::sin(-1.0), std::cos(2.5), std::cos(-1.0), 0.1, 0.2, 0.3, 0, 0, 0;
-  expect_near(DoublePendulumTask::state_from_observation(obs),
-              vec({0.3, 2.5, -1.0, 0.1, 0.2, 0.3}), 1e-15);
+  expect_near(DoublePendulumTask::state_from_observation(obs), vec({0.3, 2.5, -1.0, 0.1, 0.2, 0.3}),
+              1e-15);
   EXPECT_FALSE(DoublePendulumTask::wrapper_terminates(obs));
   obs[0] = -0.91;
   EXPECT_TRUE(DoublePendulumTask::wrapper_terminates(obs));
@@ -162,12 +162,12 @@ TEST(Swimmer, ReferenceTrajectory) {
   EXPECT_DOUBLE_EQ(env.dt(), 0.04);
   env.set_state(vec({0.0, 0.0, 0.05, 0.1, -0.1}), Eigen::VectorXd::Zero(5));
   env.step(vec({0.5, -0.5}));
-  expect_near(env.qpos(), vec({-0.0018793119, 0.0179875200, 0.0328066217, 0.1364175434,
-                               -0.1368650292}),
+  expect_near(env.qpos(),
+              vec({-0.0018793119, 0.0179875200, 0.0328066217, 0.1364175434, -0.1368650292}),
               kTrajectoryTol);
   run_steps(env, vec({0.5, -0.5}), 9);
-  expect_near(env.qpos(), vec({-0.1045329874, 0.5956017568, -0.5476948499, 1.4300347483,
-                               -1.4341240640}),
+  expect_near(env.qpos(),
+              vec({-0.1045329874, 0.5956017568, -0.5476948499, 1.4300347483, -1.4341240640}),
               kTrajectoryTol);
 }
 

@@ -1,10 +1,10 @@
 // Our RNG: the specified engine and our own distributions, reproducible everywhere.
+#include "safepilco/envs/random.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
-
-#include "safepilco/envs/random.h"
 
 namespace safepilco::envs {
 namespace {

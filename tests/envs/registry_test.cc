@@ -1,9 +1,10 @@
 // Every task by name and alias, with the dimensions of environments.md section 10.
+#include "safepilco/envs/registry.h"
+
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "safepilco/envs/registry.h"
 #include "safepilco/envs/wrappers.h"
 
 namespace safepilco::envs {
@@ -16,8 +17,13 @@ struct Expected {
 };
 
 const Expected kPaperTasks[] = {
-    {"mountain-car", 2, 1}, {"inverted-pendulum", 4, 1}, {"pendulum-swingup", 3, 1},
-    {"double-pendulum", 6, 1}, {"swimmer", 8, 2}, {"safe-cars", 4, 1}, {"bas", 7, 1},
+    {"mountain-car", 2, 1},
+    {"inverted-pendulum", 4, 1},
+    {"pendulum-swingup", 3, 1},
+    {"double-pendulum", 6, 1},
+    {"swimmer", 8, 2},
+    {"safe-cars", 4, 1},
+    {"bas", 7, 1},
     {"safe-swimmer", 9, 2},
 };
 

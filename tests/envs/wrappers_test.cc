@@ -1,9 +1,10 @@
 // Normalisation, action repeat (SUBS) and time limit, checked against the bare environment.
+#include "safepilco/envs/wrappers.h"
+
 #include <gtest/gtest.h>
 
 #include "safepilco/envs/linear_cars.h"
 #include "safepilco/envs/mountain_car.h"
-#include "safepilco/envs/wrappers.h"
 
 namespace safepilco::envs {
 namespace {

@@ -9,6 +9,7 @@ namespace {
 // from the benchmark's formulas and BASParameters.m (environments.md section 9.2).
 Bas::Matrix7d make_a() {
   Bas::Matrix7d a;
+  // clang-format off
   a << 0.774530, 0, 0.053741, 0, 0.053741, 0, 0.053741,
        0, 0.781066, 0, 0.0515159, 0, 0.0515159, 0.0515159,
        0.0528631, 0, 0.907075, 0, 0, 0, 0,
@@ -16,11 +17,13 @@ Bas::Matrix7d make_a() {
        0.0528631, 0, 0, 0, 0.907075, 0, 0,
        0, 0.0484928, 0, 0, 0, 0.913483, 0,
        0.0528631, 0.0484928, 0, 0, 0, 0, 0.898332;
+  // clang-format on
   return a;
 }
 
 Bas::Matrix7d make_f() {
   Bas::Matrix7d f;
+  // clang-format off
   f << 0, 0, 5.81427e-5, 0, 0.00582295, 0, 0.0493297,
        0, 0, 0, 1.73307e-6, 0, 0.00447817, -0.00548845,
        0.0458702, 0, 0, 0, 0, 0, 0.0386674,
@@ -28,6 +31,7 @@ Bas::Matrix7d make_f() {
        0, 0.0397464, 0, 0, 0, 0, 0.0110261,
        0, 0.037715, 0, 0, 0, 0, 0.0108195,
        0, 0, 0, 0, 0, 0, 0.0109218;
+  // clang-format on
   return f;
 }
 

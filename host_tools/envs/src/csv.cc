@@ -62,7 +62,8 @@ std::optional<std::size_t> role_index(const std::string& name, const std::string
 
 class Parser {
  public:
-  Parser(std::string file, const CsvReadOptions& options) : file_(std::move(file)), options_(options) {}
+  Parser(std::string file, const CsvReadOptions& options)
+      : file_(std::move(file)), options_(options) {}
 
   [[noreturn]] void fail(long line, const std::string& column, const std::string& what) const {
     throw DataError(file_, line, column, what);
@@ -85,7 +86,9 @@ class Parser {
     std::map<std::string, bool> seen;
     for (std::size_t pos = 0; pos < names.size(); ++pos) {
       const std::string& name = names[pos];
-      if (name.empty()) fail(line_number, "", "empty column name at position " + std::to_string(pos + 1));
+      if (name.empty()) {
+        fail(line_number, "", "empty column name at position " + std::to_string(pos + 1));
+      }
       if (seen[name]) fail(line_number, name, "duplicate column");
       seen[name] = true;
       if (name == c.episode) {
@@ -98,8 +101,9 @@ class Parser {
       } else if (auto i = role_index(name, c.next_state)) {
         layout.next_state[*i] = pos;
       } else if (!options_.ignore_unknown_columns) {
-        fail(line_number, name, "unknown column (expected " + c.episode + ", " + c.state + "<i>, " +
-                                    c.action + "<i>, " + c.next_state + "<i>)");
+        fail(line_number, name,
+             "unknown column (expected " + c.episode + ", " + c.state + "<i>, " + c.action +
+                 "<i>, " + c.next_state + "<i>)");
       }
     }
     if (!has_episode) fail(line_number, c.episode, "missing column");
@@ -124,7 +128,9 @@ class Parser {
     const char* begin = field.data();
     if (*begin == '+') ++begin;  // from_chars rejects a leading '+'
     const auto [end, ec] = std::from_chars(begin, field.data() + field.size(), value);
-    if (ec == std::errc::result_out_of_range) fail(line, column, "value out of range: '" + field + "'");
+    if (ec == std::errc::result_out_of_range) {
+      fail(line, column, "value out of range: '" + field + "'");
+    }
     if (ec != std::errc() || end != field.data() + field.size()) {
       fail(line, column, "not a number: '" + field + "'");
     }
@@ -155,8 +161,9 @@ class Parser {
   void check_dim(std::size_t got, const std::optional<Eigen::Index>& want, const char* what,
                  const std::string& prefix, long line) const {
     if (want && static_cast<Eigen::Index>(got) != *want) {
-      fail(line, "", std::string("the header has ") + std::to_string(got) + " " + what + " columns (" +
-                         prefix + "0..), expected " + std::to_string(*want));
+      fail(line, "",
+           std::string("the header has ") + std::to_string(got) + " " + what + " columns (" +
+               prefix + "0..), expected " + std::to_string(*want));
     }
   }
 
@@ -177,8 +184,10 @@ std::string header_name(const std::vector<std::string>& names, std::size_t pos) 
 }  // namespace
 
 DataError::DataError(std::string file, long line, std::string column, const std::string& what)
-    : std::runtime_error(error_message(file, line, column, what)), file_(std::move(file)),
-      line_(line), column_(std::move(column)) {}
+    : std::runtime_error(error_message(file, line, column, what)),
+      file_(std::move(file)),
+      line_(line),
+      column_(std::move(column)) {}
 
 TransitionDataset parse_transitions_csv(std::istream& in, const std::string& source_name,
                                         const CsvReadOptions& options) {
@@ -201,8 +210,9 @@ TransitionDataset parse_transitions_csv(std::istream& in, const std::string& sou
     }
     const std::vector<std::string> fields = split(content);
     if (fields.size() != layout->fields) {
-      parser.fail(line_number, "", std::to_string(fields.size()) + " fields, the header has " +
-                                       std::to_string(layout->fields));
+      parser.fail(line_number, "",
+                  std::to_string(fields.size()) + " fields, the header has " +
+                      std::to_string(layout->fields));
     }
     std::vector<double> values(fields.size(), 0.0);
     const auto parse_role = [&](const RoleColumns& role) {
@@ -214,7 +224,8 @@ TransitionDataset parse_transitions_csv(std::istream& in, const std::string& sou
     parse_role(layout->action);
     parse_role(layout->next_state);
     const std::string& episode_column = header_name(names, layout->episode);
-    const std::int64_t episode = parser.parse_episode(fields[layout->episode], line_number, episode_column);
+    const std::int64_t episode =
+        parser.parse_episode(fields[layout->episode], line_number, episode_column);
     if (!data->empty() && episode < data->transitions().back().episode) {
       parser.fail(line_number, episode_column,
                   "episode " + std::to_string(episode) + " after episode " +

@@ -30,8 +30,8 @@ StepResult InvertedDoublePendulum::step(const Eigen::VectorXd& action) {
   simulate(action);
   const Eigen::Vector3d tip_position = tip();
   const Eigen::VectorXd v = qvel();
-  const double distance_penalty =
-      0.01 * tip_position.x() * tip_position.x() + (tip_position.z() - 2.0) * (tip_position.z() - 2.0);
+  const double distance_penalty = 0.01 * tip_position.x() * tip_position.x() +
+                                  (tip_position.z() - 2.0) * (tip_position.z() - 2.0);
   const double velocity_penalty = 1e-3 * v[1] * v[1] + 5e-3 * v[2] * v[2];
   StepResult result;
   result.observation = observation();

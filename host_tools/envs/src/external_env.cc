@@ -1,5 +1,6 @@
 #include "safepilco/envs/external_env.h"
 
+#include <fmt/format.h>
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
@@ -13,7 +14,6 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <fmt/format.h>
 #include <thread>
 
 extern char** environ;
@@ -201,8 +201,8 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
     ::shutdown(fd_, SHUT_RDWR);
     const std::optional<int> status = wait_for_exit(pid_, std::chrono::milliseconds(1000));
     if (status) pid_ = -1;  // reaped
-    fail(std::string("the child ") + (status ? describe_exit(*status) : "closed its stdout") +
-         " " + while_doing + " '" + what + "'");
+    fail(std::string("the child ") + (status ? describe_exit(*status) : "closed its stdout") + " " +
+         while_doing + " '" + what + "'");
   };
 
   const std::string framed = line + "\n";
@@ -228,8 +228,8 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
       }
       const auto error = parsed.find("error");
       if (error != parsed.end()) {
-        fail("the child reported an error for '" + what + "': " +
-             (error->is_string() ? error->get<std::string>() : error->dump()));
+        fail("the child reported an error for '" + what +
+             "': " + (error->is_string() ? error->get<std::string>() : error->dump()));
       }
       return parsed;
     }
@@ -237,7 +237,8 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
     const auto remaining =
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
     if (remaining <= 0) {
-      fail("no reply to '" + what + "' within " + fmt::format("{} s", timeout_s) + " (the child hangs?)");
+      fail("no reply to '" + what + "' within " + fmt::format("{} s", timeout_s) +
+           " (the child hangs?)");
     }
     pollfd pfd{fd_, POLLIN, 0};
     const int ready = ::poll(&pfd, 1, static_cast<int>(std::min<long long>(remaining, 1000)));
@@ -257,8 +258,8 @@ Eigen::VectorXd ExternalEnv::reset(std::optional<std::uint64_t> seed) {
   const Json reply = request(message.dump(), "reset", config_.timeout_s);
   Eigen::VectorXd observation;
   try {
-    observation = numbers(member(reply, "observation"), "observation", observation_space_.dim(),
-                          false, 0.0);
+    observation =
+        numbers(member(reply, "observation"), "observation", observation_space_.dim(), false, 0.0);
   } catch (const std::runtime_error& e) {
     fail("bad reply to 'reset': " + std::string(e.what()));
   }
@@ -274,8 +275,8 @@ StepResult ExternalEnv::step(const Eigen::VectorXd& action) {
   const Json reply = request(message.dump(), "step", config_.timeout_s);
   StepResult result;
   try {
-    result.observation = numbers(member(reply, "observation"), "observation",
-                                 observation_space_.dim(), false, 0.0);
+    result.observation =
+        numbers(member(reply, "observation"), "observation", observation_space_.dim(), false, 0.0);
     const Json& reward = member(reply, "reward");
     if (!reward.is_number()) throw std::runtime_error("'reward' is not a number");
     result.reward = reward.get<double>();

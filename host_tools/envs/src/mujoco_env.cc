@@ -7,7 +7,8 @@ namespace safepilco::envs {
 
 MujocoEnv::MujocoEnv(const char* file_name, const char* xml, int frame_skip,
                      Eigen::Index observation_dim)
-    : sim_(std::make_unique<MujocoModel>(file_name, xml)), frame_skip_(frame_skip),
+    : sim_(std::make_unique<MujocoModel>(file_name, xml)),
+      frame_skip_(frame_skip),
       observation_dim_(observation_dim) {}
 
 MujocoEnv::~MujocoEnv() = default;
@@ -20,9 +21,8 @@ Eigen::VectorXd MujocoEnv::reset(std::optional<std::uint64_t> seed) {
 
 void MujocoEnv::set_state(const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel) {
   if (qpos.size() != nq() || qvel.size() != nv()) {
-    throw std::invalid_argument(name() + ": set_state needs qpos of size " +
-                                std::to_string(nq()) + " and qvel of size " +
-                                std::to_string(nv()));
+    throw std::invalid_argument(name() + ": set_state needs qpos of size " + std::to_string(nq()) +
+                                " and qvel of size " + std::to_string(nv()));
   }
   sim_->reset_to(qpos, qvel);
   started_ = true;
@@ -35,7 +35,8 @@ void MujocoEnv::simulate(const Eigen::VectorXd& action) {
 }
 
 Eigen::VectorXd MujocoEnv::uniform_noise(Eigen::Index n, double scale) {
-  return rng_.uniform_vector(Eigen::VectorXd::Constant(n, -scale), Eigen::VectorXd::Constant(n, scale));
+  return rng_.uniform_vector(Eigen::VectorXd::Constant(n, -scale),
+                             Eigen::VectorXd::Constant(n, scale));
 }
 
 Eigen::VectorXd MujocoEnv::qpos() const { return sim_->qpos(); }

@@ -33,8 +33,8 @@ std::unique_ptr<Env> make_bas(const EnvOptions& options) {
     return std::make_unique<Bas>(Bas::Exploration::kPolicy);
   }
   if (it->second == "reference") return std::make_unique<Bas>(Bas::Exploration::kReference);
-  throw std::invalid_argument("env 'bas': parameter exploration must be 'policy' or 'reference', "
-                              "not '" + it->second + "'");
+  throw std::invalid_argument(
+      "env 'bas': parameter exploration must be 'policy' or 'reference', not '" + it->second + "'");
 }
 
 std::unique_ptr<Env> make_external(const EnvOptions& options) {
@@ -67,41 +67,57 @@ struct Entry {
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> table = {
-      {{"mountain-car", {"MountainCarContinuous-v0"},
-        "MountainCarContinuous-v0: drive an underpowered car up a hill (2 states, 1 action)", ""},
+      {{"mountain-car",
+        {"MountainCarContinuous-v0"},
+        "MountainCarContinuous-v0: drive an underpowered car up a hill (2 states, 1 action)",
+        ""},
        plain<MountainCar>("mountain-car")},
-      {{"inverted-pendulum", {"InvertedPendulum-v2", "InvertedPendulum-v4"},
-        "MuJoCo InvertedPendulum: balance a pole on a cart (4 states, 1 action)", ""},
+      {{"inverted-pendulum",
+        {"InvertedPendulum-v2", "InvertedPendulum-v4"},
+        "MuJoCo InvertedPendulum: balance a pole on a cart (4 states, 1 action)",
+        ""},
        plain<InvertedPendulum>("inverted-pendulum")},
-      {{"pendulum-swingup", {"myPendulum"},
+      {{"pendulum-swingup",
+        {"myPendulum"},
         "Pendulum-v0 swing-up from hanging down, the paper's restricted reset (3 states, 1 action)",
         ""},
        plain<Pendulum>("pendulum-swingup", Pendulum::Reset::kSwingUp)},
-      {{"double-pendulum", {"DoublePendWrapper"},
+      {{"double-pendulum",
+        {"DoublePendWrapper"},
         "MuJoCo InvertedDoublePendulum, the paper's wrapper: angles from sin/cos, early "
         "termination (6 states, 1 action)",
         ""},
        plain<DoublePendulumTask>("double-pendulum")},
-      {{"swimmer", {"Swimmer-v2"},
-        "MuJoCo Swimmer: three links swimming in a viscous fluid (8 states, 2 actions)", ""},
+      {{"swimmer",
+        {"Swimmer-v2"},
+        "MuJoCo Swimmer: three links swimming in a viscous fluid (8 states, 2 actions)",
+        ""},
        plain<Swimmer>("swimmer")},
-      {{"safe-cars", {"LinearCars", "SafeCars"},
-        "LinearCars: avoid a collision at a junction with a coasting car (4 states, 1 action)", ""},
+      {{"safe-cars",
+        {"LinearCars", "SafeCars"},
+        "LinearCars: avoid a collision at a junction with a coasting car (4 states, 1 action)",
+        ""},
        plain<LinearCars>("safe-cars")},
-      {{"bas", {"BAS", "BASWrapper2"},
+      {{"bas",
+        {"BAS", "BASWrapper2"},
         "Building automation, Case Study 2: two zones, common supply air, stochastic "
         "disturbances (7 states, 1 action)",
         "exploration=policy|reference (action space [-1, 1] or the reference's [-10, 10])"},
        make_bas},
-      {{"safe-swimmer", {"SwimmerWrapper"},
-        "Swimmer with the accumulated reward as a pseudo x-position (9 states, 2 actions)", ""},
+      {{"safe-swimmer",
+        {"SwimmerWrapper"},
+        "Swimmer with the accumulated reward as a pseudo x-position (9 states, 2 actions)",
+        ""},
        plain<SafeSwimmer>("safe-swimmer")},
       {{"Pendulum-v0", {}, "gym Pendulum-v0 with its uniform reset (3 states, 1 action)", ""},
        plain<Pendulum>("Pendulum-v0", Pendulum::Reset::kUniform)},
-      {{"InvertedDoublePendulum-v2", {"InvertedDoublePendulum-v4"},
-        "MuJoCo InvertedDoublePendulum as in gym, 11-D observation (11 states, 1 action)", ""},
+      {{"InvertedDoublePendulum-v2",
+        {"InvertedDoublePendulum-v4"},
+        "MuJoCo InvertedDoublePendulum as in gym, 11-D observation (11 states, 1 action)",
+        ""},
        plain<InvertedDoublePendulum>("InvertedDoublePendulum-v2")},
-      {{"external", {},
+      {{"external",
+        {},
         "a user's environment in a child process (JSON lines, docs/external-env-protocol.md)",
         "(EnvOptions::command: the child's argv; EnvOptions::timeout_s)"},
        make_external},

@@ -14,7 +14,8 @@ std::unique_ptr<Env> require(std::unique_ptr<Env> inner, const char* wrapper) {
 }  // namespace
 
 NormalisedEnv::NormalisedEnv(std::unique_ptr<Env> inner, Eigen::VectorXd mean, Eigen::VectorXd std)
-    : inner_(require(std::move(inner), "NormalisedEnv")), mean_(std::move(mean)),
+    : inner_(require(std::move(inner), "NormalisedEnv")),
+      mean_(std::move(mean)),
       std_(std::move(std)) {
   const Eigen::Index dim = inner_->observation_space().dim();
   if (mean_.size() != dim || std_.size() != dim) {

@@ -20,9 +20,7 @@ struct Box {
     return v.size() == dim() && (v.array() >= low.array()).all() &&
            (v.array() <= high.array()).all();
   }
-  Eigen::VectorXd clip(const Eigen::VectorXd& v) const {
-    return v.cwiseMax(low).cwiseMin(high);
-  }
+  Eigen::VectorXd clip(const Eigen::VectorXd& v) const { return v.cwiseMax(low).cwiseMin(high); }
   bool bounded() const { return low.allFinite() && high.allFinite(); }
 };
 

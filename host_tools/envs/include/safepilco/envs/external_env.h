@@ -52,7 +52,7 @@ class ExternalEnv final : public Env {
 
   ExternalEnvConfig config_;
   pid_t pid_ = -1;
-  int fd_ = -1;  // our end of the socket pair wired to the child's stdin and stdout
+  int fd_ = -1;         // our end of the socket pair wired to the child's stdin and stdout
   std::string buffer_;  // bytes read past the last line
   std::string name_;
   Box observation_space_;
