@@ -1,0 +1,175 @@
+// Processor-in-the-loop link protocol between the host driver (host_tools/pil) and the PIL
+// firmware (ports/pil), over a byte stream (the board's UART). Freestanding: no heap, no
+// exceptions, no I/O; the same code runs on both ends. docs/pil.md specifies every byte.
+//
+// Frame, all integers little-endian:
+//   0      u8   sync 'S' (0x53)
+//   1      u8   sync 'P' (0x50)
+//   2      u8   MessageType
+//   3      u8   sequence number, echoed by the reply
+//   4      u16  payload length L, at most kMaxPayload
+//   6      L    payload
+//   6+L    u32  CRC-32 (zlib polynomial) of bytes 2 .. 6+L-1
+// Every request gets exactly one reply: its type | kReplyBit, or kError naming what was wrong.
+#ifndef SAFEPILCO_PORTS_PIL_PROTOCOL_H_
+#define SAFEPILCO_PORTS_PIL_PROTOCOL_H_
+
+#include <cstddef>
+#include <cstdint>
+
+namespace safepilco::pil {
+
+inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::uint8_t kSync0 = 0x53;  // 'S'
+inline constexpr std::uint8_t kSync1 = 0x50;  // 'P'
+inline constexpr std::size_t kFrameHeaderSize = 6;
+inline constexpr std::size_t kFrameCrcSize = 4;
+inline constexpr std::size_t kMaxPayload = 512;
+inline constexpr std::size_t kMaxFrameSize = kFrameHeaderSize + kMaxPayload + kFrameCrcSize;
+inline constexpr std::uint8_t kReplyBit = 0x80;
+// Largest blob data in one kBlobChunk frame (the payload also carries a u32 offset).
+inline constexpr std::size_t kMaxChunkData = kMaxPayload - 4;
+
+enum class MessageType : std::uint8_t {
+  // Requests (host -> device).
+  kHello = 0x01,       // -> HelloReply
+  kStep = 0x02,        // f32 state[D] -> StepReply
+  kResetGate = 0x03,   // clears the gate's latch and counters (start of an episode) -> empty reply
+  kBlobBegin = 0x04,   // u32 total size -> empty reply; starts an upload into the staging buffer
+  kBlobChunk = 0x05,   // u32 offset, u8 data[] (offsets consecutive from 0) -> empty reply
+  kBlobCommit = 0x06,  // -> CommitReply; validates the upload, installs it in the inactive slot
+  kShutdown = 0x07,    // -> empty reply, then the firmware exits with status 0
+  // Replies (device -> host) are the request type | kReplyBit, or:
+  kError = 0xFF,  // ErrorReply
+};
+
+// Why a request was refused. The device's state is unchanged by a refused request, except that
+// any refused upload request abandons the upload in progress.
+enum class LinkError : std::uint8_t {
+  kNone = 0,
+  kBadCrc = 1,           // frame CRC does not match
+  kBadLength = 2,        // payload length above kMaxPayload
+  kFrameTimeout = 3,     // a frame stopped arriving mid-way (truncated frame)
+  kUnknownType = 4,      // not a request type
+  kBadPayloadSize = 5,   // payload size wrong for the type (e.g. state dim != policy's)
+  kNoUpload = 6,         // chunk or commit without kBlobBegin
+  kBlobTooLarge = 7,     // announced size above the firmware's staging buffer
+  kChunkOutOfOrder = 8,  // chunk offset is not the next expected byte, or past the size
+  kUploadIncomplete = 9, // commit before all announced bytes arrived
+};
+
+// What the step's action came from / what the gate did (a copy of the gate's own codes, so that
+// the host can name them with the runtime's to_string).
+struct StepReply {
+  std::uint8_t gate_reason = 0;     // runtime's gate reason code for this step (0 = none)
+  std::uint8_t gate_flags = 0;      // kGateFlag* bits
+  std::uint8_t action_dim = 0;      // U: number of floats in action
+  std::uint8_t policy_source = 0;   // PolicySource of the active policy
+  std::uint32_t instructions = 0;   // gate + policy, in counter units (instructions on QEMU)
+  std::uint32_t interventions = 0;  // gate interventions since the last kResetGate
+  float action[255] = {};
+};
+inline constexpr std::uint8_t kGateFlagFallback = 1u << 0;   // the fallback produced the action
+inline constexpr std::uint8_t kGateFlagLatched = 1u << 1;    // unsafe-state latch is set
+inline constexpr std::uint8_t kGateFlagClamped = 1u << 2;    // action clamped to the bounds
+inline constexpr std::uint8_t kGateFlagSlewLimited = 1u << 3;
+
+enum class PolicySource : std::uint8_t {
+  kFallback = 0,  // no valid blob: the compiled-in fallback runs
+  kBuiltIn = 1,   // the blob linked into the firmware image
+  kUploaded = 2,  // a blob received over the link
+};
+
+struct HelloReply {
+  std::uint16_t protocol_version = kProtocolVersion;
+  char board[16] = {};              // NUL-padded board name
+  std::uint8_t max_state_dim = 0;   // compile-time capacity
+  std::uint8_t max_action_dim = 0;
+  std::uint16_t max_basis = 0;
+  std::uint32_t max_blob_size = 0;  // staging buffer size
+  std::uint8_t policy_source = 0;   // PolicySource
+  std::uint8_t state_dim = 0;       // dims the active controller expects in kStep
+  std::uint8_t action_dim = 0;
+  std::uint8_t boot_load_error = 0; // runtime BlobError of the built-in blob at boot (0 = ok/none)
+  std::uint32_t content_id = 0;     // active blob's content id (0 = fallback)
+};
+
+struct CommitReply {
+  std::uint8_t blob_error = 0;   // runtime BlobError (0 = installed and active)
+  std::uint8_t blob_field = 0;   // runtime BlobField
+  std::uint16_t index = 0;
+  std::uint32_t offset = 0;
+  std::uint8_t policy_source = 0;  // after the commit
+  std::uint8_t state_dim = 0;
+  std::uint8_t action_dim = 0;
+  std::uint32_t content_id = 0;    // active blob after the commit
+};
+
+struct ErrorReply {
+  LinkError error = LinkError::kNone;
+  std::uint8_t request_type = 0;  // type byte of the refused frame (0 when unknown)
+};
+
+// A decoded frame; payload points into the decoder's buffer (valid until the next push).
+struct Frame {
+  std::uint8_t type = 0;
+  std::uint8_t sequence = 0;
+  std::uint16_t length = 0;
+  const std::uint8_t* payload = nullptr;
+};
+
+// Writes one frame into out[0 .. capacity); returns its size, or 0 if it does not fit or
+// length > kMaxPayload.
+std::size_t encode_frame(std::uint8_t type, std::uint8_t sequence, const std::uint8_t* payload,
+                         std::size_t length, std::uint8_t* out, std::size_t capacity);
+
+// Incremental frame decoder fed one byte at a time. Bytes before a sync pair are skipped, so a
+// receiver resynchronises on the next frame after any error.
+class FrameDecoder {
+ public:
+  enum class Status : std::uint8_t { kNeedMore, kFrame, kError };
+
+  Status push(std::uint8_t byte);
+  // After kFrame: the frame. After kError: what was wrong and the frame's type byte if known.
+  const Frame& frame() const { return frame_; }
+  LinkError error() const { return error_; }
+  std::uint8_t error_type() const { return error_type_; }
+  // True between the first sync byte and the end of a frame (for inter-byte timeouts).
+  bool mid_frame() const { return state_ != State::kSync0; }
+  // Drops a partial frame (after a timeout).
+  void reset();
+
+ private:
+  enum class State : std::uint8_t { kSync0, kSync1, kHeader, kPayload, kCrc };
+  State state_ = State::kSync0;
+  std::size_t filled_ = 0;
+  std::uint8_t buffer_[kMaxFrameSize] = {};
+  Frame frame_;
+  LinkError error_ = LinkError::kNone;
+  std::uint8_t error_type_ = 0;
+};
+
+// Payload codecs. encode_* write into out (capacity kMaxPayload) and return the payload size;
+// decode_* return false when the payload size or a count is wrong.
+std::size_t encode_step_reply(const StepReply& reply, std::uint8_t* out);
+bool decode_step_reply(const std::uint8_t* payload, std::size_t length, StepReply& reply);
+std::size_t encode_hello_reply(const HelloReply& reply, std::uint8_t* out);
+bool decode_hello_reply(const std::uint8_t* payload, std::size_t length, HelloReply& reply);
+std::size_t encode_commit_reply(const CommitReply& reply, std::uint8_t* out);
+bool decode_commit_reply(const std::uint8_t* payload, std::size_t length, CommitReply& reply);
+std::size_t encode_error_reply(const ErrorReply& reply, std::uint8_t* out);
+bool decode_error_reply(const std::uint8_t* payload, std::size_t length, ErrorReply& reply);
+
+// Little-endian field access on unaligned bytes.
+void put_u16(std::uint8_t* out, std::uint16_t value);
+void put_u32(std::uint8_t* out, std::uint32_t value);
+void put_f32(std::uint8_t* out, float value);
+std::uint16_t get_u16(const std::uint8_t* in);
+std::uint32_t get_u32(const std::uint8_t* in);
+float get_f32(const std::uint8_t* in);
+
+const char* to_string(LinkError error);
+
+}  // namespace safepilco::pil
+
+#endif  // SAFEPILCO_PORTS_PIL_PROTOCOL_H_
