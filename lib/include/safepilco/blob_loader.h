@@ -1,0 +1,52 @@
+// Blob loader: validates a format-v1 blob completely (header, sizes against the buffer with
+// overflow-safe arithmetic, CRC, capacity, every float, every semantic rule) and only then hands
+// out its content. Reads bytes one by one (memcpy), so any alignment works; never reads outside
+// data[0 .. size).
+#ifndef SAFEPILCO_BLOB_LOADER_H_
+#define SAFEPILCO_BLOB_LOADER_H_
+
+#include <cstddef>
+#include <cstdint>
+
+#include "safepilco/blob_error.h"
+#include "safepilco/blob_layout.h"
+#include "safepilco/policy.h"
+#include "safepilco/safe_set.h"
+
+namespace safepilco {
+
+// The gate part of a blob, as the safety gate uses it.
+struct GateSettings {
+  std::uint8_t flags = 0;  // blob::gate::kFlag*
+  ActionVector action_lo;  // valid when flags & kFlagActionBounds
+  ActionVector action_hi;
+  ActionVector slew_limit;  // valid when flags & kFlagSlewLimit
+  blob::FallbackKind fallback_kind = blob::FallbackKind::kFirmware;
+  ActionVector fallback_action;  // valid when fallback_kind == kConstant
+  SafeSet safe_set;
+};
+
+struct BlobMetadata {
+  char task_name[blob::metadata::kTaskNameSize] = {};  // NUL-terminated
+  char trainer_version[blob::metadata::kTrainerVersionSize] = {};
+  std::uint64_t seed = 0;
+  float predicted_risk = 0.0f;
+  float risk_threshold = 0.0f;
+  bool export_forced = false;
+  std::uint64_t content_id = 0;
+};
+
+struct LoadedBlob {
+  Policy policy;
+  GateSettings gate;
+  BlobMetadata metadata;
+};
+
+// Validates data[0 .. size) (size may exceed the blob's total_size, e.g. a whole flash slot).
+// When out is not null the content is written there; on failure *out is partially written and
+// must not be used (the Controller loads into its inactive slot for that reason).
+LoadResult load_blob(const std::uint8_t* data, std::size_t size, LoadedBlob* out);
+
+}  // namespace safepilco
+
+#endif  // SAFEPILCO_BLOB_LOADER_H_

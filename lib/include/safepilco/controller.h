@@ -1,0 +1,90 @@
+// The facade a firmware calls: configure once with the plant's dims, the hardware action bounds
+// and the compiled-in fallback controller; load blobs (A/B slots) whenever they arrive; call
+// step() once per control period.
+#ifndef SAFEPILCO_CONTROLLER_H_
+#define SAFEPILCO_CONTROLLER_H_
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+
+#include "safepilco/blob_error.h"
+#include "safepilco/blob_loader.h"
+#include "safepilco/config.h"
+#include "safepilco/safe_set.h"
+#include "safepilco/safety_gate.h"
+
+namespace safepilco {
+
+// Compiled-in fallback: u = offset + gain (x - setpoint), clamped to the action bounds. With the
+// default zero gain it is the constant action `offset`; with a stabilising gain (e.g. LQR) it
+// holds an unstable plant. With a non-finite state only `offset` is applied.
+struct FallbackController {
+  float offset[kMaxActionDim] = {};
+  float gain[kMaxActionDim][kMaxStateDim] = {};
+  float setpoint[kMaxStateDim] = {};
+};
+
+struct ControllerConfig {
+  std::uint8_t state_dim = 0;   // the plant's; a blob must match exactly
+  std::uint8_t action_dim = 0;
+  float action_lo[kMaxActionDim] = {};  // hardware action bounds: nothing outside is ever output
+  float action_hi[kMaxActionDim] = {};
+  FallbackController fallback;
+  SafeSet safe_set;  // the firmware's own envelope, checked in addition to the blob's
+  bool accept_forced_export = false;  // install blobs exported with risk > threshold (--force)?
+};
+
+enum class ConfigError : std::uint8_t {
+  kOk = 0,
+  kBadDims,          // 0 or above capacity
+  kBadBounds,        // non-finite or lo > hi
+  kBadFallback,      // non-finite, or offset outside the bounds
+  kBadSafeSet,       // too many clauses/literals, dim out of range, unknown relation, NaN bound
+};
+
+ConfigError validate(const ControllerConfig& config);
+
+class Controller {
+ public:
+  // An invalid config is a firmware bug: it calls safepilco_assert_failed().
+  explicit Controller(const ControllerConfig& config);
+
+  // Validates the blob into the inactive slot and, only if it is valid and fits this plant,
+  // switches to it atomically. A refused blob leaves the active policy (or none) untouched.
+  // step() may preempt load(); load() must not preempt step().
+  LoadResult load(const std::uint8_t* blob, std::size_t size);
+
+  // One control step: state[0 .. state_dim) in, action[0 .. action_dim) out, always inside the
+  // action bounds and finite.
+  StepStatus step(const float* state, float* action);
+
+  void reset_latch() { latched_ = false; }
+  // Forget the active blob: the fallback runs until the next successful load().
+  void clear_policy() { active_.store(kNoSlot, std::memory_order_release); }
+
+  bool has_policy() const { return active_.load(std::memory_order_acquire) != kNoSlot; }
+  const BlobMetadata* active_metadata() const;  // nullptr without a policy
+  bool latched() const { return latched_; }
+  const GateCounters& counters() const { return counters_; }
+  const ControllerConfig& config() const { return config_; }
+
+ private:
+  static constexpr std::uint8_t kNoSlot = 0xff;
+
+  LoadResult check_fits(const LoadedBlob& blob) const;
+  void run_fallback(const LoadedBlob* blob, const float* state, bool state_finite, float* action) const;
+  std::uint8_t bound(const LoadedBlob* blob, float* action) const;
+
+  ControllerConfig config_;
+  LoadedBlob slots_[2];
+  std::atomic<std::uint8_t> active_{kNoSlot};
+  bool latched_ = false;
+  bool has_previous_ = false;
+  float previous_[kMaxActionDim] = {};
+  GateCounters counters_;
+};
+
+}  // namespace safepilco
+
+#endif  // SAFEPILCO_CONTROLLER_H_
