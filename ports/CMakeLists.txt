@@ -17,7 +17,8 @@ if(CMAKE_CROSSCOMPILING)
   add_library(safepilco_board STATIC
     mps2/startup.c
     mps2/semihosting.c
-    mps2/board_mps2.cpp)
+    mps2/board_mps2.cpp
+    mps2/serial_cmsdk_uart.cpp)
   string(TOUPPER "${SAFEPILCO_BOARD}" board_macro)
   string(REPLACE "-" "_" board_macro "${board_macro}")
   target_compile_definitions(safepilco_board PRIVATE
@@ -50,6 +51,27 @@ target_include_directories(safepilco_board PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(safepilco_board PRIVATE safepilco_device_warnings)
 
-if(SAFEPILCO_BUILD_TESTS AND CMAKE_CROSSCOMPILING)
-  add_subdirectory(tests)
+if(NOT TARGET safepilco::runtime)
+  # Until lib/ defines the runtime target, only the board builds (and its tests).
+  message(STATUS "ports: no safepilco::runtime target yet; PIL protocol and firmware skipped")
+  if(CMAKE_CROSSCOMPILING AND SAFEPILCO_BUILD_TESTS)
+    add_subdirectory(tests)
+  endif()
+  return()
+endif()
+
+# The PIL link protocol: one codec for the firmware and the host driver.
+add_library(safepilco_pil_protocol STATIC common/pil_protocol.cpp)
+add_library(safepilco::pil_protocol ALIAS safepilco_pil_protocol)
+target_include_directories(safepilco_pil_protocol PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common>)
+target_link_libraries(safepilco_pil_protocol
+  PUBLIC safepilco::runtime
+  PRIVATE safepilco_device_warnings)
+
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(pil)
+  if(SAFEPILCO_BUILD_TESTS)
+    add_subdirectory(tests)
+  endif()
 endif()

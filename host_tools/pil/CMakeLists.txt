@@ -1,5 +1,23 @@
-# Processor-in-the-loop host driver: safepilco::pil (see docs/pil.md). Being filled in; the
-# public header include/safepilco/pil/pil.h is the API.
-add_library(safepilco_pil INTERFACE)
+# Processor-in-the-loop host driver: safepilco::pil (docs/pil.md). It runs the PIL firmware that
+# the cross presets build; SAFEPILCO_PIL_FIRMWARE_DIR is where it looks for them:
+#   <dir>/cortex-m4f/ports/pil/safepilco-pil.elf   (mps2-an386)
+#   <dir>/cortex-m3/ports/pil/safepilco-pil.elf    (mps2-an385)
+set(SAFEPILCO_PIL_FIRMWARE_DIR "${PROJECT_SOURCE_DIR}/build" CACHE PATH
+    "Build tree holding the cross presets' PIL firmware (<dir>/<preset>/ports/pil/safepilco-pil.elf)")
+
+if(NOT TARGET safepilco::pil_protocol)
+  message(STATUS "pil: no safepilco::runtime target yet; PIL host driver skipped")
+  return()
+endif()
+
+add_library(safepilco_pil STATIC
+  src/firmware.cpp
+  src/qemu_process.cpp
+  src/run_pil.cpp
+  src/session.cpp)
 add_library(safepilco::pil ALIAS safepilco_pil)
-target_include_directories(safepilco_pil INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(safepilco_pil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(safepilco_pil PRIVATE SAFEPILCO_PIL_FIRMWARE_DIR="${SAFEPILCO_PIL_FIRMWARE_DIR}")
+target_link_libraries(safepilco_pil
+  PUBLIC safepilco::pil_protocol safepilco::runtime Eigen3::Eigen
+  PRIVATE safepilco::warnings)

@@ -17,6 +17,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "safepilco/config.h"
+
 namespace safepilco::pil {
 
 inline constexpr std::uint16_t kProtocolVersion = 1;
@@ -33,81 +35,105 @@ inline constexpr std::size_t kMaxChunkData = kMaxPayload - 4;
 enum class MessageType : std::uint8_t {
   // Requests (host -> device).
   kHello = 0x01,       // -> HelloReply
-  kStep = 0x02,        // f32 state[D] -> StepReply
-  kResetGate = 0x03,   // clears the gate's latch and counters (start of an episode) -> empty reply
-  kBlobBegin = 0x04,   // u32 total size -> empty reply; starts an upload into the staging buffer
-  kBlobChunk = 0x05,   // u32 offset, u8 data[] (offsets consecutive from 0) -> empty reply
-  kBlobCommit = 0x06,  // -> CommitReply; validates the upload, installs it in the inactive slot
-  kShutdown = 0x07,    // -> empty reply, then the firmware exits with status 0
+  kConfigure = 0x02,   // PlantConfig -> HelloReply; re-creates the controller (drops uploads)
+  kStep = 0x03,        // f32 state[D] -> StepReply
+  kResetGate = 0x04,   // clears the gate's latch and intervention count (new episode) -> empty
+  kBlobBegin = 0x05,   // u32 total size -> empty reply; starts an upload into the staging buffer
+  kBlobChunk = 0x06,   // u32 offset, u8 data[] (offsets consecutive from 0) -> empty reply
+  kBlobCommit = 0x07,  // -> CommitReply; validates the upload into the inactive slot, swaps
+  kShutdown = 0x08,    // -> empty reply, then the firmware exits with status 0
   // Replies (device -> host) are the request type | kReplyBit, or:
   kError = 0xFF,  // ErrorReply
 };
 
-// Why a request was refused. The device's state is unchanged by a refused request, except that
-// any refused upload request abandons the upload in progress.
+// Why a request was refused. A refused request changes nothing on the device, except that a
+// refused upload request abandons the upload in progress (the running policy is untouched).
 enum class LinkError : std::uint8_t {
   kNone = 0,
-  kBadCrc = 1,           // frame CRC does not match
-  kBadLength = 2,        // payload length above kMaxPayload
-  kFrameTimeout = 3,     // a frame stopped arriving mid-way (truncated frame)
-  kUnknownType = 4,      // not a request type
-  kBadPayloadSize = 5,   // payload size wrong for the type (e.g. state dim != policy's)
-  kNoUpload = 6,         // chunk or commit without kBlobBegin
-  kBlobTooLarge = 7,     // announced size above the firmware's staging buffer
-  kChunkOutOfOrder = 8,  // chunk offset is not the next expected byte, or past the size
-  kUploadIncomplete = 9, // commit before all announced bytes arrived
+  kBadCrc = 1,            // frame CRC does not match
+  kBadLength = 2,         // payload length above kMaxPayload
+  kFrameTimeout = 3,      // a frame stopped arriving mid-way (truncated frame)
+  kUnknownType = 4,       // not a request type
+  kBadPayloadSize = 5,    // payload size wrong for the type (e.g. state dim != the controller's)
+  kNoUpload = 6,          // chunk or commit without kBlobBegin
+  kBlobTooLarge = 7,      // announced size above the firmware's staging buffer, or 0
+  kChunkOutOfOrder = 8,   // chunk offset is not the next expected byte, or runs past the size
+  kUploadIncomplete = 9,  // commit before all announced bytes arrived
+  kBadConfig = 10,        // kConfigure: dims above capacity, unordered bounds, bad fallback
+  kNotConfigured = 11,    // kStep or an upload before any configuration
+};
+const char* to_string(LinkError error);
+inline constexpr std::uint8_t kLastLinkError = 11;  // highest LinkError value
+
+// The plant side of the controller configuration (safepilco::ControllerConfig): dims, the
+// hardware action bounds and the compiled-in fallback u = offset + gain (x - setpoint).
+// Payload: u8 D, u8 U, u8 flags (bit 0: accept forced exports), u8 0,
+//          f32 action_lo[U], action_hi[U], offset[U], gain[U*D] (row-major), setpoint[D].
+struct PlantConfig {
+  std::uint8_t state_dim = 0;
+  std::uint8_t action_dim = 0;
+  bool accept_forced_export = false;
+  float action_lo[kMaxActionDim] = {};
+  float action_hi[kMaxActionDim] = {};
+  float offset[kMaxActionDim] = {};
+  float gain[kMaxActionDim * kMaxStateDim] = {};
+  float setpoint[kMaxStateDim] = {};
 };
 
-// What the step's action came from / what the gate did (a copy of the gate's own codes, so that
-// the host can name them with the runtime's to_string).
-struct StepReply {
-  std::uint8_t gate_reason = 0;     // runtime's gate reason code for this step (0 = none)
-  std::uint8_t gate_flags = 0;      // kGateFlag* bits
-  std::uint8_t action_dim = 0;      // U: number of floats in action
-  std::uint8_t policy_source = 0;   // PolicySource of the active policy
-  std::uint32_t instructions = 0;   // gate + policy, in counter units (instructions on QEMU)
-  std::uint32_t interventions = 0;  // gate interventions since the last kResetGate
-  float action[255] = {};
-};
-inline constexpr std::uint8_t kGateFlagFallback = 1u << 0;   // the fallback produced the action
-inline constexpr std::uint8_t kGateFlagLatched = 1u << 1;    // unsafe-state latch is set
-inline constexpr std::uint8_t kGateFlagClamped = 1u << 2;    // action clamped to the bounds
-inline constexpr std::uint8_t kGateFlagSlewLimited = 1u << 3;
-
+// Where the active policy came from.
 enum class PolicySource : std::uint8_t {
   kFallback = 0,  // no valid blob: the compiled-in fallback runs
   kBuiltIn = 1,   // the blob linked into the firmware image
   kUploaded = 2,  // a blob received over the link
 };
 
+// Payload: u16 version, char board[16], u8 max D, u8 max U, u16 max N, u32 max blob size,
+//          u8 configured (0/1), u8 D, u8 U, u8 PolicySource, u8 boot BlobError, u8[3] 0,
+//          u64 content id.
 struct HelloReply {
   std::uint16_t protocol_version = kProtocolVersion;
-  char board[16] = {};              // NUL-padded board name
-  std::uint8_t max_state_dim = 0;   // compile-time capacity
+  char board[16] = {};  // NUL-padded
+  std::uint8_t max_state_dim = 0;
   std::uint8_t max_action_dim = 0;
   std::uint16_t max_basis = 0;
-  std::uint32_t max_blob_size = 0;  // staging buffer size
-  std::uint8_t policy_source = 0;   // PolicySource
-  std::uint8_t state_dim = 0;       // dims the active controller expects in kStep
-  std::uint8_t action_dim = 0;
-  std::uint8_t boot_load_error = 0; // runtime BlobError of the built-in blob at boot (0 = ok/none)
-  std::uint32_t content_id = 0;     // active blob's content id (0 = fallback)
-};
-
-struct CommitReply {
-  std::uint8_t blob_error = 0;   // runtime BlobError (0 = installed and active)
-  std::uint8_t blob_field = 0;   // runtime BlobField
-  std::uint16_t index = 0;
-  std::uint32_t offset = 0;
-  std::uint8_t policy_source = 0;  // after the commit
+  std::uint32_t max_blob_size = 0;
+  bool configured = false;
   std::uint8_t state_dim = 0;
   std::uint8_t action_dim = 0;
-  std::uint32_t content_id = 0;    // active blob after the commit
+  PolicySource policy_source = PolicySource::kFallback;
+  std::uint8_t builtin_blob_error = 0;  // BlobError of the built-in blob (0: none or installed)
+  std::uint64_t content_id = 0;         // active blob's content id (0 without a blob)
 };
 
+// Payload: u8 FallbackReason, u8 Adjustment bits, u8 latched, u8 U, u32 instructions,
+//          u32 interventions, f32 action[U].
+struct StepReply {
+  std::uint8_t fallback_reason = 0;  // safepilco::FallbackReason
+  std::uint8_t adjustments = 0;      // safepilco::Adjustment bits
+  bool latched = false;
+  std::uint8_t action_dim = 0;
+  std::uint32_t instructions = 0;   // gate + policy, counter units (instructions under QEMU)
+  std::uint32_t interventions = 0;  // steps since kResetGate where the gate changed the action
+  float action[kMaxActionDim] = {};
+};
+
+// Payload: u8 BlobError, u8 BlobField, u16 index, u32 offset, u8 PolicySource, u8 D, u8 U,
+//          u8 0, u64 content id (of the active blob after the commit).
+struct CommitReply {
+  std::uint8_t blob_error = 0;  // safepilco::BlobError; 0: installed and active
+  std::uint8_t blob_field = 0;  // safepilco::BlobField
+  std::uint16_t index = 0;
+  std::uint32_t offset = 0;
+  PolicySource policy_source = PolicySource::kFallback;
+  std::uint8_t state_dim = 0;
+  std::uint8_t action_dim = 0;
+  std::uint64_t content_id = 0;
+};
+
+// Payload: u8 LinkError, u8 type byte of the refused frame (0 when not known).
 struct ErrorReply {
   LinkError error = LinkError::kNone;
-  std::uint8_t request_type = 0;  // type byte of the refused frame (0 when unknown)
+  std::uint8_t request_type = 0;
 };
 
 // A decoded frame; payload points into the decoder's buffer (valid until the next push).
@@ -130,27 +156,36 @@ class FrameDecoder {
   enum class Status : std::uint8_t { kNeedMore, kFrame, kError };
 
   Status push(std::uint8_t byte);
-  // After kFrame: the frame. After kError: what was wrong and the frame's type byte if known.
+  // After kFrame: the frame. After kError: what was wrong, and the refused frame's type and
+  // sequence bytes (0 when they had not arrived).
   const Frame& frame() const { return frame_; }
   LinkError error() const { return error_; }
   std::uint8_t error_type() const { return error_type_; }
+  std::uint8_t error_sequence() const { return error_sequence_; }
   // True between the first sync byte and the end of a frame (for inter-byte timeouts).
   bool mid_frame() const { return state_ != State::kSync0; }
-  // Drops a partial frame (after a timeout).
-  void reset();
+  // The link went quiet mid-frame: drops the partial frame and reports kFrameTimeout.
+  Status timeout();
 
  private:
   enum class State : std::uint8_t { kSync0, kSync1, kHeader, kPayload, kCrc };
+  Status fail(LinkError error);
+  void restart();
+
   State state_ = State::kSync0;
   std::size_t filled_ = 0;
   std::uint8_t buffer_[kMaxFrameSize] = {};
   Frame frame_;
   LinkError error_ = LinkError::kNone;
   std::uint8_t error_type_ = 0;
+  std::uint8_t error_sequence_ = 0;
 };
 
-// Payload codecs. encode_* write into out (capacity kMaxPayload) and return the payload size;
-// decode_* return false when the payload size or a count is wrong.
+// Payload codecs. encode_* write into out (capacity kMaxPayload) and return the payload size
+// (0 when a count is above capacity); decode_* return false when the payload size or a count is
+// wrong, leaving the output unspecified.
+std::size_t encode_plant_config(const PlantConfig& config, std::uint8_t* out);
+bool decode_plant_config(const std::uint8_t* payload, std::size_t length, PlantConfig& config);
 std::size_t encode_step_reply(const StepReply& reply, std::uint8_t* out);
 bool decode_step_reply(const std::uint8_t* payload, std::size_t length, StepReply& reply);
 std::size_t encode_hello_reply(const HelloReply& reply, std::uint8_t* out);
@@ -163,12 +198,12 @@ bool decode_error_reply(const std::uint8_t* payload, std::size_t length, ErrorRe
 // Little-endian field access on unaligned bytes.
 void put_u16(std::uint8_t* out, std::uint16_t value);
 void put_u32(std::uint8_t* out, std::uint32_t value);
+void put_u64(std::uint8_t* out, std::uint64_t value);
 void put_f32(std::uint8_t* out, float value);
 std::uint16_t get_u16(const std::uint8_t* in);
 std::uint32_t get_u32(const std::uint8_t* in);
+std::uint64_t get_u64(const std::uint8_t* in);
 float get_f32(const std::uint8_t* in);
-
-const char* to_string(LinkError error);
 
 }  // namespace safepilco::pil
 

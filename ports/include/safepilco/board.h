@@ -31,6 +31,14 @@ void console_write(const char* data, std::size_t size);
 // Writes a NUL-terminated string to the console.
 inline void console_puts(const char* text) { console_write(text, std::strlen(text)); }
 
+// Serial link: UART0 on MPS2 (CMSDK APB UART at 0x40004000; QEMU connects it to the host with
+// -serial or -chardev), stdin/stdout on the host. serial_init() must run before the other calls.
+void serial_init();
+void serial_write(const std::uint8_t* data, std::size_t size);
+// The next received byte, or -1 if none arrived within timeout_us microseconds (of virtual time
+// under -icount on QEMU; uses the instruction counter, so counter_start() must have run).
+int serial_read(std::uint32_t timeout_us);
+
 // Ends the program with the given status; QEMU's exit status is this value.
 [[noreturn]] void exit(int status);
 

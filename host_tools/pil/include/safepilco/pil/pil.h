@@ -50,6 +50,12 @@ struct PilOptions {
   SafeSet constraints;                 // safe set for counting violations (raw state); empty: none
   std::chrono::milliseconds boot_timeout{10000};   // QEMU start until the firmware answers
   std::chrono::milliseconds reply_timeout{5000};   // one request until its reply
+  // Fallback the firmware runs when the gate intervenes: u = offset (+ gain (x - setpoint)).
+  // Empty offset: 0 if it lies inside the plant's action space, else the middle of it.
+  std::vector<float> fallback_offset;
+  std::vector<float> fallback_gain;      // U x D row-major; empty: zero
+  std::vector<float> fallback_setpoint;  // D; empty: zero
+  bool accept_forced_export = false;     // install blobs exported with risk above threshold
 };
 
 // Min / median / max of the per-step instruction counts (counter units: instructions under
@@ -61,20 +67,20 @@ struct InstructionStats {
 };
 
 struct StepRecord {
-  std::vector<double> state;   // what the firmware received (float32 on the wire)
-  std::vector<double> action;  // what it answered
+  std::vector<float> state;   // what the firmware received
+  std::vector<float> action;  // what it answered
   double reward = 0.0;
-  std::uint8_t gate_reason = 0;  // runtime gate reason code
-  std::uint8_t gate_flags = 0;   // kGateFlag* bits (pil_protocol.h)
-  std::uint32_t instructions = 0;
-  bool violation = false;      // state outside options.constraints
+  std::uint8_t fallback_reason = 0;  // safepilco::FallbackReason (safety_gate.h); 0: the policy ran
+  std::uint8_t adjustments = 0;      // safepilco::Adjustment bits: clamped, slew-limited
+  std::uint32_t instructions = 0;    // gate + policy on the device
+  bool violation = false;            // state outside options.constraints
 };
 
 struct EpisodeReport {
   double episode_return = 0.0;
   int steps = 0;
   int violations = 0;     // steps whose state was outside the constraints
-  int interventions = 0;  // steps where the gate changed the policy's action
+  int interventions = 0;  // steps where the gate replaced or adjusted the policy's action
   bool terminated = false;
   std::vector<StepRecord> trace;
 };
@@ -82,7 +88,7 @@ struct EpisodeReport {
 struct PilReport {
   std::string board;
   std::filesystem::path firmware;
-  std::uint32_t content_id = 0;  // of the blob the firmware ran
+  std::uint64_t content_id = 0;  // of the blob the firmware ran
   std::vector<EpisodeReport> episodes;
   double mean_return = 0.0;
   int violations = 0;

@@ -1,0 +1,50 @@
+#include <fstream>
+#include <iterator>
+
+#include "safepilco/pil/pil.h"
+
+#ifndef SAFEPILCO_PIL_FIRMWARE_DIR
+#error "SAFEPILCO_PIL_FIRMWARE_DIR must be defined by host_tools/pil/CMakeLists.txt"
+#endif
+
+namespace safepilco::pil {
+namespace {
+
+struct BoardBuild {
+  const char* board;
+  const char* preset;  // the CMake preset that cross-builds the firmware for this board
+};
+constexpr BoardBuild kBoards[] = {{"mps2-an386", "cortex-m4f"}, {"mps2-an385", "cortex-m3"}};
+
+}  // namespace
+
+const std::vector<std::string>& supported_boards() {
+  static const std::vector<std::string> boards = [] {
+    std::vector<std::string> names;
+    for (const BoardBuild& build : kBoards) names.emplace_back(build.board);
+    return names;
+  }();
+  return boards;
+}
+
+std::filesystem::path default_firmware(const std::string& board) {
+  for (const BoardBuild& build : kBoards) {
+    if (board == build.board) {
+      return std::filesystem::path(SAFEPILCO_PIL_FIRMWARE_DIR) / build.preset / "ports" / "pil" / "safepilco-pil.elf";
+    }
+  }
+  std::string known;
+  for (const std::string& name : supported_boards()) known += (known.empty() ? "" : ", ") + name;
+  throw PilError("pil: unknown board '" + board + "' (supported: " + known + ")");
+}
+
+std::vector<std::uint8_t> read_blob_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw PilError("pil: cannot read blob file " + path.string());
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw PilError("pil: error reading blob file " + path.string());
+  if (bytes.empty()) throw PilError("pil: blob file " + path.string() + " is empty");
+  return bytes;
+}
+
+}  // namespace safepilco::pil

@@ -1,0 +1,165 @@
+#include "qemu_process.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "safepilco/pil/pil.h"
+
+namespace safepilco::pil {
+namespace {
+
+std::string errno_text() { return std::strerror(errno); }
+
+int decode_status(int raw) {
+  if (WIFEXITED(raw)) return WEXITSTATUS(raw);
+  if (WIFSIGNALED(raw)) return 128 + WTERMSIG(raw);
+  return -1;
+}
+
+// The descriptor number the child sees its end of the link as.
+constexpr int kChildLinkFd = 3;
+
+}  // namespace
+
+QemuProcess::QemuProcess(const std::string& qemu, const std::string& machine,
+                         const std::filesystem::path& firmware) {
+  argv_ = {qemu, "-M", machine, "-nographic", "-monitor", "none",
+           "-chardev", "socket,id=link,fd=" + std::to_string(kChildLinkFd),
+           "-serial", "chardev:link",
+           "-semihosting-config", "enable=on,target=native",
+           "-icount", "shift=0",
+           "-kernel", firmware.string()};
+
+  int sockets[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sockets) != 0) {
+    throw PilError("pil: socketpair failed: " + errno_text());
+  }
+  std::string log_template = (std::filesystem::temp_directory_path() / "safepilco-pil-XXXXXX").string();
+  const int log_fd = ::mkostemp(log_template.data(), O_CLOEXEC);
+  if (log_fd < 0) {
+    ::close(sockets[0]);
+    ::close(sockets[1]);
+    throw PilError("pil: cannot create a QEMU log file in " +
+                   std::filesystem::temp_directory_path().string() + ": " + errno_text());
+  }
+  log_path_ = log_template;
+
+  std::vector<char*> args;
+  for (std::string& arg : argv_) args.push_back(arg.data());
+  args.push_back(nullptr);
+  const pid_t parent = ::getpid();
+
+  pid_ = ::fork();
+  if (pid_ == 0) {
+    // Child: async-signal-safe calls only.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    const int null_fd = ::open("/dev/null", O_RDONLY);
+    ::dup2(null_fd, STDIN_FILENO);
+    ::dup2(log_fd, STDOUT_FILENO);
+    ::dup2(log_fd, STDERR_FILENO);
+    if (sockets[1] == kChildLinkFd) {
+      ::fcntl(kChildLinkFd, F_SETFD, 0);
+    } else {
+      ::dup2(sockets[1], kChildLinkFd);  // dup2 clears FD_CLOEXEC on the copy
+    }
+    ::execvp(args[0], args.data());
+    static const char kExecFailed[] = "pil: exec of qemu-system-arm failed\n";
+    (void)!::write(STDERR_FILENO, kExecFailed, sizeof kExecFailed - 1);
+    ::_exit(127);
+  }
+  const int fork_errno = errno;
+  ::close(log_fd);
+  ::close(sockets[1]);
+  if (pid_ < 0) {
+    ::close(sockets[0]);
+    std::filesystem::remove(log_path_);
+    throw PilError("pil: fork failed: " + std::string(std::strerror(fork_errno)));
+  }
+  link_fd_ = sockets[0];
+}
+
+QemuProcess::~QemuProcess() {
+  kill_and_reap();
+  if (link_fd_ >= 0) ::close(link_fd_);
+  std::error_code ignored;
+  std::filesystem::remove(log_path_, ignored);
+}
+
+void QemuProcess::kill_and_reap() {
+  if (pid_ <= 0 || status_) return;
+  ::kill(pid_, SIGKILL);
+  int raw = 0;
+  while (::waitpid(pid_, &raw, 0) < 0 && errno == EINTR) {
+  }
+  status_ = decode_status(raw);
+}
+
+bool QemuProcess::write_all(const std::uint8_t* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t sent = ::send(link_fd_, data, size, MSG_NOSIGNAL);
+    if (sent < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += sent;
+    size -= static_cast<std::size_t>(sent);
+  }
+  return true;
+}
+
+std::optional<std::size_t> QemuProcess::read_some(std::uint8_t* out, std::size_t capacity,
+                                                  std::chrono::milliseconds timeout) {
+  pollfd fd{link_fd_, POLLIN, 0};
+  const int ready = ::poll(&fd, 1, static_cast<int>(timeout.count()));
+  if (ready == 0) return std::size_t{0};
+  if (ready < 0) return errno == EINTR ? std::optional<std::size_t>{0} : std::nullopt;
+  const ssize_t got = ::recv(link_fd_, out, capacity, 0);
+  if (got > 0) return static_cast<std::size_t>(got);
+  if (got < 0 && (errno == EINTR || errno == EAGAIN)) return std::size_t{0};
+  return std::nullopt;  // 0: QEMU closed the link
+}
+
+std::optional<int> QemuProcess::exit_status() {
+  if (!status_ && pid_ > 0) {
+    int raw = 0;
+    if (::waitpid(pid_, &raw, WNOHANG) == pid_) status_ = decode_status(raw);
+  }
+  return status_;
+}
+
+int QemuProcess::wait(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!exit_status() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill_and_reap();
+  return *status_;
+}
+
+std::string QemuProcess::log() const {
+  std::ifstream in(log_path_);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string QemuProcess::command_line() const {
+  std::string line;
+  for (const std::string& arg : argv_) line += (line.empty() ? "" : " ") + arg;
+  return line;
+}
+
+}  // namespace safepilco::pil

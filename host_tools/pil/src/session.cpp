@@ -1,0 +1,226 @@
+#include "safepilco/pil/session.h"
+
+#include <algorithm>
+#include <optional>
+#include <sstream>
+
+#include "qemu_process.h"
+#include "safepilco/pil/pil.h"
+
+namespace safepilco::pil {
+namespace {
+
+constexpr std::uint8_t type_of(MessageType type) { return static_cast<std::uint8_t>(type); }
+
+const char* name_of(MessageType type) {
+  switch (type) {
+    case MessageType::kHello: return "hello";
+    case MessageType::kConfigure: return "configure";
+    case MessageType::kStep: return "step";
+    case MessageType::kResetGate: return "reset-gate";
+    case MessageType::kBlobBegin: return "blob-begin";
+    case MessageType::kBlobChunk: return "blob-chunk";
+    case MessageType::kBlobCommit: return "blob-commit";
+    case MessageType::kShutdown: return "shutdown";
+    case MessageType::kError: return "error";
+  }
+  return "unknown";
+}
+
+constexpr auto kShutdownWait = std::chrono::milliseconds(2000);
+
+}  // namespace
+
+ErrorReply Reply::error() const {
+  ErrorReply reply;
+  if (!decode_error_reply(payload.data(), payload.size(), reply)) {
+    throw PilError("pil: malformed error reply from the firmware");
+  }
+  return reply;
+}
+
+PilSession::PilSession(const SessionOptions& options) : options_(options) {
+  if (!std::filesystem::is_regular_file(options_.firmware)) {
+    throw PilError("pil: firmware image not found: " + options_.firmware.string() +
+                   " (build the " + options_.board + " preset first, see docs/pil.md)");
+  }
+  qemu_ = std::make_unique<QemuProcess>(options_.qemu, options_.board, options_.firmware);
+  const std::uint8_t sequence = ++sequence_;
+  const std::vector<std::uint8_t> hello_frame = frame(MessageType::kHello, {});
+  if (!qemu_->write_all(hello_frame.data(), hello_frame.size())) fail("cannot write to QEMU's serial link");
+  const Reply reply = await_reply(sequence, options_.boot_timeout, "hello at boot");
+  if (reply.type != (type_of(MessageType::kHello) | kReplyBit) ||
+      !decode_hello_reply(reply.payload.data(), reply.payload.size(), boot_hello_)) {
+    fail("the firmware's boot reply is not a hello reply: is " + options_.firmware.string() +
+         " the PIL firmware?");
+  }
+  if (boot_hello_.protocol_version != kProtocolVersion) {
+    fail("the firmware speaks PIL protocol version " + std::to_string(boot_hello_.protocol_version) +
+         ", this host " + std::to_string(kProtocolVersion));
+  }
+  if (options_.board != boot_hello_.board) {
+    fail("the firmware was built for " + std::string(boot_hello_.board) + ", not " + options_.board);
+  }
+}
+
+PilSession::~PilSession() {
+  if (!qemu_ || qemu_->exit_status()) return;
+  // Best effort: a clean stop lets QEMU exit by itself; the process destructor kills otherwise.
+  const std::vector<std::uint8_t> bytes = frame(MessageType::kShutdown, {});
+  if (qemu_->write_all(bytes.data(), bytes.size())) qemu_->wait(kShutdownWait);
+}
+
+std::vector<std::uint8_t> PilSession::frame(MessageType type, const std::vector<std::uint8_t>& payload) {
+  std::vector<std::uint8_t> bytes(kMaxFrameSize);
+  const std::size_t size =
+      encode_frame(type_of(type), sequence_, payload.data(), payload.size(), bytes.data(), bytes.size());
+  if (size == 0) throw PilError("pil: request payload of " + std::to_string(payload.size()) + " bytes too large");
+  bytes.resize(size);
+  return bytes;
+}
+
+void PilSession::fail(const std::string& message) {
+  std::ostringstream text;
+  text << "pil: " << message;
+  if (const auto status = qemu_->exit_status()) text << " (QEMU exited with status " << *status << ")";
+  const std::string log = qemu_->log();
+  if (!log.empty()) text << "\n--- QEMU output (" << qemu_->command_line() << ")\n" << log;
+  qemu_->wait(std::chrono::milliseconds(0));  // stop it now: nothing is left to talk to
+  throw PilError(text.str());
+}
+
+std::optional<Reply> PilSession::take_frame(const std::optional<std::uint8_t>& sequence) {
+  while (!pending_.empty()) {
+    const std::uint8_t byte = pending_.front();
+    pending_.pop_front();
+    const FrameDecoder::Status status = decoder_.push(byte);
+    if (status == FrameDecoder::Status::kError) {
+      fail(std::string("corrupt reply frame from the firmware (") + to_string(decoder_.error()) + ")");
+    }
+    if (status != FrameDecoder::Status::kFrame) continue;
+    const Frame& frame = decoder_.frame();
+    if (sequence && frame.sequence != *sequence) continue;  // a late reply to an abandoned request
+    return Reply{frame.type, std::vector<std::uint8_t>(frame.payload, frame.payload + frame.length)};
+  }
+  return std::nullopt;
+}
+
+Reply PilSession::await_reply(const std::optional<std::uint8_t>& sequence, std::chrono::milliseconds timeout,
+                              const char* what) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::uint8_t buffer[256];
+  for (;;) {
+    if (std::optional<Reply> reply = take_frame(sequence)) return *reply;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) {
+      fail(std::string("no reply to ") + what + " within " + std::to_string(timeout.count()) +
+           " ms: the firmware stalled");
+    }
+    const auto wait = std::min(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now),
+                               std::chrono::milliseconds(50));
+    const std::optional<std::size_t> got = qemu_->read_some(buffer, sizeof buffer, wait);
+    if (!got) fail(std::string("the serial link closed while waiting for the reply to ") + what);
+    if (*got == 0 && qemu_->exit_status()) fail(std::string("QEMU ended while waiting for the reply to ") + what);
+    pending_.insert(pending_.end(), buffer, buffer + *got);
+  }
+}
+
+Reply PilSession::request(MessageType type, const std::vector<std::uint8_t>& payload) {
+  const std::uint8_t sequence = ++sequence_;
+  const std::vector<std::uint8_t> bytes = frame(type, payload);
+  if (!qemu_->write_all(bytes.data(), bytes.size())) fail("cannot write to QEMU's serial link");
+  return await_reply(sequence, options_.reply_timeout, name_of(type));
+}
+
+Reply PilSession::send_raw(const std::vector<std::uint8_t>& bytes) {
+  if (!qemu_->write_all(bytes.data(), bytes.size())) fail("cannot write to QEMU's serial link");
+  // A broken frame's reply echoes whatever sequence byte the firmware saw: take the next frame.
+  return await_reply(std::nullopt, options_.reply_timeout, "a raw frame");
+}
+
+void PilSession::expect_empty_reply(const Reply& reply, MessageType type) {
+  if (reply.is_error()) {
+    fail(std::string("the firmware refused ") + name_of(type) + ": " + to_string(reply.error().error));
+  }
+  if (reply.type != (type_of(type) | kReplyBit) || !reply.payload.empty()) {
+    fail(std::string("unexpected reply to ") + name_of(type));
+  }
+}
+
+HelloReply PilSession::hello() {
+  const Reply reply = request(MessageType::kHello);
+  HelloReply hello;
+  if (reply.type != (type_of(MessageType::kHello) | kReplyBit) ||
+      !decode_hello_reply(reply.payload.data(), reply.payload.size(), hello)) {
+    fail("malformed hello reply");
+  }
+  return hello;
+}
+
+HelloReply PilSession::configure(const PlantConfig& config) {
+  std::vector<std::uint8_t> payload(kMaxPayload);
+  const std::size_t size = encode_plant_config(config, payload.data());
+  if (size == 0) {
+    throw PilError("pil: plant dims " + std::to_string(config.state_dim) + "/" +
+                   std::to_string(config.action_dim) + " exceed the protocol's capacity");
+  }
+  payload.resize(size);
+  const Reply reply = request(MessageType::kConfigure, payload);
+  if (reply.is_error()) fail(std::string("the firmware refused the plant configuration: ") + to_string(reply.error().error));
+  HelloReply hello;
+  if (reply.type != (type_of(MessageType::kConfigure) | kReplyBit) ||
+      !decode_hello_reply(reply.payload.data(), reply.payload.size(), hello)) {
+    fail("malformed configure reply");
+  }
+  return hello;
+}
+
+StepReply PilSession::step(const std::vector<float>& state) {
+  std::vector<std::uint8_t> payload(4 * state.size());
+  for (std::size_t d = 0; d < state.size(); ++d) put_f32(payload.data() + 4 * d, state[d]);
+  const Reply reply = request(MessageType::kStep, payload);
+  if (reply.is_error()) fail(std::string("the firmware refused a step: ") + to_string(reply.error().error));
+  StepReply step;
+  if (reply.type != (type_of(MessageType::kStep) | kReplyBit) ||
+      !decode_step_reply(reply.payload.data(), reply.payload.size(), step)) {
+    fail("malformed step reply");
+  }
+  return step;
+}
+
+void PilSession::reset_gate() { expect_empty_reply(request(MessageType::kResetGate), MessageType::kResetGate); }
+
+CommitReply PilSession::upload(const std::vector<std::uint8_t>& blob) {
+  std::vector<std::uint8_t> begin(4);
+  put_u32(begin.data(), static_cast<std::uint32_t>(blob.size()));
+  const Reply begun = request(MessageType::kBlobBegin, begin);
+  if (begun.is_error() && begun.error().error == LinkError::kBlobTooLarge) {
+    fail("the blob (" + std::to_string(blob.size()) + " bytes) does not fit the firmware's staging buffer (" +
+         std::to_string(boot_hello_.max_blob_size) + " bytes)");
+  }
+  expect_empty_reply(begun, MessageType::kBlobBegin);
+  for (std::size_t offset = 0; offset < blob.size(); offset += kMaxChunkData) {
+    const std::size_t size = std::min(kMaxChunkData, blob.size() - offset);
+    std::vector<std::uint8_t> chunk(4 + size);
+    put_u32(chunk.data(), static_cast<std::uint32_t>(offset));
+    std::copy_n(blob.begin() + static_cast<std::ptrdiff_t>(offset), size, chunk.begin() + 4);
+    expect_empty_reply(request(MessageType::kBlobChunk, chunk), MessageType::kBlobChunk);
+  }
+  const Reply reply = request(MessageType::kBlobCommit);
+  if (reply.is_error()) fail(std::string("the firmware refused the commit: ") + to_string(reply.error().error));
+  CommitReply commit;
+  if (reply.type != (type_of(MessageType::kBlobCommit) | kReplyBit) ||
+      !decode_commit_reply(reply.payload.data(), reply.payload.size(), commit)) {
+    fail("malformed commit reply");
+  }
+  return commit;
+}
+
+int PilSession::shutdown() {
+  expect_empty_reply(request(MessageType::kShutdown), MessageType::kShutdown);
+  return qemu_->wait(kShutdownWait);
+}
+
+std::string PilSession::console_log() const { return qemu_->log(); }
+
+}  // namespace safepilco::pil
