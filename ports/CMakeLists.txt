@@ -71,6 +71,7 @@ target_link_libraries(safepilco_pil_protocol
 
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(pil)
+  add_subdirectory(bench)
   if(SAFEPILCO_BUILD_TESTS)
     add_subdirectory(tests)
   endif()

@@ -70,7 +70,7 @@ std::size_t encode_frame(std::uint8_t type, std::uint8_t sequence, const std::ui
 }
 
 void FrameDecoder::restart() {
-  state_ = State::kSync0;
+  state_ = State::kAwaitSync0;
   filled_ = 0;
 }
 
@@ -86,14 +86,14 @@ FrameDecoder::Status FrameDecoder::timeout() { return fail(LinkError::kFrameTime
 
 FrameDecoder::Status FrameDecoder::push(std::uint8_t byte) {
   switch (state_) {
-    case State::kSync0:
+    case State::kAwaitSync0:
       if (byte == kSync0) {
         buffer_[0] = byte;
         filled_ = 1;
-        state_ = State::kSync1;
+        state_ = State::kAwaitSync1;
       }
       return Status::kNeedMore;
-    case State::kSync1:
+    case State::kAwaitSync1:
       if (byte == kSync1) {
         buffer_[1] = byte;
         filled_ = 2;

@@ -163,16 +163,16 @@ class FrameDecoder {
   std::uint8_t error_type() const { return error_type_; }
   std::uint8_t error_sequence() const { return error_sequence_; }
   // True between the first sync byte and the end of a frame (for inter-byte timeouts).
-  bool mid_frame() const { return state_ != State::kSync0; }
+  bool mid_frame() const { return state_ != State::kAwaitSync0; }
   // The link went quiet mid-frame: drops the partial frame and reports kFrameTimeout.
   Status timeout();
 
  private:
-  enum class State : std::uint8_t { kSync0, kSync1, kHeader, kPayload, kCrc };
+  enum class State : std::uint8_t { kAwaitSync0, kAwaitSync1, kHeader, kPayload, kCrc };
   Status fail(LinkError error);
   void restart();
 
-  State state_ = State::kSync0;
+  State state_ = State::kAwaitSync0;
   std::size_t filled_ = 0;
   std::uint8_t buffer_[kMaxFrameSize] = {};
   Frame frame_;

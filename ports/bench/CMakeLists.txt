@@ -1,0 +1,40 @@
+# Embedded benchmarks (issue 2, item 9). One command:
+#   cmake --build --preset cortex-m4f --target bench-embedded
+# writes build/<preset>/bench/embedded.json (see docs/BENCHMARKS.md, "Device runtime").
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+add_executable(safepilco_bench_step bench_step.cpp)
+target_link_libraries(safepilco_bench_step PRIVATE safepilco::runtime safepilco::board safepilco_device_warnings)
+
+# Size by difference: the same program with and without the runtime; neither prints.
+add_executable(safepilco_size_probe size_probe.cpp)
+target_link_libraries(safepilco_size_probe PRIVATE safepilco::runtime safepilco::board safepilco_device_warnings)
+add_executable(safepilco_size_baseline size_probe.cpp)
+target_compile_definitions(safepilco_size_baseline PRIVATE SAFEPILCO_SIZE_PROBE_BASELINE=1)
+target_link_libraries(safepilco_size_baseline PRIVATE safepilco::runtime safepilco::board safepilco_device_warnings)
+
+string(REPLACE ";" "|" emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
+get_filename_component(preset "${CMAKE_BINARY_DIR}" NAME)  # presets build into build/<preset>
+set(report ${CMAKE_BINARY_DIR}/bench/embedded.json)
+add_custom_target(bench-embedded
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/embedded_report.py
+    --emulator "${emulator}"
+    --bench $<TARGET_FILE:safepilco_bench_step>
+    --probe $<TARGET_FILE:safepilco_size_probe>
+    --baseline $<TARGET_FILE:safepilco_size_baseline>
+    --size-tool ${CMAKE_SIZE}
+    --runtime-objects $<TARGET_FILE_DIR:safepilco_runtime>/CMakeFiles/safepilco_runtime.dir
+    --board ${SAFEPILCO_BOARD}
+    --preset ${preset}
+    --out ${report}
+  DEPENDS safepilco_bench_step safepilco_size_probe safepilco_size_baseline safepilco_runtime
+  BYPRODUCTS ${report}
+  COMMENT "Measuring the device runtime on ${SAFEPILCO_BOARD} (instructions, flash, RAM, stack)"
+  VERBATIM)
+
+# The benchmark firmware also runs as a test, so that it keeps building and working; its
+# figures are checked against the targets only by the bench-embedded report, not here.
+if(SAFEPILCO_BUILD_TESTS)
+  add_test(NAME bench.embedded_step_smoke COMMAND safepilco_bench_step)
+  set_tests_properties(bench.embedded_step_smoke PROPERTIES TIMEOUT 120 LABELS bench)
+endif()
