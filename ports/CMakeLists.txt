@@ -61,7 +61,7 @@ if(NOT TARGET safepilco::runtime)
 endif()
 
 # The PIL link protocol: one codec for the firmware and the host driver.
-add_library(safepilco_pil_protocol STATIC common/pil_protocol.cpp)
+add_library(safepilco_pil_protocol STATIC common/pil_protocol.cpp common/plant_config.cpp)
 add_library(safepilco::pil_protocol ALIAS safepilco_pil_protocol)
 target_include_directories(safepilco_pil_protocol PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common>)

@@ -19,5 +19,5 @@ add_library(safepilco::pil ALIAS safepilco_pil)
 target_include_directories(safepilco_pil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(safepilco_pil PRIVATE SAFEPILCO_PIL_FIRMWARE_DIR="${SAFEPILCO_PIL_FIRMWARE_DIR}")
 target_link_libraries(safepilco_pil
-  PUBLIC safepilco::pil_protocol safepilco::runtime Eigen3::Eigen
+  PUBLIC safepilco::pil_protocol safepilco::runtime safepilco::envs Eigen3::Eigen
   PRIVATE safepilco::warnings)

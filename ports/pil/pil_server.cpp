@@ -3,6 +3,7 @@
 #include <cstring>
 #include <new>
 
+#include "plant_config.h"
 #include "safepilco/blob_loader.h"
 #include "safepilco/board.h"
 
@@ -29,30 +30,6 @@ ControllerConfig config_from_blob(const BlobView& blob) {
     config.action_lo[a] = -e;
     config.action_hi[a] = e;
   }
-  return config;
-}
-
-bool finite_and_ordered(const PlantConfig& plant) {
-  for (std::size_t a = 0; a < plant.action_dim; ++a) {
-    if (!(plant.action_lo[a] <= plant.action_hi[a])) return false;
-  }
-  return true;
-}
-
-ControllerConfig config_from_plant(const PlantConfig& plant) {
-  ControllerConfig config;
-  config.state_dim = plant.state_dim;
-  config.action_dim = plant.action_dim;
-  config.accept_forced_export = plant.accept_forced_export;
-  for (std::size_t a = 0; a < plant.action_dim; ++a) {
-    config.action_lo[a] = plant.action_lo[a];
-    config.action_hi[a] = plant.action_hi[a];
-    config.fallback.offset[a] = plant.offset[a];
-    for (std::size_t d = 0; d < plant.state_dim; ++d) {
-      config.fallback.gain[a][d] = plant.gain[a * plant.state_dim + d];
-    }
-  }
-  for (std::size_t d = 0; d < plant.state_dim; ++d) config.fallback.setpoint[d] = plant.setpoint[d];
   return config;
 }
 
@@ -135,6 +112,10 @@ std::size_t PilServer::handle(const Frame& frame, std::uint8_t* out) {
 
 std::size_t PilServer::hello(const Frame& request, std::uint8_t* out) const {
   if (request.length != 0) return refuse(LinkError::kBadPayloadSize, request.type, request.sequence, out);
+  return describe(request, out);
+}
+
+std::size_t PilServer::describe(const Frame& request, std::uint8_t* out) const {
   HelloReply hello;
   std::strncpy(hello.board, board_name_, sizeof hello.board - 1);
   hello.max_state_dim = kMaxStateDim;
@@ -158,13 +139,13 @@ std::size_t PilServer::configure(const Frame& request, std::uint8_t* out) {
   if (!decode_plant_config(request.payload, request.length, plant)) {
     return refuse(request, LinkError::kBadPayloadSize, out);
   }
-  const ControllerConfig config = config_from_plant(plant);
-  if (!finite_and_ordered(plant) || validate(config) != ConfigError::kOk) {
+  const ControllerConfig config = controller_config(plant);
+  if (validate(config) != ConfigError::kOk) {
     return refuse(request, LinkError::kBadConfig, out);
   }
   install_config(config);
   install_builtin();
-  return hello(request, out);
+  return describe(request, out);
 }
 
 std::size_t PilServer::step(const Frame& request, std::uint8_t* out) {

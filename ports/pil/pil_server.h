@@ -49,6 +49,8 @@ class PilServer {
   std::size_t refuse(const Frame& request, LinkError error, std::uint8_t* out);
 
   std::size_t hello(const Frame& request, std::uint8_t* out) const;
+  // A HelloReply-payload reply to `request` (kHello and kConfigure).
+  std::size_t describe(const Frame& request, std::uint8_t* out) const;
   std::size_t configure(const Frame& request, std::uint8_t* out);
   std::size_t step(const Frame& request, std::uint8_t* out);
   std::size_t reset_gate(const Frame& request, std::uint8_t* out);

@@ -1,1 +1,23 @@
-# Owned by the tests/pil work; filled in by its issue.
+# PIL tests. The protocol test needs nothing else; the firmware test runs the cross-built PIL
+# firmware of each board under QEMU and is skipped (exit 77, with a message) when that firmware
+# has not been built: build the cortex-m4f and cortex-m3 presets before the host preset's tests
+# (.ci/test does). SAFEPILCO_PIL_FIRMWARE_DIR (host_tools/pil) says where they are.
+add_library(safepilco_pil_test_blobs STATIC test_blobs.cpp)
+target_link_libraries(safepilco_pil_test_blobs PUBLIC safepilco::pil_protocol safepilco::runtime
+                                               PRIVATE safepilco::warnings)
+
+add_executable(safepilco_pil_protocol_test protocol_test.cpp)
+target_link_libraries(safepilco_pil_protocol_test PRIVATE safepilco::pil_protocol GTest::gtest_main safepilco::warnings)
+gtest_discover_tests(safepilco_pil_protocol_test TEST_PREFIX pil.)
+
+add_executable(safepilco_pil_firmware_test firmware_test.cpp)
+target_link_libraries(safepilco_pil_firmware_test PRIVATE
+  safepilco::pil safepilco_pil_test_blobs safepilco::envs GTest::gtest safepilco::warnings)
+foreach(board_preset mps2-an386:cortex-m4f mps2-an385:cortex-m3)
+  string(REPLACE ":" ";" pair ${board_preset})
+  list(GET pair 0 board)
+  list(GET pair 1 preset)
+  set(firmware ${SAFEPILCO_PIL_FIRMWARE_DIR}/${preset}/ports/pil/safepilco-pil.elf)
+  add_test(NAME pil.firmware.${board} COMMAND safepilco_pil_firmware_test ${board} ${firmware})
+  set_tests_properties(pil.firmware.${board} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS pil)
+endforeach()

@@ -140,11 +140,16 @@ std::optional<int> QemuProcess::exit_status() {
   return status_;
 }
 
-int QemuProcess::wait(std::chrono::milliseconds timeout) {
+std::optional<int> QemuProcess::wait_exit(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (!exit_status() && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  return exit_status();
+}
+
+int QemuProcess::wait(std::chrono::milliseconds timeout) {
+  wait_exit(timeout);
   kill_and_reap();
   return *status_;
 }

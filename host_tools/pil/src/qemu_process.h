@@ -32,6 +32,8 @@ class QemuProcess {
                                        std::chrono::milliseconds timeout);
   // Exit status once QEMU has ended (128 + signal for a signal), without waiting.
   std::optional<int> exit_status();
+  // Waits up to `timeout` for QEMU to end by itself; its exit status, or nullopt if it still runs.
+  std::optional<int> wait_exit(std::chrono::milliseconds timeout);
   // Waits up to `timeout` for QEMU to end, then kills it; returns its exit status.
   int wait(std::chrono::milliseconds timeout);
   std::string log() const;

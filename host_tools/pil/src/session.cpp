@@ -28,6 +28,7 @@ const char* name_of(MessageType type) {
 }
 
 constexpr auto kShutdownWait = std::chrono::milliseconds(2000);
+constexpr auto kExitGrace = std::chrono::milliseconds(200);
 
 }  // namespace
 
@@ -82,7 +83,8 @@ std::vector<std::uint8_t> PilSession::frame(MessageType type, const std::vector<
 void PilSession::fail(const std::string& message) {
   std::ostringstream text;
   text << "pil: " << message;
-  if (const auto status = qemu_->exit_status()) text << " (QEMU exited with status " << *status << ")";
+  // A closed link usually means QEMU is on its way out: give it a moment to say how it ended.
+  if (const auto status = qemu_->wait_exit(kExitGrace)) text << " (QEMU exited with status " << *status << ")";
   const std::string log = qemu_->log();
   if (!log.empty()) text << "\n--- QEMU output (" << qemu_->command_line() << ")\n" << log;
   qemu_->wait(std::chrono::milliseconds(0));  // stop it now: nothing is left to talk to
@@ -132,8 +134,12 @@ Reply PilSession::request(MessageType type, const std::vector<std::uint8_t>& pay
   return await_reply(sequence, options_.reply_timeout, name_of(type));
 }
 
-Reply PilSession::send_raw(const std::vector<std::uint8_t>& bytes) {
+void PilSession::write_raw(const std::vector<std::uint8_t>& bytes) {
   if (!qemu_->write_all(bytes.data(), bytes.size())) fail("cannot write to QEMU's serial link");
+}
+
+Reply PilSession::send_raw(const std::vector<std::uint8_t>& bytes) {
+  write_raw(bytes);
   // A broken frame's reply echoes whatever sequence byte the firmware saw: take the next frame.
   return await_reply(std::nullopt, options_.reply_timeout, "a raw frame");
 }

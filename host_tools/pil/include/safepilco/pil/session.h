@@ -45,8 +45,11 @@ class PilSession {
   // Sends one request frame and returns its reply (throws PilError when none arrives in time,
   // QEMU died, or the reply is malformed).
   Reply request(MessageType type, const std::vector<std::uint8_t>& payload = {});
-  // Sends raw bytes (a deliberately broken frame) and returns the next reply frame.
+  // Sends raw bytes (a deliberately broken frame) and returns the next reply frame, whatever
+  // its sequence number.
   Reply send_raw(const std::vector<std::uint8_t>& bytes);
+  // Sends raw bytes and does not wait for anything.
+  void write_raw(const std::vector<std::uint8_t>& bytes);
 
   HelloReply hello();
   HelloReply configure(const PlantConfig& config);
