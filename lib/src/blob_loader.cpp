@@ -1,0 +1,352 @@
+#include "safepilco/blob_loader.h"
+
+#include "byte_io.h"
+#include "safepilco/crc32.h"
+
+namespace safepilco {
+namespace {
+
+using namespace byte_io;
+namespace layout = blob;
+
+constexpr LoadResult fail(BlobError error, BlobField field, std::size_t offset, std::size_t index = 0) {
+  return LoadResult{error, field, static_cast<std::uint16_t>(index), static_cast<std::uint32_t>(offset)};
+}
+
+#define SAFEPILCO_TRY(expr)            \
+  do {                                 \
+    const LoadResult result_ = (expr); \
+    if (!result_.ok()) return result_; \
+  } while (false)
+
+// Reader over one section [begin, end) of a blob whose sizes are already validated against the
+// buffer; the variable-length gate section asks has() before every read.
+class Cursor {
+ public:
+  Cursor(const std::uint8_t* data, std::size_t begin, std::size_t end) : data_(data), pos_(begin), end_(end) {}
+
+  bool has(std::size_t n) const { return n <= end_ - pos_; }
+  bool at_end() const { return pos_ == end_; }
+  std::size_t pos() const { return pos_; }
+  std::uint8_t u8() { return data_[pos_++]; }
+  std::uint16_t u16() { return load_u16(advance(2)); }
+  std::uint32_t u32() { return load_u32(advance(4)); }
+  std::uint64_t u64() { return load_u64(advance(8)); }
+  const std::uint8_t* advance(std::size_t n) {
+    const std::uint8_t* p = data_ + pos_;
+    pos_ += n;
+    return p;
+  }
+
+ private:
+  const std::uint8_t* data_;
+  std::size_t pos_;
+  std::size_t end_;
+};
+
+// What a float array must satisfy and what the runtime stores for it.
+enum class Rule : std::uint8_t {
+  kFinite,         // stored as is
+  kPositive,       // > 0, stored as is
+  kReciprocal,     // > 0, stored as 1 / v (must be finite)
+  kHalfInvSquare,  // > 0, stored as 1 / (2 v^2) (must be finite and > 0)
+};
+
+// Reads count float32 values under `rule` into dest (when not null).
+LoadResult read_floats(Cursor& in, std::size_t count, BlobField field, Rule rule, float* dest) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t offset = in.pos();
+    const std::uint32_t bits = in.u32();
+    if (!is_finite_bits(bits)) return fail(BlobError::kNonFinite, field, offset, i);
+    float value = float_from_bits(bits);
+    if (rule != Rule::kFinite && !(value > 0.0f)) return fail(BlobError::kNonPositive, field, offset, i);
+    if (rule == Rule::kReciprocal || rule == Rule::kHalfInvSquare) {
+      value = rule == Rule::kReciprocal ? 1.0f / value : 0.5f / (value * value);
+      if (!is_finite_bits(bits_from_float(value)) || !(value > 0.0f)) {
+        return fail(BlobError::kValueOutOfRange, field, offset, i);
+      }
+    }
+    if (dest != nullptr) dest[i] = value;
+  }
+  return {};
+}
+
+// Fields that a flag switches off must be all zero bits.
+LoadResult read_zeros(Cursor& in, std::size_t count, BlobField field) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t offset = in.pos();
+    if (in.u32() != 0) return fail(BlobError::kReservedNonZero, field, offset, i);
+  }
+  return {};
+}
+
+// Storage of an Eigen destination resized to rows x cols.
+template <typename Matrix>
+float* sized(Matrix& m, std::size_t rows, std::size_t cols = 1) {
+  if constexpr (Matrix::ColsAtCompileTime == 1) {
+    m.resize(static_cast<Eigen::Index>(rows));
+  } else {
+    m.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  }
+  return m.data();
+}
+
+struct Dims {
+  std::size_t state = 0;
+  std::size_t action = 0;
+};
+
+LoadResult read_policy(const std::uint8_t* data, std::size_t begin, std::size_t size, Policy* p, Dims& dims) {
+  namespace at = layout::policy;
+  if (size < at::kArrays) return fail(BlobError::kBadSectionSize, BlobField::kPolicySize, layout::header::kPolicySize);
+  Cursor in(data, begin, begin + size);
+  const std::uint8_t kind = in.u8();
+  const std::uint8_t state_dim = in.u8();
+  const std::uint8_t action_dim = in.u8();
+  const std::uint8_t reserved0 = in.u8();
+  const std::uint16_t basis = in.u16();
+  const std::uint16_t reserved1 = in.u16();
+  const bool linear = kind == static_cast<std::uint8_t>(layout::PolicyKind::kLinear);
+  const bool rbf = kind == static_cast<std::uint8_t>(layout::PolicyKind::kRbf);
+  if (!linear && !rbf) return fail(BlobError::kUnknownPolicyKind, BlobField::kPolicyKind, begin + at::kKind);
+  if (reserved0 != 0) return fail(BlobError::kReservedNonZero, BlobField::kPolicyReserved, begin + at::kReserved0);
+  if (reserved1 != 0) return fail(BlobError::kReservedNonZero, BlobField::kPolicyReserved, begin + at::kReserved1);
+  if (state_dim == 0) return fail(BlobError::kBadDims, BlobField::kStateDim, begin + at::kStateDim);
+  if (action_dim == 0) return fail(BlobError::kBadDims, BlobField::kActionDim, begin + at::kActionDim);
+  if (rbf ? basis == 0 : basis != 0) return fail(BlobError::kBadDims, BlobField::kBasisCount, begin + at::kBasisCount);
+  if (state_dim > kMaxStateDim) return fail(BlobError::kDimsTooLarge, BlobField::kStateDim, begin + at::kStateDim);
+  if (action_dim > kMaxActionDim) return fail(BlobError::kDimsTooLarge, BlobField::kActionDim, begin + at::kActionDim);
+  if (basis > kMaxBasis) return fail(BlobError::kDimsTooLarge, BlobField::kBasisCount, begin + at::kBasisCount);
+  const auto policy_kind = static_cast<layout::PolicyKind>(kind);
+  if (size != layout::policy_section_size(policy_kind, state_dim, action_dim, basis)) {
+    return fail(BlobError::kBadSectionSize, BlobField::kPolicySize, layout::header::kPolicySize);
+  }
+  dims = Dims{state_dim, action_dim};
+  const std::size_t D = state_dim, U = action_dim, N = basis;
+  const bool store = p != nullptr;
+  if (store) {
+    p->kind = policy_kind;
+    p->state_dim = state_dim;
+    p->action_dim = action_dim;
+    p->basis_count = basis;
+  }
+  SAFEPILCO_TRY(read_floats(in, D, BlobField::kInputMean, Rule::kFinite, store ? sized(p->normalisation.mean, D) : nullptr));
+  SAFEPILCO_TRY(read_floats(in, D, BlobField::kInputScale, Rule::kReciprocal, store ? sized(p->normalisation.inv_scale, D) : nullptr));
+  SAFEPILCO_TRY(read_floats(in, U, BlobField::kAmplitude, Rule::kPositive, store ? sized(p->amplitude, U) : nullptr));
+  if (linear) {
+    SAFEPILCO_TRY(read_floats(in, U * D, BlobField::kLinearWeights, Rule::kFinite, store ? sized(p->linear.weights, U, D) : nullptr));
+    return read_floats(in, U, BlobField::kLinearBias, Rule::kFinite, store ? sized(p->linear.bias, U) : nullptr);
+  }
+  SAFEPILCO_TRY(read_floats(in, N * D, BlobField::kRbfCentres, Rule::kFinite, store ? sized(p->rbf.centres, N, D) : nullptr));
+  SAFEPILCO_TRY(read_floats(in, U * D, BlobField::kRbfLengthscales, Rule::kHalfInvSquare,
+                            store ? sized(p->rbf.half_inv_sq_lengths, U, D) : nullptr));
+  return read_floats(in, U * N, BlobField::kRbfWeights, Rule::kFinite, store ? sized(p->rbf.weights, U, N) : nullptr);
+}
+
+LoadResult read_literal(Cursor& in, std::size_t index, std::size_t state_dim, Literal* dest) {
+  namespace at = layout::gate::literal;
+  const std::size_t begin = in.pos();
+  const std::uint8_t dim = in.u8();
+  const std::uint8_t relation = in.u8();
+  const std::uint16_t reserved = in.u16();
+  const std::uint32_t lo_bits = in.u32();
+  const std::uint32_t hi_bits = in.u32();
+  if (dim >= state_dim) return fail(BlobError::kLiteralDimOutOfRange, BlobField::kLiteralDim, begin + at::kDim, index);
+  if (relation < static_cast<std::uint8_t>(Relation::kInside) || relation > static_cast<std::uint8_t>(Relation::kAtLeast)) {
+    return fail(BlobError::kUnknownRelation, BlobField::kLiteralRelation, begin + at::kRelation, index);
+  }
+  if (reserved != 0) return fail(BlobError::kReservedNonZero, BlobField::kLiteralReserved, begin + at::kReserved, index);
+  if (!is_finite_bits(lo_bits)) return fail(BlobError::kNonFinite, BlobField::kLiteralLo, begin + at::kLo, index);
+  if (!is_finite_bits(hi_bits)) return fail(BlobError::kNonFinite, BlobField::kLiteralHi, begin + at::kHi, index);
+  const auto rel = static_cast<Relation>(relation);
+  const float lo = float_from_bits(lo_bits);
+  const float hi = float_from_bits(hi_bits);
+  if (rel == Relation::kAtMost && lo_bits != 0) {
+    return fail(BlobError::kReservedNonZero, BlobField::kLiteralLo, begin + at::kLo, index);
+  }
+  if (rel == Relation::kAtLeast && hi_bits != 0) {
+    return fail(BlobError::kReservedNonZero, BlobField::kLiteralHi, begin + at::kHi, index);
+  }
+  if ((rel == Relation::kInside || rel == Relation::kOutside) && lo > hi) {
+    return fail(BlobError::kBoundsNotOrdered, BlobField::kLiteralHi, begin + at::kHi, index);
+  }
+  if (dest != nullptr) *dest = Literal{dim, rel, lo, hi};
+  return {};
+}
+
+LoadResult read_gate(const std::uint8_t* data, std::size_t begin, std::size_t size, const Dims& dims,
+                     GateSettings* g) {
+  namespace at = layout::gate;
+  const std::size_t U = dims.action;
+  if (size < layout::gate_fixed_size(U)) return fail(BlobError::kBadSectionSize, BlobField::kGateSize, layout::header::kGateSize);
+  Cursor in(data, begin, begin + size);
+  const std::uint8_t fallback_kind = in.u8();
+  const std::uint8_t flags = in.u8();
+  const std::uint8_t clause_count = in.u8();
+  const std::uint8_t reserved = in.u8();
+  const bool constant = fallback_kind == static_cast<std::uint8_t>(layout::FallbackKind::kConstant);
+  if (!constant && fallback_kind != static_cast<std::uint8_t>(layout::FallbackKind::kFirmware)) {
+    return fail(BlobError::kUnknownFallbackKind, BlobField::kFallbackKind, begin + at::kFallbackKind);
+  }
+  if ((flags & ~at::kKnownFlags) != 0) return fail(BlobError::kReservedNonZero, BlobField::kGateFlags, begin + at::kFlags);
+  if (clause_count > kMaxClauses) return fail(BlobError::kTooManyClauses, BlobField::kClauseCount, begin + at::kClauseCount);
+  if (reserved != 0) return fail(BlobError::kReservedNonZero, BlobField::kGateReserved, begin + at::kReserved);
+  const bool store = g != nullptr;
+  const bool bounded = (flags & at::kFlagActionBounds) != 0;
+  const bool slew = (flags & at::kFlagSlewLimit) != 0;
+  // Values are validated into locals so that the ordering checks work without a destination.
+  float lo[kMaxActionDim];
+  float hi[kMaxActionDim];
+  float fallback[kMaxActionDim];
+  const std::size_t lo_offset = in.pos();
+  if (bounded) {
+    SAFEPILCO_TRY(read_floats(in, U, BlobField::kActionLo, Rule::kFinite, lo));
+    SAFEPILCO_TRY(read_floats(in, U, BlobField::kActionHi, Rule::kFinite, hi));
+    for (std::size_t a = 0; a < U; ++a) {
+      if (lo[a] > hi[a]) return fail(BlobError::kBoundsNotOrdered, BlobField::kActionHi, lo_offset + 4 * (U + a), a);
+    }
+  } else {
+    SAFEPILCO_TRY(read_zeros(in, U, BlobField::kActionLo));
+    SAFEPILCO_TRY(read_zeros(in, U, BlobField::kActionHi));
+  }
+  if (slew) {
+    SAFEPILCO_TRY(read_floats(in, U, BlobField::kSlewLimit, Rule::kPositive, store ? sized(g->slew_limit, U) : nullptr));
+  } else {
+    SAFEPILCO_TRY(read_zeros(in, U, BlobField::kSlewLimit));
+  }
+  const std::size_t fallback_offset = in.pos();
+  if (constant) {
+    SAFEPILCO_TRY(read_floats(in, U, BlobField::kFallbackAction, Rule::kFinite, fallback));
+    for (std::size_t a = 0; a < U && bounded; ++a) {
+      if (fallback[a] < lo[a] || fallback[a] > hi[a]) {
+        return fail(BlobError::kFallbackOutsideBounds, BlobField::kFallbackAction, fallback_offset + 4 * a, a);
+      }
+    }
+  } else {
+    SAFEPILCO_TRY(read_zeros(in, U, BlobField::kFallbackAction));
+  }
+  SafeSet* set = store ? &g->safe_set : nullptr;
+  for (std::size_t c = 0; c < clause_count; ++c) {
+    const std::size_t clause_begin = in.pos();
+    if (!in.has(at::clause::kSize)) return fail(BlobError::kBadSectionSize, BlobField::kGateSize, layout::header::kGateSize);
+    const std::uint8_t literal_count = in.u8();
+    const std::uint8_t* clause_reserved = in.advance(3);
+    if (literal_count == 0 || literal_count > kMaxLiteralsPerClause) {
+      return fail(BlobError::kBadLiteralCount, BlobField::kLiteralCount, clause_begin, c);
+    }
+    if ((clause_reserved[0] | clause_reserved[1] | clause_reserved[2]) != 0) {
+      return fail(BlobError::kReservedNonZero, BlobField::kClauseReserved, clause_begin + at::clause::kReserved, c);
+    }
+    if (!in.has(literal_count * at::literal::kSize)) {
+      return fail(BlobError::kBadSectionSize, BlobField::kGateSize, layout::header::kGateSize);
+    }
+    for (std::size_t l = 0; l < literal_count; ++l) {
+      SAFEPILCO_TRY(read_literal(in, (c << 8) | l, dims.state, set ? &set->clauses[c].literals[l] : nullptr));
+    }
+    if (set != nullptr) set->clauses[c].count = literal_count;
+  }
+  if (!in.at_end()) return fail(BlobError::kBadSectionSize, BlobField::kGateSize, layout::header::kGateSize);
+  if (store) {
+    g->flags = flags;
+    g->fallback_kind = static_cast<layout::FallbackKind>(fallback_kind);
+    set->count = clause_count;
+    if (bounded) {
+      std::memcpy(sized(g->action_lo, U), lo, U * sizeof(float));
+      std::memcpy(sized(g->action_hi, U), hi, U * sizeof(float));
+    }
+    if (constant) std::memcpy(sized(g->fallback_action, U), fallback, U * sizeof(float));
+  }
+  return {};
+}
+
+// A fixed-size text field: printable ASCII, then NUL padding to the end (at least one NUL).
+LoadResult read_string(Cursor& in, std::size_t size, BlobField field, char* dest) {
+  const std::size_t begin = in.pos();
+  const std::uint8_t* text = in.advance(size);
+  bool ended = false;
+  for (std::size_t i = 0; i < size; ++i) {
+    const std::uint8_t c = text[i];
+    if (c == 0) {
+      ended = true;
+    } else if (ended || c < 0x20 || c > 0x7e) {
+      return fail(BlobError::kBadString, field, begin + i, i);
+    }
+    if (dest != nullptr) dest[i] = static_cast<char>(c);
+  }
+  if (!ended) return fail(BlobError::kBadString, field, begin + size - 1, size - 1);
+  return {};
+}
+
+LoadResult read_metadata(const std::uint8_t* data, std::size_t begin, std::uint64_t content_id, BlobMetadata* m) {
+  namespace at = layout::metadata;
+  Cursor in(data, begin, begin + at::kSize);
+  SAFEPILCO_TRY(read_string(in, at::kTaskNameSize, BlobField::kTaskName, m ? m->task_name : nullptr));
+  SAFEPILCO_TRY(read_string(in, at::kTrainerVersionSize, BlobField::kTrainerVersion, m ? m->trainer_version : nullptr));
+  const std::uint64_t seed = in.u64();
+  float risk[2];
+  SAFEPILCO_TRY(read_floats(in, 1, BlobField::kPredictedRisk, Rule::kFinite, &risk[0]));
+  SAFEPILCO_TRY(read_floats(in, 1, BlobField::kRiskThreshold, Rule::kFinite, &risk[1]));
+  if (!(risk[0] >= 0.0f && risk[0] <= 1.0f)) return fail(BlobError::kRiskOutOfRange, BlobField::kPredictedRisk, begin + at::kPredictedRisk);
+  if (!(risk[1] >= 0.0f && risk[1] <= 1.0f)) return fail(BlobError::kRiskOutOfRange, BlobField::kRiskThreshold, begin + at::kRiskThreshold);
+  const std::uint8_t flags = in.u8();
+  if ((flags & ~at::kKnownFlags) != 0) return fail(BlobError::kReservedNonZero, BlobField::kMetadataFlags, begin + at::kFlags);
+  const std::uint8_t* reserved = in.advance(3);
+  if ((reserved[0] | reserved[1] | reserved[2]) != 0) {
+    return fail(BlobError::kReservedNonZero, BlobField::kMetadataReserved, begin + at::kReserved);
+  }
+  const bool forced = (flags & at::kFlagExportForced) != 0;
+  if (risk[0] > risk[1] && !forced) return fail(BlobError::kRiskAboveThreshold, BlobField::kPredictedRisk, begin + at::kPredictedRisk);
+  if (in.u64() != content_id) return fail(BlobError::kContentIdMismatch, BlobField::kContentId, begin + at::kContentId);
+  if (m != nullptr) {
+    m->seed = seed;
+    m->predicted_risk = risk[0];
+    m->risk_threshold = risk[1];
+    m->export_forced = forced;
+    m->content_id = content_id;
+  }
+  return {};
+}
+
+}  // namespace
+
+LoadResult load_blob(const std::uint8_t* data, std::size_t size, LoadedBlob* out) {
+  namespace at = layout::header;
+  if (data == nullptr) return fail(BlobError::kNullBuffer, BlobField::kNone, 0);
+  if (size < at::kSize) return fail(BlobError::kTruncated, BlobField::kTotalSize, size);
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (data[at::kMagic + i] != layout::kMagic[i]) return fail(BlobError::kBadMagic, BlobField::kMagic, at::kMagic + i);
+  }
+  if (load_u16(data + at::kVersionMajor) != layout::kFormatMajor) {
+    return fail(BlobError::kUnsupportedVersion, BlobField::kVersion, at::kVersionMajor);
+  }
+  if (load_u16(data + at::kVersionMinor) > layout::kFormatMinor) {
+    return fail(BlobError::kUnsupportedVersion, BlobField::kVersion, at::kVersionMinor);
+  }
+  if (load_u32(data + at::kHeaderSize) != at::kSize) return fail(BlobError::kBadHeaderSize, BlobField::kHeaderSize, at::kHeaderSize);
+  const std::uint32_t total = load_u32(data + at::kTotalSize);
+  if (total > layout::kMaxTotalSize) return fail(BlobError::kBadTotalSize, BlobField::kTotalSize, at::kTotalSize);
+  if (total > size) return fail(BlobError::kTruncated, BlobField::kTotalSize, at::kTotalSize);
+  const std::uint32_t policy_size = load_u32(data + at::kPolicySize);
+  const std::uint32_t gate_size = load_u32(data + at::kGateSize);
+  const std::uint32_t metadata_size = load_u32(data + at::kMetadataSize);
+  // 64-bit sum of 32-bit sizes: cannot overflow.
+  const std::uint64_t parts = std::uint64_t{at::kSize} + policy_size + gate_size + metadata_size + layout::kCrcSize;
+  if (parts != total) return fail(BlobError::kBadTotalSize, BlobField::kTotalSize, at::kTotalSize);
+  if (metadata_size != layout::metadata::kSize) {
+    return fail(BlobError::kBadSectionSize, BlobField::kMetadataSize, at::kMetadataSize);
+  }
+  if (load_u32(data + at::kReserved) != 0) return fail(BlobError::kReservedNonZero, BlobField::kHeaderReserved, at::kReserved);
+  const std::size_t crc_offset = total - layout::kCrcSize;
+  if (crc32(data, crc_offset) != load_u32(data + crc_offset)) return fail(BlobError::kCrcMismatch, BlobField::kCrc, crc_offset);
+
+  const std::size_t policy_begin = at::kSize;
+  const std::size_t gate_begin = policy_begin + policy_size;
+  const std::size_t metadata_begin = gate_begin + gate_size;
+  Dims dims;
+  SAFEPILCO_TRY(read_policy(data, policy_begin, policy_size, out ? &out->policy : nullptr, dims));
+  SAFEPILCO_TRY(read_gate(data, gate_begin, gate_size, dims, out ? &out->gate : nullptr));
+  const std::uint64_t content_id = fnv1a64(data + policy_begin, policy_size + gate_size, layout::kFnvOffsetBasis);
+  return read_metadata(data, metadata_begin, content_id, out ? &out->metadata : nullptr);
+}
+
+}  // namespace safepilco
