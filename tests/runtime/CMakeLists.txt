@@ -1,1 +1,26 @@
-# Owned by the tests/runtime work; filled in by its issue.
+# One set of runtime tests, built for the host and for each board (run under qemu-system-arm via
+# CMAKE_CROSSCOMPILING_EMULATOR). Each program prints a line per check and exits with the number
+# of failed checks; CTest judges by exit status only (no PASS_REGULAR_EXPRESSION).
+add_library(safepilco_runtime_test_support STATIC harness.cpp spec.cpp test_writer.cpp)
+target_include_directories(safepilco_runtime_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(safepilco_runtime_test_support
+  PUBLIC safepilco::runtime
+  PRIVATE safepilco::warnings)
+# Eigen's heap check (set_is_malloc_allowed) is compiled into the test code that uses lib's types.
+target_compile_definitions(safepilco_runtime_test_support PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+if(CMAKE_CROSSCOMPILING)
+  if(NOT TARGET safepilco::board)
+    message(WARNING "runtime tests: no safepilco::board target (ports/); cross-built tests are skipped")
+    return()
+  endif()
+  target_link_libraries(safepilco_runtime_test_support PUBLIC safepilco::board)
+endif()
+
+function(safepilco_runtime_test name timeout)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE safepilco_runtime_test_support safepilco::warnings)
+  add_test(NAME runtime.${name} COMMAND ${name})
+  set_tests_properties(runtime.${name} PROPERTIES TIMEOUT ${timeout} LABELS runtime)
+endfunction()
+
+safepilco_runtime_test(test_policy 60)

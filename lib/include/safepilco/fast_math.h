@@ -47,7 +47,8 @@ inline float fast_expf(float x) {
   const float n = shifted - kRoundMagic;
   const float r = (x - n * kLn2Hi) - n * kLn2Lo;  // |r| <= ln2 / 2
   // exp(r) = 1 + r + r^2 k(r)
-  const float k = 4.999974966e-01f + r * (1.666663140e-01f + r * (4.183380306e-02f + r * 8.357199840e-03f));
+  const float k =
+      5.000000000e-01f + r * (1.666657776e-01f + r * (4.166655615e-02f + r * (8.363173343e-03f + r * 1.392617589e-03f)));
   const float p = 1.0f + r + (r * r) * k;
   const std::uint32_t exponent = (bits_of(shifted) - bits_of(kRoundMagic)) << 23;  // n in [-125, 127]
   return float_of(bits_of(p) + exponent);

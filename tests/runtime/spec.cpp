@@ -1,0 +1,91 @@
+#include "spec.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "rng.h"
+
+using safepilco::blob::PolicyKind;
+
+Spec make_spec(const SizeCase& size, std::uint32_t seed) {
+  Rng rng(seed);
+  Spec s;
+  s.kind = size.basis == 0 ? PolicyKind::kLinear : PolicyKind::kRbf;
+  s.D = size.state;
+  s.U = size.action;
+  s.N = size.basis;
+  std::strncpy(s.task, size.task, sizeof s.task - 1);
+  s.seed = seed;
+  for (std::size_t d = 0; d < s.D; ++d) {
+    s.mean[d] = static_cast<float>(rng.normal());
+    s.scale[d] = static_cast<float>(rng.uniform(0.5, 3.0));
+  }
+  for (std::size_t a = 0; a < s.U; ++a) {
+    s.amplitude[a] = static_cast<float>(rng.uniform(0.5, 10.0));
+    s.bias[a] = static_cast<float>(0.3 * rng.normal());
+  }
+  if (s.kind == PolicyKind::kLinear) {
+    for (std::size_t i = 0; i < s.U * s.D; ++i) s.weights[i] = static_cast<float>(0.5 * rng.normal());
+    return s;
+  }
+  for (std::size_t i = 0; i < s.N * s.D; ++i) s.centres[i] = static_cast<float>(rng.normal());
+  for (std::size_t i = 0; i < s.U * s.D; ++i) s.lengthscales[i] = static_cast<float>(rng.uniform(0.3, 3.0));
+  for (std::size_t i = 0; i < s.U * s.N; ++i) s.weights[i] = static_cast<float>(rng.normal());
+  return s;
+}
+
+safepilco::BlobContents contents_of(const Spec& s) {
+  safepilco::BlobContents c;
+  safepilco::PolicyDescription& p = c.policy;
+  p.kind = s.kind;
+  p.state_dim = static_cast<std::uint8_t>(s.D);
+  p.action_dim = static_cast<std::uint8_t>(s.U);
+  p.basis_count = static_cast<std::uint16_t>(s.N);
+  p.input_mean = s.mean;
+  p.input_scale = s.scale;
+  p.amplitude = s.amplitude;
+  if (s.kind == PolicyKind::kLinear) {
+    p.linear_weights = s.weights;
+    p.linear_bias = s.bias;
+  } else {
+    p.rbf_centres = s.centres;
+    p.rbf_lengthscales = s.lengthscales;
+    p.rbf_weights = s.weights;
+  }
+  safepilco::GateDescription& g = c.gate;
+  g.fallback_kind = s.fallback_kind;
+  g.fallback_action = s.fallback_kind == safepilco::blob::FallbackKind::kConstant ? s.fallback : nullptr;
+  g.action_lo = s.has_bounds ? s.action_lo : nullptr;
+  g.action_hi = s.has_bounds ? s.action_hi : nullptr;
+  g.slew_limit = s.has_slew ? s.slew : nullptr;
+  g.safe_set = s.safe_set;
+  c.metadata.task_name = s.task;
+  c.metadata.trainer_version = s.trainer;
+  c.metadata.seed = s.seed;
+  c.metadata.predicted_risk = s.risk;
+  c.metadata.risk_threshold = s.threshold;
+  c.metadata.export_forced = s.forced;
+  return c;
+}
+
+void reference_action(const Spec& s, const float* state, double* action) {
+  double xn[safepilco::kMaxStateDim];
+  for (std::size_t d = 0; d < s.D; ++d) xn[d] = (double{state[d]} - s.mean[d]) / s.scale[d];
+  for (std::size_t a = 0; a < s.U; ++a) {
+    double pre = 0.0;
+    if (s.kind == PolicyKind::kLinear) {
+      pre = s.bias[a];
+      for (std::size_t d = 0; d < s.D; ++d) pre += double{s.weights[a * s.D + d]} * xn[d];
+    } else {
+      for (std::size_t i = 0; i < s.N; ++i) {
+        double maha = 0.0;
+        for (std::size_t d = 0; d < s.D; ++d) {
+          const double t = (xn[d] - s.centres[i * s.D + d]) / s.lengthscales[a * s.D + d];
+          maha += t * t;
+        }
+        pre += double{s.weights[a * s.N + i]} * std::exp(-0.5 * maha);
+      }
+    }
+    action[a] = s.amplitude[a] * std::sin(pre);
+  }
+}

@@ -1,0 +1,57 @@
+// Policy outputs in float32 against a double-precision evaluation of the same parameters, for
+// every policy size of issue 2's table; and no heap use on the evaluation path.
+#include <cmath>
+#include <cstdio>
+
+#include "harness.h"
+#include "rng.h"
+#include "safepilco/blob_encoder.h"
+#include "safepilco/blob_loader.h"
+#include "spec.h"
+
+namespace {
+
+constexpr int kStatesPerCase = 64;
+// Allowed error relative to |u|, with |u| floored at 10% of the amplitude e: near u = 0 (squash
+// argument near a multiple of pi) float32 rounding of the argument alone gives |du| ~ 1e-7 e, and
+// a pure relative error is meaningless. docs/runtime.md states this metric.
+constexpr double kTolerance = 1e-5;
+
+std::uint8_t buffer[4096];
+safepilco::LoadedBlob loaded;
+
+void check_size(const SizeCase& size) {
+  const Spec spec = make_spec(size, 1234u + static_cast<std::uint32_t>(size.state * 100 + size.basis));
+  const safepilco::EncodeResult encoded = safepilco::encode_blob(contents_of(spec), buffer, sizeof buffer);
+  if (!harness::check(encoded.ok(), "%s: encode %zu/%zu/%zu", size.task, size.state, size.action, size.basis)) return;
+  const safepilco::LoadResult result = safepilco::load_blob(buffer, encoded.size, &loaded);
+  if (!harness::check(result.ok(), "%s: load (%s)", size.task, safepilco::to_string(result.error))) return;
+
+  Rng rng(99u + static_cast<std::uint32_t>(size.basis));
+  double worst = 0.0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < kStatesPerCase; ++k) {
+    float x[safepilco::kMaxStateDim];
+    for (std::size_t d = 0; d < spec.D; ++d) x[d] = static_cast<float>(spec.mean[d] + 1.5 * spec.scale[d] * rng.normal());
+    float u[safepilco::kMaxActionDim];
+    loaded.policy.evaluate(x, u);
+    double ref[safepilco::kMaxActionDim];
+    reference_action(spec, x, ref);
+    for (std::size_t a = 0; a < spec.U; ++a) {
+      const double denom = std::fmax(std::fabs(ref[a]), 0.1 * spec.amplitude[a]);
+      const double err = std::fabs(u[a] - ref[a]) / denom;
+      if (err > worst) worst = err;
+    }
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  harness::check(worst <= kTolerance, "%s (%zu/%zu/%s%zu): max relative error %.2e over %d states (limit %.0e)",
+                 size.task, size.state, size.action, size.basis ? "RBF" : "linear", size.basis, worst,
+                 kStatesPerCase, kTolerance);
+}
+
+}  // namespace
+
+int main() {
+  for (const SizeCase& size : kSizeCases) check_size(size);
+  return harness::finish();
+}
