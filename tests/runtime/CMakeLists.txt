@@ -24,3 +24,4 @@ function(safepilco_runtime_test name timeout)
 endfunction()
 
 safepilco_runtime_test(test_policy 60)
+safepilco_runtime_test(test_blob 120)

@@ -74,15 +74,17 @@ void put_f32(std::uint8_t* p, float v) {
   put_u32(p, bits);
 }
 
-void reseal(std::uint8_t* blob) {
-  const std::uint32_t total = get_u32(blob + 8);
-  const std::uint32_t policy = get_u32(blob + 16);
-  const std::uint32_t gate = get_u32(blob + 20);
-  const std::uint64_t id = fnv1a(blob + 32, policy + gate);
-  std::uint8_t* meta = blob + 32 + policy + gate;
-  put_u32(meta + 68, static_cast<std::uint32_t>(id));
-  put_u32(meta + 72, static_cast<std::uint32_t>(id >> 32));
-  put_u32(blob + total - 4, crc32_bitwise(blob, total - 4));
+void reseal(std::uint8_t* blob, std::size_t size) {
+  // Section sizes as the (possibly patched) header states them, where they fit the blob.
+  const std::uint64_t policy = get_u32(blob + 16);
+  const std::uint64_t gate = get_u32(blob + 20);
+  if (32 + policy + gate + 76 + 4 <= size) {
+    const std::uint64_t id = fnv1a(blob + 32, static_cast<std::size_t>(policy + gate));
+    std::uint8_t* meta = blob + 32 + policy + gate;
+    put_u32(meta + 68, static_cast<std::uint32_t>(id));
+    put_u32(meta + 72, static_cast<std::uint32_t>(id >> 32));
+  }
+  put_u32(blob + size - 4, crc32_bitwise(blob, size - 4));
 }
 
 std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
@@ -150,7 +152,7 @@ std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
   o.u64(0);  // content id, sealed below
   o.u32(0);  // CRC, sealed below
   if (!o.fits() || o.size() != total) return 0;
-  reseal(out);
+  reseal(out, total);
   return total;
 }
 

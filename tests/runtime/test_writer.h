@@ -14,8 +14,8 @@ namespace test_writer {
 // Writes the blob of `spec` into out (capacity bytes); returns its size, 0 if it does not fit.
 std::size_t write(const Spec& spec, std::uint8_t* out, std::size_t capacity);
 
-// Recomputes the content id and the CRC of a blob after a test patched a field.
-void reseal(std::uint8_t* blob);
+// Recomputes the content id and the CRC (at size - 4) of a blob after a test patched a field.
+void reseal(std::uint8_t* blob, std::size_t size);
 
 std::uint32_t crc32_bitwise(const std::uint8_t* data, std::size_t size);
 

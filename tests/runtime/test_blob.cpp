@@ -1,0 +1,413 @@
+// Blob format v1: a golden blob from the independent test writer, read back field by field and
+// byte-identical to the lib encoder's output; and rejection of every corruption class with the
+// specific error code: truncation at every length, every single-bit flip, wrong magic/version,
+// oversized dims, NaN/Inf in every float, every semantic rule, reserved bytes, sizes.
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+
+#include "harness.h"
+#include "safepilco/blob_encoder.h"
+#include "safepilco/blob_loader.h"
+#include "safepilco/crc32.h"
+#include "spec.h"
+#include "test_writer.h"
+
+using safepilco::BlobError;
+using safepilco::BlobField;
+using safepilco::LoadResult;
+using safepilco::Relation;
+using test_writer::put_f32;
+using test_writer::put_u16;
+using test_writer::put_u32;
+
+namespace {
+
+constexpr std::size_t kCapacity = 4096;
+std::uint8_t golden[kCapacity];
+std::uint8_t work[kCapacity + 8];
+safepilco::LoadedBlob loaded;
+
+// Byte offsets of a spec's fields, from docs/blob-format.md (independent of blob_layout.h).
+struct Offsets {
+  explicit Offsets(const Spec& s) {
+    const bool linear = s.kind == safepilco::blob::PolicyKind::kLinear;
+    mean = 40;
+    scale = mean + 4 * s.D;
+    amplitude = scale + 4 * s.D;
+    first_array = amplitude + 4 * s.U;  // weights (linear) or centres (rbf)
+    lengthscales = first_array + 4 * s.N * s.D;
+    policy_end = 40 + 4 * (2 * s.D + s.U + (linear ? s.U * s.D + s.U : s.N * s.D + s.U * s.D + s.U * s.N));
+    gate = policy_end;
+    action_lo = gate + 4;
+    action_hi = action_lo + 4 * s.U;
+    slew = action_hi + 4 * s.U;
+    fallback = slew + 4 * s.U;
+    clauses = fallback + 4 * s.U;
+    std::size_t literals = 0;
+    for (std::size_t c = 0; c < s.safe_set.count; ++c) literals += s.safe_set.clauses[c].count;
+    metadata = clauses + 4 * s.safe_set.count + 12 * literals;
+    total = metadata + 76 + 4;
+  }
+  std::size_t mean, scale, amplitude, first_array, lengthscales, policy_end;
+  std::size_t gate, action_lo, action_hi, slew, fallback, clauses, metadata, total;
+};
+
+// The example of docs/blob-format.md: a 2-state, 1-action linear policy with every gate option.
+Spec example_spec() {
+  Spec s;
+  s.kind = safepilco::blob::PolicyKind::kLinear;
+  s.D = 2, s.U = 1, s.N = 0;
+  s.mean[0] = 0.5f, s.mean[1] = -1.0f;
+  s.scale[0] = 2.0f, s.scale[1] = 0.25f;
+  s.amplitude[0] = 3.0f;
+  s.weights[0] = 1.5f, s.weights[1] = -0.75f;
+  s.bias[0] = 0.125f;
+  s.fallback_kind = safepilco::blob::FallbackKind::kConstant;
+  s.fallback[0] = 0.0f;
+  s.has_bounds = true, s.action_lo[0] = -2.0f, s.action_hi[0] = 2.5f;
+  s.has_slew = true, s.slew[0] = 0.5f;
+  s.safe_set.count = 2;
+  s.safe_set.clauses[0].count = 2;
+  s.safe_set.clauses[0].literals[0] = {0, Relation::kOutside, -1.0f, 1.0f};
+  s.safe_set.clauses[0].literals[1] = {1, Relation::kAtLeast, 0.5f, 0.0f};
+  s.safe_set.clauses[1].count = 1;
+  s.safe_set.clauses[1].literals[0] = {1, Relation::kAtMost, 0.0f, 20.5f};
+  std::strcpy(s.task, "example");
+  std::strcpy(s.trainer, "0.1.0");
+  s.seed = 42;
+  s.risk = 0.01f, s.threshold = 0.05f;
+  return s;
+}
+
+// A ~1 KB RBF blob (SafeCars size) with all gate parts, for the exhaustive corruption loops.
+Spec corruption_spec() {
+  Spec s = make_spec(kSizeCases[5], 7u);
+  s.has_bounds = true, s.action_lo[0] = -1.0f, s.action_hi[0] = 1.0f;
+  s.has_slew = true, s.slew[0] = 0.2f;
+  s.fallback_kind = safepilco::blob::FallbackKind::kConstant, s.fallback[0] = 0.25f;
+  s.safe_set.count = 2;
+  s.safe_set.clauses[0].count = 2;
+  s.safe_set.clauses[0].literals[0] = {0, Relation::kOutside, -0.5f, 0.5f};
+  s.safe_set.clauses[0].literals[1] = {2, Relation::kOutside, -0.5f, 0.5f};
+  s.safe_set.clauses[1].count = 1;
+  s.safe_set.clauses[1].literals[0] = {3, Relation::kInside, -3.0f, 3.0f};
+  return s;
+}
+
+bool expect(const std::uint8_t* blob, std::size_t size, BlobError error, BlobField field, const char* what) {
+  const LoadResult r = safepilco::load_blob(blob, size, nullptr);
+  const bool ok = r.error == error && (field == BlobField::kNone || r.field == field);
+  harness::check(ok, "%s -> %s/%s (got %s/%s)", what, safepilco::to_string(error), safepilco::to_string(field),
+                 safepilco::to_string(r.error), safepilco::to_string(r.field));
+  return ok;
+}
+
+// Copies `source` to `work`, lets `patch` modify it, reseals it, and expects `error`.
+template <typename Patch>
+void expect_patched(const std::uint8_t* source, std::size_t size, Patch patch, BlobError error, BlobField field,
+                    const char* what) {
+  std::memcpy(work, source, size);
+  patch(work);
+  test_writer::reseal(work, size);
+  expect(work, size, error, field, what);
+}
+
+void test_crc() {
+  const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  harness::check(safepilco::crc32(check, 9) == 0xcbf43926u, "crc32(\"123456789\") == 0xcbf43926 (zlib check value)");
+  harness::check(test_writer::crc32_bitwise(check, 9) == 0xcbf43926u, "test writer crc32 check value");
+  std::uint8_t bytes[257];
+  for (std::size_t i = 0; i < sizeof bytes; ++i) bytes[i] = static_cast<std::uint8_t>(i * 37u + 11u);
+  const std::uint32_t whole = safepilco::crc32(bytes, sizeof bytes);
+  harness::check(whole == test_writer::crc32_bitwise(bytes, sizeof bytes) &&
+                     whole == safepilco::crc32(bytes + 100, 157, safepilco::crc32(bytes, 100)),
+                 "crc32 nibble table == bitwise reference, and running CRC == whole CRC");
+}
+
+void test_golden() {
+  const Spec spec = example_spec();
+  const std::size_t size = test_writer::write(spec, golden, kCapacity);
+  const Offsets at(spec);
+  if (std::getenv("SAFEPILCO_DUMP_EXAMPLE") != nullptr) {
+    for (std::size_t i = 0; i < size; ++i) std::printf("%02x%s", golden[i], i % 16 == 15 ? "\n" : " ");
+    std::printf("\n");
+  }
+  harness::check(size == at.total && size == 216, "example blob is 216 bytes (got %zu)", size);
+  // Pinned: docs/blob-format.md shows this blob; a change of the format changes this CRC.
+  harness::check(test_writer::get_u32(golden + size - 4) == 0xa55ec643u, "example blob CRC == 0xa55ec643 (zlib.crc32) (got 0x%08x)",
+                 static_cast<unsigned>(test_writer::get_u32(golden + size - 4)));
+  std::uint8_t encoded[kCapacity];
+  const safepilco::EncodeResult e = safepilco::encode_blob(contents_of(spec), encoded, kCapacity);
+  harness::check(e.ok() && e.size == size && std::memcmp(encoded, golden, size) == 0,
+                 "lib encoder output is byte-identical to the test writer's (%s)", safepilco::to_string(e.error));
+  harness::check(safepilco::encoded_blob_size(contents_of(spec)) == size, "encoded_blob_size == written size");
+
+  const LoadResult r = safepilco::load_blob(golden, size, &loaded);
+  if (!harness::check(r.ok(), "golden blob loads (%s at %u)", safepilco::to_string(r.error), static_cast<unsigned>(r.offset))) return;
+  const safepilco::Policy& p = loaded.policy;
+  harness::check(p.kind == safepilco::blob::PolicyKind::kLinear && p.state_dim == 2 && p.action_dim == 1 && p.basis_count == 0,
+                 "golden: kind and dims");
+  harness::check(p.normalisation.mean(0) == 0.5f && p.normalisation.mean(1) == -1.0f &&
+                     p.normalisation.inv_scale(0) == 0.5f && p.normalisation.inv_scale(1) == 4.0f,
+                 "golden: normalisation (mean, 1/scale)");
+  harness::check(p.amplitude(0) == 3.0f && p.linear.weights(0, 0) == 1.5f && p.linear.weights(0, 1) == -0.75f &&
+                     p.linear.bias(0) == 0.125f,
+                 "golden: amplitude, weights, bias");
+  const safepilco::GateSettings& g = loaded.gate;
+  harness::check(g.flags == 3 && g.action_lo(0) == -2.0f && g.action_hi(0) == 2.5f && g.slew_limit(0) == 0.5f &&
+                     g.fallback_kind == safepilco::blob::FallbackKind::kConstant && g.fallback_action(0) == 0.0f,
+                 "golden: gate bounds, slew limit, fallback");
+  const safepilco::SafeSet& set = g.safe_set;
+  harness::check(set.count == 2 && set.clauses[0].count == 2 && set.clauses[1].count == 1 &&
+                     set.clauses[0].literals[0].relation == Relation::kOutside && set.clauses[0].literals[0].lo == -1.0f &&
+                     set.clauses[0].literals[1].dim == 1 && set.clauses[0].literals[1].relation == Relation::kAtLeast &&
+                     set.clauses[1].literals[0].relation == Relation::kAtMost && set.clauses[1].literals[0].hi == 20.5f,
+                 "golden: safe-set clauses and literals");
+  const safepilco::BlobMetadata& m = loaded.metadata;
+  harness::check(std::strcmp(m.task_name, "example") == 0 && std::strcmp(m.trainer_version, "0.1.0") == 0 &&
+                     m.seed == 42 && m.predicted_risk == 0.01f && m.risk_threshold == 0.05f && !m.export_forced,
+                 "golden: metadata");
+  harness::check(m.content_id == (static_cast<std::uint64_t>(test_writer::get_u32(golden + at.metadata + 72)) << 32 |
+                                  test_writer::get_u32(golden + at.metadata + 68)),
+                 "golden: content id");
+  float u;
+  const float x[2] = {1.0f, -0.5f};
+  p.evaluate(x, &u);
+  const double expected = 3.0 * std::sin(1.5 * 0.25 - 0.75 * 2.0 + 0.125);
+  harness::check(std::fabs(u - expected) < 1e-6, "golden: evaluate (%.7f, expected %.7f)", static_cast<double>(u), expected);
+
+  // Alignment and slot size do not matter.
+  std::memcpy(work + 1, golden, size);
+  expect(work + 1, size, BlobError::kOk, BlobField::kNone, "golden blob at an odd address");
+  std::memcpy(work, golden, size);
+  std::memset(work + size, 0xff, 8);
+  expect(work, size + 8, BlobError::kOk, BlobField::kNone, "golden blob in a larger slot (trailing 0xff)");
+}
+
+void test_truncation_and_bit_flips() {
+  const Spec spec = corruption_spec();
+  std::uint8_t blob[kCapacity];
+  const std::size_t size = test_writer::write(spec, blob, kCapacity);
+  expect(blob, size, BlobError::kOk, BlobField::kNone, "corruption base blob (SafeCars size, full gate) loads");
+  std::size_t accepted = 0, wrong_code = 0;
+  for (std::size_t n = 0; n < size; ++n) {
+    const LoadResult r = safepilco::load_blob(blob, n, &loaded);
+    accepted += r.ok();
+    wrong_code += r.error != BlobError::kTruncated;
+  }
+  harness::check(accepted == 0 && wrong_code == 0, "truncation at every length 0..%zu: all refused as truncated (%zu accepted, %zu other codes)",
+                 size - 1, accepted, wrong_code);
+  std::size_t flips = 0;
+  accepted = 0;
+  for (std::size_t byte = 0; byte < size; ++byte) {
+    for (int bit = 0; bit < 8; ++bit, ++flips) {
+      blob[byte] ^= static_cast<std::uint8_t>(1u << bit);
+      if (safepilco::load_blob(blob, size, &loaded).ok()) {
+        if (accepted++ == 0) harness::note("first accepted flip: byte %zu bit %d", byte, bit);
+      }
+      blob[byte] ^= static_cast<std::uint8_t>(1u << bit);
+    }
+  }
+  harness::check(accepted == 0, "every single-bit flip of a %zu-byte blob refused (%zu flips, %zu accepted)", size, flips, accepted);
+  expect(blob, size, BlobError::kOk, BlobField::kNone, "base blob intact after the flip loop");
+}
+
+void test_header() {
+  const Spec spec = example_spec();
+  const std::size_t size = test_writer::write(spec, golden, kCapacity);
+  expect(nullptr, size, BlobError::kNullBuffer, BlobField::kNone, "null buffer");
+  auto patch = [&](auto f, BlobError e, BlobField field, const char* what) { expect_patched(golden, size, f, e, field, what); };
+  patch([](std::uint8_t* b) { b[0] = 'X'; }, BlobError::kBadMagic, BlobField::kMagic, "wrong magic byte 0");
+  patch([](std::uint8_t* b) { b[3] = 'b'; }, BlobError::kBadMagic, BlobField::kMagic, "wrong magic byte 3");
+  patch([](std::uint8_t* b) { put_u16(b + 4, 2); }, BlobError::kUnsupportedVersion, BlobField::kVersion, "format major 2");
+  patch([](std::uint8_t* b) { put_u16(b + 4, 0); }, BlobError::kUnsupportedVersion, BlobField::kVersion, "format major 0");
+  patch([](std::uint8_t* b) { put_u16(b + 6, 1); }, BlobError::kUnsupportedVersion, BlobField::kVersion, "format minor 1 (newer)");
+  patch([](std::uint8_t* b) { put_u32(b + 12, 28); }, BlobError::kBadHeaderSize, BlobField::kHeaderSize, "header size 28");
+  patch([](std::uint8_t* b) { put_u32(b + 8, 0xfffffff0u); }, BlobError::kBadTotalSize, BlobField::kTotalSize, "total size 0xfffffff0");
+  patch([](std::uint8_t* b) { put_u32(b + 16, test_writer::get_u32(b + 16) + 4); }, BlobError::kBadTotalSize,
+        BlobField::kTotalSize, "policy size + 4 (parts != total)");
+  patch([](std::uint8_t* b) { put_u32(b + 16, 0xfffffffcu); put_u32(b + 20, 0xb4u); }, BlobError::kBadTotalSize,
+        BlobField::kTotalSize, "section sizes that wrap around 32 bits");
+  std::memcpy(work, golden, size);
+  put_u32(work + 8, static_cast<std::uint32_t>(size + 4));
+  expect(work, size, BlobError::kTruncated, BlobField::kTotalSize, "total size beyond the buffer");
+  const Offsets at(spec);
+  // Move 4 bytes from the gate to the policy section: parts still add up, sections do not.
+  patch([](std::uint8_t* b) { put_u32(b + 16, test_writer::get_u32(b + 16) + 4); put_u32(b + 20, test_writer::get_u32(b + 20) - 4); },
+        BlobError::kBadSectionSize, BlobField::kPolicySize, "policy/gate boundary moved by 4 bytes");
+  patch([](std::uint8_t* b) { put_u32(b + 20, test_writer::get_u32(b + 20) + 4); put_u32(b + 24, 72); },
+        BlobError::kBadSectionSize, BlobField::kMetadataSize, "metadata size 72");
+  patch([](std::uint8_t* b) { b[28] = 1; }, BlobError::kReservedNonZero, BlobField::kHeaderReserved, "header reserved");
+  std::memcpy(work, golden, size);
+  work[size - 1] ^= 0x80;
+  expect(work, size, BlobError::kCrcMismatch, BlobField::kCrc, "CRC byte changed");
+  std::memcpy(work, golden, size);
+  work[at.metadata + 68] ^= 1;  // content id changed, CRC recomputed
+  put_u32(work + size - 4, test_writer::crc32_bitwise(work, size - 4));
+  expect(work, size, BlobError::kContentIdMismatch, BlobField::kContentId, "content id changed (CRC valid)");
+}
+
+void test_dims() {
+  const Spec spec = make_spec(kSizeCases[4], 3u);  // Swimmer 8/2/40
+  std::uint8_t blob[kCapacity];
+  const std::size_t size = test_writer::write(spec, blob, kCapacity);
+  auto patch = [&](auto f, BlobError e, BlobField field, const char* what) { expect_patched(blob, size, f, e, field, what); };
+  patch([](std::uint8_t* b) { b[33] = safepilco::kMaxStateDim + 1; }, BlobError::kDimsTooLarge, BlobField::kStateDim, "state dim above capacity");
+  patch([](std::uint8_t* b) { b[33] = 255; }, BlobError::kDimsTooLarge, BlobField::kStateDim, "state dim 255");
+  patch([](std::uint8_t* b) { b[34] = safepilco::kMaxActionDim + 1; }, BlobError::kDimsTooLarge, BlobField::kActionDim, "action dim above capacity");
+  patch([](std::uint8_t* b) { put_u16(b + 36, safepilco::kMaxBasis + 1); }, BlobError::kDimsTooLarge, BlobField::kBasisCount, "basis count above capacity");
+  patch([](std::uint8_t* b) { put_u16(b + 36, 0xffff); }, BlobError::kDimsTooLarge, BlobField::kBasisCount, "basis count 65535");
+  patch([](std::uint8_t* b) { b[33] = 0; }, BlobError::kBadDims, BlobField::kStateDim, "state dim 0");
+  patch([](std::uint8_t* b) { b[34] = 0; }, BlobError::kBadDims, BlobField::kActionDim, "action dim 0");
+  patch([](std::uint8_t* b) { put_u16(b + 36, 0); }, BlobError::kBadDims, BlobField::kBasisCount, "rbf with 0 basis functions");
+  patch([](std::uint8_t* b) { b[32] = 1; }, BlobError::kBadDims, BlobField::kBasisCount, "linear kind with a basis count");
+  patch([](std::uint8_t* b) { b[32] = 3; }, BlobError::kUnknownPolicyKind, BlobField::kPolicyKind, "policy kind 3");
+  patch([](std::uint8_t* b) { b[33] = 7; }, BlobError::kBadSectionSize, BlobField::kPolicySize, "state dim 7 (size disagrees)");
+  patch([](std::uint8_t* b) { b[35] = 1; }, BlobError::kReservedNonZero, BlobField::kPolicyReserved, "policy reserved byte 3");
+  patch([](std::uint8_t* b) { b[39] = 1; }, BlobError::kReservedNonZero, BlobField::kPolicyReserved, "policy reserved u16");
+}
+
+// NaN, +Inf and -Inf in every float of every section; each refused (kNonFinite where the float is
+// used, kReservedNonZero where a flag says it is unused).
+void test_non_finite() {
+  const float bad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                       -std::numeric_limits<float>::infinity()};
+  Spec rbf = corruption_spec();
+  Spec linear = example_spec();
+  for (const Spec* spec : {&rbf, &linear}) {
+    std::uint8_t blob[kCapacity];
+    const std::size_t size = test_writer::write(*spec, blob, kCapacity);
+    const Offsets at(*spec);
+    std::size_t cases = 0, accepted = 0, wrong_code = 0;
+    for (std::size_t offset = at.mean; offset < at.clauses; offset += 4) {
+      if (offset == at.gate) continue;  // the gate head holds bytes, not a float
+      for (float value : bad) {
+        std::memcpy(work, blob, size);
+        put_f32(work + offset, value);
+        test_writer::reseal(work, size);
+        const LoadResult r = safepilco::load_blob(work, size, nullptr);
+        ++cases;
+        accepted += r.ok();
+        if (r.error != BlobError::kNonFinite) {
+          if (wrong_code++ == 0) harness::note("offset %zu: %s", offset, safepilco::to_string(r.error));
+        }
+      }
+    }
+    harness::check(accepted == 0 && wrong_code == 0, "%s: NaN/+Inf/-Inf in each of the %zu policy and gate floats refused as non_finite (%zu cases)",
+                   spec->task, cases / 3, cases);
+  }
+  // Literal bounds and the two risk values.
+  const std::size_t size = test_writer::write(rbf, golden, kCapacity);
+  const Offsets at(rbf);
+  const std::size_t literal0 = at.clauses + 4;
+  const struct { std::size_t offset; BlobField field; const char* what; } fields[] = {
+      {literal0 + 4, BlobField::kLiteralLo, "literal lo"},
+      {literal0 + 8, BlobField::kLiteralHi, "literal hi"},
+      {at.metadata + 56, BlobField::kPredictedRisk, "predicted risk"},
+      {at.metadata + 60, BlobField::kRiskThreshold, "risk threshold"},
+  };
+  for (const auto& f : fields) {
+    for (float value : bad) {
+      char what[64];
+      std::snprintf(what, sizeof what, "%s = %f", f.what, static_cast<double>(value));
+      expect_patched(golden, size, [&](std::uint8_t* b) { put_f32(b + f.offset, value); }, BlobError::kNonFinite, f.field, what);
+    }
+  }
+}
+
+void test_semantics() {
+  const Spec spec = corruption_spec();
+  const std::size_t size = test_writer::write(spec, golden, kCapacity);
+  const Offsets at(spec);
+  const std::size_t lit0 = at.clauses + 4;             // clause 0, literal 0
+  const std::size_t clause1 = at.clauses + 4 + 2 * 12;  // clause 1 head
+  auto f32 = [&](std::size_t offset, float v, BlobError e, BlobField field, const char* what) {
+    expect_patched(golden, size, [&](std::uint8_t* b) { put_f32(b + offset, v); }, e, field, what);
+  };
+  auto u8 = [&](std::size_t offset, std::uint8_t v, BlobError e, BlobField field, const char* what) {
+    expect_patched(golden, size, [&](std::uint8_t* b) { b[offset] = v; }, e, field, what);
+  };
+  f32(at.scale, 0.0f, BlobError::kNonPositive, BlobField::kInputScale, "input scale 0");
+  f32(at.scale + 4, -1.0f, BlobError::kNonPositive, BlobField::kInputScale, "input scale -1");
+  f32(at.scale, 1e-39f, BlobError::kValueOutOfRange, BlobField::kInputScale, "input scale 1e-39 (1/scale overflows)");
+  f32(at.amplitude, 0.0f, BlobError::kNonPositive, BlobField::kAmplitude, "amplitude 0");
+  f32(at.lengthscales, -0.5f, BlobError::kNonPositive, BlobField::kRbfLengthscales, "lengthscale -0.5");
+  f32(at.lengthscales + 4, 0.0f, BlobError::kNonPositive, BlobField::kRbfLengthscales, "lengthscale 0");
+  f32(at.lengthscales, 1e-20f, BlobError::kValueOutOfRange, BlobField::kRbfLengthscales, "lengthscale 1e-20 (1/(2l^2) overflows)");
+  f32(at.lengthscales, 1e20f, BlobError::kValueOutOfRange, BlobField::kRbfLengthscales, "lengthscale 1e20 (1/(2l^2) underflows)");
+  f32(at.action_lo, 2.0f, BlobError::kBoundsNotOrdered, BlobField::kActionHi, "action lo > hi");
+  f32(at.slew, 0.0f, BlobError::kNonPositive, BlobField::kSlewLimit, "slew limit 0");
+  f32(at.fallback, 1.5f, BlobError::kFallbackOutsideBounds, BlobField::kFallbackAction, "fallback above action hi");
+  f32(at.fallback, -1.5f, BlobError::kFallbackOutsideBounds, BlobField::kFallbackAction, "fallback below action lo");
+  f32(lit0 + 4, 1.0f, BlobError::kBoundsNotOrdered, BlobField::kLiteralHi, "literal lo > hi");
+  u8(lit0, 4, BlobError::kLiteralDimOutOfRange, BlobField::kLiteralDim, "literal dim == state dim");
+  u8(lit0 + 1, 0, BlobError::kUnknownRelation, BlobField::kLiteralRelation, "literal relation 0");
+  u8(lit0 + 1, 5, BlobError::kUnknownRelation, BlobField::kLiteralRelation, "literal relation 5");
+  u8(lit0 + 1, 3, BlobError::kReservedNonZero, BlobField::kLiteralLo, "at-most literal with lo != 0");
+  u8(lit0 + 1, 4, BlobError::kReservedNonZero, BlobField::kLiteralHi, "at-least literal with hi != 0");
+  u8(lit0 + 2, 1, BlobError::kReservedNonZero, BlobField::kLiteralReserved, "literal reserved");
+  u8(at.clauses, 0, BlobError::kBadLiteralCount, BlobField::kLiteralCount, "clause with 0 literals");
+  u8(at.clauses, safepilco::kMaxLiteralsPerClause + 1, BlobError::kBadLiteralCount, BlobField::kLiteralCount, "clause with too many literals");
+  u8(at.clauses, 1, BlobError::kReservedNonZero, BlobField::kClauseReserved, "clause literal count 1 (next literal read as a clause)");
+  u8(clause1 + 2, 1, BlobError::kReservedNonZero, BlobField::kClauseReserved, "clause reserved");
+  u8(at.gate + 2, safepilco::kMaxClauses + 1, BlobError::kTooManyClauses, BlobField::kClauseCount, "too many clauses");
+  u8(at.gate + 2, 3, BlobError::kBadSectionSize, BlobField::kGateSize, "clause count 3 (runs past the section)");
+  u8(at.gate + 2, 1, BlobError::kBadSectionSize, BlobField::kGateSize, "clause count 1 (bytes left over)");
+  u8(at.gate, 2, BlobError::kUnknownFallbackKind, BlobField::kFallbackKind, "fallback kind 2");
+  u8(at.gate, 0, BlobError::kReservedNonZero, BlobField::kFallbackAction, "firmware fallback with a fallback action");
+  u8(at.gate + 1, 0x04, BlobError::kReservedNonZero, BlobField::kGateFlags, "unknown gate flag");
+  u8(at.gate + 1, 0x02, BlobError::kReservedNonZero, BlobField::kActionLo, "bounds flag off, bounds present");
+  u8(at.gate + 1, 0x01, BlobError::kReservedNonZero, BlobField::kSlewLimit, "slew flag off, slew limit present");
+  u8(at.gate + 3, 1, BlobError::kReservedNonZero, BlobField::kGateReserved, "gate reserved");
+  const std::size_t m = at.metadata;
+  u8(m + 0, 0x07, BlobError::kBadString, BlobField::kTaskName, "task name with a control character");
+  u8(m + 0, 0xc3, BlobError::kBadString, BlobField::kTaskName, "task name with a non-ASCII byte");
+  u8(m + 30, 'x', BlobError::kBadString, BlobField::kTaskName, "task name with bytes after the NUL");
+  expect_patched(golden, size, [&](std::uint8_t* b) { std::memset(b + m, 'a', 32); }, BlobError::kBadString,
+                 BlobField::kTaskName, "task name without NUL");
+  expect_patched(golden, size, [&](std::uint8_t* b) { std::memset(b + m + 32, 'v', 16); }, BlobError::kBadString,
+                 BlobField::kTrainerVersion, "trainer version without NUL");
+  f32(m + 56, -0.01f, BlobError::kRiskOutOfRange, BlobField::kPredictedRisk, "predicted risk -0.01");
+  f32(m + 60, 1.5f, BlobError::kRiskOutOfRange, BlobField::kRiskThreshold, "risk threshold 1.5");
+  f32(m + 56, 0.5f, BlobError::kRiskAboveThreshold, BlobField::kPredictedRisk, "risk 0.5 > threshold 0.05, not forced");
+  expect_patched(golden, size, [&](std::uint8_t* b) { put_f32(b + m + 56, 0.5f); b[m + 64] = 1; }, BlobError::kOk,
+                 BlobField::kNone, "risk 0.5 > threshold 0.05, forced export");
+  u8(m + 64, 0x02, BlobError::kReservedNonZero, BlobField::kMetadataFlags, "unknown metadata flag");
+  u8(m + 66, 1, BlobError::kReservedNonZero, BlobField::kMetadataReserved, "metadata reserved");
+}
+
+void test_encoder_errors() {
+  Spec spec = example_spec();
+  std::uint8_t out[kCapacity];
+  safepilco::BlobContents c = contents_of(spec);
+  harness::check(safepilco::encode_blob(c, out, 100).error == safepilco::EncodeError::kBufferTooSmall, "encoder: buffer too small");
+  c.policy.linear_bias = nullptr;
+  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kMissingArray, "encoder: missing array");
+  c = contents_of(spec);
+  c.policy.state_dim = 0;
+  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kBadDims, "encoder: zero state dim");
+  c = contents_of(spec);
+  c.metadata.task_name = "a task name that is far too long for its field";
+  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kStringTooLong, "encoder: task name too long");
+  spec.scale[1] = -1.0f;
+  const safepilco::EncodeResult r = safepilco::encode_blob(contents_of(spec), out, kCapacity);
+  harness::check(r.error == safepilco::EncodeError::kInvalidContents && r.validation.error == BlobError::kNonPositive &&
+                     r.validation.field == BlobField::kInputScale && r.validation.index == 1 && r.size == 0,
+                 "encoder: negative scale refused with the loader's verdict (input_scale[1])");
+}
+
+}  // namespace
+
+int main() {
+  test_crc();
+  test_golden();
+  test_truncation_and_bit_flips();
+  test_header();
+  test_dims();
+  test_non_finite();
+  test_semantics();
+  test_encoder_errors();
+  return harness::finish();
+}
