@@ -25,3 +25,4 @@ endfunction()
 
 safepilco_runtime_test(test_policy 60)
 safepilco_runtime_test(test_blob 120)
+safepilco_runtime_test(test_gate 60)
