@@ -18,6 +18,10 @@ endif()
 
 function(safepilco_runtime_test name timeout)
   add_executable(${name} ${name}.cpp)
+  if(CMAKE_CROSSCOMPILING)
+    # Emulated soft-float double references are slow: sample less densely on the boards.
+    target_compile_definitions(${name} PRIVATE SAFEPILCO_FAST_MATH_SAMPLES=20000)
+  endif()
   target_link_libraries(${name} PRIVATE safepilco_runtime_test_support safepilco::warnings)
   add_test(NAME runtime.${name} COMMAND ${name})
   set_tests_properties(runtime.${name} PROPERTIES TIMEOUT ${timeout} LABELS runtime)
@@ -26,3 +30,12 @@ endfunction()
 safepilco_runtime_test(test_policy 60)
 safepilco_runtime_test(test_blob 120)
 safepilco_runtime_test(test_gate 60)
+safepilco_runtime_test(test_fast_math 120)
+
+# Install + find_package and add_subdirectory(lib) from a separate consumer project (host only).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME runtime.package
+    COMMAND ${CMAKE_COMMAND} -DLIB_DIR=${PROJECT_SOURCE_DIR}/lib -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+  set_tests_properties(runtime.package PROPERTIES TIMEOUT 300 LABELS runtime)
+endif()
