@@ -13,14 +13,15 @@ if(CMAKE_CROSSCOMPILING)
     message(WARNING "runtime tests: no safepilco::board target (ports/); cross-built tests are skipped")
     return()
   endif()
-  target_link_libraries(safepilco_runtime_test_support PUBLIC safepilco::board)
+  # Start-up code, linker script, semihosting console and exit status; %e/%f in check lines.
+  target_link_libraries(safepilco_runtime_test_support PUBLIC safepilco::board safepilco::board_printf_float)
 endif()
 
 function(safepilco_runtime_test name timeout)
   add_executable(${name} ${name}.cpp)
   if(CMAKE_CROSSCOMPILING)
     # Emulated soft-float double references are slow: sample less densely on the boards.
-    target_compile_definitions(${name} PRIVATE SAFEPILCO_FAST_MATH_SAMPLES=20000)
+    target_compile_definitions(${name} PRIVATE SAFEPILCO_FAST_MATH_SAMPLES=30000)
   endif()
   target_link_libraries(${name} PRIVATE safepilco_runtime_test_support safepilco::warnings)
   add_test(NAME runtime.${name} COMMAND ${name})

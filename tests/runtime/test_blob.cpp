@@ -134,7 +134,7 @@ void test_golden() {
     for (std::size_t i = 0; i < size; ++i) std::printf("%02x%s", golden[i], i % 16 == 15 ? "\n" : " ");
     std::printf("\n");
   }
-  harness::check(size == at.total && size == 216, "example blob is 216 bytes (got %zu)", size);
+  harness::check(size == at.total && size == 216, "example blob is 216 bytes (got %u)", static_cast<unsigned>(size));
   // Pinned: docs/blob-format.md shows this blob; a change of the format changes this CRC.
   harness::check(test_writer::get_u32(golden + size - 4) == 0xa55ec643u, "example blob CRC == 0xa55ec643 (zlib.crc32) (got 0x%08x)",
                  static_cast<unsigned>(test_writer::get_u32(golden + size - 4)));
@@ -197,20 +197,21 @@ void test_truncation_and_bit_flips() {
     accepted += r.ok();
     wrong_code += r.error != BlobError::kTruncated;
   }
-  harness::check(accepted == 0 && wrong_code == 0, "truncation at every length 0..%zu: all refused as truncated (%zu accepted, %zu other codes)",
-                 size - 1, accepted, wrong_code);
+  harness::check(accepted == 0 && wrong_code == 0, "truncation at every length 0..%u: all refused as truncated (%u accepted, %u other codes)",
+                 static_cast<unsigned>(size - 1), static_cast<unsigned>(accepted), static_cast<unsigned>(wrong_code));
   std::size_t flips = 0;
   accepted = 0;
   for (std::size_t byte = 0; byte < size; ++byte) {
     for (int bit = 0; bit < 8; ++bit, ++flips) {
       blob[byte] ^= static_cast<std::uint8_t>(1u << bit);
       if (safepilco::load_blob(blob, size, &loaded).ok()) {
-        if (accepted++ == 0) harness::note("first accepted flip: byte %zu bit %d", byte, bit);
+        if (accepted++ == 0) harness::note("first accepted flip: byte %u bit %d", static_cast<unsigned>(byte), bit);
       }
       blob[byte] ^= static_cast<std::uint8_t>(1u << bit);
     }
   }
-  harness::check(accepted == 0, "every single-bit flip of a %zu-byte blob refused (%zu flips, %zu accepted)", size, flips, accepted);
+  harness::check(accepted == 0, "every single-bit flip of a %u-byte blob refused (%u flips, %u accepted)",
+                 static_cast<unsigned>(size), static_cast<unsigned>(flips), static_cast<unsigned>(accepted));
   expect(blob, size, BlobError::kOk, BlobField::kNone, "base blob intact after the flip loop");
 }
 
@@ -291,12 +292,12 @@ void test_non_finite() {
         ++cases;
         accepted += r.ok();
         if (r.error != BlobError::kNonFinite) {
-          if (wrong_code++ == 0) harness::note("offset %zu: %s", offset, safepilco::to_string(r.error));
+          if (wrong_code++ == 0) harness::note("offset %u: %s", static_cast<unsigned>(offset), safepilco::to_string(r.error));
         }
       }
     }
-    harness::check(accepted == 0 && wrong_code == 0, "%s: NaN/+Inf/-Inf in each of the %zu policy and gate floats refused as non_finite (%zu cases)",
-                   spec->task, cases / 3, cases);
+    harness::check(accepted == 0 && wrong_code == 0, "%s: NaN/+Inf/-Inf in each of the %u policy and gate floats refused as non_finite (%u cases)",
+                   spec->task, static_cast<unsigned>(cases / 3), static_cast<unsigned>(cases));
   }
   // Literal bounds and the two risk values.
   const std::size_t size = test_writer::write(rbf, golden, kCapacity);

@@ -163,12 +163,12 @@ void check_form(const char* name, const safepilco::SafeSet& set, const StateCase
     const bool expected = cases[i].safe ? st.used_policy() : (st.fallback == FallbackReason::kOutsideSafeSet && st.latched);
     if (!expected) {
       ++wrong;
-      harness::note("case %zu: x = (%g, %g, %g, %g) reason %d", i, static_cast<double>(cases[i].x[0]),
+      harness::note("case %u: x = (%g, %g, %g, %g) reason %d", static_cast<unsigned>(i), static_cast<double>(cases[i].x[0]),
                     static_cast<double>(cases[i].x[1]), static_cast<double>(cases[i].x[2]),
                     static_cast<double>(cases[i].x[3]), static_cast<int>(st.fallback));
     }
   }
-  harness::check(wrong == 0, "%s: %zu states classified as expected", name, n);
+  harness::check(wrong == 0, "%s: %u states classified as expected", name, static_cast<unsigned>(n));
 }
 
 void test_constraint_forms() {

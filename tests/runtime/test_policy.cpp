@@ -23,7 +23,8 @@ safepilco::LoadedBlob loaded;
 void check_size(const SizeCase& size) {
   const Spec spec = make_spec(size, 1234u + static_cast<std::uint32_t>(size.state * 100 + size.basis));
   const safepilco::EncodeResult encoded = safepilco::encode_blob(contents_of(spec), buffer, sizeof buffer);
-  if (!harness::check(encoded.ok(), "%s: encode %zu/%zu/%zu", size.task, size.state, size.action, size.basis)) return;
+  if (!harness::check(encoded.ok(), "%s: encode %u/%u/%u", size.task, static_cast<unsigned>(size.state),
+                     static_cast<unsigned>(size.action), static_cast<unsigned>(size.basis))) return;
   const safepilco::LoadResult result = safepilco::load_blob(buffer, encoded.size, &loaded);
   if (!harness::check(result.ok(), "%s: load (%s)", size.task, safepilco::to_string(result.error))) return;
 
@@ -44,9 +45,15 @@ void check_size(const SizeCase& size) {
     }
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  harness::check(worst <= kTolerance, "%s (%zu/%zu/%s%zu): max relative error %.2e over %d states (limit %.0e)",
-                 size.task, size.state, size.action, size.basis ? "RBF" : "linear", size.basis, worst,
-                 kStatesPerCase, kTolerance);
+  char label[24];
+  if (size.basis == 0) {
+    std::snprintf(label, sizeof label, "linear");
+  } else {
+    std::snprintf(label, sizeof label, "RBF %u", static_cast<unsigned>(size.basis));
+  }
+  harness::check(worst <= kTolerance, "%s (%u/%u/%s): max relative error %.2e over %d states (limit %.0e)", size.task,
+                 static_cast<unsigned>(size.state), static_cast<unsigned>(size.action), label, worst, kStatesPerCase,
+                 kTolerance);
 }
 
 }  // namespace
