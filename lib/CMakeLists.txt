@@ -69,7 +69,8 @@ target_compile_definitions(safepilco_runtime
 target_compile_options(safepilco_runtime PRIVATE -fno-exceptions -fno-rtti -fno-threadsafe-statics)
 if(CMAKE_CROSSCOMPILING)
   # Every function's stack is static and small; anything else (VLA, alloca, big temporary) fails.
-  target_compile_options(safepilco_runtime PRIVATE -fstack-usage -Wstack-usage=512)
+  # -fcallgraph-info=su feeds the maximum-stack-depth report of ports/bench (bench-embedded).
+  target_compile_options(safepilco_runtime PRIVATE -fstack-usage -fcallgraph-info=su -Wstack-usage=512)
 endif()
 if(TARGET safepilco_device_warnings)
   target_link_libraries(safepilco_runtime PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
