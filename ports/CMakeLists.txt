@@ -51,15 +51,6 @@ target_include_directories(safepilco_board PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(safepilco_board PRIVATE safepilco_device_warnings)
 
-if(NOT TARGET safepilco::runtime)
-  # Until lib/ defines the runtime target, only the board builds (and its tests).
-  message(STATUS "ports: no safepilco::runtime target yet; PIL protocol and firmware skipped")
-  if(CMAKE_CROSSCOMPILING AND SAFEPILCO_BUILD_TESTS)
-    add_subdirectory(tests)
-  endif()
-  return()
-endif()
-
 # The PIL link protocol: one codec for the firmware and the host driver.
 add_library(safepilco_pil_protocol STATIC common/pil_protocol.cpp common/plant_config.cpp)
 add_library(safepilco::pil_protocol ALIAS safepilco_pil_protocol)

@@ -11,11 +11,8 @@ set(CMAKE_SIZE arm-none-eabi-size)
 # Bare metal cannot link a test program without a linker script.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
-# -fstack-usage / -fcallgraph-info=su write .su and .ci files beside each object: the embedded
-# benchmark (ports/bench) computes the runtime's maximum stack depth from them.
-set(SAFEPILCO_STACK_FLAGS "-fstack-usage -fcallgraph-info=su")
-set(CMAKE_C_FLAGS_INIT "${SAFEPILCO_CPU_FLAGS} -ffunction-sections -fdata-sections ${SAFEPILCO_STACK_FLAGS}")
-set(CMAKE_CXX_FLAGS_INIT "${SAFEPILCO_CPU_FLAGS} -ffunction-sections -fdata-sections ${SAFEPILCO_STACK_FLAGS} -fno-exceptions -fno-rtti -fno-threadsafe-statics")
+set(CMAKE_C_FLAGS_INIT "${SAFEPILCO_CPU_FLAGS} -ffunction-sections -fdata-sections")
+set(CMAKE_CXX_FLAGS_INIT "${SAFEPILCO_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${SAFEPILCO_CPU_FLAGS} -Wl,--gc-sections -nostartfiles")
 
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

@@ -5,11 +5,6 @@
 set(SAFEPILCO_PIL_FIRMWARE_DIR "${PROJECT_SOURCE_DIR}/build" CACHE PATH
     "Build tree holding the cross presets' PIL firmware (<dir>/<preset>/ports/pil/safepilco-pil.elf)")
 
-if(NOT TARGET safepilco::pil_protocol)
-  message(STATUS "pil: no safepilco::runtime target yet; PIL host driver skipped")
-  return()
-endif()
-
 add_library(safepilco_pil STATIC
   src/firmware.cpp
   src/qemu_process.cpp
