@@ -61,8 +61,8 @@ target_link_libraries(safepilco_pil_protocol
   PRIVATE safepilco_device_warnings)
 
 if(CMAKE_CROSSCOMPILING)
-  add_subdirectory(pil)
   add_subdirectory(bench)
+  add_subdirectory(pil)
   if(SAFEPILCO_BUILD_TESTS)
     add_subdirectory(tests)
   endif()

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <new>
 
+#include "bench_blob.h"
 #include "bench_sizes.h"
-#include "safepilco/blob_encoder.h"
 #include "safepilco/blob_loader.h"
 #include "safepilco/board.h"
 #include "safepilco/controller.h"
@@ -19,74 +19,12 @@ namespace {
 
 using safepilco::bench::BenchSize;
 namespace board = safepilco::board;
-namespace blob = safepilco::blob;
 
 constexpr int kRepetitions = 100;
-constexpr std::size_t kMaxFloats = 1024;
 constexpr std::size_t kBlobCapacity = 4096;
 
-// Deterministic parameters in [lo, hi] (a 32-bit LCG: same numbers on every board).
-struct Parameters {
-  std::uint32_t seed = 12345u;
-  float next(float lo, float hi) {
-    seed = seed * 1664525u + 1013904223u;
-    return lo + (hi - lo) * static_cast<float>(seed >> 8) * (1.0f / 16777216.0f);
-  }
-  void fill(float* values, std::size_t count, float lo, float hi) {
-    for (std::size_t i = 0; i < count; ++i) values[i] = next(lo, hi);
-  }
-};
-
-struct BenchPolicy {
-  float mean[safepilco::kMaxStateDim];
-  float scale[safepilco::kMaxStateDim];
-  float amplitude[safepilco::kMaxActionDim];
-  float weights[kMaxFloats];
-  float bias[safepilco::kMaxActionDim];
-  float centres[kMaxFloats];
-  float lengthscales[kMaxFloats];
-};
-
-BenchPolicy g_policy;
 std::uint8_t g_blob[kBlobCapacity];
 safepilco::LoadedBlob g_loaded;
-
-std::size_t make_blob(const BenchSize& size) {
-  Parameters random;
-  const std::size_t d = size.state_dim;
-  const std::size_t u = size.action_dim;
-  const std::size_t n = size.basis;
-  random.fill(g_policy.mean, d, -0.1f, 0.1f);
-  random.fill(g_policy.scale, d, 0.5f, 2.0f);
-  random.fill(g_policy.amplitude, u, 1.0f, 2.0f);
-  random.fill(g_policy.bias, u, -0.5f, 0.5f);
-  random.fill(g_policy.weights, n == 0 ? u * d : u * n, -1.0f, 1.0f);
-  random.fill(g_policy.centres, n * d, -1.0f, 1.0f);
-  random.fill(g_policy.lengthscales, u * d, 0.5f, 2.0f);
-
-  safepilco::BlobContents contents;
-  safepilco::PolicyDescription& policy = contents.policy;
-  policy.kind = n == 0 ? blob::PolicyKind::kLinear : blob::PolicyKind::kRbf;
-  policy.state_dim = size.state_dim;
-  policy.action_dim = size.action_dim;
-  policy.basis_count = size.basis;
-  policy.input_mean = g_policy.mean;
-  policy.input_scale = g_policy.scale;
-  policy.amplitude = g_policy.amplitude;
-  if (n == 0) {
-    policy.linear_weights = g_policy.weights;
-    policy.linear_bias = g_policy.bias;
-  } else {
-    policy.rbf_centres = g_policy.centres;
-    policy.rbf_lengthscales = g_policy.lengthscales;
-    policy.rbf_weights = g_policy.weights;
-  }
-  contents.gate.safe_set = size.safe_set;
-  contents.metadata.task_name = size.task;
-  contents.metadata.trainer_version = "bench";
-  const safepilco::EncodeResult encoded = safepilco::encode_blob(contents, g_blob, sizeof g_blob);
-  return encoded.ok() ? encoded.size : 0;
-}
 
 safepilco::ControllerConfig config_for(const BenchSize& size) {
   safepilco::ControllerConfig config;
@@ -116,7 +54,7 @@ std::uint32_t mean_instructions(Step&& step) {
 }
 
 bool bench(const BenchSize& size) {
-  const std::size_t blob_size = make_blob(size);
+  const std::size_t blob_size = safepilco::bench::make_bench_blob(size, g_blob, sizeof g_blob);
   if (blob_size == 0) {
     std::printf("bench %s: the encoder refused the blob\n", size.task);
     return false;
@@ -135,8 +73,7 @@ bool bench(const BenchSize& size) {
 
   float state[safepilco::kMaxStateDim];
   float action[safepilco::kMaxActionDim];
-  Parameters random;
-  random.seed = 777u;
+  safepilco::bench::Lcg random{777u};
   random.fill(state, size.state_dim, -0.5f, 0.5f);
   state[0] = 0.5f;  // SafeCars' clause: x1 far from 0
   const safepilco::StepStatus status = controller->step(state, action);

@@ -27,6 +27,7 @@ namespace {
 
 std::string g_board;
 std::filesystem::path g_firmware;
+std::filesystem::path g_demo_firmware;  // the same application with a built-in blob
 
 pil::SessionOptions session_options() {
   pil::SessionOptions options;
@@ -300,6 +301,31 @@ TEST(PilFirmware, GateInterventionsAreReported) {
   EXPECT_EQ(session.shutdown(), 0);
 }
 
+TEST(PilFirmware, BuiltInBlobRunsFromBootUntilReconfigured) {
+  pil::SessionOptions options = session_options();
+  options.firmware = g_demo_firmware;
+  pil::PilSession session(options);
+  const pil::HelloReply& boot = session.boot_hello();
+  EXPECT_TRUE(boot.configured);
+  EXPECT_EQ(boot.state_dim, 2);
+  EXPECT_EQ(boot.action_dim, 1);
+  EXPECT_EQ(boot.policy_source, pil::PolicySource::kBuiltIn);
+  EXPECT_EQ(boot.builtin_blob_error, 0);
+  EXPECT_NE(boot.content_id, 0u);
+  const pil::StepReply step = session.step({0.1f, 0.0f});
+  EXPECT_EQ(step.fallback_reason, 0);
+  EXPECT_LE(std::fabs(step.action[0]), 2.0f);  // squash bound of the demo blob
+
+  // A plant of the blob's dims keeps the built-in blob; another plant refuses it.
+  EXPECT_EQ(session.configure(pil_test::plant_config(2, 1, 1.0f)).policy_source, pil::PolicySource::kBuiltIn);
+  const pil::HelloReply other = session.configure(pil_test::plant_config(3, 1, 1.0f));
+  EXPECT_EQ(other.policy_source, pil::PolicySource::kFallback);
+  EXPECT_EQ(other.builtin_blob_error, static_cast<std::uint8_t>(safepilco::BlobError::kDimsMismatch));
+  EXPECT_EQ(session.step({0.0f, 0.0f, 0.0f}).fallback_reason,
+            static_cast<std::uint8_t>(safepilco::FallbackReason::kNoPolicy));
+  EXPECT_EQ(session.shutdown(), 0);
+}
+
 namespace {
 // A stand-in for qemu-system-arm: a shell script, to fake a QEMU that dies or stalls.
 std::filesystem::path fake_qemu(const std::string& name, const std::string& body) {
@@ -368,12 +394,13 @@ TEST(PilFirmware, RefusedBlobIsAClearRunPilError) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s <board> <firmware.elf>\n", argv[0]);
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: %s <board> <firmware.elf> <demo-firmware.elf>\n", argv[0]);
     return 2;
   }
   g_board = argv[1];
   g_firmware = argv[2];
+  g_demo_firmware = argv[3];
   if (!std::filesystem::is_regular_file(g_firmware)) {
     std::printf("SKIP: no PIL firmware for %s at %s. Build the cross preset first "
                 "(cmake --preset %s && cmake --build --preset %s), see docs/pil.md.\n",
