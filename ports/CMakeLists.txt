@@ -60,6 +60,12 @@ target_link_libraries(safepilco_pil_protocol
   PUBLIC safepilco::runtime
   PRIVATE safepilco_device_warnings)
 
+# Synthetic blobs of any size (benchmarks, PIL demo firmware, PIL tests).
+add_library(safepilco_synthetic_blob STATIC common/synthetic_blob.cpp)
+target_include_directories(safepilco_synthetic_blob PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common>)
+target_link_libraries(safepilco_synthetic_blob PUBLIC safepilco::runtime PRIVATE safepilco_device_warnings)
+
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)
   add_subdirectory(pil)

@@ -3,12 +3,8 @@
 # writes build/<preset>/bench/embedded.json (see docs/BENCHMARKS.md, "Device runtime").
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-add_library(safepilco_bench_blob STATIC bench_blob.cpp)
-target_include_directories(safepilco_bench_blob PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(safepilco_bench_blob PUBLIC safepilco::runtime PRIVATE safepilco_device_warnings)
-
 add_executable(safepilco_bench_step bench_step.cpp)
-target_link_libraries(safepilco_bench_step PRIVATE safepilco_bench_blob safepilco::board safepilco_device_warnings)
+target_link_libraries(safepilco_bench_step PRIVATE safepilco_synthetic_blob safepilco::board safepilco_device_warnings)
 
 # Size by difference: the same program with and without the runtime; neither prints.
 add_executable(safepilco_size_probe size_probe.cpp)

@@ -8,6 +8,7 @@
 
 #include "safepilco/blob_layout.h"
 #include "safepilco/safe_set.h"
+#include "synthetic_blob.h"
 
 namespace safepilco::bench {
 
@@ -62,6 +63,17 @@ inline const BenchSize kBenchSizes[] = {
     {"BAS", 7, 1, 0, temperature_limit()},
     {"SafeSwimmer", 9, 2, 30, two_angles(2, 3)},
 };
+
+// The benchmark's policy of this size: random parameters, the task's safe set.
+inline SyntheticPolicy synthetic_policy(const BenchSize& size) {
+  SyntheticPolicy spec;
+  spec.task = size.task;
+  spec.state_dim = size.state_dim;
+  spec.action_dim = size.action_dim;
+  spec.basis = size.basis;
+  spec.safe_set = size.safe_set;
+  return spec;
+}
 
 }  // namespace safepilco::bench
 

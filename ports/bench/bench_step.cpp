@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <new>
 
-#include "bench_blob.h"
 #include "bench_sizes.h"
 #include "safepilco/blob_loader.h"
 #include "safepilco/board.h"
@@ -54,7 +53,7 @@ std::uint32_t mean_instructions(Step&& step) {
 }
 
 bool bench(const BenchSize& size) {
-  const std::size_t blob_size = safepilco::bench::make_bench_blob(size, g_blob, sizeof g_blob);
+  const std::size_t blob_size = safepilco::make_synthetic_blob(safepilco::bench::synthetic_policy(size), g_blob, sizeof g_blob);
   if (blob_size == 0) {
     std::printf("bench %s: the encoder refused the blob\n", size.task);
     return false;
@@ -73,7 +72,7 @@ bool bench(const BenchSize& size) {
 
   float state[safepilco::kMaxStateDim];
   float action[safepilco::kMaxActionDim];
-  safepilco::bench::Lcg random{777u};
+  safepilco::Lcg random{777u};
   random.fill(state, size.state_dim, -0.5f, 0.5f);
   state[0] = 0.5f;  // SafeCars' clause: x1 far from 0
   const safepilco::StepStatus status = controller->step(state, action);

@@ -42,7 +42,7 @@ safepilco_pil_firmware(safepilco_pil_firmware safepilco-pil
 # demo_blob_writer under QEMU), so that the linked-in path is built and tested on every board.
 add_executable(safepilco_pil_demo_blob_writer demo_blob_writer.cpp)
 target_link_libraries(safepilco_pil_demo_blob_writer PRIVATE
-  safepilco_bench_blob safepilco::board safepilco_device_warnings)
+  safepilco_synthetic_blob safepilco::board safepilco_device_warnings)
 string(REPLACE ";" "|" emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
 set(demo_blob ${CMAKE_CURRENT_BINARY_DIR}/demo_blob.c)
 add_custom_command(OUTPUT ${demo_blob}

@@ -1,21 +1,25 @@
 // Writes the PIL demo firmware's built-in blob as C source, in the form `safepilco export
-// --c-array` gives: the benchmark's MountainCar-size RBF policy (2 states, 1 action, 25 basis
-// functions), encoded by lib's encoder on the target itself, so it always matches the format.
+// --c-array` gives: a MountainCar-size RBF policy (2 states, 1 action, 25 basis functions) with
+// synthetic parameters, encoded by lib's encoder on the target itself, so it always matches the
+// format.
 // Run under QEMU at build time (ports/pil/CMakeLists.txt); prints to the semihosting console.
 #include <cstdio>
 
-#include "bench_blob.h"
-#include "bench_sizes.h"
+#include "synthetic_blob.h"
 
 namespace {
 std::uint8_t g_blob[4096];
 }
 
 int main() {
-  const std::size_t size = safepilco::bench::make_bench_blob(safepilco::bench::kBenchSizes[0], g_blob, sizeof g_blob);
+  safepilco::SyntheticPolicy demo;
+  demo.task = "pil-demo";
+  demo.state_dim = 2;
+  demo.action_dim = 1;
+  demo.basis = 25;
+  const std::size_t size = safepilco::make_synthetic_blob(demo, g_blob, sizeof g_blob);
   if (size == 0) return 1;
-  std::printf("/* PIL demo blob: %s, written by ports/pil/demo_blob_writer.cpp. */\n",
-              safepilco::bench::kBenchSizes[0].task);
+  std::printf("/* PIL demo blob: %s, written by ports/pil/demo_blob_writer.cpp. */\n", demo.task);
   std::printf("const unsigned char safepilco_blob[%u] = {", static_cast<unsigned>(size));
   for (std::size_t i = 0; i < size; ++i) std::printf("%s0x%02x,", i % 12 == 0 ? "\n  " : " ", g_blob[i]);
   std::printf("\n};\n");

@@ -10,8 +10,11 @@
 
 namespace {
 // A frame whose bytes stop arriving for this long (virtual time under -icount) is dropped with a
-// kFrameTimeout reply, so a truncated frame never wedges the link.
-constexpr std::uint32_t kInterByteTimeoutUs = 20'000;
+// kFrameTimeout reply, so a truncated frame never wedges the link. The host writes a frame at
+// once, so its bytes arrive microseconds apart; and under QEMU, polling the UART and SysTick
+// (MMIO, which ends every translation block under -icount) runs about 100 times slower than real
+// time, so 1 ms of virtual time is roughly 0.1 s of wall time.
+constexpr std::uint32_t kInterByteTimeoutUs = 1'000;
 // The idle poll; any value works, it only bounds how often the loop re-checks.
 constexpr std::uint32_t kIdlePollUs = 100'000;
 

@@ -3,7 +3,7 @@
 # has not been built: build the cortex-m4f and cortex-m3 presets before the host preset's tests
 # (.ci/test does). SAFEPILCO_PIL_FIRMWARE_DIR (host_tools/pil) says where they are.
 add_library(safepilco_pil_test_blobs STATIC test_blobs.cpp)
-target_link_libraries(safepilco_pil_test_blobs PUBLIC safepilco::pil_protocol safepilco::runtime
+target_link_libraries(safepilco_pil_test_blobs PUBLIC safepilco::pil_protocol safepilco_synthetic_blob
                                                PRIVATE safepilco::warnings)
 
 add_executable(safepilco_pil_protocol_test protocol_test.cpp)

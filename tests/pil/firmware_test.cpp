@@ -53,14 +53,18 @@ int child_processes() {
 bool near(float device, float host) { return std::fabs(device - host) <= 1e-5f * std::fmax(1.0f, std::fabs(host)); }
 
 // Mountain car: 2 states, 1 action in [-1, 1]; the policy normalises its inputs to unit range.
-pil_test::PolicySpec mountain_car_policy(std::uint32_t seed) {
-  pil_test::PolicySpec spec;
+constexpr float kMountainCarMean[] = {-0.3f, 0.0f};
+constexpr float kMountainCarScale[] = {0.9f, 0.07f};
+safepilco::SyntheticPolicy mountain_car_policy(std::uint32_t seed) {
+  safepilco::SyntheticPolicy spec;
+  spec.task = "pil-test";
   spec.state_dim = 2;
   spec.action_dim = 1;
   spec.basis = 25;
   spec.seed = seed;
-  spec.input_mean = {-0.3f, 0.0f};
-  spec.input_scale = {0.9f, 0.07f};
+  spec.amplitude = 1.0f;
+  spec.input_mean = kMountainCarMean;
+  spec.input_scale = kMountainCarScale;
   return spec;
 }
 
@@ -161,6 +165,7 @@ TEST(PilFirmware, CorruptFramesGetErrorRepliesAndTheLoopContinues) {
   good.resize(pil::encode_frame(type_of(pil::MessageType::kStep), 200, payload.data(), payload.size(),
                                 good.data(), good.size()));
 
+  SCOPED_TRACE("bad crc");
   std::vector<std::uint8_t> bad_crc = good;
   bad_crc[8] ^= 0x10;
   pil::Reply reply = session.send_raw(bad_crc);
@@ -168,12 +173,14 @@ TEST(PilFirmware, CorruptFramesGetErrorRepliesAndTheLoopContinues) {
   EXPECT_EQ(reply.error().error, pil::LinkError::kBadCrc);
   EXPECT_EQ(reply.error().request_type, type_of(pil::MessageType::kStep));
 
+  SCOPED_TRACE("bad length");
   std::vector<std::uint8_t> bad_length = good;
   pil::put_u16(bad_length.data() + 4, 0xffff);
   reply = session.send_raw(std::vector<std::uint8_t>(bad_length.begin(), bad_length.begin() + 6));
   ASSERT_TRUE(reply.is_error());
   EXPECT_EQ(reply.error().error, pil::LinkError::kBadLength);
 
+  SCOPED_TRACE("truncated");
   // Truncated: the firmware's inter-byte timeout drops it and says so.
   reply = session.send_raw(std::vector<std::uint8_t>(good.begin(), good.begin() + 9));
   ASSERT_TRUE(reply.is_error());
@@ -260,10 +267,10 @@ TEST(PilFirmware, BlobUpdatesSwapOnlyValidatedBlobs) {
   EXPECT_EQ(reply.error().error, pil::LinkError::kBlobTooLarge);
 
   // Valid blob for another plant (3 states): refused by the controller.
-  pil_test::PolicySpec other = mountain_car_policy(10);
+  safepilco::SyntheticPolicy other = mountain_car_policy(10);
   other.state_dim = 3;
-  other.input_mean.clear();
-  other.input_scale.clear();
+  other.input_mean = nullptr;
+  other.input_scale = nullptr;
   EXPECT_EQ(session.upload(pil_test::make_blob(other)).blob_error,
             static_cast<std::uint8_t>(safepilco::BlobError::kDimsMismatch));
   EXPECT_EQ(step_actions(session, kProbeStates), running);
@@ -279,7 +286,7 @@ TEST(PilFirmware, BlobUpdatesSwapOnlyValidatedBlobs) {
 TEST(PilFirmware, GateInterventionsAreReported) {
   pil::PilSession session(session_options());
   session.configure(pil_test::plant_config(2, 1, 1.0f));
-  pil_test::PolicySpec spec = mountain_car_policy(12);
+  safepilco::SyntheticPolicy spec = mountain_car_policy(12);
   safepilco::SafeSet& safe = spec.safe_set;  // position inside [-1, 0.5]
   safe.count = 1;
   safe.clauses[0].count = 1;

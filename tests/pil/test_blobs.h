@@ -1,6 +1,4 @@
-// Blobs for the PIL tests, written with lib's encoder from deterministic pseudo-random
-// parameters, and the host-side reference: the same Controller the firmware runs, compiled for
-// the host.
+// Blobs and plant configurations for the PIL tests.
 #ifndef SAFEPILCO_TESTS_PIL_TEST_BLOBS_H_
 #define SAFEPILCO_TESTS_PIL_TEST_BLOBS_H_
 
@@ -8,22 +6,12 @@
 #include <vector>
 
 #include "pil_protocol.h"
-#include "safepilco/safe_set.h"
+#include "synthetic_blob.h"
 
 namespace pil_test {
 
-struct PolicySpec {
-  std::uint8_t state_dim = 2;
-  std::uint8_t action_dim = 1;
-  std::uint16_t basis = 10;  // 0: linear
-  std::uint32_t seed = 1;
-  float amplitude = 1.0f;
-  std::vector<float> input_mean;   // empty: 0
-  std::vector<float> input_scale;  // empty: 1
-  safepilco::SafeSet safe_set;
-};
-
-std::vector<std::uint8_t> make_blob(const PolicySpec& spec);
+// make_synthetic_blob into a vector; throws when the encoder refuses the spec.
+std::vector<std::uint8_t> make_blob(const safepilco::SyntheticPolicy& spec);
 
 // The plant configuration the PIL driver sends for symmetric action bounds +-bound.
 safepilco::pil::PlantConfig plant_config(std::uint8_t state_dim, std::uint8_t action_dim, float bound);
