@@ -39,6 +39,7 @@ add_library(safepilco_runtime STATIC
   src/blob_encoder.cpp
   src/blob_loader.cpp
   src/controller.cpp
+  src/controller_step.cpp
   src/crc32.cpp
   src/names.cpp
   src/policy.cpp
@@ -72,6 +73,14 @@ if(CMAKE_CROSSCOMPILING)
   # -fcallgraph-info=su feeds the maximum-stack-depth report of ports/bench (bench-embedded).
   target_compile_options(safepilco_runtime PRIVATE -fstack-usage -fcallgraph-info=su -Wstack-usage=512)
 endif()
+# Let the compiler fuse a * b + c (VFMA on FPv4): the step's arithmetic is mostly that. Tests
+# compare against double precision with a tolerance, never bit for bit.
+target_compile_options(safepilco_runtime PRIVATE -ffp-contract=fast)
+# The per-step code is built for speed, the rest (loader, encoder, set-up, names) for size.
+set_source_files_properties(src/blob_encoder.cpp src/blob_loader.cpp src/controller.cpp src/names.cpp
+  PROPERTIES COMPILE_OPTIONS -Os)
+set_source_files_properties(src/policy.cpp src/controller_step.cpp src/safe_set.cpp
+  PROPERTIES COMPILE_OPTIONS -O2)
 if(TARGET safepilco_device_warnings)
   target_link_libraries(safepilco_runtime PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
 endif()

@@ -44,13 +44,17 @@ class Cursor {
   std::size_t end_;
 };
 
-// What a float array must satisfy and what the runtime stores for it.
+// What a float array must satisfy. Policy values are bounded so that every value the loader
+// derives from them (W / sigma, b - W' mu, c * s, s / sigma with s ~ 1 / l) is finite and
+// non-zero where it must be: |v| <= 1e9 and scales in [1e-9, 1e9] (docs/blob-format.md).
 enum class Rule : std::uint8_t {
-  kFinite,         // stored as is
-  kPositive,       // > 0, stored as is
-  kReciprocal,     // > 0, stored as 1 / v (must be finite)
-  kHalfInvSquare,  // > 0, stored as 1 / (2 v^2) (must be finite and > 0)
+  kFinite,       // any finite value (gate bounds)
+  kPositive,     // finite and > 0 (slew limit)
+  kPolicyValue,  // |v| <= kMaxMagnitude
+  kPolicyScale,  // kMinScale <= v <= kMaxMagnitude (sigma, amplitude, lengthscale)
 };
+constexpr float kMaxMagnitude = 1e9f;
+constexpr float kMinScale = 1e-9f;
 
 // Reads count float32 values under `rule` into dest (when not null).
 LoadResult read_floats(Cursor& in, std::size_t count, BlobField field, Rule rule, float* dest) {
@@ -58,13 +62,12 @@ LoadResult read_floats(Cursor& in, std::size_t count, BlobField field, Rule rule
     const std::size_t offset = in.pos();
     const std::uint32_t bits = in.u32();
     if (!is_finite_bits(bits)) return fail(BlobError::kNonFinite, field, offset, i);
-    float value = float_from_bits(bits);
-    if (rule != Rule::kFinite && !(value > 0.0f)) return fail(BlobError::kNonPositive, field, offset, i);
-    if (rule == Rule::kReciprocal || rule == Rule::kHalfInvSquare) {
-      value = rule == Rule::kReciprocal ? 1.0f / value : 0.5f / (value * value);
-      if (!is_finite_bits(bits_from_float(value)) || !(value > 0.0f)) {
-        return fail(BlobError::kValueOutOfRange, field, offset, i);
-      }
+    const float value = float_from_bits(bits);
+    const bool positive = rule == Rule::kPositive || rule == Rule::kPolicyScale;
+    if (positive && !(value > 0.0f)) return fail(BlobError::kNonPositive, field, offset, i);
+    if ((rule == Rule::kPolicyValue && !(value <= kMaxMagnitude && value >= -kMaxMagnitude)) ||
+        (rule == Rule::kPolicyScale && !(value <= kMaxMagnitude && value >= kMinScale))) {
+      return fail(BlobError::kValueOutOfRange, field, offset, i);
     }
     if (dest != nullptr) dest[i] = value;
   }
@@ -95,6 +98,31 @@ struct Dims {
   std::size_t state = 0;
   std::size_t action = 0;
 };
+
+// W' = W diag(1 / sigma), b' = b - W' mu (policy.h).
+void fold_linear(float* w, float* b, const float* mean, const float* sigma, std::size_t D, std::size_t U) {
+  for (std::size_t a = 0; a < U; ++a) {
+    float offset = 0.0f;
+    for (std::size_t d = 0; d < D; ++d) {
+      w[a * D + d] /= sigma[d];
+      offset += w[a * D + d] * mean[d];
+    }
+    b[a] -= offset;
+  }
+}
+
+// centres: row 0 holds the raw c (N x D); scale holds the raw lengthscales l (U x D). Leaves
+// centres row a = c * s_a and scale row a = s_a / sigma, with s_ad = sqrt(log2(e) / 2) / l_ad.
+void fold_rbf(float* centres, float* scale, const float* sigma, std::size_t D, std::size_t U, std::size_t N) {
+  constexpr float kHalfLog2eSqrt = 8.493217826e-01f;
+  for (std::size_t a = U; a-- > 0;) {  // row 0 last: it is the source of the others
+    float* s = scale + a * D;
+    for (std::size_t d = 0; d < D; ++d) s[d] = kHalfLog2eSqrt / s[d];
+    float* row = centres + a * N * D;
+    for (std::size_t j = 0; j < N * D; ++j) row[j] = centres[j] * s[j % D];
+    for (std::size_t d = 0; d < D; ++d) s[d] /= sigma[d];
+  }
+}
 
 LoadResult read_policy(const std::uint8_t* data, std::size_t begin, std::size_t size, Policy* p, Dims& dims) {
   namespace at = layout::policy;
@@ -130,17 +158,30 @@ LoadResult read_policy(const std::uint8_t* data, std::size_t begin, std::size_t 
     p->action_dim = action_dim;
     p->basis_count = basis;
   }
-  SAFEPILCO_TRY(read_floats(in, D, BlobField::kInputMean, Rule::kFinite, store ? sized(p->normalisation.mean, D) : nullptr));
-  SAFEPILCO_TRY(read_floats(in, D, BlobField::kInputScale, Rule::kReciprocal, store ? sized(p->normalisation.inv_scale, D) : nullptr));
-  SAFEPILCO_TRY(read_floats(in, U, BlobField::kAmplitude, Rule::kPositive, store ? sized(p->amplitude, U) : nullptr));
+  float mean[kMaxStateDim];
+  float sigma[kMaxStateDim];
+  SAFEPILCO_TRY(read_floats(in, D, BlobField::kInputMean, Rule::kPolicyValue, mean));
+  SAFEPILCO_TRY(read_floats(in, D, BlobField::kInputScale, Rule::kPolicyScale, sigma));
+  SAFEPILCO_TRY(read_floats(in, U, BlobField::kAmplitude, Rule::kPolicyScale, store ? sized(p->amplitude, U) : nullptr));
   if (linear) {
-    SAFEPILCO_TRY(read_floats(in, U * D, BlobField::kLinearWeights, Rule::kFinite, store ? sized(p->linear.weights, U, D) : nullptr));
-    return read_floats(in, U, BlobField::kLinearBias, Rule::kFinite, store ? sized(p->linear.bias, U) : nullptr);
+    float* w = store ? sized(p->linear.weights, U, D) : nullptr;
+    float* b = store ? sized(p->linear.bias, U) : nullptr;
+    SAFEPILCO_TRY(read_floats(in, U * D, BlobField::kLinearWeights, Rule::kPolicyValue, w));
+    SAFEPILCO_TRY(read_floats(in, U, BlobField::kLinearBias, Rule::kPolicyValue, b));
+    if (store) fold_linear(w, b, mean, sigma, D, U);
+    return {};
   }
-  SAFEPILCO_TRY(read_floats(in, N * D, BlobField::kRbfCentres, Rule::kFinite, store ? sized(p->rbf.centres, N, D) : nullptr));
-  SAFEPILCO_TRY(read_floats(in, U * D, BlobField::kRbfLengthscales, Rule::kHalfInvSquare,
-                            store ? sized(p->rbf.half_inv_sq_lengths, U, D) : nullptr));
-  return read_floats(in, U * N, BlobField::kRbfWeights, Rule::kFinite, store ? sized(p->rbf.weights, U, N) : nullptr);
+  // Raw centres go to row 0 of the per-output scaled centres; raw lengthscales to input_scale.
+  float* centres = store ? sized(p->rbf.centres, U, N * D) : nullptr;
+  float* scale = store ? sized(p->rbf.input_scale, U, D) : nullptr;
+  SAFEPILCO_TRY(read_floats(in, N * D, BlobField::kRbfCentres, Rule::kPolicyValue, centres));
+  SAFEPILCO_TRY(read_floats(in, U * D, BlobField::kRbfLengthscales, Rule::kPolicyScale, scale));
+  SAFEPILCO_TRY(read_floats(in, U * N, BlobField::kRbfWeights, Rule::kPolicyValue, store ? sized(p->rbf.weights, U, N) : nullptr));
+  if (store) {
+    std::memcpy(sized(p->rbf.mean, D), mean, D * sizeof(float));
+    fold_rbf(centres, scale, sigma, D, U, N);
+  }
+  return {};
 }
 
 LoadResult read_literal(Cursor& in, std::size_t index, std::size_t state_dim, Literal* dest) {

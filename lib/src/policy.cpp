@@ -1,58 +1,83 @@
 #include "safepilco/policy.h"
 
+#include <array>
+#include <utility>
+
 #include "safepilco/fast_math.h"
 
 namespace safepilco {
 namespace {
 
-// u_pre,a = sum_i beta_ai exp(-sum_d q_ad (x~_d - c_id)^2). The squared differences of basis i
-// are shared by all outputs; raw loops over the packed row-major storage keep the step short.
-void rbf_pre_squash(const RbfPolicy& rbf, const float* xn, std::size_t D, std::size_t U, std::size_t N, float* pre) {
-  const float* centre = rbf.centres.data();
-  const float* q = rbf.half_inv_sq_lengths.data();
-  const float* beta = rbf.weights.data();
-  for (std::size_t a = 0; a < U; ++a) pre[a] = 0.0f;
-  float d2[kMaxStateDim];
-  for (std::size_t i = 0; i < N; ++i, centre += D) {
+// Kernels specialised on the state dimension D (1 .. kMaxStateDim, chosen through a table at
+// run time): the inner loops unroll completely and the per-output inputs stay in registers.
+
+// sum_i beta_i 2^(-|z - C_i|^2) over n basis functions; C_i = centres[i * D .. i * D + D).
+template <std::size_t D>
+float rbf_sum(const float* z_in, const float* centres, const float* beta, std::size_t n) {
+  float z[D];
+#pragma GCC unroll 32
+  for (std::size_t d = 0; d < D; ++d) z[d] = z_in[d];
+  float sum = 0.0f;
+  for (std::size_t i = 0; i < n; ++i, centres += D) {
+    float exponent = 0.0f;
+#pragma GCC unroll 32
     for (std::size_t d = 0; d < D; ++d) {
-      const float t = xn[d] - centre[d];
-      d2[d] = t * t;
+      const float t = z[d] - centres[d];
+      exponent -= t * t;
     }
-    for (std::size_t a = 0; a < U; ++a) {
-      const float* qa = q + a * D;
-      float m = 0.0f;
-      for (std::size_t d = 0; d < D; ++d) m += qa[d] * d2[d];
-      pre[a] += beta[a * N + i] * fast_expf(-m);
-    }
+    sum += beta[i] * fast_exp2_nonpositive(exponent);
   }
+  return sum;
 }
 
-void linear_pre_squash(const LinearPolicy& linear, const float* xn, std::size_t D, std::size_t U, float* pre) {
-  const float* w = linear.weights.data();
-  const float* b = linear.bias.data();
-  for (std::size_t a = 0; a < U; ++a, w += D) {
-    float acc = b[a];
-    for (std::size_t d = 0; d < D; ++d) acc += w[d] * xn[d];
-    pre[a] = acc;
-  }
+// b + w . x
+template <std::size_t D>
+float affine(const float* w, const float* x, float b) {
+  float acc = b;
+#pragma GCC unroll 32
+  for (std::size_t d = 0; d < D; ++d) acc += w[d] * x[d];
+  return acc;
 }
+
+using RbfKernel = float (*)(const float*, const float*, const float*, std::size_t);
+using AffineKernel = float (*)(const float*, const float*, float);
+
+template <std::size_t... I>
+constexpr auto make_rbf_kernels(std::index_sequence<I...>) {
+  return std::array<RbfKernel, sizeof...(I)>{&rbf_sum<I + 1>...};
+}
+template <std::size_t... I>
+constexpr auto make_affine_kernels(std::index_sequence<I...>) {
+  return std::array<AffineKernel, sizeof...(I)>{&affine<I + 1>...};
+}
+constexpr auto kRbfKernels = make_rbf_kernels(std::make_index_sequence<kMaxStateDim>{});
+constexpr auto kAffineKernels = make_affine_kernels(std::make_index_sequence<kMaxStateDim>{});
 
 }  // namespace
 
 void Policy::evaluate(const float* state, float* action) const {
   const std::size_t D = state_dim, U = action_dim;
-  const float* mean = normalisation.mean.data();
-  const float* inv_scale = normalisation.inv_scale.data();
-  float xn[kMaxStateDim];
-  for (std::size_t d = 0; d < D; ++d) xn[d] = (state[d] - mean[d]) * inv_scale[d];
-  float pre[kMaxActionDim];
-  if (kind == blob::PolicyKind::kRbf) {
-    rbf_pre_squash(rbf, xn, D, U, basis_count, pre);
-  } else {
-    linear_pre_squash(linear, xn, D, U, pre);
-  }
   const float* e = amplitude.data();
-  for (std::size_t a = 0; a < U; ++a) action[a] = e[a] * fast_sinf(pre[a]);
+  if (kind == blob::PolicyKind::kLinear) {
+    const AffineKernel kernel = kAffineKernels[D - 1];
+    const float* w = linear.weights.data();
+    const float* b = linear.bias.data();
+    for (std::size_t a = 0; a < U; ++a, w += D) action[a] = e[a] * fast_sinf(kernel(w, state, b[a]));
+    return;
+  }
+  const RbfKernel kernel = kRbfKernels[D - 1];
+  const float* mean = rbf.mean.data();
+  const float* scale = rbf.input_scale.data();
+  const float* centres = rbf.centres.data();
+  const float* beta = rbf.weights.data();
+  const std::size_t N = basis_count;
+  float centred[kMaxStateDim];
+  for (std::size_t d = 0; d < D; ++d) centred[d] = state[d] - mean[d];
+  for (std::size_t a = 0; a < U; ++a, scale += D, centres += N * D, beta += N) {
+    float z[kMaxStateDim];
+    for (std::size_t d = 0; d < D; ++d) z[d] = centred[d] * scale[d];
+    action[a] = e[a] * fast_sinf(kernel(z, centres, beta, N));
+  }
 }
 
 }  // namespace safepilco

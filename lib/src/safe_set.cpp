@@ -2,9 +2,9 @@
 
 namespace safepilco {
 
-bool safe_set_contains(const SafeSet& set, const float* state, std::size_t state_dim) {
-  for (std::size_t c = 0; c < set.count; ++c) {
-    const Clause& clause = set.clauses[c];
+bool clauses_hold(const Clause* clauses, std::size_t count, const float* state, std::size_t state_dim) {
+  for (std::size_t c = 0; c < count; ++c) {
+    const Clause& clause = clauses[c];
     bool holds = false;
     for (std::size_t l = 0; l < clause.count && !holds; ++l) {
       const Literal& literal = clause.literals[l];

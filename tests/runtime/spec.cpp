@@ -16,8 +16,11 @@ Spec make_spec(const SizeCase& size, std::uint32_t seed) {
   s.N = size.basis;
   std::strncpy(s.task, size.task, sizeof s.task - 1);
   s.seed = seed;
+  // The linear case is BAS-like: temperatures around 20 degC, so the folded offset b - W' mu
+  // involves cancellation, as it will on the plant.
+  const double offset = size.basis == 0 ? 20.0 : 0.0;
   for (std::size_t d = 0; d < s.D; ++d) {
-    s.mean[d] = static_cast<float>(rng.normal());
+    s.mean[d] = static_cast<float>(offset + rng.normal());
     s.scale[d] = static_cast<float>(rng.uniform(0.5, 3.0));
   }
   for (std::size_t a = 0; a < s.U; ++a) {

@@ -149,12 +149,10 @@ void test_golden() {
   const safepilco::Policy& p = loaded.policy;
   harness::check(p.kind == safepilco::blob::PolicyKind::kLinear && p.state_dim == 2 && p.action_dim == 1 && p.basis_count == 0,
                  "golden: kind and dims");
-  harness::check(p.normalisation.mean(0) == 0.5f && p.normalisation.mean(1) == -1.0f &&
-                     p.normalisation.inv_scale(0) == 0.5f && p.normalisation.inv_scale(1) == 4.0f,
-                 "golden: normalisation (mean, 1/scale)");
-  harness::check(p.amplitude(0) == 3.0f && p.linear.weights(0, 0) == 1.5f && p.linear.weights(0, 1) == -0.75f &&
-                     p.linear.bias(0) == 0.125f,
-                 "golden: amplitude, weights, bias");
+  // Normalisation folded in: W' = W / sigma = (0.75, -3), b' = b - W' mu = 0.125 - 3.375.
+  harness::check(p.amplitude(0) == 3.0f && p.linear.weights(0, 0) == 0.75f && p.linear.weights(0, 1) == -3.0f &&
+                     p.linear.bias(0) == -3.25f,
+                 "golden: amplitude, folded weights and bias");
   const safepilco::GateSettings& g = loaded.gate;
   harness::check(g.flags == 3 && g.action_lo(0) == -2.0f && g.action_hi(0) == 2.5f && g.slew_limit(0) == 0.5f &&
                      g.fallback_kind == safepilco::blob::FallbackKind::kConstant && g.fallback_action(0) == 0.0f,
@@ -332,12 +330,16 @@ void test_semantics() {
   };
   f32(at.scale, 0.0f, BlobError::kNonPositive, BlobField::kInputScale, "input scale 0");
   f32(at.scale + 4, -1.0f, BlobError::kNonPositive, BlobField::kInputScale, "input scale -1");
-  f32(at.scale, 1e-39f, BlobError::kValueOutOfRange, BlobField::kInputScale, "input scale 1e-39 (1/scale overflows)");
+  f32(at.scale, 1e-39f, BlobError::kValueOutOfRange, BlobField::kInputScale, "input scale 1e-39 (below 1e-9)");
   f32(at.amplitude, 0.0f, BlobError::kNonPositive, BlobField::kAmplitude, "amplitude 0");
   f32(at.lengthscales, -0.5f, BlobError::kNonPositive, BlobField::kRbfLengthscales, "lengthscale -0.5");
   f32(at.lengthscales + 4, 0.0f, BlobError::kNonPositive, BlobField::kRbfLengthscales, "lengthscale 0");
-  f32(at.lengthscales, 1e-20f, BlobError::kValueOutOfRange, BlobField::kRbfLengthscales, "lengthscale 1e-20 (1/(2l^2) overflows)");
-  f32(at.lengthscales, 1e20f, BlobError::kValueOutOfRange, BlobField::kRbfLengthscales, "lengthscale 1e20 (1/(2l^2) underflows)");
+  f32(at.lengthscales, 1e-20f, BlobError::kValueOutOfRange, BlobField::kRbfLengthscales, "lengthscale 1e-20 (below 1e-9)");
+  f32(at.lengthscales, 1e20f, BlobError::kValueOutOfRange, BlobField::kRbfLengthscales, "lengthscale 1e20 (above 1e9)");
+  f32(at.first_array + 8, 2e9f, BlobError::kValueOutOfRange, BlobField::kRbfCentres, "centre 2e9 (above 1e9)");
+  f32(at.mean, -2e9f, BlobError::kValueOutOfRange, BlobField::kInputMean, "input mean -2e9 (below -1e9)");
+  f32(at.policy_end - 4, 1.5e9f, BlobError::kValueOutOfRange, BlobField::kRbfWeights,
+      "last rbf weight 1.5e9 (above 1e9)");
   f32(at.action_lo, 2.0f, BlobError::kBoundsNotOrdered, BlobField::kActionHi, "action lo > hi");
   f32(at.slew, 0.0f, BlobError::kNonPositive, BlobField::kSlewLimit, "slew limit 0");
   f32(at.fallback, 1.5f, BlobError::kFallbackOutsideBounds, BlobField::kFallbackAction, "fallback above action hi");

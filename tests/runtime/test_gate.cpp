@@ -242,15 +242,17 @@ void test_non_finite_and_latch() {
   s = c.step(inside, &u);
   harness::check(s.used_policy() && !s.latched, "after reset_latch: policy again");
   const safepilco::GateCounters& k = c.counters();
-  harness::check(k.non_finite_state == 4 && k.outside_safe_set == 1 && k.latched == 1 && k.policy_steps == 2 && k.steps == 8,
-                 "counters: 4 non-finite, 1 outside, 1 latched, 2 policy, 8 steps");
+  harness::check(k.non_finite_state == 4 && k.outside_safe_set == 1 && k.latched == 1 && k.steps == 8 && k.no_policy == 0,
+                 "counters: 4 non-finite, 1 outside, 1 latched, 8 steps");
 
-  // A policy whose output overflows: W x~ = 3e38 * 10 = Inf, sin(Inf) = NaN.
+  // A valid policy whose output overflows: W / sigma = 1e9 / 1e-9, times x = 1e21 is Inf, and
+  // sin(Inf) = NaN.
   Spec huge = simple_spec();
-  huge.weights[0] = 3e38f;
+  huge.weights[0] = 1e9f;
+  huge.scale[0] = 1e-9f;
   static Controller h(config_4x1());
   h.load(blob_a, write(huge, blob_a));
-  const float big[4] = {10.0f, 0, 0, 0};
+  const float big[4] = {1e21f, 0, 0, 0};
   s = h.step(big, &u);
   harness::check(s.fallback == FallbackReason::kNonFiniteAction && std::isfinite(u) && u >= -1.5f && u <= 1.5f,
                  "non-finite policy output: fallback, finite bounded action (u = %.3f)", static_cast<double>(u));

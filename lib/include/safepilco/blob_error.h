@@ -23,7 +23,7 @@ enum class BlobError : std::uint8_t {
   kDimsTooLarge,          // above the compile-time capacity (config.h)
   kNonFinite,             // NaN or Inf
   kNonPositive,           // input_scale, amplitude, lengthscale or slew limit <= 0
-  kValueOutOfRange,       // 1 / input_scale or 1 / (2 l^2) not representable (scale too small)
+  kValueOutOfRange,       // policy value with |v| > 1e9, or scale / amplitude / lengthscale < 1e-9
   kBoundsNotOrdered,      // action_lo > action_hi, literal lo > hi
   kFallbackOutsideBounds,
   kUnknownFallbackKind,

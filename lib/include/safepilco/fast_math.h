@@ -1,13 +1,15 @@
-// Single-precision exp and sin for the policy step: branch-light, table-free, no libm, no
-// double. Accuracy (measured against double over dense sampling, tests/runtime/test_fast_math.cpp;
-// figures in docs/runtime.md):
-//   fast_expf: relative error <= 6e-7 on [-86, 88]; 0 below -86 (true value < 5e-38), +Inf above
+// Single-precision exp and sin for the policy step: table-free, no libm, no double. Accuracy
+// (measured against double over dense sampling by tests/runtime/test_fast_math.cpp; figures and
+// method in docs/runtime.md):
+//   fast_exp2_nonpositive: relative error <= 2e-7 on [-125, 0]; for t < -125 it returns 2^-125
+//              (absolute error < 3e-38). For t <= 0 or -Inf only (the RBF kernel's argument).
+//   fast_expf: relative error <= 2e-7 on [-86, 88]; 0 below -86 (true value < 5e-38), +Inf above
 //              88, NaN for NaN.
-//   fast_sinf: absolute error <= 2e-7 for |x| <= 6433; any finite x gives a value in [-1, 1]
+//   fast_sinf: absolute error <= 1.5e-7 for |x| <= 6433; any finite x gives a value in [-1, 1]
 //              (inaccurate beyond 6433, 0 beyond 4e6); NaN for non-finite x.
-// Range reduction is Cody-Waite with 12-bit leading constants (the products n * hi are exact);
-// the kernels are near-minimax polynomials (Chebyshev interpolation, coefficients from a
-// long-double fit). Both rely on round-to-nearest and must not be built with -ffast-math.
+// Range reduction rounds with the 1.5 * 2^23 trick; Cody-Waite constants have 12 significant
+// bits so that n * hi is exact. Kernels are near-minimax polynomials (Chebyshev interpolation of
+// a long-double fit). Needs round-to-nearest; must not be built with -ffast-math.
 #ifndef SAFEPILCO_FAST_MATH_H_
 #define SAFEPILCO_FAST_MATH_H_
 
@@ -32,7 +34,29 @@ inline float float_of(std::uint32_t u) {
 // bits of the sum are that integer (two's complement), without a float -> int conversion.
 inline constexpr float kRoundMagic = 12582912.0f;
 
+// 2^f for f in [-1/2, 1/2] (slightly beyond is fine): 1 + f g(f), a value in [0.707, 1.415].
+inline float exp2_poly(float f) {
+  const float g = 6.931471825e-01f +
+                  f * (2.402265072e-01f + f * (5.550356954e-02f + f * (9.618083015e-03f +
+                                                                        f * (1.339086331e-03f + f * 1.545316336e-04f))));
+  return 1.0f + f * g;
+}
+
+// p * 2^n where `shifted` = n + kRoundMagic; p in [0.707, 1.415] and n in [-125, 127] stay normal.
+inline float scale_pow2(float p, float shifted) {
+  return float_of(bits_of(p) + ((bits_of(shifted) - bits_of(kRoundMagic)) << 23));
+}
+
 }  // namespace fast_math_detail
+
+// 2^t for t <= 0 (the RBF kernel: t = -log2(e)/2 * squared distance). Not for NaN or t > 0.
+inline float fast_exp2_nonpositive(float t) {
+  using namespace fast_math_detail;
+  constexpr float kMin = -125.0f;
+  t = t < kMin ? kMin : t;
+  const float shifted = t + kRoundMagic;
+  return scale_pow2(exp2_poly(t - (shifted - kRoundMagic)), shifted);  // t - n is exact
+}
 
 inline float fast_expf(float x) {
   using namespace fast_math_detail;
@@ -45,13 +69,8 @@ inline float fast_expf(float x) {
   constexpr float kLn2Lo = 3.194618330e-05f;
   const float shifted = x * kLog2e + kRoundMagic;
   const float n = shifted - kRoundMagic;
-  const float r = (x - n * kLn2Hi) - n * kLn2Lo;  // |r| <= ln2 / 2
-  // exp(r) = 1 + r + r^2 k(r)
-  const float k =
-      5.000000000e-01f + r * (1.666657776e-01f + r * (4.166655615e-02f + r * (8.363173343e-03f + r * 1.392617589e-03f)));
-  const float p = 1.0f + r + (r * r) * k;
-  const std::uint32_t exponent = (bits_of(shifted) - bits_of(kRoundMagic)) << 23;  // n in [-125, 127]
-  return float_of(bits_of(p) + exponent);
+  const float r = (x - n * kLn2Hi) - n * kLn2Lo;  // |r| <= ln2 / 2, accurate
+  return scale_pow2(exp2_poly(r * kLog2e), shifted);
 }
 
 inline float fast_sinf(float x) {

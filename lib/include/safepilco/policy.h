@@ -1,5 +1,5 @@
 // The policies a blob can carry, in fixed-capacity float32 storage (capacity from config.h, the
-// actual dims from the blob). Both share the input normalisation x~ = (x - mu) / sigma and the sin
+// actual dims from the blob). Both use the input normalisation x~ = (x - mu) / sigma and the sin
 // squash u = e .* sin(.), so that every output lies in [-e, e].
 #ifndef SAFEPILCO_POLICY_H_
 #define SAFEPILCO_POLICY_H_
@@ -12,25 +12,28 @@
 
 namespace safepilco {
 
-// x~ = (x - mean) .* inv_scale; inv_scale = 1 / sigma is computed once at load.
-struct Normalisation {
-  StateVector mean;
-  StateVector inv_scale;
-};
+// The loader folds the input normalisation x~ = (x - mu) / sigma and the lengthscales into the
+// parameters, so that a step does the least arithmetic (docs/runtime.md, "Step arithmetic").
 
-// u_pre = W x~ + b.
+// u_pre = W' x + b' with W' = W diag(1 / sigma) and b' = b - W' mu.
 struct LinearPolicy {
-  ActionStateMatrix weights;  // U x D
-  ActionVector bias;          // U
+  ActionStateMatrix weights;  // U x D, W'
+  ActionVector bias;          // U, b'
 };
 
-// u_pre,a = sum_i beta_ai exp(-sum_d q_ad (x~_d - c_id)^2), q_ad = 1 / (2 l_ad^2) computed at load.
-// This is the deterministic (zero input variance) mean of PILCO's RBF controller (MATLAB gp2,
-// the reference RbfController); beta already includes (K + 1e-4 I)^-1.
+// Per-output scaled coordinates, with s_ad = sqrt(log2(e) / 2) / l_ad:
+//   z_ad = (x_d - mu_d) * s_ad / sigma_d,   C_aid = c_id * s_ad,
+//   u_pre,a = sum_i beta_ai 2^(-sum_d (z_ad - C_aid)^2)
+//           = sum_i beta_ai exp(-1/2 sum_d ((x~_d - c_id) / l_ad)^2),
+// the deterministic (zero input variance) mean of PILCO's RBF controller (MATLAB gp2, the
+// reference RbfController); beta already includes (K + 1e-4 I)^-1 y.
+using ScaledCentres = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxActionDim,
+                                    kMaxBasis * kMaxStateDim>;
 struct RbfPolicy {
-  BasisStateMatrix centres;               // N x D, shared by all outputs
-  ActionStateMatrix half_inv_sq_lengths;  // U x D, q_ad
-  ActionBasisMatrix weights;              // U x N, beta
+  StateVector mean;               // D, mu
+  ActionStateMatrix input_scale;  // U x D, s_ad / sigma_d
+  ScaledCentres centres;          // U x (N * D): row a holds C_a,i,d at i * D + d
+  ActionBasisMatrix weights;      // U x N, beta
 };
 
 struct Policy {
@@ -38,7 +41,6 @@ struct Policy {
   std::uint8_t state_dim = 0;
   std::uint8_t action_dim = 0;
   std::uint16_t basis_count = 0;
-  Normalisation normalisation;
   ActionVector amplitude;  // e, U
   LinearPolicy linear;     // used when kind == kLinear
   RbfPolicy rbf;           // used when kind == kRbf

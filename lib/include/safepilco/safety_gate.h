@@ -39,7 +39,6 @@ struct StepStatus {
 
 struct GateCounters {
   std::uint32_t steps = 0;
-  std::uint32_t policy_steps = 0;
   std::uint32_t no_policy = 0;
   std::uint32_t non_finite_state = 0;
   std::uint32_t outside_safe_set = 0;
@@ -58,9 +57,13 @@ inline bool all_finite(const float* values, std::size_t n) {
   return acc == 0.0f;
 }
 
-// The state is inside the safe set when every clause has a literal that holds; an empty set is
-// everything. A literal whose dim is not below state_dim never holds.
-bool safe_set_contains(const SafeSet& set, const float* state, std::size_t state_dim);
+// The state is inside the conjunction of clauses[0 .. count) when every clause has a literal
+// that holds; no clauses is everything. A literal whose dim is not below state_dim never holds.
+bool clauses_hold(const Clause* clauses, std::size_t count, const float* state, std::size_t state_dim);
+
+inline bool safe_set_contains(const SafeSet& set, const float* state, std::size_t state_dim) {
+  return clauses_hold(set.clauses, set.count, state, state_dim);
+}
 
 }  // namespace safepilco
 
