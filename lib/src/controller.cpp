@@ -34,6 +34,14 @@ LoadResult refuse(BlobError error, BlobField field, std::size_t index = 0) {
 
 }  // namespace
 
+void Controller::GateView::combine(const SafeSet& firmware, const SafeSet* blob) {
+  clause_count = firmware.count;
+  std::memcpy(clauses, firmware.clauses, firmware.count * sizeof(Clause));
+  if (blob == nullptr) return;
+  std::memcpy(clauses + clause_count, blob->clauses, blob->count * sizeof(Clause));
+  clause_count = static_cast<std::uint8_t>(clause_count + blob->count);
+}
+
 ConfigError validate(const ControllerConfig& config) {
   const std::size_t D = config.state_dim, U = config.action_dim;
   if (D == 0 || D > kMaxStateDim || U == 0 || U > kMaxActionDim) return ConfigError::kBadDims;
@@ -57,8 +65,7 @@ Controller::Controller(const ControllerConfig& config) : config_(config) {
   if (validate(config) != ConfigError::kOk) safepilco_assert_failed();
   std::memcpy(bare_.lo, config_.action_lo, sizeof bare_.lo);
   std::memcpy(bare_.hi, config_.action_hi, sizeof bare_.hi);
-  bare_.clause_count = config_.safe_set.count;
-  std::memcpy(bare_.clauses, config_.safe_set.clauses, sizeof config_.safe_set.clauses);
+  bare_.combine(config_.safe_set, nullptr);
 }
 
 const BlobMetadata* Controller::active_metadata() const {
@@ -87,12 +94,10 @@ LoadResult Controller::install(Slot& slot) const {
     if (g.fallback_kind == blob::FallbackKind::kConstant && (g.fallback_action(i) < lo || g.fallback_action(i) > hi)) {
       return refuse(BlobError::kFallbackOutsideBounds, BlobField::kFallbackAction, a);
     }
-    slot.lo[a] = lo;
-    slot.hi[a] = hi;
+    slot.view.lo[a] = lo;
+    slot.view.hi[a] = hi;
   }
-  slot.clause_count = static_cast<std::uint8_t>(config_.safe_set.count + g.safe_set.count);
-  std::memcpy(slot.clauses, config_.safe_set.clauses, config_.safe_set.count * sizeof(Clause));
-  std::memcpy(slot.clauses + config_.safe_set.count, g.safe_set.clauses, g.safe_set.count * sizeof(Clause));
+  slot.view.combine(config_.safe_set, &g.safe_set);
   return {};
 }
 

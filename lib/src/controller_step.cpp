@@ -8,14 +8,12 @@ bool finite(float v) { return v - v == 0.0f; }
 
 }  // namespace
 
-void Controller::run_fallback(const Slot& slot, bool has_blob, const float* state, bool state_finite,
-                              float* action) const {
+void Controller::run_fallback(const LoadedBlob* blob, const float* state, bool state_finite, float* action) const {
   const std::size_t D = config_.state_dim;
-  const GateSettings& gate = slot.blob.gate;
-  const bool constant = has_blob && gate.fallback_kind == blob::FallbackKind::kConstant;
+  const bool constant = blob != nullptr && blob->gate.fallback_kind == blob::FallbackKind::kConstant;
   for (std::size_t a = 0; a < config_.action_dim; ++a) {
     if (constant) {
-      action[a] = gate.fallback_action.data()[a];
+      action[a] = blob->gate.fallback_action.data()[a];
       continue;
     }
     float u = config_.fallback.offset[a];
@@ -30,26 +28,26 @@ void Controller::run_fallback(const Slot& slot, bool has_blob, const float* stat
 StepStatus Controller::step(const float* state, float* action) {
   ++counters_.steps;
   const std::uint8_t active = active_.load(std::memory_order_acquire);
-  const bool has_blob = active != kNoSlot;
-  const Slot& slot = has_blob ? slots_[active] : bare_;
+  const LoadedBlob* blob = active != kNoSlot ? &slots_[active].blob : nullptr;
+  const GateView& view = blob != nullptr ? slots_[active].view : bare_;
   const std::size_t D = config_.state_dim, U = config_.action_dim;
   StepStatus status;
   const bool state_finite = all_finite(state, D);
   if (!state_finite) {
     status.fallback = FallbackReason::kNonFiniteState;
     ++counters_.non_finite_state;
-  } else if (!clauses_hold(slot.clauses, slot.clause_count, state, D)) {
+  } else if (!clauses_hold(view.clauses, view.clause_count, state, D)) {
     latched_ = true;
     status.fallback = FallbackReason::kOutsideSafeSet;
     ++counters_.outside_safe_set;
   } else if (latched_) {
     status.fallback = FallbackReason::kLatched;
     ++counters_.latched;
-  } else if (!has_blob) {
+  } else if (blob == nullptr) {
     status.fallback = FallbackReason::kNoPolicy;
     ++counters_.no_policy;
   } else {
-    slot.blob.policy.evaluate(state, action);
+    blob->policy.evaluate(state, action);
     if (!all_finite(action, U)) {
       status.fallback = FallbackReason::kNonFiniteAction;
       ++counters_.non_finite_action;
@@ -57,9 +55,9 @@ StepStatus Controller::step(const float* state, float* action) {
   }
 
   if (status.fallback != FallbackReason::kNone) {
-    run_fallback(slot, has_blob, state, state_finite, action);
-  } else if (has_previous_ && (slot.blob.gate.flags & blob::gate::kFlagSlewLimit) != 0) {
-    const float* limit = slot.blob.gate.slew_limit.data();
+    run_fallback(blob, state, state_finite, action);
+  } else if (has_previous_ && (blob->gate.flags & blob::gate::kFlagSlewLimit) != 0) {
+    const float* limit = blob->gate.slew_limit.data();
     bool limited = false;
     for (std::size_t a = 0; a < U; ++a) {
       const float lo = previous_[a] - limit[a], hi = previous_[a] + limit[a];
@@ -75,8 +73,8 @@ StepStatus Controller::step(const float* state, float* action) {
   }
   bool clamped = false;
   for (std::size_t a = 0; a < U; ++a) {
-    if (action[a] < slot.lo[a] || action[a] > slot.hi[a]) {
-      action[a] = action[a] < slot.lo[a] ? slot.lo[a] : slot.hi[a];
+    if (action[a] < view.lo[a] || action[a] > view.hi[a]) {
+      action[a] = action[a] < view.lo[a] ? view.lo[a] : view.hi[a];
       clamped = true;
     }
     previous_[a] = action[a];

@@ -19,9 +19,10 @@ float rbf_sum(const float* z_in, const float* centres, const float* beta, std::s
   for (std::size_t d = 0; d < D; ++d) z[d] = z_in[d];
   float sum = 0.0f;
   for (std::size_t i = 0; i < n; ++i, centres += D) {
-    float exponent = 0.0f;
+    const float t0 = z[0] - centres[0];
+    float exponent = -(t0 * t0);
 #pragma GCC unroll 32
-    for (std::size_t d = 0; d < D; ++d) {
+    for (std::size_t d = 1; d < D; ++d) {
       const float t = z[d] - centres[d];
       exponent -= t * t;
     }

@@ -305,6 +305,26 @@ void test_bounds_and_slew() {
   harness::check(st.fallback == FallbackReason::kNonFiniteState && u == -0.25f, "blob constant fallback used (u = -0.25)");
 }
 
+// The general evaluator of the shared constraint language (also used off the device).
+void test_safe_set_contains() {
+  safepilco::SafeSet set;
+  set.count = 2;
+  set.clauses[0].count = 2;
+  set.clauses[0].literals[0] = {0, Relation::kOutside, -1.0f, 1.0f};
+  set.clauses[0].literals[1] = {1, Relation::kAtLeast, 2.0f, 0.0f};
+  set.clauses[1].count = 1;
+  set.clauses[1].literals[0] = {2, Relation::kAtMost, 0.0f, 5.0f};
+  const float inside[3] = {2.0f, 0.0f, 5.0f}, via_second[3] = {0.0f, 2.0f, -1.0f}, neither[3] = {0.5f, 1.0f, 0.0f};
+  const float too_hot[3] = {2.0f, 0.0f, 5.5f}, nan_first[3] = {kNaN, 3.0f, 0.0f}, nan_only[3] = {kNaN, 0.0f, 0.0f};
+  harness::check(safepilco::safe_set_contains(set, inside, 3) && safepilco::safe_set_contains(set, via_second, 3) &&
+                     !safepilco::safe_set_contains(set, neither, 3) && !safepilco::safe_set_contains(set, too_hot, 3),
+                 "safe_set_contains: OR inside a clause, AND across clauses");
+  harness::check(safepilco::safe_set_contains(set, nan_first, 3) && !safepilco::safe_set_contains(set, nan_only, 3),
+                 "safe_set_contains: a NaN coordinate satisfies no literal (even 'outside')");
+  harness::check(!safepilco::safe_set_contains(set, inside, 2) && safepilco::safe_set_contains(safepilco::SafeSet{}, neither, 3),
+                 "safe_set_contains: literal beyond state_dim never holds; empty set is everything");
+}
+
 void test_no_heap_in_step() {
   static Controller c(config_4x1());
   const Spec s = make_spec(kSizeCases[5], 11u);  // SafeCars 4/1/RBF40
@@ -330,6 +350,7 @@ int main() {
   test_constraint_forms();
   test_non_finite_and_latch();
   test_bounds_and_slew();
+  test_safe_set_contains();
   test_no_heap_in_step();
   return harness::finish();
 }

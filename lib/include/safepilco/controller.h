@@ -72,23 +72,29 @@ class Controller {
  private:
   static constexpr std::uint8_t kNoSlot = 0xff;
 
-  // What a step needs, prepared when a blob is installed: the blob, the effective action bounds
-  // (hardware intersected with the blob's) and the effective safe set (firmware clauses followed
-  // by the blob's). `bare_` holds the same for "no blob".
-  struct Slot {
-    LoadedBlob blob;
+  // What a step needs besides the policy, prepared when a blob is installed: the effective
+  // action bounds (hardware intersected with the blob's) and the effective safe set (firmware
+  // clauses followed by the blob's). `bare_` is the same without a blob.
+  struct GateView {
     float lo[kMaxActionDim] = {};
     float hi[kMaxActionDim] = {};
     std::uint8_t clause_count = 0;
     Clause clauses[2 * kMaxClauses] = {};
+
+    void combine(const SafeSet& firmware, const SafeSet* blob);
+  };
+
+  struct Slot {
+    LoadedBlob blob;
+    GateView view;
   };
 
   LoadResult install(Slot& slot) const;
-  void run_fallback(const Slot& slot, bool has_blob, const float* state, bool state_finite, float* action) const;
+  void run_fallback(const LoadedBlob* blob, const float* state, bool state_finite, float* action) const;
 
   ControllerConfig config_;
   Slot slots_[2];
-  Slot bare_;
+  GateView bare_;
   std::atomic<std::uint8_t> active_{kNoSlot};
   bool latched_ = false;
   bool has_previous_ = false;

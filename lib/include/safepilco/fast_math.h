@@ -35,10 +35,13 @@ inline float float_of(std::uint32_t u) {
 inline constexpr float kRoundMagic = 12582912.0f;
 
 // 2^f for f in [-1/2, 1/2] (slightly beyond is fine): 1 + f g(f), a value in [0.707, 1.415].
+// g is evaluated by Estrin's scheme: fewer dependent steps and register copies than Horner.
 inline float exp2_poly(float f) {
-  const float g = 6.931471825e-01f +
-                  f * (2.402265072e-01f + f * (5.550356954e-02f + f * (9.618083015e-03f +
-                                                                        f * (1.339086331e-03f + f * 1.545316336e-04f))));
+  const float f2 = f * f;
+  const float g01 = 6.931471825e-01f + f * 2.402265072e-01f;
+  const float g23 = 5.550356954e-02f + f * 9.618083015e-03f;
+  const float g45 = 1.339086331e-03f + f * 1.545316336e-04f;
+  const float g = g01 + f2 * (g23 + f2 * g45);
   return 1.0f + f * g;
 }
 
