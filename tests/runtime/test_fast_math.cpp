@@ -62,6 +62,24 @@ void test_exp() {
   harness::check(std::isnan(safepilco::fast_expf(nan)), "fast_expf(NaN) is NaN");
 }
 
+void test_exp2_nonpositive() {
+  double worst = 0.0;
+  float worst_t = 0.0f;
+  auto measure = [&](float t) {
+    const double ref = std::exp2(static_cast<double>(t));
+    const double err = std::fabs(safepilco::fast_exp2_nonpositive(t) - ref) / ref;
+    if (err > worst) worst = err, worst_t = t;
+  };
+  sample(1e-30f, 125.0f, [&](float t) { measure(-t); });
+  measure(0.0f);
+  harness::check(worst <= kExpMaxRelative, "fast_exp2_nonpositive on [-125, 0]: max relative error %.3g at t = %.9g (limit %.1e)",
+                 worst, static_cast<double>(worst_t), kExpMaxRelative);
+  const float floor = std::ldexp(1.0f, -125);
+  harness::check(safepilco::fast_exp2_nonpositive(-200.0f) == floor &&
+                     safepilco::fast_exp2_nonpositive(-std::numeric_limits<float>::infinity()) == floor,
+                 "fast_exp2_nonpositive below -125 and of -Inf is 2^-125");
+}
+
 void test_sin() {
   double worst = 0.0, worst_rel = 0.0;
   float worst_x = 0.0f, worst_rel_x = 0.0f;
@@ -94,6 +112,7 @@ void test_sin() {
 
 int main() {
   test_exp();
+  test_exp2_nonpositive();
   test_sin();
   return harness::finish();
 }
