@@ -33,8 +33,9 @@ safepilco_runtime_test(test_blob 120)
 safepilco_runtime_test(test_gate 60)
 safepilco_runtime_test(test_fast_math 120)
 
-# Install + find_package and add_subdirectory(lib) from a separate consumer project (host only).
-if(NOT CMAKE_CROSSCOMPILING)
+# Install + find_package and add_subdirectory(lib) from a separate consumer project: host only,
+# and not again in the sanitizer build (it tests packaging, and costs two extra builds of lib).
+if(NOT CMAKE_CROSSCOMPILING AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_test(NAME runtime.package
     COMMAND ${CMAKE_COMMAND} -DLIB_DIR=${PROJECT_SOURCE_DIR}/lib -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
