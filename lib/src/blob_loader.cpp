@@ -45,7 +45,7 @@ class Cursor {
 };
 
 // What a float array must satisfy. Policy values are bounded so that every value the loader
-// derives from them (W / sigma, b - W' mu, c * s, s / sigma with s ~ 1 / l) is finite and
+// derives from them (W / sigma, c * s, s / sigma with s ~ 1 / l) is finite and
 // non-zero where it must be: |v| <= 1e9 and scales in [1e-9, 1e9] (docs/blob-format.md).
 enum class Rule : std::uint8_t {
   kFinite,       // any finite value (gate bounds)
@@ -99,15 +99,10 @@ struct Dims {
   std::size_t action = 0;
 };
 
-// W' = W diag(1 / sigma), b' = b - W' mu (policy.h).
-void fold_linear(float* w, float* b, const float* mean, const float* sigma, std::size_t D, std::size_t U) {
+// W' = W diag(1 / sigma) (policy.h).
+void fold_linear(float* w, const float* sigma, std::size_t D, std::size_t U) {
   for (std::size_t a = 0; a < U; ++a) {
-    float offset = 0.0f;
-    for (std::size_t d = 0; d < D; ++d) {
-      w[a * D + d] /= sigma[d];
-      offset += w[a * D + d] * mean[d];
-    }
-    b[a] -= offset;
+    for (std::size_t d = 0; d < D; ++d) w[a * D + d] /= sigma[d];
   }
 }
 
@@ -168,7 +163,10 @@ LoadResult read_policy(const std::uint8_t* data, std::size_t begin, std::size_t 
     float* b = store ? sized(p->linear.bias, U) : nullptr;
     SAFEPILCO_TRY(read_floats(in, U * D, BlobField::kLinearWeights, Rule::kPolicyValue, w));
     SAFEPILCO_TRY(read_floats(in, U, BlobField::kLinearBias, Rule::kPolicyValue, b));
-    if (store) fold_linear(w, b, mean, sigma, D, U);
+    if (store) {
+      std::memcpy(sized(p->linear.mean, D), mean, D * sizeof(float));
+      fold_linear(w, sigma, D, U);
+    }
     return {};
   }
   // Raw centres go to row 0 of the per-output scaled centres; raw lengthscales to input_scale.

@@ -149,10 +149,10 @@ void test_golden() {
   const safepilco::Policy& p = loaded.policy;
   harness::check(p.kind == safepilco::blob::PolicyKind::kLinear && p.state_dim == 2 && p.action_dim == 1 && p.basis_count == 0,
                  "golden: kind and dims");
-  // Normalisation folded in: W' = W / sigma = (0.75, -3), b' = b - W' mu = 0.125 - 3.375.
-  harness::check(p.amplitude(0) == 3.0f && p.linear.weights(0, 0) == 0.75f && p.linear.weights(0, 1) == -3.0f &&
-                     p.linear.bias(0) == -3.25f,
-                 "golden: amplitude, folded weights and bias");
+  // The scale is folded into the weights: W' = W / sigma = (0.75, -3).
+  harness::check(p.amplitude(0) == 3.0f && p.linear.mean(0) == 0.5f && p.linear.mean(1) == -1.0f &&
+                     p.linear.weights(0, 0) == 0.75f && p.linear.weights(0, 1) == -3.0f && p.linear.bias(0) == 0.125f,
+                 "golden: amplitude, mean, folded weights, bias");
   const safepilco::GateSettings& g = loaded.gate;
   harness::check(g.flags == 3 && g.action_lo(0) == -2.0f && g.action_hi(0) == 2.5f && g.slew_limit(0) == 0.5f &&
                      g.fallback_kind == safepilco::blob::FallbackKind::kConstant && g.fallback_action(0) == 0.0f,

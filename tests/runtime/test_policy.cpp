@@ -60,5 +60,13 @@ void check_size(const SizeCase& size) {
 
 int main() {
   for (const SizeCase& size : kSizeCases) check_size(size);
+  // Every state dimension the capacity allows has its own kernels: exercise each of them.
+  char names[2 * safepilco::kMaxStateDim][16];
+  for (std::size_t d = 1; d <= safepilco::kMaxStateDim; ++d) {
+    std::snprintf(names[2 * d - 2], sizeof names[0], "rbf-D%u", static_cast<unsigned>(d));
+    std::snprintf(names[2 * d - 1], sizeof names[0], "linear-D%u", static_cast<unsigned>(d));
+    check_size(SizeCase{names[2 * d - 2], d, safepilco::kMaxActionDim, 7});
+    check_size(SizeCase{names[2 * d - 1], d, 1, 0});
+  }
   return harness::finish();
 }

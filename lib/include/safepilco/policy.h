@@ -15,10 +15,12 @@ namespace safepilco {
 // The loader folds the input normalisation x~ = (x - mu) / sigma and the lengthscales into the
 // parameters, so that a step does the least arithmetic (docs/runtime.md, "Step arithmetic").
 
-// u_pre = W' x + b' with W' = W diag(1 / sigma) and b' = b - W' mu.
+// u_pre = W' (x - mu) + b with W' = W diag(1 / sigma). The mean is not folded into the bias:
+// b - W' mu would cancel badly for states far from 0 (temperatures around 20 degC).
 struct LinearPolicy {
+  StateVector mean;           // D, mu
   ActionStateMatrix weights;  // U x D, W'
-  ActionVector bias;          // U, b'
+  ActionVector bias;          // U, b
 };
 
 // Per-output scaled coordinates, with s_ad = sqrt(log2(e) / 2) / l_ad:
