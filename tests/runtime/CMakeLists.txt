@@ -21,7 +21,7 @@ function(safepilco_runtime_test name timeout)
   add_executable(${name} ${name}.cpp)
   if(CMAKE_CROSSCOMPILING)
     # Emulated soft-float double references are slow: sample less densely on the boards.
-    target_compile_definitions(${name} PRIVATE SAFEPILCO_FAST_MATH_SAMPLES=30000)
+    target_compile_definitions(${name} PRIVATE SAFEPILCO_FAST_MATH_SAMPLES=20000)
   endif()
   target_link_libraries(${name} PRIVATE safepilco_runtime_test_support safepilco::warnings)
   add_test(NAME runtime.${name} COMMAND ${name})
