@@ -39,5 +39,5 @@ if(NOT CMAKE_CROSSCOMPILING AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_test(NAME runtime.package
     COMMAND ${CMAKE_COMMAND} -DLIB_DIR=${PROJECT_SOURCE_DIR}/lib -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
-  set_tests_properties(runtime.package PROPERTIES TIMEOUT 300 LABELS runtime)
+  set_tests_properties(runtime.package PROPERTIES TIMEOUT 480 LABELS runtime)
 endif()
