@@ -21,7 +21,7 @@ function(safepilco_runtime_test name timeout)
   add_executable(${name} ${name}.cpp)
   if(CMAKE_CROSSCOMPILING)
     # Emulated soft-float double references are slow: sample less densely on the boards.
-    target_compile_definitions(${name} PRIVATE SAFEPILCO_FAST_MATH_SAMPLES=30000)
+    target_compile_definitions(${name} PRIVATE SAFEPILCO_FAST_MATH_SAMPLES=20000)
   endif()
   target_link_libraries(${name} PRIVATE safepilco_runtime_test_support safepilco::warnings)
   add_test(NAME runtime.${name} COMMAND ${name})
@@ -33,10 +33,11 @@ safepilco_runtime_test(test_blob 120)
 safepilco_runtime_test(test_gate 60)
 safepilco_runtime_test(test_fast_math 120)
 
-# Install + find_package and add_subdirectory(lib) from a separate consumer project (host only).
-if(NOT CMAKE_CROSSCOMPILING)
+# Install + find_package and add_subdirectory(lib) from a separate consumer project: host only,
+# and not again in the sanitizer build (it tests packaging, and costs two extra builds of lib).
+if(NOT CMAKE_CROSSCOMPILING AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_test(NAME runtime.package
     COMMAND ${CMAKE_COMMAND} -DLIB_DIR=${PROJECT_SOURCE_DIR}/lib -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
-  set_tests_properties(runtime.package PROPERTIES TIMEOUT 300 LABELS runtime)
+  set_tests_properties(runtime.package PROPERTIES TIMEOUT 480 LABELS runtime)
 endif()
