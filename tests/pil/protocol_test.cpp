@@ -2,6 +2,7 @@
 // link is detected (CRC, length, truncation) with the decoder resynchronising afterwards.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -46,7 +47,7 @@ TEST(PilProtocol, FrameRoundTripsForEveryPayloadSize) {
     EXPECT_EQ(decoder.frame().type, 0x03);
     EXPECT_EQ(decoder.frame().sequence, 7);
     ASSERT_EQ(decoder.frame().length, size);
-    EXPECT_EQ(std::memcmp(decoder.frame().payload, payload.data(), size), 0);
+    EXPECT_TRUE(std::equal(payload.begin(), payload.end(), decoder.frame().payload));
   }
 }
 
