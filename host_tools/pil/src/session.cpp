@@ -46,10 +46,7 @@ PilSession::PilSession(const SessionOptions& options) : options_(options) {
                    " (build the " + options_.board + " preset first, see docs/pil.md)");
   }
   qemu_ = std::make_unique<QemuProcess>(options_.qemu, options_.board, options_.firmware);
-  const std::uint8_t sequence = ++sequence_;
-  const std::vector<std::uint8_t> hello_frame = frame(MessageType::kHello, {});
-  if (!qemu_->write_all(hello_frame.data(), hello_frame.size())) fail("cannot write to QEMU's serial link");
-  const Reply reply = await_reply(sequence, options_.boot_timeout, "hello at boot");
+  const Reply reply = exchange(MessageType::kHello, {}, options_.boot_timeout, "hello at boot");
   if (reply.type != (type_of(MessageType::kHello) | kReplyBit) ||
       !decode_hello_reply(reply.payload.data(), reply.payload.size(), boot_hello_)) {
     fail("the firmware's boot reply is not a hello reply: is " + options_.firmware.string() +
@@ -127,11 +124,16 @@ Reply PilSession::await_reply(const std::optional<std::uint8_t>& sequence, std::
   }
 }
 
-Reply PilSession::request(MessageType type, const std::vector<std::uint8_t>& payload) {
+Reply PilSession::exchange(MessageType type, const std::vector<std::uint8_t>& payload,
+                           std::chrono::milliseconds timeout, const char* what) {
   const std::uint8_t sequence = ++sequence_;
   const std::vector<std::uint8_t> bytes = frame(type, payload);
   if (!qemu_->write_all(bytes.data(), bytes.size())) fail("cannot write to QEMU's serial link");
-  return await_reply(sequence, options_.reply_timeout, name_of(type));
+  return await_reply(sequence, timeout, what);
+}
+
+Reply PilSession::request(MessageType type, const std::vector<std::uint8_t>& payload) {
+  return exchange(type, payload, options_.reply_timeout, name_of(type));
 }
 
 void PilSession::write_raw(const std::vector<std::uint8_t>& bytes) {
@@ -153,15 +155,18 @@ void PilSession::expect_empty_reply(const Reply& reply, MessageType type) {
   }
 }
 
-HelloReply PilSession::hello() {
-  const Reply reply = request(MessageType::kHello);
-  HelloReply hello;
-  if (reply.type != (type_of(MessageType::kHello) | kReplyBit) ||
-      !decode_hello_reply(reply.payload.data(), reply.payload.size(), hello)) {
-    fail("malformed hello reply");
+template <typename Payload>
+Payload PilSession::decode(const Reply& reply, MessageType type,
+                           bool (*decoder)(const std::uint8_t*, std::size_t, Payload&)) {
+  if (reply.is_error()) fail(std::string("the firmware refused ") + name_of(type) + ": " + to_string(reply.error().error));
+  Payload payload;
+  if (reply.type != (type_of(type) | kReplyBit) || !decoder(reply.payload.data(), reply.payload.size(), payload)) {
+    fail(std::string("malformed reply to ") + name_of(type));
   }
-  return hello;
+  return payload;
 }
+
+HelloReply PilSession::hello() { return decode(request(MessageType::kHello), MessageType::kHello, decode_hello_reply); }
 
 HelloReply PilSession::configure(const PlantConfig& config) {
   std::vector<std::uint8_t> payload(kMaxPayload);
@@ -171,27 +176,13 @@ HelloReply PilSession::configure(const PlantConfig& config) {
                    std::to_string(config.action_dim) + " exceed the protocol's capacity");
   }
   payload.resize(size);
-  const Reply reply = request(MessageType::kConfigure, payload);
-  if (reply.is_error()) fail(std::string("the firmware refused the plant configuration: ") + to_string(reply.error().error));
-  HelloReply hello;
-  if (reply.type != (type_of(MessageType::kConfigure) | kReplyBit) ||
-      !decode_hello_reply(reply.payload.data(), reply.payload.size(), hello)) {
-    fail("malformed configure reply");
-  }
-  return hello;
+  return decode(request(MessageType::kConfigure, payload), MessageType::kConfigure, decode_hello_reply);
 }
 
 StepReply PilSession::step(const std::vector<float>& state) {
   std::vector<std::uint8_t> payload(4 * state.size());
   for (std::size_t d = 0; d < state.size(); ++d) put_f32(payload.data() + 4 * d, state[d]);
-  const Reply reply = request(MessageType::kStep, payload);
-  if (reply.is_error()) fail(std::string("the firmware refused a step: ") + to_string(reply.error().error));
-  StepReply step;
-  if (reply.type != (type_of(MessageType::kStep) | kReplyBit) ||
-      !decode_step_reply(reply.payload.data(), reply.payload.size(), step)) {
-    fail("malformed step reply");
-  }
-  return step;
+  return decode(request(MessageType::kStep, payload), MessageType::kStep, decode_step_reply);
 }
 
 void PilSession::reset_gate() { expect_empty_reply(request(MessageType::kResetGate), MessageType::kResetGate); }
@@ -212,14 +203,7 @@ CommitReply PilSession::upload(const std::vector<std::uint8_t>& blob) {
     std::copy_n(blob.begin() + static_cast<std::ptrdiff_t>(offset), size, chunk.begin() + 4);
     expect_empty_reply(request(MessageType::kBlobChunk, chunk), MessageType::kBlobChunk);
   }
-  const Reply reply = request(MessageType::kBlobCommit);
-  if (reply.is_error()) fail(std::string("the firmware refused the commit: ") + to_string(reply.error().error));
-  CommitReply commit;
-  if (reply.type != (type_of(MessageType::kBlobCommit) | kReplyBit) ||
-      !decode_commit_reply(reply.payload.data(), reply.payload.size(), commit)) {
-    fail("malformed commit reply");
-  }
-  return commit;
+  return decode(request(MessageType::kBlobCommit), MessageType::kBlobCommit, decode_commit_reply);
 }
 
 int PilSession::shutdown() {

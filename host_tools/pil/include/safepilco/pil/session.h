@@ -67,11 +67,16 @@ class PilSession {
 
  private:
   std::vector<std::uint8_t> frame(MessageType type, const std::vector<std::uint8_t>& payload);
+  Reply exchange(MessageType type, const std::vector<std::uint8_t>& payload, std::chrono::milliseconds timeout,
+                 const char* what);
   // The next reply frame with this sequence number (any, when nullopt).
   Reply await_reply(const std::optional<std::uint8_t>& sequence, std::chrono::milliseconds timeout,
                     const char* what);
   std::optional<Reply> take_frame(const std::optional<std::uint8_t>& sequence);
   void expect_empty_reply(const Reply& reply, MessageType type);
+  // The payload of a `type` reply; fails on an error reply or a malformed one.
+  template <typename Payload>
+  Payload decode(const Reply& reply, MessageType type, bool (*decoder)(const std::uint8_t*, std::size_t, Payload&));
   [[noreturn]] void fail(const std::string& message);
 
   SessionOptions options_;
