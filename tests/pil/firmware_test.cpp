@@ -342,6 +342,16 @@ std::filesystem::path fake_qemu(const std::string& name, const std::string& body
   std::filesystem::permissions(path, std::filesystem::perms::owner_all);
   return path;
 }
+
+// The PilError message a session with these options ends in ("" if it started).
+std::string session_error(const pil::SessionOptions& options) {
+  try {
+    pil::PilSession session(options);
+  } catch (const pil::PilError& error) {
+    return error.what();
+  }
+  return "";
+}
 }  // namespace
 
 TEST(PilFirmware, DeadOrStalledQemuGivesAClearErrorAndNoStrayProcess) {
@@ -350,37 +360,24 @@ TEST(PilFirmware, DeadOrStalledQemuGivesAClearErrorAndNoStrayProcess) {
   options.boot_timeout = std::chrono::milliseconds(1500);
 
   options.qemu = fake_qemu("dies", "echo 'qemu: something broke' >&2; exit 3").string();
-  try {
-    pil::PilSession session(options);
-    ADD_FAILURE() << "a QEMU that exits must not give a session";
-  } catch (const pil::PilError& error) {
-    const std::string message = error.what();
-    EXPECT_NE(message.find("exited with status 3"), std::string::npos) << message;
-    EXPECT_NE(message.find("something broke"), std::string::npos) << message;
-  }
+  std::string message = session_error(options);
+  EXPECT_NE(message.find("exited with status 3"), std::string::npos) << message;
+  EXPECT_NE(message.find("something broke"), std::string::npos) << message;
   std::filesystem::remove(options.qemu);
 
   options.qemu = fake_qemu("stalls", "exec sleep 60").string();
-  try {
-    pil::PilSession session(options);
-    ADD_FAILURE() << "a QEMU that never answers must not give a session";
-  } catch (const pil::PilError& error) {
-    const std::string message = error.what();
-    EXPECT_NE(message.find("no reply to hello at boot within 1500 ms"), std::string::npos) << message;
-  }
+  message = session_error(options);
+  EXPECT_NE(message.find("no reply to hello at boot within 1500 ms"), std::string::npos) << message;
   std::filesystem::remove(options.qemu);
 
   options.qemu = "safepilco-no-such-qemu";
-  EXPECT_THROW(pil::PilSession session(options), pil::PilError);
+  message = session_error(options);
+  EXPECT_NE(message.find("exec of qemu-system-arm failed"), std::string::npos) << message;
 
   options = session_options();
   options.firmware = "/nonexistent/safepilco-pil.elf";
-  try {
-    pil::PilSession session(options);
-    ADD_FAILURE() << "a missing firmware must not give a session";
-  } catch (const pil::PilError& error) {
-    EXPECT_NE(std::string(error.what()).find("/nonexistent/safepilco-pil.elf"), std::string::npos);
-  }
+  message = session_error(options);
+  EXPECT_NE(message.find("firmware image not found: /nonexistent/safepilco-pil.elf"), std::string::npos) << message;
   EXPECT_EQ(child_processes(), children_before);
 }
 
