@@ -1,1 +1,42 @@
-# Owned by the host_tools/cli work; filled in by its issue.
+# The `safepilco` command line: task files, training runs, export, inspection, evaluation, PIL.
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+
+# The built-in task files, compiled in so that the binary works wherever it is installed.
+set(SAFEPILCO_BUILTIN_TASKS
+    mountain-car inverted-pendulum pendulum-swingup double-pendulum swimmer safe-cars bas safe-swimmer)
+set(task_files "")
+foreach(task IN LISTS SAFEPILCO_BUILTIN_TASKS)
+  list(APPEND task_files ${CMAKE_CURRENT_SOURCE_DIR}/tasks/${task}.toml)
+endforeach()
+set(builtin_tasks_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_tasks.cpp)
+add_custom_command(
+  OUTPUT ${builtin_tasks_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${builtin_tasks_cpp} -DTASK_DIR=${CMAKE_CURRENT_SOURCE_DIR}/tasks
+          "-DNAMES=${SAFEPILCO_BUILTIN_TASKS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_tasks.cmake
+  DEPENDS ${task_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_tasks.cmake
+  COMMENT "Embedding the built-in task files"
+  VERBATIM)
+
+add_library(safepilco_cli_lib STATIC
+  src/atomic_file.cpp
+  src/learning_curve.cpp
+  src/progress.cpp
+  src/task_file.cpp
+  src/toml_reader.cpp
+  ${builtin_tasks_cpp})
+add_library(safepilco::cli_lib ALIAS safepilco_cli_lib)
+target_include_directories(safepilco_cli_lib PUBLIC include PRIVATE src)
+# TEMPORARY until learn/envs/runtime publish their targets: their header directories.
+target_include_directories(safepilco_cli_lib PUBLIC
+  ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/host_tools/learn/include ${PROJECT_SOURCE_DIR}/host_tools/envs/include)
+target_link_libraries(safepilco_cli_lib
+  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE safepilco::warnings)
+
+add_executable(safepilco src/main.cpp)
+target_link_libraries(safepilco PRIVATE safepilco_cli_lib CLI11::CLI11 safepilco::warnings)
+set_target_properties(safepilco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+install(TARGETS safepilco RUNTIME DESTINATION bin)

@@ -1,0 +1,39 @@
+// The CLI's exit codes. They are part of the command-line interface: scripts and CI jobs branch
+// on them, so a value never changes meaning (README.md, "Command line", lists them).
+#ifndef SAFEPILCO_CLI_EXIT_CODE_H_
+#define SAFEPILCO_CLI_EXIT_CODE_H_
+
+#include <stdexcept>
+#include <string>
+
+namespace safepilco::cli {
+
+enum class ExitCode : int {
+  kOk = 0,
+  kInternal = 1,          // a bug or an unexpected failure
+  kUsage = 2,             // bad command line (unknown flag, missing argument)
+  kInputFile = 3,         // a file to read is missing or unreadable
+  kInvalidTask = 4,       // task file: malformed TOML, unknown key, wrong type, out of range
+  kInvalidBlob = 5,       // the blob failed decoding or validation
+  kMismatch = 6,          // inputs disagree (task vs blob dimensions, task vs logged data)
+  kOutput = 7,            // an output file or directory cannot be written
+  kRiskAboveEpsilon = 8,  // export refused: predicted risk above the task's epsilon
+  kPilFailure = 9,        // processor-in-the-loop: QEMU or the firmware failed
+  kPilDisagrees = 10,     // processor-in-the-loop ran, but device and host returns disagree
+  kTrainingFailed = 11,   // the learning loop failed (e.g. a non-finite model)
+  kInterrupted = 130,     // SIGINT; the run directory is resumable with --resume
+};
+
+// Thrown anywhere in a command; main() prints the message and exits with the code.
+class CliError : public std::runtime_error {
+ public:
+  CliError(ExitCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  ExitCode code() const { return code_; }
+
+ private:
+  ExitCode code_;
+};
+
+}  // namespace safepilco::cli
+
+#endif  // SAFEPILCO_CLI_EXIT_CODE_H_
