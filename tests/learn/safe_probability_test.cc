@@ -1,0 +1,187 @@
+#include "safepilco/learn/safe_probability.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "safepilco/learn/gaussian.h"
+
+namespace safepilco::learn {
+namespace {
+
+Literal literal(int dim, Relation relation, float lo, float hi) {
+  Literal l;
+  l.dim = static_cast<std::uint8_t>(dim);
+  l.relation = relation;
+  l.lo = lo;
+  l.hi = hi;
+  return l;
+}
+
+SafeSet make_set(std::initializer_list<std::initializer_list<Literal>> clauses) {
+  SafeSet set;
+  for (const auto& clause : clauses) {
+    Clause& c = set.clauses[set.count++];
+    for (const Literal& l : clause) c.literals[c.count++] = l;
+  }
+  return set;
+}
+
+Eigen::MatrixXd random_covariance(int d, std::mt19937_64& rng, double scale) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::MatrixXd a(d, d);
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = n(rng);
+  return scale * (a * a.transpose() / d + 0.2 * Eigen::MatrixXd::Identity(d, d));
+}
+
+double monte_carlo(const SafeRegion& region, const Eigen::VectorXd& m, const Eigen::MatrixXd& s, int samples) {
+  std::mt19937_64 rng(12345);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::MatrixXd l = s.llt().matrixL();
+  int inside = 0;
+  Eigen::VectorXd z(m.size());
+  for (int i = 0; i < samples; ++i) {
+    for (Eigen::Index j = 0; j < z.size(); ++j) z(j) = n(rng);
+    inside += contains(region, m + l * z);
+  }
+  return static_cast<double>(inside) / samples;
+}
+
+// Central differences with symmetric covariance perturbations: compares sum_ij G_ij dS_ij.
+void expect_gradient_matches(const SafeRegion& region, const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
+                             double tol) {
+  const SafeMass q = safe_mass(region, m, s);
+  const double eps = 1e-6;
+  for (Eigen::Index i = 0; i < m.size(); ++i) {
+    Eigen::VectorXd mp = m, mm = m;
+    mp(i) += eps;
+    mm(i) -= eps;
+    const double fd = (safe_mass(region, mp, s).value - safe_mass(region, mm, s).value) / (2 * eps);
+    EXPECT_NEAR(q.d_mean(i), fd, tol) << "d/dm " << i;
+    for (Eigen::Index j = 0; j <= i; ++j) {
+      Eigen::MatrixXd sp = s, sm = s;
+      sp(i, j) += eps;
+      sm(i, j) -= eps;
+      if (i != j) {
+        sp(j, i) += eps;
+        sm(j, i) -= eps;
+      }
+      const double fds = (safe_mass(region, m, sp).value - safe_mass(region, m, sm).value) / (2 * eps);
+      const double analytic = i == j ? q.d_cov(i, i) : q.d_cov(i, j) + q.d_cov(j, i);
+      EXPECT_NEAR(analytic, fds, tol) << "d/dS " << i << "," << j;
+    }
+  }
+  EXPECT_TRUE(q.d_cov.isApprox(q.d_cov.transpose()));
+}
+
+TEST(SafeProbability, SingleIntervalIsExact) {
+  const SafeRegion r = make_safe_region(make_set({{literal(1, Relation::kInside, -1.0f, 2.0f)}}), 3);
+  Eigen::VectorXd m(3);
+  m << 0.0, 0.5, 0.0;
+  Eigen::MatrixXd s = Eigen::MatrixXd::Identity(3, 3);
+  s(1, 1) = 4.0;  // std 2: the reference would have used 4
+  const double expected = normal_cdf((2.0 - 0.5) / 2.0) - normal_cdf((-1.0 - 0.5) / 2.0);
+  EXPECT_NEAR(safe_mass(r, m, s).value, expected, 1e-15);
+}
+
+TEST(SafeProbability, HalfLinesAndOutside) {
+  Eigen::VectorXd m(1);
+  m << 0.3;
+  Eigen::MatrixXd s(1, 1);
+  s << 0.25;
+  const auto q = [&](Literal l) { return safe_mass(make_safe_region(make_set({{l}}), 1), m, s).value; };
+  EXPECT_NEAR(q(literal(0, Relation::kAtMost, 0, 1.0f)), normal_cdf((1.0 - 0.3) / 0.5), 1e-15);
+  EXPECT_NEAR(q(literal(0, Relation::kAtLeast, 1.0f, 0)), 1.0 - normal_cdf((1.0 - 0.3) / 0.5), 1e-15);
+  EXPECT_NEAR(q(literal(0, Relation::kOutside, -0.5f, 0.5f)),
+              1.0 - normal_cdf((0.5 - 0.3) / 0.5) + normal_cdf((-0.5 - 0.3) / 0.5), 1e-15);
+}
+
+TEST(SafeProbability, EmptySetIsEverything) {
+  const SafeRegion r = make_safe_region(SafeSet{}, 2);
+  const SafeMass q = safe_mass(r, Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Identity(2, 2));
+  EXPECT_EQ(q.value, 1.0);
+  EXPECT_TRUE(q.d_mean.isZero());
+}
+
+// The paper's junction: |x1| > 1 OR |x3| > 1, with correlated positions.
+TEST(SafeProbability, CarsDisjunctionMatchesMonteCarlo) {
+  const SafeRegion r = make_safe_region(
+      make_set({{literal(0, Relation::kOutside, -1.0f, 1.0f), literal(2, Relation::kOutside, -1.0f, 1.0f)}}), 4);
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 4; ++trial) {
+    Eigen::VectorXd m = Eigen::VectorXd::Random(4) * 0.8;
+    const Eigen::MatrixXd s = random_covariance(4, rng, 0.6);
+    const double q = safe_mass(r, m, s).value;
+    const int n = 400000;
+    const double mc = monte_carlo(r, m, s, n);
+    EXPECT_NEAR(q, mc, 4.0 * std::sqrt(mc * (1 - mc) / n) + 1e-4) << trial;
+    expect_gradient_matches(r, m, s, 1e-7);
+  }
+}
+
+// Three conjoined intervals: Genz's quasi-Monte-Carlo path.
+TEST(SafeProbability, ThreeDimensionalBoxMatchesMonteCarlo) {
+  const SafeRegion r = make_safe_region(make_set({{literal(0, Relation::kInside, -1.0f, 1.5f)},
+                                                  {literal(1, Relation::kInside, -0.5f, 2.0f)},
+                                                  {literal(3, Relation::kAtMost, 0, 0.7f)}}),
+                                        4);
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd m = Eigen::VectorXd::Random(4) * 0.5;
+    const Eigen::MatrixXd s = random_covariance(4, rng, 0.8);
+    const SafeMass q = safe_mass(r, m, s);
+    EXPECT_LT(q.error, 2e-3);
+    const int n = 400000;
+    const double mc = monte_carlo(r, m, s, n);
+    EXPECT_NEAR(q.value, mc, 4.0 * std::sqrt(mc * (1 - mc) / n) + 4.0 * q.error) << trial;
+    // The estimate is a smooth deterministic function: its derivative is exact for it.
+    expect_gradient_matches(r, m, s, 1e-6);
+  }
+}
+
+// Several clauses with several literals: inclusion-exclusion over clauses, repeated dims.
+TEST(SafeProbability, MixedClausesMatchMonteCarlo) {
+  const SafeRegion r = make_safe_region(
+      make_set({{literal(0, Relation::kOutside, -1.0f, 0.5f), literal(1, Relation::kAtLeast, 0.2f, 0)},
+                {literal(0, Relation::kAtMost, 0, 2.0f), literal(2, Relation::kInside, -1.0f, 1.0f)}}),
+      3);
+  std::mt19937_64 rng(11);
+  Eigen::VectorXd m(3);
+  m << 0.2, -0.1, 0.4;
+  const Eigen::MatrixXd s = random_covariance(3, rng, 1.0);
+  const double q = safe_mass(r, m, s).value;
+  const int n = 400000;
+  const double mc = monte_carlo(r, m, s, n);
+  EXPECT_NEAR(q, mc, 4.0 * std::sqrt(mc * (1 - mc) / n) + 2e-3);
+}
+
+TEST(SafeProbability, NormalisationMapsBounds) {
+  const SafeSet set = make_set({{literal(0, Relation::kInside, 1.0f, 3.0f)}});
+  Eigen::VectorXd mean(1), sd(1);
+  mean << 2.0;
+  sd << 0.5;
+  const SafeRegion r = make_safe_region(set, 1, mean, sd);
+  ASSERT_EQ(r.clauses[0][0].holds.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.clauses[0][0].holds[0].lo, -2.0);
+  EXPECT_DOUBLE_EQ(r.clauses[0][0].holds[0].hi, 2.0);
+}
+
+TEST(SafeProbability, RejectsBadSets) {
+  EXPECT_THROW(make_safe_region(make_set({{literal(5, Relation::kInside, 0.0f, 1.0f)}}), 4), std::invalid_argument);
+  EXPECT_THROW(make_safe_region(make_set({{literal(0, Relation::kInside, 1.0f, 0.0f)}}), 4), std::invalid_argument);
+  EXPECT_THROW(make_safe_region(make_set({{literal(0, Relation::kInside, NAN, 0.0f)}}), 4), std::invalid_argument);
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(4), sd = Eigen::VectorXd::Zero(4);
+  EXPECT_THROW(make_safe_region(make_set({{literal(0, Relation::kInside, 0.0f, 1.0f)}}), 4, mean, sd),
+               std::invalid_argument);
+}
+
+TEST(SafeProbability, DeterministicStateGivesIndicator) {
+  const SafeRegion r = make_safe_region(make_set({{literal(0, Relation::kAtMost, 0, 1.0f)}}), 1);
+  Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(1, 1);
+  EXPECT_NEAR(safe_mass(r, Eigen::VectorXd::Constant(1, 0.5), zero).value, 1.0, 1e-15);
+  EXPECT_NEAR(safe_mass(r, Eigen::VectorXd::Constant(1, 1.5), zero).value, 0.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace safepilco::learn
