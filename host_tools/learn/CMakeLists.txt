@@ -3,7 +3,9 @@
 add_library(safepilco_learn
   src/gaussian.cc
   src/mvn_qmc.cc
+  src/policy_optimiser.cc
   src/safe_probability.cc
+  src/safety_schedule.cc
 )
 add_library(safepilco::learn ALIAS safepilco_learn)
 target_include_directories(safepilco_learn

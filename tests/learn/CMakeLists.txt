@@ -1,7 +1,9 @@
 # Tests of host_tools/learn.
 add_executable(learn_unit_tests
   gaussian_test.cc
+  policy_optimiser_test.cc
   safe_probability_test.cc
+  safety_schedule_test.cc
 )
 target_link_libraries(learn_unit_tests PRIVATE safepilco::learn GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(learn_unit_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60)
