@@ -1,0 +1,77 @@
+// One-step moment-matching propagation x_t ~ N(m, s) -> x_{t+1}, MATLAB propagate.m (HEAD
+// a0b48b7 semantics, reference-vectors.md 4.8) and its reverse pass (propagated.m's role):
+//   1. augment the state with [sin, cos] of the angles angi (gTrig, amplitude 1);
+//   2. control u = policy(aug[poli]);
+//   3. Delta = GP(aug[dyni], u) (gp0, full predictive covariance);
+//   4. x_next[difi] = x[difi] + Delta[difi], x_next[other] = Delta[other].
+// With angi empty and poli = dyni = difi = all, this is the reference's PILCO.propagate.
+#ifndef SAFEPILCO_CORE_PROPAGATION_H_
+#define SAFEPILCO_CORE_PROPAGATION_H_
+
+#include <Eigen/Dense>
+#include <memory>
+#include <vector>
+
+#include "safepilco/core/controller.h"
+#include "safepilco/core/gp_posterior.h"
+#include "safepilco/core/moment_matching.h"
+
+namespace safepilco::core {
+
+// 0-based index sets into the state (difi) or the augmented state [x; trig] (poli, dyni).
+struct PlantStructure {
+  std::vector<Eigen::Index> angi;
+  std::vector<Eigen::Index> poli;
+  std::vector<Eigen::Index> dyni;
+  std::vector<Eigen::Index> difi;
+
+  // No angles, policy and GP see the whole state, every dimension is a delta.
+  static PlantStructure all_delta(Eigen::Index state_dim);
+};
+
+// What one forward step leaves for its reverse pass (and for inspection: aug_M/aug_S are the
+// joint [x; trig; u] moments, gp_M/gp_S/gp_V the GP output, as in MATLAB's intermediates).
+struct StepTape {
+  Eigen::VectorXd m;       // input state
+  Eigen::MatrixXd s;
+  Eigen::VectorXd aug_M;   // [x; trig; u]
+  Eigen::MatrixXd aug_S;
+  Eigen::MatrixXd trig_C;  // gTrig C (D0 x 2|angi|)
+  ControlMoments control;  // policy output at aug[poli]
+  std::unique_ptr<ControllerTape> controller_tape;
+  GpMoments gp;            // Delta
+  GpMomentTape gp_tape;
+};
+
+class Propagator {
+ public:
+  // Keeps references: dynamics and controller must outlive the propagator. The controller's
+  // parameters may change between forward passes. Throws std::invalid_argument on inconsistent
+  // dimensions or indices.
+  Propagator(const GpPosterior& dynamics, const Controller& controller, PlantStructure plant);
+
+  Eigen::Index state_dim() const { return state_dim_; }
+  const PlantStructure& plant() const { return plant_; }
+  const Controller& controller() const { return *controller_; }
+  std::unique_ptr<StepTape> make_tape() const;
+
+  // tape may be null when no reverse pass follows.
+  void forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, StepTape* tape,
+               Eigen::VectorXd* m_next, Eigen::MatrixXd* s_next) const;
+
+  // Adds the contribution of (dm_next, ds_next) to dm, ds (symmetric part) and dparams.
+  void backward(const StepTape& tape, const Eigen::VectorXd& dm_next,
+                const Eigen::MatrixXd& ds_next, Eigen::Ref<Eigen::VectorXd> dm,
+                Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const;
+
+ private:
+  GpMomentMatcher dynamics_;
+  const Controller* controller_;
+  PlantStructure plant_;
+  Eigen::Index state_dim_;
+  std::vector<Eigen::Index> gp_input_index_;  // into [x; trig; u]
+};
+
+}  // namespace safepilco::core
+
+#endif  // SAFEPILCO_CORE_PROPAGATION_H_
