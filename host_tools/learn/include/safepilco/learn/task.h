@@ -1,5 +1,8 @@
 // A task description: everything the paper's Table 3 varies. The CLI fills it from a TOML task
 // file (host_tools/cli), the learning loop (host_tools/learn) consumes it.
+// Every state-space quantity here (m_init, S_init, reward target/weights, constraints, extra
+// initial states) is in the raw coordinates the plant reports. With normalise_states the learner
+// maps them to its planning coordinates x~ = (x - mean) / std itself.
 #ifndef SAFEPILCO_LEARN_TASK_H_
 #define SAFEPILCO_LEARN_TASK_H_
 
@@ -25,6 +28,12 @@ struct RewardSpec {
   std::vector<double> coefficients;
 };
 
+// An initial-state distribution N(mean, cov), raw coordinates.
+struct InitialState {
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd cov;
+};
+
 struct TaskConfig {
   std::string name;          // e.g. "safe-cars"
   std::string env;           // environment id understood by the env factory
@@ -38,18 +47,28 @@ struct TaskConfig {
   ControllerKind controller = ControllerKind::kRbf;
   int basis_functions = 10;
   Eigen::VectorXd max_action;  // squash bound e per action dim
-  Eigen::VectorXd m_init;
-  Eigen::MatrixXd S_init;
+  Eigen::VectorXd m_init;  // empty: the first state of the data (only the missing part defaults)
+  Eigen::MatrixXd S_init;  // empty: 0.1 I in planning coordinates (the reference's default)
+  // More initial distributions, planned for jointly: the objective averages over all of them
+  // (m_init/S_init first), the predicted risk is the worst of them.
+  std::vector<InitialState> extra_initial_states;
+  // RBF centres (initialisation and restarts) drawn from N(m_init, S_init) as in MATLAB PILCO
+  // instead of the reference's N(0, I).
+  bool rbf_centres_from_initial_state = false;
   RewardSpec reward;
   Mode mode = Mode::kPilco;
   SafeSet constraints;       // safe set in raw state coordinates (same language as the gate)
   double epsilon = 0.05;     // risk threshold
   double xi0 = 1.0;          // initial safety weight
+  double xi_increase = 1.5;  // xi *= xi_increase after a blocked episode
+  double xi_decrease = 0.75; // xi *= xi_decrease when the risk is below xi_relax_fraction * epsilon
+  double xi_relax_fraction = 0.25;
   int policy_maxiter = 50;
-  int policy_restarts = 1;
+  int policy_restarts = 1;   // total optimisation runs per iteration (the reference's meaning)
+  std::optional<double> policy_time_budget_s;  // wall-clock budget per policy optimisation
   int model_maxiter = 100;
-  int model_restarts = 1;
-  std::optional<double> fixed_noise;  // fixed GP noise variance for every output
+  int model_restarts = 1;    // extra randomised runs per GP output (1 + restarts runs, as the reference)
+  std::optional<double> fixed_noise;  // fixed GP noise variance for every output (planning coordinates)
   int inducing_points = 0;   // > 0 selects the sparse (FITC) GP
   bool normalise_states = false;
   int eval_runs = 5;
