@@ -1,0 +1,155 @@
+// The PILCO / SafePILCO learning loop (paper §3, algorithm.md §3.11, environments.md §1.5, §9):
+//
+//   J random rollouts (exploration; with normalise_states their statistics fix the planning
+//   coordinates x~ = (x - mean) / std);
+//   then N iterations of
+//     fit the GP dynamics model (only when there is new data),
+//     optimise the policy (L-BFGS, restarts keep the best),
+//     safety check (SafePILCO): predicted risk 1 - Q over the horizon against epsilon;
+//       risk >= epsilon: the episode is blocked, nothing touches the system, xi *= 1.5;
+//       risk <  epsilon: the policy runs, its data is added, and xi *= 0.75 if risk < epsilon / 4;
+//     evaluation rollouts of the executed policy.
+//
+// Randomness is derived from (seed, stream, counter) (SplitMix64), never from a running engine:
+// a run resumed from a checkpoint draws exactly what the uninterrupted run would have drawn.
+#ifndef SAFEPILCO_LEARN_TRAINER_H_
+#define SAFEPILCO_LEARN_TRAINER_H_
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "safepilco/core/gp_posterior.h"
+#include "safepilco/envs/dataset.h"
+#include "safepilco/envs/env.h"
+#include "safepilco/learn/controllers.h"
+#include "safepilco/learn/task.h"
+
+namespace safepilco::learn {
+
+// Quality of the GP dynamics model fitted in an iteration.
+struct ModelFitLog {
+  bool refitted = false;              // false: no new data, the previous model was kept
+  int data_points = 0;
+  std::vector<double> nlml;           // per output, at the optimum (fitting coordinates)
+  std::vector<double> noise_std;      // per output, planning coordinates
+  std::vector<double> signal_std;
+  std::vector<double> jitter;         // extra diagonal the final factorisation needed
+  int cholesky_failures = 0;
+  // RMSE per output of the previous model's mean prediction on the newest rollout (held-out
+  // data for that model); empty on the first fit.
+  std::vector<double> new_data_rmse;
+  double seconds = 0.0;
+};
+
+struct PolicyOptimisationLog {
+  int runs = 0;
+  int evaluations = 0;
+  int failed_evaluations = 0;
+  int best_run = 0;
+  bool budget_exhausted = false;
+  double best_objective = 0.0;  // J at the optimum
+  std::vector<std::string> failures;
+  double seconds = 0.0;
+};
+
+struct EpisodeLog {
+  double return_full = 0.0;   // sum of every environment reward (all sub-steps)
+  int steps = 0;              // environment steps
+  int violation_steps = 0;    // environment steps whose state was outside the safe set
+  bool terminated = false;
+};
+
+struct IterationLog {
+  int iteration = 0;  // 1-based
+  std::string verdict;  // "executed" (PILCO), "accepted", "accepted_relaxed" or "blocked"
+  double xi = 0.0;       // safety weight the policy was optimised with
+  double next_xi = 0.0;  // after the adaptation
+  double predicted_return = 0.0;  // R, raw reward units (linear offsets restored)
+  double predicted_risk = 0.0;    // 1 - Q over the horizon
+  double predicted_risk_error = 0.0;
+  ModelFitLog model;
+  PolicyOptimisationLog policy;
+  std::optional<EpisodeLog> rollout;  // the executed episode (absent when blocked)
+  std::vector<EpisodeLog> evaluations;
+  double evaluation_mean_return = 0.0;
+  double rollout_seconds = 0.0;
+  double evaluation_seconds = 0.0;
+  double seconds = 0.0;
+};
+
+// Everything needed to continue a run: serialised after every completed iteration.
+struct TrainingState {
+  std::string task_name;
+  std::uint64_t seed = 0;
+  int iterations_done = 0;          // completed learning iterations
+  std::int64_t episodes_started = 0;  // every env episode so far (random, policy, evaluation)
+  double xi = 1.0;
+  bool new_data = true;
+  Eigen::VectorXd norm_mean, norm_std;  // planning coordinates (empty: none)
+  envs::TransitionDataset data{0, 0};   // planning coordinates
+  Eigen::VectorXd policy_params;
+  Eigen::VectorXd accepted_params;  // last policy that ran on the system (empty: none yet)
+  double accepted_risk = 1.0;
+  Eigen::MatrixXd model_hyp;        // warm start of the next model fit (empty: none)
+  int blocked_episodes = 0;
+  int violation_episodes = 0;       // training episodes with at least one violating step
+  int violation_steps = 0;
+  int evaluation_violation_steps = 0;
+  std::vector<EpisodeLog> random_rollouts;
+  std::vector<IterationLog> log;
+};
+
+enum class Phase { kRandomRollouts, kModelFit, kPolicyOptimisation, kSafetyCheck, kRollout, kEvaluation, kDone };
+const char* to_string(Phase phase);
+
+struct Progress {
+  Phase phase = Phase::kRandomRollouts;
+  int iteration = 0;  // 1-based; 0 during the random rollouts
+  int iterations = 0;
+  int optimiser_run = 0;
+  int evaluation = 0;      // objective evaluations in the current optimiser run
+  double objective = 0.0;  // best J so far in the policy optimisation
+  int episode = 0;         // rollout index within the phase
+};
+
+struct Hooks {
+  std::function<void(const Progress&)> on_progress;
+  // Called after every completed iteration (and after the random rollouts) with the state a
+  // resumed run continues from.
+  std::function<void(const TrainingState&)> on_checkpoint;
+};
+
+struct RunOptions {
+  std::uint64_t seed = 0;
+  Hooks hooks;
+  const TrainingState* resume = nullptr;  // continue from this checkpoint
+};
+
+struct RunResult {
+  std::unique_ptr<TrainableController> policy;  // the last policy that ran (or the last optimised one)
+  bool policy_was_executed = false;
+  double predicted_risk = 1.0;                  // of `policy`, under the model that produced it
+  Eigen::VectorXd norm_mean, norm_std;          // raw -> planning coordinates, for export
+  core::GpPosterior model;
+  TrainingState state;                          // data, log, counters
+};
+
+// Runs the task on `env` (raw coordinates; the trainer adds the normalisation and the action
+// repeat itself so that it can check the safe set at every environment step). Throws
+// std::invalid_argument for an inconsistent task (the message names the field).
+RunResult train(const TaskConfig& task, envs::Env& env, const RunOptions& options = {});
+
+// Checks a task against an env's dimensions; throws std::invalid_argument naming the field.
+void validate_task(const TaskConfig& task, Eigen::Index state_dim, Eigen::Index action_dim);
+
+// The derived seeds (SplitMix64 of seed, stream and counter).
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter);
+
+}  // namespace safepilco::learn
+
+#endif  // SAFEPILCO_LEARN_TRAINER_H_
