@@ -95,7 +95,9 @@ struct TrainingState {
   Eigen::VectorXd policy_params;
   Eigen::VectorXd accepted_params;  // last policy that ran on the system (empty: none yet)
   double accepted_risk = 1.0;
-  Eigen::MatrixXd model_hyp;        // warm start of the next model fit (empty: none)
+  // The current dynamics model (refactorised from these on resume) and the next fit's warm start.
+  Eigen::MatrixXd model_hyp;        // (D+U+2) x D, MATLAB layout (empty: no model yet)
+  Eigen::MatrixXd model_inducing;   // FITC inducing inputs (empty for a full GP)
   int blocked_episodes = 0;
   int violation_episodes = 0;       // training episodes with at least one violating step
   int violation_steps = 0;

@@ -1,0 +1,43 @@
+// Running episodes on the environment: random exploration or the current policy, with the
+// action repeat (SUBS) done here so that the safe set is checked at every environment step.
+#ifndef SAFEPILCO_LEARN_SRC_EPISODES_H_
+#define SAFEPILCO_LEARN_SRC_EPISODES_H_
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "safepilco/envs/env.h"
+#include "safepilco/learn/safe_probability.h"
+#include "safepilco/learn/trainer.h"
+
+namespace safepilco::learn::detail {
+
+// Planning coordinates x~ = (x - mean) / std; empty mean/std: identity.
+struct Coordinates {
+  Eigen::VectorXd mean, std;
+  Eigen::VectorXd to_planning(const Eigen::VectorXd& raw) const;
+  Eigen::VectorXd to_raw(const Eigen::VectorXd& planning) const;
+};
+
+struct EpisodeTransitions {
+  Eigen::MatrixXd x, u, x_next;  // planning coordinates, one row per decision
+};
+
+struct EpisodeSpec {
+  int decisions = 0;
+  int subs = 1;
+  std::uint64_t reset_seed = 0;
+  const SafeRegion* raw_safe_set = nullptr;  // null or empty: no violation counting
+};
+
+// `policy` maps the planning-coordinate state to an action. Throws std::runtime_error naming the
+// env if it returns a non-finite observation.
+EpisodeLog run_episode(envs::Env& env, const Coordinates& coordinates, const EpisodeSpec& spec,
+                       const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& policy,
+                       EpisodeTransitions* transitions);
+
+}  // namespace safepilco::learn::detail
+
+#endif  // SAFEPILCO_LEARN_SRC_EPISODES_H_

@@ -1,0 +1,415 @@
+#include "safepilco/learn/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "episodes.h"
+#include "model_fit.h"
+#include "safepilco/envs/random.h"
+#include "safepilco/learn/objective.h"
+#include "safepilco/learn/policy_optimiser.h"
+#include "safepilco/learn/safety_schedule.h"
+
+namespace safepilco::learn {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Independent random streams (derive_seed's `stream`).
+enum Stream : std::uint64_t {
+  kEnvReset = 1,
+  kRandomActions = 2,
+  kControllerInit = 3,
+  kPolicyRestart = 4,
+  kModelFit = 5,
+};
+
+void require(bool ok, const std::string& field, const std::string& what) {
+  if (!ok) throw std::invalid_argument("task: " + field + " " + what);
+}
+
+bool symmetric_psd(const Eigen::MatrixXd& S) {
+  if (!S.allFinite() || !S.isApprox(S.transpose(), 1e-9)) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
+  return eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() >= -1e-12 * std::max(1.0, S.norm());
+}
+
+int or_default(int value, int fallback) { return value > 0 ? value : fallback; }
+
+// The transitions of one episode, the first `keep` of them (0 = all), appended under `episode`.
+void append(envs::TransitionDataset& data, std::int64_t episode, const detail::EpisodeTransitions& t, int keep) {
+  const Eigen::Index n = keep > 0 ? std::min<Eigen::Index>(keep, t.x.rows()) : t.x.rows();
+  for (Eigen::Index i = 0; i < n; ++i) data.add(episode, t.x.row(i).transpose(), t.u.row(i).transpose(), t.x_next.row(i).transpose());
+}
+
+// Mean and std of every state the random rollouts visited (std 0 counts as 1).
+void normalisation_from(const std::vector<detail::EpisodeTransitions>& episodes, Eigen::VectorXd& mean,
+                        Eigen::VectorXd& std) {
+  Eigen::Index rows = 0, D = episodes.front().x.cols();
+  for (const auto& e : episodes) rows += e.x.rows() + (e.x.rows() > 0 ? 1 : 0);
+  Eigen::MatrixXd all(rows, D);
+  Eigen::Index r = 0;
+  for (const auto& e : episodes) {
+    if (e.x.rows() == 0) continue;
+    all.middleRows(r, e.x.rows()) = e.x;
+    r += e.x.rows();
+    all.row(r++) = e.x_next.row(e.x_next.rows() - 1);
+  }
+  mean = all.colwise().mean();
+  std = ((all.rowwise() - mean.transpose()).array().square().colwise().sum() / std::max<Eigen::Index>(rows - 1, 1))
+            .sqrt();
+  for (Eigen::Index d = 0; d < D; ++d)
+    if (!(std(d) > 1e-12)) std(d) = 1.0;
+}
+
+}  // namespace
+
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
+  auto mix = [](std::uint64_t z) {
+    z += 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
+  return mix(mix(mix(seed) ^ stream) ^ counter);
+}
+
+const char* to_string(Phase phase) {
+  switch (phase) {
+    case Phase::kRandomRollouts: return "random rollouts";
+    case Phase::kModelFit: return "model fit";
+    case Phase::kPolicyOptimisation: return "policy optimisation";
+    case Phase::kSafetyCheck: return "safety check";
+    case Phase::kRollout: return "rollout";
+    case Phase::kEvaluation: return "evaluation";
+    case Phase::kDone: return "done";
+  }
+  return "unknown";
+}
+
+void validate_task(const TaskConfig& task, Eigen::Index D, Eigen::Index U) {
+  require(task.J >= 1, "J", "must be at least 1 (the model needs data)");
+  require(task.N >= 0, "N", "must not be negative");
+  require(task.subs >= 1, "subs", "must be at least 1");
+  require(task.horizon >= 1, "horizon", "must be at least 1");
+  require(task.rollout_length >= 0 && task.random_rollout_length >= 0 && task.eval_length >= 0 &&
+              task.data_kept_per_rollout >= 0,
+          "rollout lengths", "must not be negative");
+  require(task.max_action.size() == U, "max_action", "needs " + std::to_string(U) + " entries (the action dimension)");
+  require(task.max_action.allFinite() && (task.max_action.array() > 0.0).all(), "max_action", "must be positive");
+  if (task.controller == ControllerKind::kRbf)
+    require(task.basis_functions >= 1 && task.basis_functions <= static_cast<int>(kMaxBasis), "basis_functions",
+            "must be in [1, " + std::to_string(kMaxBasis) + "]");
+  require(D <= static_cast<Eigen::Index>(kMaxStateDim), "env", "state dimension exceeds the device capacity");
+  require(task.m_init.size() == 0 || (task.m_init.size() == D && task.m_init.allFinite()), "m_init",
+          "must be empty or have " + std::to_string(D) + " finite entries");
+  require(task.S_init.size() == 0 || (task.S_init.rows() == D && task.S_init.cols() == D && symmetric_psd(task.S_init)),
+          "S_init", "must be empty or a symmetric positive semi-definite " + std::to_string(D) + "x" + std::to_string(D) + " matrix");
+  for (const InitialState& s : task.extra_initial_states)
+    require(s.mean.size() == D && s.mean.allFinite() && s.cov.rows() == D && s.cov.cols() == D && symmetric_psd(s.cov),
+            "extra_initial_states", "need a finite mean and a symmetric PSD covariance of the state dimension");
+  if (task.mode == Mode::kSafePilco) {
+    require(task.constraints.count > 0, "constraints", "are required in safe-pilco mode");
+    require(task.epsilon > 0.0 && task.epsilon < 1.0, "epsilon", "must lie in (0, 1)");
+    require(task.xi0 > 0.0 && std::isfinite(task.xi0), "xi0", "must be positive");
+  }
+  require(task.policy_maxiter >= 1, "policy_maxiter", "must be at least 1");
+  require(task.policy_restarts >= 1, "policy_restarts", "must be at least 1 (total runs)");
+  require(!task.policy_time_budget_s || *task.policy_time_budget_s > 0.0, "policy_time_budget_s", "must be positive");
+  require(task.model_maxiter >= 1, "model_maxiter", "must be at least 1");
+  require(task.model_restarts >= 0, "model_restarts", "must not be negative");
+  require(!task.fixed_noise || (*task.fixed_noise >= 0.0 && std::isfinite(*task.fixed_noise)), "fixed_noise",
+          "must be a non-negative variance");
+  require(task.inducing_points >= 0, "inducing_points", "must not be negative");
+  require(task.eval_runs >= 0, "eval_runs", "must not be negative");
+  make_planning_reward(task.reward, D);           // throws naming the reward field
+  make_safe_region(task.constraints, static_cast<int>(D));  // throws naming the clause
+}
+
+namespace {
+
+class Trainer {
+ public:
+  Trainer(const TaskConfig& task, envs::Env& env, const RunOptions& options)
+      : task_(task), env_(env), options_(options) {
+    D_ = env.observation_space().dim();
+    U_ = env.action_space().dim();
+    validate_task(task, D_, U_);
+    raw_region_ = make_safe_region(task.constraints, static_cast<int>(D_));
+    const envs::Box actions = env.action_space();
+    exploration_ = actions.bounded() ? actions : envs::Box{-task.max_action, task.max_action};
+  }
+
+  RunResult run() {
+    if (options_.resume) {
+      state_ = *options_.resume;
+      check_resume_state();
+      prepare_planning();
+      envs::Rng rng(seed(kControllerInit, 0));
+      controller_ = make_controller(task_, D_, rng, centre_distribution());
+      controller_->set_params(state_.policy_params);
+    } else {
+      random_rollouts();
+    }
+    for (int it = state_.iterations_done + 1; it <= task_.N; ++it) iteration(it);
+    progress({Phase::kDone, task_.N, task_.N, 0, 0, 0.0, 0});
+    return result();
+  }
+
+ private:
+  void progress(const Progress& p) const {
+    if (options_.hooks.on_progress) options_.hooks.on_progress(p);
+  }
+  void checkpoint() const {
+    if (options_.hooks.on_checkpoint) options_.hooks.on_checkpoint(state_);
+  }
+  std::uint64_t seed(Stream stream, std::uint64_t counter) const { return derive_seed(options_.seed, stream, counter); }
+
+  void check_resume_state() const {
+    if (state_.task_name != task_.name) throw std::invalid_argument("resume: the checkpoint is for task '" + state_.task_name + "'");
+    if (state_.seed != options_.seed) throw std::invalid_argument("resume: the checkpoint was made with another seed");
+    if (state_.data.state_dim() != D_ || state_.data.action_dim() != U_ || state_.data.empty())
+      throw std::invalid_argument("resume: the checkpoint's data does not match the environment");
+    if (state_.iterations_done > task_.N) throw std::invalid_argument("resume: the checkpoint is past the task's N");
+  }
+
+  std::int64_t next_episode() { return state_.episodes_started++; }
+
+  void random_rollouts() {
+    state_ = TrainingState{};
+    state_.task_name = task_.name;
+    state_.seed = options_.seed;
+    state_.xi = task_.xi0;
+    const int length = or_default(task_.random_rollout_length, or_default(task_.rollout_length, task_.horizon));
+    std::vector<detail::EpisodeTransitions> episodes(static_cast<std::size_t>(task_.J));
+    std::vector<std::int64_t> ids;
+    const detail::Coordinates raw;
+    for (int j = 0; j < task_.J; ++j) {
+      progress({Phase::kRandomRollouts, 0, task_.N, 0, 0, 0.0, j + 1});
+      const std::int64_t id = next_episode();
+      ids.push_back(id);
+      envs::Rng rng(seed(kRandomActions, static_cast<std::uint64_t>(id)));
+      const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &raw_region_};
+      const EpisodeLog log = detail::run_episode(
+          env_, raw, spec, [&](const Eigen::VectorXd&) { return rng.sample(exploration_); },
+          &episodes[static_cast<std::size_t>(j)]);
+      state_.random_rollouts.push_back(log);
+    }
+    if (task_.normalise_states) normalisation_from(episodes, state_.norm_mean, state_.norm_std);
+    coordinates_ = {state_.norm_mean, state_.norm_std};
+    state_.data = envs::TransitionDataset(D_, U_);
+    for (std::size_t j = 0; j < episodes.size(); ++j) {
+      detail::EpisodeTransitions& e = episodes[j];
+      for (Eigen::Index i = 0; i < e.x.rows(); ++i) {
+        e.x.row(i) = coordinates_.to_planning(e.x.row(i).transpose()).transpose();
+        e.x_next.row(i) = coordinates_.to_planning(e.x_next.row(i).transpose()).transpose();
+      }
+      append(state_.data, ids[j], e, 0);
+    }
+    require(!state_.data.empty(), "J", "random rollouts produced no transitions");
+    prepare_planning();
+    envs::Rng rng(seed(kControllerInit, 0));
+    controller_ = make_controller(task_, D_, rng, centre_distribution());
+    state_.policy_params = controller_->params();
+    state_.new_data = true;
+    checkpoint();
+  }
+
+  CentreDistribution centre_distribution() const {
+    if (!task_.rbf_centres_from_initial_state) return {};
+    return {initial_states_.front().mean, initial_states_.front().cov};
+  }
+
+  // Planning coordinates of everything the task states in raw coordinates.
+  void prepare_planning() {
+    coordinates_ = {state_.norm_mean, state_.norm_std};
+    const Eigen::VectorXd& mean = state_.norm_mean;
+    const Eigen::VectorXd inv = mean.size() ? state_.norm_std.cwiseInverse() : Eigen::VectorXd::Ones(D_);
+    auto planning_cov = [&](const Eigen::MatrixXd& S) { return Eigen::MatrixXd(inv.asDiagonal() * S * inv.asDiagonal()); };
+    initial_states_.clear();
+    InitialState first;
+    first.mean = task_.m_init.size() ? coordinates_.to_planning(task_.m_init) : state_.data[0].x;
+    first.cov = task_.S_init.size() ? planning_cov(task_.S_init) : Eigen::MatrixXd(0.1 * Eigen::MatrixXd::Identity(D_, D_));
+    initial_states_.push_back(first);
+    for (const InitialState& s : task_.extra_initial_states)
+      initial_states_.push_back({coordinates_.to_planning(s.mean), planning_cov(s.cov)});
+    reward_ = make_planning_reward(task_.reward, D_, state_.norm_mean, state_.norm_std);
+    reward_offset_ = reward_offset(task_.reward, state_.norm_mean);
+    planning_region_ = make_safe_region(task_.constraints, static_cast<int>(D_), state_.norm_mean, state_.norm_std);
+    if (state_.model_hyp.size() > 0 && !model_)
+      model_ = std::make_unique<core::GpPosterior>(detail::rebuild_dynamics(state_.data, state_.model_hyp, state_.model_inducing));
+  }
+
+  void fit_model(IterationLog& log) {
+    if (!state_.new_data && model_) return;
+    progress({Phase::kModelFit, log.iteration, task_.N, 0, 0, 0.0, 0});
+    detail::FittedModel fitted =
+        detail::fit_dynamics(state_.data, task_, state_.model_hyp, seed(kModelFit, static_cast<std::uint64_t>(log.iteration)));
+    model_ = std::make_unique<core::GpPosterior>(std::move(fitted.posterior));
+    state_.model_hyp = model_->hyp;
+    state_.model_inducing = fitted.inducing;
+    state_.new_data = false;
+    log.model = std::move(fitted.log);
+  }
+
+  Prediction optimise_policy(IterationLog& log, PlanningObjective& objective) {
+    const auto start = Clock::now();
+    const int it = log.iteration;
+    const LossFunction loss = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
+      const Prediction p = objective.evaluate(theta, true);
+      grad = -p.gradient;
+      return -p.objective;
+    };
+    const RestartFunction restart = [&](int run) {
+      envs::Rng rng(seed(kPolicyRestart, static_cast<std::uint64_t>(it) * 1024u + static_cast<std::uint64_t>(run)));
+      controller_->set_params(state_.policy_params);
+      controller_->randomise(rng);
+      return controller_->params();
+    };
+    OptimiserOptions options;
+    options.max_iterations = task_.policy_maxiter;
+    options.runs = task_.policy_restarts;
+    options.time_budget_s = task_.policy_time_budget_s;
+    const OptimiserResult r = minimise(loss, state_.policy_params, restart, options, [&](const OptimiserProgress& p) {
+      progress({Phase::kPolicyOptimisation, it, task_.N, p.run, p.evaluation, -p.best_loss, 0});
+    });
+    state_.policy_params = r.x;
+    PolicyOptimisationLog& pl = log.policy;
+    pl.runs = static_cast<int>(r.runs.size());
+    for (const RunReport& run : r.runs) {
+      pl.evaluations += run.evaluations;
+      pl.failed_evaluations += run.failed_evaluations;
+    }
+    pl.best_run = r.best_run;
+    pl.budget_exhausted = r.budget_exhausted;
+    pl.best_objective = -r.loss;
+    pl.failures = r.failures;
+    Prediction p;
+    try {
+      p = objective.evaluate(r.x, false);
+    } catch (const std::exception& e) {
+      // The model cannot predict this policy: its risk is unknown, which the check treats as too high.
+      pl.failures.push_back(std::string("final prediction: ") + e.what());
+      p.predicted_return = p.risk = std::nan("");
+    }
+    pl.seconds = seconds_since(start);
+    return p;
+  }
+
+  EpisodeLog run_policy_episode(int length, std::int64_t id, detail::EpisodeTransitions* transitions) {
+    const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &raw_region_};
+    return detail::run_episode(env_, coordinates_, spec,
+                               [&](const Eigen::VectorXd& x) { return controller_->action(x); }, transitions);
+  }
+
+  void iteration(int it) {
+    const auto start = Clock::now();
+    IterationLog log;
+    log.iteration = it;
+    log.xi = state_.xi;
+    fit_model(log);
+    log.model.data_points = static_cast<int>(state_.data.size());
+    const bool safe = task_.mode == Mode::kSafePilco;
+    PlanningObjective objective(*model_, *controller_, *reward_, planning_region_, initial_states_, task_.horizon, safe);
+    objective.set_xi(state_.xi);
+    const Prediction p = optimise_policy(log, objective);
+    controller_->set_params(state_.policy_params);
+    log.predicted_return = p.predicted_return + task_.horizon * reward_offset_;
+    log.predicted_risk = p.risk;
+    log.predicted_risk_error = p.risk_error;
+
+    progress({Phase::kSafetyCheck, it, task_.N, 0, 0, p.objective, 0});
+    bool execute = true;
+    if (safe) {
+      const SafetyDecision d = safety_check(
+          p.risk, state_.xi, {task_.epsilon, task_.xi_increase, task_.xi_decrease, task_.xi_relax_fraction});
+      log.verdict = to_string(d.verdict);
+      state_.xi = d.next_xi;
+      execute = d.allows_interaction();
+    } else {
+      log.verdict = "executed";
+    }
+    log.next_xi = state_.xi;
+
+    if (!execute) {
+      ++state_.blocked_episodes;
+    } else {
+      const auto rollout_start = Clock::now();
+      progress({Phase::kRollout, it, task_.N, 0, 0, p.objective, 1});
+      const int length = or_default(task_.rollout_length, task_.horizon);
+      const std::int64_t id = next_episode();
+      detail::EpisodeTransitions t;
+      const EpisodeLog episode = run_policy_episode(length, id, &t);
+      log.rollout = episode;
+      log.model.new_data_rmse = detail::prediction_rmse(*model_, t.x, t.u, t.x_next);
+      append(state_.data, id, t, task_.data_kept_per_rollout);
+      state_.new_data = true;
+      state_.violation_steps += episode.violation_steps;
+      state_.violation_episodes += episode.violation_steps > 0;
+      state_.accepted_params = state_.policy_params;
+      state_.accepted_risk = p.risk;
+      log.rollout_seconds = seconds_since(rollout_start);
+
+      const auto eval_start = Clock::now();
+      const int eval_length = or_default(task_.eval_length, length);
+      double sum = 0.0;
+      for (int e = 0; e < task_.eval_runs; ++e) {
+        progress({Phase::kEvaluation, it, task_.N, 0, 0, p.objective, e + 1});
+        const EpisodeLog ev = run_policy_episode(eval_length, next_episode(), nullptr);
+        state_.evaluation_violation_steps += ev.violation_steps;
+        sum += ev.return_full;
+        log.evaluations.push_back(ev);
+      }
+      log.evaluation_mean_return = task_.eval_runs > 0 ? sum / task_.eval_runs : 0.0;
+      log.evaluation_seconds = seconds_since(eval_start);
+    }
+    log.seconds = seconds_since(start);
+    state_.log.push_back(std::move(log));
+    state_.iterations_done = it;
+    checkpoint();
+  }
+
+  RunResult result() {
+    RunResult out;
+    out.policy = controller_->clone();
+    if (state_.accepted_params.size() > 0) {
+      out.policy->set_params(state_.accepted_params);
+      out.policy_was_executed = true;
+      out.predicted_risk = state_.accepted_risk;
+    } else {
+      out.policy->set_params(state_.policy_params);
+      out.predicted_risk = state_.log.empty() ? 1.0 : state_.log.back().predicted_risk;
+    }
+    out.norm_mean = state_.norm_mean;
+    out.norm_std = state_.norm_std;
+    if (model_) out.model = *model_;
+    out.state = state_;
+    return out;
+  }
+
+  const TaskConfig& task_;
+  envs::Env& env_;
+  const RunOptions& options_;
+  Eigen::Index D_ = 0, U_ = 0;
+  envs::Box exploration_;
+  SafeRegion raw_region_, planning_region_;
+  TrainingState state_;
+  detail::Coordinates coordinates_;
+  std::vector<InitialState> initial_states_;
+  std::unique_ptr<core::StateCost> reward_;
+  double reward_offset_ = 0.0;
+  std::unique_ptr<TrainableController> controller_;
+  std::unique_ptr<core::GpPosterior> model_;
+};
+
+}  // namespace
+
+RunResult train(const TaskConfig& task, envs::Env& env, const RunOptions& options) {
+  return Trainer(task, env, options).run();
+}
+
+}  // namespace safepilco::learn
