@@ -29,13 +29,14 @@ struct PlantStructure {
   static PlantStructure all_delta(Eigen::Index state_dim);
 };
 
-// What one forward step leaves for its reverse pass (and for inspection: aug_M/aug_S are the
-// joint [x; trig; u] moments, gp_M/gp_S/gp_V the GP output, as in MATLAB's intermediates).
+// What one forward step leaves for its reverse pass (and for inspection): joint_M/joint_S are
+// the moments of [x; trig; u; Delta] (MATLAB propagate's M, S; its first D0 + 2|angi| + U
+// entries are MATLAB's aug), gp the GP output Delta.
 struct StepTape {
   Eigen::VectorXd m;       // input state
   Eigen::MatrixXd s;
-  Eigen::VectorXd aug_M;   // [x; trig; u]
-  Eigen::MatrixXd aug_S;
+  Eigen::VectorXd joint_M;
+  Eigen::MatrixXd joint_S;
   Eigen::MatrixXd trig_C;  // gTrig C (D0 x 2|angi|)
   ControlMoments control;  // policy output at aug[poli]
   std::unique_ptr<ControllerTape> controller_tape;

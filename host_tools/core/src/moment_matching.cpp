@@ -1,0 +1,217 @@
+// MATLAB gp0.m / gp2.m (moments) and the reverse pass that replaces gp0d.m / gp2d.m.
+// Notation as algorithm.md 3.4: nu_i = x_i - m, A_a = (s + Lambda_a)^-1, q_ai = exp(-nu_i' A_a
+// nu_i / 2), c_a = sf_a^2 / sqrt(det(Lambda_a^-1 s + I)); for a pair (a, b):
+// R = s (Lambda_a^-1 + Lambda_b^-1) + I, Xi = R^-1 s and
+// L_ij = exp(k_a(i) + k_b(j) + z_ij' Xi z_ij / 2), z_ij = Lambda_a^-1 nu_i + Lambda_b^-1 nu_j.
+#include "safepilco/core/moment_matching.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "moment_matching_pair.h"
+
+namespace safepilco::core {
+
+namespace {
+
+constexpr double kMeanOnlyJitter = 1e-6;  // gp2: added to the diagonal of S
+
+Eigen::Index pair_index(Eigen::Index a, Eigen::Index b) { return a * (a + 1) / 2 + b; }
+
+}  // namespace
+
+GpMomentMatcher::GpMomentMatcher(const GpPosterior& gp, GpMomentKind kind) : gp_(&gp), kind_(kind) {
+  const Eigen::Index n = gp.size(), D = gp.input_dim(), E = gp.output_dim();
+  if (gp.hyp.rows() != D + 2 || gp.beta.rows() != n || gp.beta.cols() != E) {
+    throw std::invalid_argument("GpMomentMatcher: inconsistent GpPosterior (inputs/hyp/beta sizes)");
+  }
+  if (kind == GpMomentKind::kFull &&
+      (static_cast<Eigen::Index>(gp.iK.size()) != E ||
+       (E > 0 && (gp.iK[0].rows() != n || gp.iK[0].cols() != n)))) {
+    throw std::invalid_argument("GpMomentMatcher: gp0 needs one n x n iK per output");
+  }
+  if (gp.target_offset.size() != 0 && gp.target_offset.size() != E) {
+    throw std::invalid_argument("GpMomentMatcher: target_offset must be empty or have E entries");
+  }
+}
+
+GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
+                                   GpMomentTape* tape) const {
+  const GpPosterior& gp = *gp_;
+  const Eigen::Index n = gp.size(), D = gp.input_dim(), E = gp.output_dim();
+  if (m.size() != D || s.rows() != D || s.cols() != D) {
+    throw std::invalid_argument("GpMomentMatcher::forward: input mean/covariance size != D");
+  }
+  GpMomentTape local;
+  GpMomentTape& tp = tape ? *tape : local;
+  tp.m = m;
+  tp.s = s;
+  tp.nu = gp.inputs.rowwise() - m.transpose();
+  tp.inv_lambda = (-2.0 * gp.hyp.topRows(D)).array().exp().matrix();
+  tp.A.resize(static_cast<size_t>(E));
+  tp.c.resize(E);
+  tp.q.resize(n, E);
+  tp.M.resize(E);
+
+  GpMoments out;
+  out.V.resize(D, E);
+  const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(D, D);
+  for (Eigen::Index a = 0; a < E; ++a) {
+    const Eigen::VectorXd il = (-gp.hyp.col(a).head(D)).array().exp().matrix();
+    const Eigen::MatrixXd B = il.asDiagonal() * s * il.asDiagonal() + eye;
+    const Eigen::LLT<Eigen::MatrixXd> llt(B);
+    if (llt.info() != Eigen::Success) {
+      throw std::runtime_error("gp moment matching: input covariance is not positive semi-definite");
+    }
+    const double sqrt_det_b = llt.matrixLLT().diagonal().prod();
+    Eigen::MatrixXd& A = tp.A[static_cast<size_t>(a)];
+    A = il.asDiagonal() * llt.solve(eye) * il.asDiagonal();
+    const Eigen::MatrixXd nuA = tp.nu * A;
+    tp.q.col(a) = (-0.5 * nuA.cwiseProduct(tp.nu).rowwise().sum()).array().exp().matrix();
+    tp.c(a) = std::exp(2.0 * gp.hyp(D, a)) / sqrt_det_b;
+    const Eigen::VectorXd lb = tp.q.col(a).cwiseProduct(gp.beta.col(a));
+    tp.M(a) = tp.c(a) * lb.sum();
+    out.V.col(a) = tp.c(a) * (A * (tp.nu.transpose() * lb));
+  }
+
+  tp.pairs.resize(static_cast<size_t>(E * (E + 1) / 2));
+  const bool full = kind_ == GpMomentKind::kFull;
+  const Eigen::Index num_pairs = E * (E + 1) / 2;
+#pragma omp parallel
+  {
+    PairWorkspace ws;
+#pragma omp for schedule(dynamic, 1)
+    for (Eigen::Index p = 0; p < num_pairs; ++p) {
+      const Eigen::Index a = static_cast<Eigen::Index>((std::sqrt(8.0 * static_cast<double>(p) + 1.0) - 1.0) / 2.0);
+      const Eigen::Index b = p - a * (a + 1) / 2;
+      GpMomentTape::Pair& pr = tp.pairs[static_cast<size_t>(p)];
+      setup_pair(gp, tp, a, b, &pr);
+      fill_pair_exponential(gp, tp, a, b, pr, &ws);
+      double sum = gp.beta.col(a).dot(ws.L * gp.beta.col(b));
+      if (full && a == b) sum -= gp.iK[static_cast<size_t>(a)].cwiseProduct(ws.L).sum();
+      pr.sum = sum;
+    }
+  }
+
+  out.S.resize(E, E);
+  for (Eigen::Index a = 0; a < E; ++a) {
+    for (Eigen::Index b = 0; b <= a; ++b) {
+      const GpMomentTape::Pair& pr = tp.pairs[static_cast<size_t>(pair_index(a, b))];
+      double v = pr.t * pr.sum - tp.M(a) * tp.M(b);
+      if (a == b) v += full ? std::exp(2.0 * gp.hyp(D, a)) : kMeanOnlyJitter;
+      out.S(a, b) = v;
+      out.S(b, a) = v;
+    }
+  }
+  out.M = tp.M;
+  if (gp.target_offset.size() == E) out.M += gp.target_offset;
+  return out;
+}
+
+void GpMomentMatcher::backward(const GpMomentTape& tp, const Eigen::VectorXd& dM,
+                               const Eigen::MatrixXd& dS, const Eigen::MatrixXd& dV,
+                               Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
+                               GpModelAdjoint* model) const {
+  const GpPosterior& gp = *gp_;
+  const Eigen::Index n = gp.size(), D = gp.input_dim(), E = gp.output_dim();
+  const bool full = kind_ == GpMomentKind::kFull;
+  const bool want_model = model != nullptr;
+
+  // Symmetric weights of the pair outputs: S(a, b) and S(b, a) are the same quantity.
+  Eigen::MatrixXd omega = Eigen::MatrixXd::Zero(E, E);
+  if (dS.size() != 0) {
+    for (Eigen::Index a = 0; a < E; ++a) {
+      for (Eigen::Index b = 0; b <= a; ++b) omega(a, b) = a == b ? dS(a, a) : dS(a, b) + dS(b, a);
+    }
+  }
+  Eigen::VectorXd dMraw = dM.size() != 0 ? dM : Eigen::VectorXd::Zero(E);
+  for (Eigen::Index a = 0; a < E; ++a) {
+    for (Eigen::Index b = 0; b <= a; ++b) {
+      dMraw(a) -= omega(a, b) * tp.M(b);
+      dMraw(b) -= omega(a, b) * tp.M(a);
+    }
+  }
+
+  const Eigen::Index num_pairs = E * (E + 1) / 2;
+  std::vector<PairAdjoint> pair_adj(static_cast<size_t>(num_pairs));
+#pragma omp parallel
+  {
+    PairWorkspace ws;
+#pragma omp for schedule(dynamic, 1)
+    for (Eigen::Index p = 0; p < num_pairs; ++p) {
+      const Eigen::Index a = static_cast<Eigen::Index>((std::sqrt(8.0 * static_cast<double>(p) + 1.0) - 1.0) / 2.0);
+      const Eigen::Index b = p - a * (a + 1) / 2;
+      const double w = omega(a, b);
+      if (w == 0.0) continue;
+      pair_backward(gp, tp, a, b, w, full, want_model, &ws, &pair_adj[static_cast<size_t>(p)]);
+    }
+  }
+
+  // Fixed-order reduction: the same bytes whatever the number of threads.
+  Eigen::VectorXd dnu_sum = Eigen::VectorXd::Zero(D);
+  Eigen::MatrixXd ds_acc = Eigen::MatrixXd::Zero(D, D);
+  Eigen::MatrixXd dinv_lambda, dnu;
+  if (want_model) {
+    model->inputs = Eigen::MatrixXd::Zero(n, D);
+    model->beta = Eigen::MatrixXd::Zero(n, E);
+    model->hyp = Eigen::MatrixXd::Zero(D + 2, E);
+    dinv_lambda = Eigen::MatrixXd::Zero(D, E);
+  }
+  for (Eigen::Index a = 0; a < E; ++a) {
+    for (Eigen::Index b = 0; b <= a; ++b) {
+      const PairAdjoint& pa = pair_adj[static_cast<size_t>(pair_index(a, b))];
+      if (!pa.used) continue;
+      dnu_sum += pa.dnu_sum;
+      ds_acc += pa.ds;
+      if (want_model) {
+        model->inputs += pa.dnu;
+        model->beta.col(a) += pa.dbeta_a;
+        model->beta.col(b) += pa.dbeta_b;
+        dinv_lambda.col(a) += pa.dinv_lambda_a;
+        dinv_lambda.col(b) += pa.dinv_lambda_b;
+        model->hyp(D, a) += pa.dlogsf_a;
+        model->hyp(D, b) += pa.dlogsf_b;
+      }
+    }
+  }
+
+  // Mean and V = c A nu' (q .* beta).
+  for (Eigen::Index a = 0; a < E; ++a) {
+    const Eigen::MatrixXd& A = tp.A[static_cast<size_t>(a)];
+    const double c = tp.c(a);
+    const Eigen::VectorXd dVa = dV.size() != 0 ? Eigen::VectorXd(dV.col(a)) : Eigen::VectorXd::Zero(D);
+    const double dMa = dMraw(a);
+    if (dMa == 0.0 && dVa.isZero(0.0)) continue;
+    const Eigen::VectorXd lb = tp.q.col(a).cwiseProduct(gp.beta.col(a));
+    const Eigen::VectorXd u = tp.nu.transpose() * lb;
+    const double w = lb.sum();
+    const Eigen::VectorXd Au = A * u;
+    const double dc = dMa * w + dVa.dot(Au);
+    const Eigen::VectorXd du = c * (A * dVa);
+    Eigen::MatrixXd dA = c * dVa * u.transpose();
+    const Eigen::VectorXd dlb = (tp.nu * du).array() + dMa * c;
+    const Eigen::VectorXd qq = dlb.cwiseProduct(gp.beta.col(a)).cwiseProduct(tp.q.col(a));
+    dA.noalias() -= 0.5 * tp.nu.transpose() * qq.asDiagonal() * tp.nu;
+    dnu_sum += w * du - A * (tp.nu.transpose() * qq);
+    const Eigen::MatrixXd AdAA = A * dA * A;
+    ds_acc += -0.5 * dc * c * A - AdAA;
+    if (want_model) {
+      model->inputs.noalias() += lb * du.transpose();
+      model->inputs.noalias() -= qq.asDiagonal() * (tp.nu * A);
+      model->beta.col(a) += dlb.cwiseProduct(tp.q.col(a));
+      model->hyp(D, a) += 2.0 * c * dc;
+      for (Eigen::Index d = 0; d < D; ++d) {
+        const double lam = 1.0 / tp.inv_lambda(d, a);
+        model->hyp(d, a) += dc * c * (1.0 - A(d, d) * lam) - 2.0 * lam * AdAA(d, d);
+      }
+    }
+  }
+
+  dm -= dnu_sum;
+  ds += 0.5 * (ds_acc + ds_acc.transpose());
+  if (want_model) {
+    model->hyp.topRows(D) -= 2.0 * tp.inv_lambda.cwiseProduct(dinv_lambda);
+  }
+}
+
+}  // namespace safepilco::core
