@@ -22,21 +22,38 @@ add_custom_command(
 
 add_library(safepilco_cli_lib STATIC
   src/atomic_file.cpp
+  src/blob_description.cpp
+  src/blob_file.cpp
+  src/c_array.cpp
+  src/evaluation.cpp
+  src/exporter.cpp
   src/learning_curve.cpp
   src/progress.cpp
+  src/run_directory.cpp
   src/task_file.cpp
   src/toml_reader.cpp
   ${builtin_tasks_cpp})
 add_library(safepilco::cli_lib ALIAS safepilco_cli_lib)
 target_include_directories(safepilco_cli_lib PUBLIC include PRIVATE src)
-# TEMPORARY until learn/envs/runtime publish their targets: their header directories.
-target_include_directories(safepilco_cli_lib PUBLIC
-  ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/host_tools/learn/include ${PROJECT_SOURCE_DIR}/host_tools/envs/include)
+target_compile_definitions(safepilco_cli_lib PRIVATE SAFEPILCO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(safepilco_cli_lib
-  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt
+  PUBLIC safepilco::learn safepilco::envs safepilco::runtime tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+         fmt::fmt
   PRIVATE safepilco::warnings)
 
-add_executable(safepilco src/main.cpp)
-target_link_libraries(safepilco PRIVATE safepilco_cli_lib CLI11::CLI11 safepilco::warnings)
+# The commands live beside main(): only the binary uses them.
+add_executable(safepilco
+  src/cmd_eval.cpp
+  src/cmd_export.cpp
+  src/cmd_inspect.cpp
+  src/cmd_pil.cpp
+  src/cmd_tasks.cpp
+  src/cmd_train.cpp
+  src/eval_output.cpp
+  src/interrupt.cpp
+  src/main.cpp
+  src/training_session.cpp)
+target_compile_definitions(safepilco PRIVATE SAFEPILCO_VERSION="${PROJECT_VERSION}")
+target_link_libraries(safepilco PRIVATE safepilco_cli_lib safepilco::pil CLI11::CLI11 safepilco::warnings)
 set_target_properties(safepilco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 install(TARGETS safepilco RUNTIME DESTINATION bin)

@@ -1,31 +1,54 @@
 // safepilco: the command line of SafePILCO-C++ (README.md, "Command line").
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
 
-#include "safepilco/cli/builtin_tasks.h"
+#include "commands.h"
 #include "safepilco/cli/exit_code.h"
-#include "safepilco/cli/task_file.h"
 
-using safepilco::cli::CliError;
+namespace {
+
 using safepilco::cli::ExitCode;
 
+constexpr const char* kExitCodes =
+    "Exit codes: 0 ok, 1 internal error, 2 usage, 3 input file missing or unreadable, 4 invalid task file,\n"
+    "5 invalid blob, 6 task/blob/data mismatch, 7 output not writable, 8 export refused (risk > epsilon),\n"
+    "9 processor-in-the-loop failed, 10 device and host disagree, 11 training failed, 130 interrupted.";
+
+int code(ExitCode c) { return static_cast<int>(c); }
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"SafePILCO-C++: safe, data-efficient policy search for Cortex-M controllers"};
+  CLI::App app{"SafePILCO-C++: safe, data-efficient policy search for Cortex-M controllers", "safepilco"};
+  app.set_version_flag("--version", "safepilco " SAFEPILCO_VERSION);
   app.require_subcommand(1);
-  CLI::App* tasks = app.add_subcommand("tasks", "List the built-in tasks");
-  tasks->callback([] {
-    for (const auto& task : safepilco::cli::builtin_tasks()) {
-      const auto file = safepilco::cli::parse_task_file(task.toml, "built-in:" + std::string(task.name));
-      std::printf("%-18s %s\n", std::string(task.name).c_str(), file.description.c_str());
-    }
-  });
+  app.footer(kExitCodes);
+  safepilco::cli::add_train_command(app);
+  safepilco::cli::add_eval_command(app);
+  safepilco::cli::add_export_command(app);
+  safepilco::cli::add_inspect_command(app);
+  safepilco::cli::add_tasks_command(app);
+  safepilco::cli::add_pil_command(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
-  } catch (const CliError& e) {
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return code(ExitCode::kUsage);
+  } catch (const safepilco::cli::CliError& e) {
+    std::fflush(stdout);
     std::fprintf(stderr, "safepilco: error: %s\n", e.what());
-    return static_cast<int>(e.code());
+    return code(e.code());
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "safepilco: internal error: %s\n", e.what());
+    return code(ExitCode::kInternal);
   }
-  return 0;
+  return code(ExitCode::kOk);
 }

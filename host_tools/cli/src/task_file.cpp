@@ -125,6 +125,10 @@ void parse_safety(const TomlReader& root, int state_dim, learn::TaskConfig& task
   task.epsilon = safety->number("epsilon", 0.0, 1.0);
   if (!(task.epsilon > 0.0 && task.epsilon < 1.0)) safety->fail("epsilon", "must lie strictly between 0 and 1");
   task.xi0 = safety->number("xi0", 0.0, kInf);
+  if (!(task.xi0 > 0.0)) safety->fail("xi0", "must be > 0");
+  task.xi_increase = safety->optional_number("xi_increase", 1.0, kInf).value_or(task.xi_increase);
+  task.xi_decrease = safety->optional_number("xi_decrease", 0.0, 1.0).value_or(task.xi_decrease);
+  task.xi_relax_fraction = safety->optional_number("xi_relax_fraction", 0.0, 1.0).value_or(task.xi_relax_fraction);
   task.constraints = parse_safe_set(*safety, state_dim);
   if (task.constraints.count == 0) safety->fail("epsilon", "[safety] needs at least one [[safety.clause]]");
   safety->finish();
@@ -152,16 +156,32 @@ void parse_controller(const TomlReader& r, int action_dim, learn::TaskConfig& ta
   } else {
     r.fail("type", "unknown controller type '" + type + "' (rbf or linear)");
   }
+  task.rbf_centres_from_initial_state = r.boolean_or("centres_from_initial_state", false);
   task.max_action = r.vector("max_action", action_dim);
   if (!(task.max_action.array() > 0.0).all()) r.fail("max_action", "every bound must be > 0");
   r.finish();
 }
 
+learn::InitialState parse_distribution(const TomlReader& r, int state_dim) {
+  learn::InitialState state;
+  state.mean = r.vector("mean", state_dim);
+  state.cov = r.square_matrix("covariance", state_dim);
+  check_symmetric_psd(r, "covariance", state.cov);
+  r.finish();
+  return state;
+}
+
 void parse_initial_state(const TomlReader& r, int state_dim, learn::TaskConfig& task) {
-  // Without a mean the learner starts planning from the first state of the random data.
+  // Without a mean planning starts from the first state of the random data; without a
+  // covariance from 0.1 I in the planning coordinates (the reference's defaults).
   if (r.has("mean")) task.m_init = r.vector("mean", state_dim);
-  task.S_init = r.square_matrix("covariance", state_dim);
-  check_symmetric_psd(r, "covariance", task.S_init);
+  if (r.has("covariance")) {
+    task.S_init = r.square_matrix("covariance", state_dim);
+    check_symmetric_psd(r, "covariance", task.S_init);
+  }
+  for (std::size_t i = 0; i < r.array_size("extra"); ++i) {
+    task.extra_initial_states.push_back(parse_distribution(r.array_table("extra", i), state_dim));
+  }
   r.finish();
 }
 
@@ -171,13 +191,14 @@ void parse_model(const std::optional<TomlReader>& r, learn::TaskConfig& task) {
   task.inducing_points = static_cast<int>(r->integer_or("inducing_points", 0, 0, kMaxCount));
   task.normalise_states = r->boolean_or("normalise_states", false);
   task.model_maxiter = static_cast<int>(r->integer_or("maxiter", task.model_maxiter, 1, kMaxCount));
-  task.model_restarts = static_cast<int>(r->integer_or("restarts", task.model_restarts, 1, 1000));
+  task.model_restarts = static_cast<int>(r->integer_or("restarts", task.model_restarts, 0, 1000));
   r->finish();
 }
 
 void parse_policy_optimiser(const TomlReader& r, learn::TaskConfig& task) {
   task.policy_maxiter = static_cast<int>(r.integer("maxiter", 1, kMaxCount));
   task.policy_restarts = static_cast<int>(r.integer_or("restarts", 1, 1, 1000));
+  task.policy_time_budget_s = r.optional_number("time_budget_s", 1e-3, kInf);
   r.finish();
 }
 
@@ -221,6 +242,9 @@ TaskFile parse_task_file(std::string_view text, const std::string& source) {
   task.env = env.string("id");
   file.state_dim = static_cast<int>(env.integer("state_dim", 1, static_cast<long long>(kMaxStateDim)));
   file.action_dim = static_cast<int>(env.integer("action_dim", 1, static_cast<long long>(kMaxActionDim)));
+  if (const std::optional<TomlReader> params = env.optional_table("params")) {
+    file.env_options.params = params->string_map();
+  }
   env.finish();
   task.mode = parse_mode(root);
 

@@ -196,6 +196,24 @@ TomlReader TomlReader::array_table(const std::string& key, std::size_t index) co
   return TomlReader(*t, source_, path(element_key));
 }
 
+std::map<std::string, std::string> TomlReader::string_map() const {
+  std::map<std::string, std::string> out;
+  for (const auto& [key, value] : *table_) {
+    const std::string name(key.str());
+    read_.insert(name);
+    if (const auto* s = value.as_string()) {
+      out[name] = s->get();
+    } else if (const std::optional<double> number = as_number(value)) {
+      out[name] = value.is_integer() ? std::to_string(value.as_integer()->get()) : format_number(*number);
+    } else if (const auto* b = value.as_boolean()) {
+      out[name] = b->get() ? "true" : "false";
+    } else {
+      fail_at(value, name, "expected a string, number or boolean, got " + type_name(value));
+    }
+  }
+  return out;
+}
+
 void TomlReader::finish() const {
   for (const auto& [key, value] : *table_) {
     const std::string name(key.str());

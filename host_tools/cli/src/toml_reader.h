@@ -5,6 +5,7 @@
 #define SAFEPILCO_CLI_TOML_READER_H_
 
 #include <Eigen/Dense>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -34,6 +35,8 @@ class TomlReader {
   std::size_t array_size(const std::string& key) const;  // 0 when absent
   TomlReader array_table(const std::string& key, std::size_t index) const;
   const toml::array& array(const std::string& key) const;
+  // Every key of this table with a string, integer, number or boolean value, as text.
+  std::map<std::string, std::string> string_map() const;
 
   // Throws for the first key of this table that was never read.
   void finish() const;

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "safepilco/envs/registry.h"
 #include "safepilco/learn/task.h"
 
 namespace safepilco::cli {
@@ -15,6 +16,7 @@ struct TaskFile {
   learn::TaskConfig config;
   int state_dim = 0;   // declared in the file, checked against the environment
   int action_dim = 0;
+  envs::EnvOptions env_options;  // [env.params]: task-specific environment settings
   std::string description;
   std::string source;  // the path, or "built-in:<name>"
   std::string text;    // the TOML exactly as read; a run directory keeps a copy

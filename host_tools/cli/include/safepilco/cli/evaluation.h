@@ -1,0 +1,65 @@
+// Host evaluation of a blob: the device runtime (lib/ Controller: loader, float32 policy, safety
+// gate) in closed loop with the task's simulator. `safepilco eval` reports it, `safepilco pil`
+// compares the emulated board against it step by step.
+#ifndef SAFEPILCO_CLI_EVALUATION_H_
+#define SAFEPILCO_CLI_EVALUATION_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "safepilco/cli/blob_file.h"
+#include "safepilco/cli/task_file.h"
+#include "safepilco/envs/env.h"
+
+namespace safepilco::cli {
+
+struct EvalOptions {
+  int episodes = 1;
+  int steps = 100;         // control decisions per episode (each applied for SUBS env steps)
+  std::uint64_t seed = 0;  // episode e resets the plant with seed + e (as the PIL driver does)
+};
+
+struct EvalStep {
+  std::vector<double> state;
+  std::vector<double> action;
+  bool intervened = false;  // the gate ran the fallback or bounded the policy's action
+};
+
+struct EvalEpisode {
+  double episode_return = 0.0;
+  int steps = 0;
+  int violations = 0;     // steps whose state is outside the task's safe set
+  int interventions = 0;
+  bool terminated = false;
+  std::vector<EvalStep> trace;
+};
+
+struct EvalReport {
+  std::vector<EvalEpisode> episodes;
+  double mean_return = 0.0;
+  double std_return = 0.0;
+  int steps = 0;
+  int violations = 0;
+  int violating_episodes = 0;
+  int interventions = 0;
+};
+
+// The task's plant: make_env(env, params), checked against the task file's dimensions. Unknown
+// environment names or parameters, or other dimensions, throw CliError(kInvalidTask).
+std::unique_ptr<envs::Env> make_plant(const TaskFile& task);
+// The plant as the policy sees it: with the action repeat (SUBS).
+std::unique_ptr<envs::Env> make_task_env(const TaskFile& task);
+
+// Episodes, length and seed from the task's [evaluation] table (runs, length; the rollout length
+// when unset).
+EvalOptions default_eval_options(const TaskFile& task);
+
+// Throws CliError(kMismatch) when the blob's state or action dimension differs from the plant's.
+void check_blob_fits(const BlobFile& blob, const envs::Env& plant, const TaskFile& task);
+
+EvalReport evaluate_blob(const BlobFile& blob, const TaskFile& task, envs::Env& plant, const EvalOptions& options);
+
+}  // namespace safepilco::cli
+
+#endif  // SAFEPILCO_CLI_EVALUATION_H_

@@ -1,0 +1,61 @@
+// The run directory `safepilco train` fills and `safepilco export` reads:
+//   task.toml           the task file exactly as given (export and --resume read it back)
+//   run.json            config, per-iteration metrics and timings, versions, and `summary`
+//   data.csv            every transition, raw plant coordinates (episode,x*,u*,xn*)
+//   learning-curve.svg  return per iteration against the random-policy band
+//   train.log           the progress lines, appended
+//   checkpoint.json     the trainer's state after the last completed iteration (--resume)
+//   policy.json         the final policy in device form (float32), the exporter's input
+//   policy.blob         the certified blob (written when the predicted risk is within epsilon)
+// Every file but the log is replaced atomically, so an interrupted run leaves complete files.
+#ifndef SAFEPILCO_CLI_RUN_DIRECTORY_H_
+#define SAFEPILCO_CLI_RUN_DIRECTORY_H_
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "safepilco/cli/learning_curve.h"
+#include "safepilco/cli/task_file.h"
+#include "safepilco/envs/dataset.h"
+#include "safepilco/learn/trainer.h"
+
+namespace safepilco::cli {
+
+namespace run_file {
+inline constexpr const char* kTask = "task.toml";
+inline constexpr const char* kRun = "run.json";
+inline constexpr const char* kData = "data.csv";
+inline constexpr const char* kCurve = "learning-curve.svg";
+inline constexpr const char* kLog = "train.log";
+inline constexpr const char* kCheckpoint = "checkpoint.json";
+inline constexpr const char* kPolicy = "policy.json";
+inline constexpr const char* kBlob = "policy.blob";
+}  // namespace run_file
+
+std::string run_path(const std::string& directory, const char* file);
+
+// The task of an existing run (its task.toml); throws CliError(kInputFile) for a directory that
+// holds no run.
+TaskFile load_run_task(const std::string& directory);
+// A JSON file of the run; throws CliError(kInputFile) when it is missing or malformed.
+nlohmann::json load_run_json(const std::string& directory, const char* file);
+
+// The `summary` object of run.json (final_return, best_return, best_safe_return, violations,
+// blocked_episodes, episodes, predicted_risk, wall_time_s).
+nlohmann::json run_summary(const learn::TrainingState& state, double predicted_risk, double wall_time_s);
+
+// The learning curve of a (possibly partial) run.
+LearningCurve learning_curve(const learn::TrainingState& state, const std::string& title);
+
+// The trainer's data (planning coordinates) back in raw plant coordinates.
+envs::TransitionDataset raw_transitions(const learn::TrainingState& state);
+
+// The parsed task as JSON (run.json "config").
+nlohmann::json task_config_json(const TaskFile& task);
+
+// Versions of everything that shapes a run's numbers.
+nlohmann::json build_versions();
+
+}  // namespace safepilco::cli
+
+#endif  // SAFEPILCO_CLI_RUN_DIRECTORY_H_

@@ -1,0 +1,30 @@
+#include "safepilco/cli/blob_file.h"
+
+#include "safepilco/cli/atomic_file.h"
+#include "safepilco/cli/exit_code.h"
+
+namespace safepilco::cli {
+
+std::string describe_load_error(const LoadResult& result) {
+  std::string text = to_string(result.error);
+  if (result.field != BlobField::kNone) {
+    text += std::string(" in ") + to_string(result.field);
+    if (result.index != 0) text += "[" + std::to_string(result.index) + "]";
+  }
+  return text + " at byte " + std::to_string(result.offset);
+}
+
+BlobFile read_blob_file(const std::string& path) {
+  const std::string bytes = read_file_bytes(path, "blob");
+  BlobFile file;
+  file.path = path;
+  file.bytes.assign(bytes.begin(), bytes.end());
+  file.blob = std::make_unique<LoadedBlob>();
+  const LoadResult result = load_blob(file.bytes.data(), file.bytes.size(), file.blob.get());
+  if (!result.ok()) {
+    throw CliError(ExitCode::kInvalidBlob, path + ": not a valid policy blob: " + describe_load_error(result));
+  }
+  return file;
+}
+
+}  // namespace safepilco::cli

@@ -1,0 +1,77 @@
+// safepilco export RUN_DIR: the run's final policy as a certified blob (and a C array).
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "safepilco/cli/atomic_file.h"
+#include "safepilco/cli/c_array.h"
+#include "safepilco/cli/exit_code.h"
+#include "safepilco/cli/exporter.h"
+#include "safepilco/cli/run_directory.h"
+
+namespace safepilco::cli {
+namespace {
+
+struct ExportArgs {
+  std::string run_dir;
+  std::string out;
+  bool c_array = false;
+  std::string symbol = "safepilco_policy_blob";
+  bool force = false;
+};
+
+void write_c_array(const std::vector<std::uint8_t>& bytes, const std::string& blob_path, const ExportArgs& args,
+                   const std::string& comment) {
+  std::filesystem::path stem(blob_path);
+  stem.replace_extension();
+  const std::string header = stem.string() + ".h";
+  const CArraySource files =
+      render_c_array(bytes, args.symbol, std::filesystem::path(header).filename().string(), comment);
+  write_file_atomically(header, files.header);
+  write_file_atomically(stem.string() + ".c", files.source);
+  std::printf("wrote %s and %s.c (symbols %s, %s_size)\n", header.c_str(), stem.string().c_str(), args.symbol.c_str(),
+              args.symbol.c_str());
+}
+
+void run(const ExportArgs& args) {
+  const TaskFile task = load_run_task(args.run_dir);
+  const nlohmann::json policy_file = load_run_json(args.run_dir, run_file::kPolicy);
+  const nlohmann::json run = load_run_json(args.run_dir, run_file::kRun);
+  const std::string policy_source = run_path(args.run_dir, run_file::kPolicy);
+  const learn::ExportedPolicy policy = exported_policy_from_json(policy_file.value("policy", nlohmann::json()), policy_source);
+  if (policy.state_dim != task.state_dim || policy.action_dim != task.action_dim) {
+    throw CliError(ExitCode::kMismatch, fmt::format("{}: policy has D={}, U={} but the run's task has D={}, U={}",
+                                                    policy_source, policy.state_dim, policy.action_dim, task.state_dim,
+                                                    task.action_dim));
+  }
+  ExportRequest request;
+  request.policy = &policy;
+  request.task = &task;
+  request.seed = run.value("seed", std::uint64_t{0});
+  request.predicted_risk = policy_file.value("predicted_risk", 1.0);
+  request.force = args.force;
+  const std::vector<std::uint8_t> bytes = build_blob(request);
+  const std::string out = args.out.empty() ? run_path(args.run_dir, run_file::kBlob) : args.out;
+  write_file_atomically(out, std::string(bytes.begin(), bytes.end()));
+  const bool certified = request.predicted_risk <= task.config.epsilon;
+  const std::string verdict = fmt::format("{}: predicted risk {:.4g}, epsilon {:.3g}",
+                                          certified ? "certified" : "NOT certified, forced", request.predicted_risk,
+                                          task.config.epsilon);
+  std::printf("wrote %s (%zu bytes; task %s; %s)\n", out.c_str(), bytes.size(), task.config.name.c_str(), verdict.c_str());
+  if (args.c_array) write_c_array(bytes, out, args, fmt::format("Task {}, seed {}; {}.", task.config.name, request.seed, verdict));
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("export", "Write a run's final policy as a certified blob for the device runtime");
+  auto args = std::make_shared<ExportArgs>();
+  cmd->add_option("RUN_DIR", args->run_dir, "Run directory written by `safepilco train`")->required();
+  cmd->add_option("-o,--out", args->out, "Blob file to write (default RUN_DIR/policy.blob)");
+  cmd->add_flag("--c-array", args->c_array, "Also write <out>.h and <out>.c holding the blob as a const byte array");
+  cmd->add_option("--symbol", args->symbol, "C symbol of the array")->capture_default_str();
+  cmd->add_flag("--force", args->force, "Export even when the predicted risk exceeds epsilon (recorded in the blob)");
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace safepilco::cli

@@ -1,0 +1,132 @@
+// safepilco train TASK: a PILCO / SafePILCO run into a run directory (run_directory.h).
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "interrupt.h"
+#include "safepilco/cli/atomic_file.h"
+#include "safepilco/cli/evaluation.h"
+#include "safepilco/cli/exit_code.h"
+#include "safepilco/cli/run_directory.h"
+#include "safepilco/cli/task_file.h"
+#include "safepilco/learn/json.h"
+#include "safepilco/learn/trainer.h"
+#include "training_session.h"
+
+namespace safepilco::cli {
+namespace {
+
+struct TrainArgs {
+  std::string task;
+  std::optional<std::uint64_t> seed;
+  std::string out;
+  std::string from_log;
+  bool resume = false;
+  bool quiet = false;
+};
+
+// A previous run in `directory`, to continue.
+struct Resumed {
+  learn::TrainingState state;
+  double wall_time_s = 0.0;
+  bool complete = false;
+};
+
+Resumed load_resumable(const std::string& directory) {
+  const nlohmann::json run = load_run_json(directory, run_file::kRun);
+  Resumed resumed;
+  resumed.complete = run.value("status", "") == "complete";
+  resumed.wall_time_s = run.at("summary").value("wall_time_s", 0.0);
+  if (resumed.complete) return resumed;
+  const std::string checkpoint = run_path(directory, run_file::kCheckpoint);
+  if (!std::filesystem::exists(checkpoint)) {
+    throw CliError(ExitCode::kInputFile, directory + ": nothing to resume yet (no " + run_file::kCheckpoint +
+                                             "; the run stopped before its random rollouts completed)");
+  }
+  try {
+    resumed.state = learn::training_state_from_json(load_run_json(directory, run_file::kCheckpoint));
+  } catch (const std::invalid_argument& error) {
+    throw CliError(ExitCode::kInputFile, checkpoint + ": " + error.what());
+  }
+  return resumed;
+}
+
+void prepare_new_run(const std::string& directory, const TaskFile& task) {
+  if (std::filesystem::exists(run_path(directory, run_file::kRun))) {
+    throw CliError(ExitCode::kOutput, directory + " already holds a run; continue it with --resume, or choose another --out");
+  }
+  ensure_writable_directory(directory);
+  write_file_atomically(run_path(directory, run_file::kTask), task.text);
+}
+
+void check_task(const TaskFile& task, const envs::Env& plant) {
+  try {
+    learn::validate_task(task.config, plant.observation_space().dim(), plant.action_space().dim());
+  } catch (const std::invalid_argument& error) {
+    throw CliError(ExitCode::kInvalidTask, task.source + ": " + error.what());
+  }
+}
+
+void run(const TrainArgs& args) {
+  std::unique_ptr<Resumed> resumed;
+  TaskFile task;
+  std::uint64_t seed = args.seed.value_or(0);
+  std::string directory = args.out;
+  if (args.resume) {
+    if (directory.empty()) throw CliError(ExitCode::kUsage, "--resume needs --out DIR, the run directory to continue");
+    task = load_run_task(directory);
+    if (!args.task.empty() && load_task(args.task).config.name != task.config.name) {
+      throw CliError(ExitCode::kMismatch, directory + " holds a run of task '" + task.config.name + "', not '" + args.task + "'");
+    }
+    resumed = std::make_unique<Resumed>(load_resumable(directory));
+    if (resumed->complete) {
+      std::printf("%s: the run is already complete\n", directory.c_str());
+      return;
+    }
+    if (args.seed && *args.seed != resumed->state.seed) {
+      throw CliError(ExitCode::kMismatch, fmt::format("{} was started with seed {}, not {}", directory, resumed->state.seed, *args.seed));
+    }
+    seed = resumed->state.seed;
+  } else {
+    if (args.task.empty()) throw CliError(ExitCode::kUsage, "train needs a TASK (a task file or a built-in name)");
+    task = load_task(args.task);
+    if (directory.empty()) directory = fmt::format("runs/{}-seed{}", task.config.name, seed);
+  }
+  const auto plant = make_plant(task);
+  check_task(task, *plant);
+  if (!args.resume) prepare_new_run(directory, task);
+
+  const InterruptGuard interrupts;
+  TrainingSession session(directory, task, seed, args.quiet, resumed ? resumed->wall_time_s : 0.0);
+  session.note(fmt::format("{} {} (seed {}) into {}", resumed ? "resuming" : "training", task.config.name, seed, directory));
+  learn::RunOptions options;
+  options.seed = seed;
+  options.hooks = session.hooks();
+  options.resume = resumed ? &resumed->state : nullptr;
+  learn::RunResult result;
+  try {
+    result = learn::train(task.config, *plant, options);
+  } catch (const Interrupted&) {
+    session.interrupted();
+    throw CliError(ExitCode::kInterrupted, "interrupted; the run directory is resumable with --resume");
+  } catch (const std::exception& error) {
+    throw CliError(ExitCode::kTrainingFailed, std::string("training failed: ") + error.what());
+  }
+  session.finish(result);
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("train", "Learn a policy for a task (PILCO, or SafePILCO with constraints)");
+  auto args = std::make_shared<TrainArgs>();
+  cmd->add_option("TASK", args->task, "Task file (.toml) or built-in task name (see `safepilco tasks`)");
+  cmd->add_option("--seed", args->seed, "Seed of every random draw (default 0)");
+  cmd->add_option("--out", args->out, "Run directory (default runs/<task>-seed<seed>)");
+  cmd->add_option("--from-log", args->from_log, "Train from logged transitions (CSV) instead of a simulator");
+  cmd->add_flag("--resume", args->resume, "Continue the interrupted run in --out from its last completed iteration");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace safepilco::cli

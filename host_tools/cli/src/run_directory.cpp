@@ -1,0 +1,193 @@
+#include "safepilco/cli/run_directory.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "safepilco/blob_layout.h"
+#include "safepilco/cli/atomic_file.h"
+#include "safepilco/cli/blob_description.h"
+#include "safepilco/cli/exit_code.h"
+
+namespace safepilco::cli {
+namespace {
+
+using nlohmann::json;
+
+bool blocked(const learn::IterationLog& log) { return log.verdict == "blocked"; }
+
+// The episodes that ran on the system in an iteration: the training rollout and the evaluations.
+std::vector<const learn::EpisodeLog*> episodes_of(const learn::IterationLog& log) {
+  std::vector<const learn::EpisodeLog*> episodes;
+  if (log.rollout) episodes.push_back(&*log.rollout);
+  for (const learn::EpisodeLog& e : log.evaluations) episodes.push_back(&e);
+  return episodes;
+}
+
+// Mean and population std of the evaluation returns (the rollout's return when none).
+std::optional<std::pair<double, double>> iteration_return(const learn::IterationLog& log) {
+  std::vector<double> returns;
+  for (const learn::EpisodeLog& e : log.evaluations) returns.push_back(e.return_full);
+  if (returns.empty() && log.rollout) returns.push_back(log.rollout->return_full);
+  if (returns.empty()) return std::nullopt;
+  double mean = 0.0, squares = 0.0;
+  for (const double r : returns) mean += r / static_cast<double>(returns.size());
+  for (const double r : returns) squares += (r - mean) * (r - mean);
+  return std::make_pair(mean, std::sqrt(squares / static_cast<double>(returns.size())));
+}
+
+json optional_number(const std::optional<double>& value) { return value ? json(*value) : json(nullptr); }
+
+Eigen::VectorXd to_raw(const Eigen::VectorXd& x, const learn::TrainingState& state) {
+  if (state.norm_mean.size() == 0) return x;
+  return (x.array() * state.norm_std.array() + state.norm_mean.array()).matrix();
+}
+
+json reward_json(const learn::RewardSpec& reward) {
+  static const char* const kinds[] = {"exponential", "linear", "combined"};
+  json j = {{"kind", kinds[static_cast<int>(reward.kind)]}};
+  if (reward.target.size() > 0) j["target"] = std::vector<double>(reward.target.data(), reward.target.data() + reward.target.size());
+  if (reward.weights.size() > 0) {
+    j["weights"] = std::vector<double>(reward.weights.data(), reward.weights.data() + reward.weights.size());
+  }
+  for (std::size_t i = 0; i < reward.parts.size(); ++i) {
+    json part = reward_json(reward.parts[i]);
+    part["coefficient"] = reward.coefficients[i];
+    j["parts"].push_back(part);
+  }
+  return j;
+}
+
+std::vector<double> to_vector(const Eigen::MatrixXd& m) { return {m.data(), m.data() + m.size()}; }
+
+}  // namespace
+
+std::string run_path(const std::string& directory, const char* file) {
+  return (std::filesystem::path(directory) / file).string();
+}
+
+TaskFile load_run_task(const std::string& directory) {
+  const std::string path = run_path(directory, run_file::kTask);
+  if (!std::filesystem::exists(path)) {
+    throw CliError(ExitCode::kInputFile, directory + ": not a run directory (no " + run_file::kTask + ")");
+  }
+  return parse_task_file(read_file_bytes(path, "task file"), path);
+}
+
+json load_run_json(const std::string& directory, const char* file) {
+  const std::string path = run_path(directory, file);
+  const std::string text = read_file_bytes(path, file);
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& error) {
+    throw CliError(ExitCode::kInputFile, path + ": malformed JSON: " + error.what());
+  }
+}
+
+json run_summary(const learn::TrainingState& state, double predicted_risk, double wall_time_s) {
+  std::optional<double> final_return, best_return, best_safe_return;
+  int executed = 0;
+  for (const learn::IterationLog& log : state.log) {
+    if (log.rollout) ++executed;
+    const auto result = iteration_return(log);
+    if (blocked(log) || !result) continue;
+    final_return = result->first;
+    best_return = std::max(best_return.value_or(-HUGE_VAL), result->first);
+    const auto episodes = episodes_of(log);
+    const bool safe = std::all_of(episodes.begin(), episodes.end(), [](const learn::EpisodeLog* e) { return e->violation_steps == 0; });
+    if (safe) best_safe_return = std::max(best_safe_return.value_or(-HUGE_VAL), result->first);
+  }
+  return {{"final_return", optional_number(final_return)},
+          {"best_return", optional_number(best_return)},
+          {"best_safe_return", optional_number(best_safe_return)},
+          {"violations", state.violation_episodes},
+          {"violation_steps", state.violation_steps},
+          {"blocked_episodes", state.blocked_episodes},
+          {"episodes", static_cast<int>(state.random_rollouts.size()) + executed},
+          {"iterations", state.iterations_done},
+          {"predicted_risk", predicted_risk},
+          {"wall_time_s", wall_time_s}};
+}
+
+LearningCurve learning_curve(const learn::TrainingState& state, const std::string& title) {
+  LearningCurve curve;
+  curve.title = title;
+  if (!state.random_rollouts.empty()) {
+    double mean = 0.0, squares = 0.0;
+    const auto n = static_cast<double>(state.random_rollouts.size());
+    for (const learn::EpisodeLog& e : state.random_rollouts) mean += e.return_full / n;
+    for (const learn::EpisodeLog& e : state.random_rollouts) squares += (e.return_full - mean) * (e.return_full - mean);
+    curve.random_mean = mean;
+    curve.random_std = std::sqrt(squares / n);
+  }
+  for (const learn::IterationLog& log : state.log) {
+    CurvePoint point;
+    point.iteration = log.iteration;
+    point.blocked = blocked(log);
+    if (const auto result = iteration_return(log); result && !point.blocked) {
+      point.mean_return = result->first;
+      point.std_return = result->second;
+    }
+    for (const learn::EpisodeLog* e : episodes_of(log)) point.violations += e->violation_steps > 0 ? 1 : 0;
+    curve.points.push_back(point);
+  }
+  return curve;
+}
+
+envs::TransitionDataset raw_transitions(const learn::TrainingState& state) {
+  envs::TransitionDataset raw(state.data.state_dim(), state.data.action_dim());
+  for (const envs::Transition& t : state.data.transitions()) {
+    raw.add(t.episode, to_raw(t.x, state), t.u, to_raw(t.x_next, state));
+  }
+  return raw;
+}
+
+json task_config_json(const TaskFile& task) {
+  const learn::TaskConfig& c = task.config;
+  json j = {{"source", task.source},
+            {"name", c.name},
+            {"env", c.env},
+            {"env_params", task.env_options.params},
+            {"state_dim", task.state_dim},
+            {"action_dim", task.action_dim},
+            {"mode", c.mode == learn::Mode::kSafePilco ? "safe-pilco" : "pilco"},
+            {"J", c.J},
+            {"N", c.N},
+            {"subs", c.subs},
+            {"horizon", c.horizon},
+            {"rollout_length", c.rollout_length},
+            {"random_rollout_length", c.random_rollout_length},
+            {"data_kept_per_rollout", c.data_kept_per_rollout},
+            {"controller", c.controller == learn::ControllerKind::kRbf ? "rbf" : "linear"},
+            {"basis_functions", c.basis_functions},
+            {"max_action", to_vector(c.max_action)},
+            {"m_init", to_vector(c.m_init)},
+            {"S_init", to_vector(c.S_init)},
+            {"reward", reward_json(c.reward)},
+            {"constraints", safe_set_json(c.constraints)},
+            {"constraints_text", format_safe_set(c.constraints)},
+            {"epsilon", c.epsilon},
+            {"xi0", c.xi0},
+            {"policy_maxiter", c.policy_maxiter},
+            {"policy_restarts", c.policy_restarts},
+            {"model_maxiter", c.model_maxiter},
+            {"model_restarts", c.model_restarts},
+            {"fixed_noise", c.fixed_noise ? json(*c.fixed_noise) : json(nullptr)},
+            {"inducing_points", c.inducing_points},
+            {"normalise_states", c.normalise_states},
+            {"eval_runs", c.eval_runs},
+            {"eval_length", c.eval_length},
+            {"toml", task.text}};
+  return j;
+}
+
+json build_versions() {
+  return {{"safepilco", SAFEPILCO_VERSION},
+          {"blob_format", fmt::format("{}.{}", blob::kFormatMajor, blob::kFormatMinor)},
+          {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+          {"compiler", __VERSION__}};
+}
+
+}  // namespace safepilco::cli

@@ -1,0 +1,52 @@
+// One `safepilco train` invocation on a run directory: turns the trainer's hooks into the
+// progress display, the log, and the atomically replaced run files; exports the final policy.
+#ifndef SAFEPILCO_CLI_TRAINING_SESSION_H_
+#define SAFEPILCO_CLI_TRAINING_SESSION_H_
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "safepilco/cli/progress.h"
+#include "safepilco/cli/task_file.h"
+#include "safepilco/learn/trainer.h"
+
+namespace safepilco::cli {
+
+class TrainingSession {
+ public:
+  // `previous_wall_s`: the wall time of the interrupted run this one resumes (0 for a new run).
+  TrainingSession(std::string directory, TaskFile task, std::uint64_t seed, bool quiet, double previous_wall_s);
+  TrainingSession(const TrainingSession&) = delete;
+  TrainingSession& operator=(const TrainingSession&) = delete;
+  ~TrainingSession();
+
+  learn::Hooks hooks();
+  // A permanent line on the display and in train.log.
+  void note(const std::string& text);
+  // Writes policy.json, policy.blob (when certified), the final run.json and plot.
+  void finish(const learn::RunResult& result);
+  // Records the interruption in run.json (status "interrupted").
+  void interrupted();
+
+ private:
+  void on_progress(const learn::Progress& progress);
+  void on_checkpoint(const learn::TrainingState& state);
+  void write_run_files(const learn::TrainingState& state, const std::string& status, double predicted_risk);
+  double wall_time_s() const;
+
+  std::string directory_;
+  TaskFile task_;
+  std::uint64_t seed_;
+  Progress progress_;
+  std::FILE* log_ = nullptr;
+  std::chrono::steady_clock::time_point start_;
+  double previous_wall_s_;
+  std::size_t iterations_reported_ = 0;
+  std::unique_ptr<learn::TrainingState> last_state_;
+};
+
+}  // namespace safepilco::cli
+
+#endif  // SAFEPILCO_CLI_TRAINING_SESSION_H_
