@@ -2,6 +2,7 @@
 # and their reverse-mode gradients; reference-file checking (library + safepilco-refcheck).
 add_library(safepilco_core
   src/gp_factorisation.cpp
+  src/jacobian.cpp
   src/joint_gaussian.cpp
   src/linear_controller.cpp
   src/moment_matching.cpp
@@ -22,3 +23,19 @@ target_link_libraries(safepilco_core PUBLIC Eigen3::Eigen PRIVATE safepilco::war
 if(OpenMP_CXX_FOUND)
   target_link_libraries(safepilco_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
+set_target_properties(safepilco_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+install(TARGETS safepilco_core ARCHIVE DESTINATION lib)
+install(DIRECTORY include/ DESTINATION include)
+
+# Reference-vector checking: shared by the parity tests and the safepilco-refcheck tool.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(safepilco_refcheck refcheck/src/reference_file.cpp refcheck/src/refcheck.cpp)
+add_library(safepilco::refcheck ALIAS safepilco_refcheck)
+target_include_directories(safepilco_refcheck PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/refcheck/include)
+target_link_libraries(safepilco_refcheck PUBLIC safepilco::core nlohmann_json::nlohmann_json
+                                         PRIVATE safepilco::gp safepilco::warnings)
+
+add_executable(safepilco-refcheck tools/refcheck_main.cpp)
+target_link_libraries(safepilco-refcheck PRIVATE safepilco::refcheck safepilco::warnings)
+set_target_properties(safepilco-refcheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+install(TARGETS safepilco-refcheck RUNTIME DESTINATION bin)

@@ -5,6 +5,7 @@
 #include "safepilco/core/controller.h"
 #include "safepilco/core/gp_factorisation.h"
 #include "safepilco/core/gp_posterior.h"
+#include "safepilco/core/jacobian.h"
 #include "safepilco/core/linear_controller.h"
 #include "safepilco/core/moment_matching.h"
 #include "safepilco/core/objective.h"
