@@ -13,23 +13,28 @@ namespace {
 
 void usage(FILE* out) {
   std::fprintf(out,
-               "usage: safepilco-refcheck [--tol REL] FILE...\n"
+               "usage: safepilco-refcheck [--tol REL] [--verbose] FILE...\n"
                "  Recomputes every quantity of MATLAB PILCO reference files with the C++ core and\n"
                "  prints '<file> <quantity> <max_rel_err>'. Default tolerance 1e-9 (1e-7 for\n"
                "  'trainedhyp' files). Exit 0: all pass; 1: a quantity fails or cannot be computed;\n"
-               "  2: unreadable, malformed or unknown file.\n");
+               "  2: unreadable, malformed or unknown file. --verbose names the worst element.\n");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   double tol = 0.0;
+  bool verbose = false;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
       usage(stdout);
       return 0;
+    }
+    if (a == "-v" || a == "--verbose") {
+      verbose = true;
+      continue;
     }
     if (a == "--tol") {
       char* end = nullptr;
@@ -58,6 +63,10 @@ int main(int argc, char** argv) {
                        q.error.c_str());
         } else {
           std::printf("%s %s %.3e\n", f.c_str(), q.quantity.c_str(), q.max_rel_err);
+          if (verbose && q.worst_index >= 0) {
+            std::fprintf(stderr, "  %s: worst element %ld (column-major): computed %.17g reference %.17g\n",
+                         q.quantity.c_str(), q.worst_index, q.worst_computed, q.worst_reference);
+          }
           if (!q.ok()) {
             std::fprintf(stderr, "FAIL %s %s: max relative error %.3e > tolerance %.1e\n", f.c_str(),
                          q.quantity.c_str(), q.max_rel_err, q.tolerance);

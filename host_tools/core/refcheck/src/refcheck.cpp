@@ -58,12 +58,15 @@ class Checker {
       q.error = "computed value is not finite";
     } else {
       const MatrixXd a = symmetrise(actual, sym), r = symmetrise(expected, sym);
-      const double floor = 1e-3 * (r.size() ? r.cwiseAbs().maxCoeff() : 0.0);
+      const double scale = r.size() ? r.cwiseAbs().maxCoeff() : 0.0;
       for (Index i = 0; i < r.size(); ++i) {
-        const double den = std::max(std::abs(r(i)), floor);
         const double diff = std::abs(a(i) - r(i));
-        if (diff == 0.0) continue;
-        q.max_rel_err = std::max(q.max_rel_err, den > 0.0 ? diff / den : INFINITY);
+        const double e = scale > 0.0 ? diff / scale : (diff > 0.0 ? INFINITY : 0.0);
+        if (!(e > q.max_rel_err)) continue;
+        q.max_rel_err = e;
+        q.worst_index = static_cast<long>(i);
+        q.worst_computed = a(i);
+        q.worst_reference = r(i);
       }
     }
     report_->quantities.push_back(q);

@@ -1,7 +1,9 @@
 // Recomputes every quantity of an Octave reference file with the C++ core and GP code and
-// reports the largest relative error per quantity. Error metric, per element i of a quantity
-// with reference r and result a: |a_i - r_i| / max(|r_i|, 1e-3 max_j |r_j|); derivative blocks
-// with respect to a covariance are symmetrised on both sides first (reference-vectors.md 4.4).
+// reports the relative error per quantity: max_i |a_i - r_i| / max_j |r_j| for the computed a
+// and the reference r (normwise; element-wise relative errors are meaningless for entries that
+// are sums with heavy cancellation, e.g. off-diagonal gp0 S of the bench file, condition ~2e8).
+// Derivative blocks with respect to a covariance are symmetrised on both sides first
+// (reference-vectors.md 4.4).
 #ifndef SAFEPILCO_REFCHECK_REFCHECK_H_
 #define SAFEPILCO_REFCHECK_REFCHECK_H_
 
@@ -17,6 +19,9 @@ struct QuantityResult {
   double max_rel_err = 0.0;
   double tolerance = 0.0;
   std::string error;      // non-empty: could not be computed (then the check fails)
+  // Where the largest error sits (column-major element index) and the two values there.
+  long worst_index = -1;
+  double worst_computed = 0.0, worst_reference = 0.0;
   bool ok() const { return error.empty() && max_rel_err <= tolerance; }
 };
 
