@@ -42,8 +42,10 @@ void validate_fit_options(const FitOptions& o, Eigen::Index input_dim, Eigen::In
               std::to_string(outputs) + ")");
   for (std::size_t a = 0; a < o.fixed_noise_variance.size(); ++a) {
     const auto& v = o.fixed_noise_variance[a];
-    require(!v || (std::isfinite(*v) && *v >= 0),
-            "fixed noise variance of output " + std::to_string(a) + " must be finite and >= 0");
+    require(!v || (std::isfinite(*v) && *v > 0),
+            "fixed noise variance of output " + std::to_string(a) +
+                " must be finite and > 0 (for noise-free data use a tiny value: jitter "
+                "escalation handles a singular K)");
   }
   for (std::size_t k = 0; k < o.start_hyp.size(); ++k) {
     const Eigen::MatrixXd& h = o.start_hyp[k];

@@ -46,7 +46,7 @@ struct FitOptions {
   HyperPriors priors;
   // Lower bound on the trained noise variance, in fitting coordinates (GPflow: 1e-6).
   double noise_variance_floor = 1e-6;
-  // Per output: a fixed noise variance (raw target units, >= 0) or nullopt to train it. Empty: all
+  // Per output: a fixed noise variance (raw target units, > 0) or nullopt to train it. Empty: all
   // trained. Otherwise it must have one entry per output.
   std::vector<std::optional<double>> fixed_noise_variance;
   // Standardise inputs / targets (column mean 0, sample std 1) before fitting. Priors, the noise
