@@ -37,7 +37,7 @@ add_library(safepilco::cli_lib ALIAS safepilco_cli_lib)
 target_include_directories(safepilco_cli_lib PUBLIC include PRIVATE src)
 target_compile_definitions(safepilco_cli_lib PRIVATE SAFEPILCO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(safepilco_cli_lib
-  PUBLIC safepilco::learn safepilco::envs safepilco::runtime tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PUBLIC safepilco::learn safepilco::core safepilco::envs safepilco::runtime tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
          fmt::fmt
   PRIVATE safepilco::warnings)
 

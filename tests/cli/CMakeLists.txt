@@ -1,1 +1,15 @@
-# Owned by the tests/cli work; filled in by its issue.
+# CLI tests: task-file parsing and the exporter in-process, then the safepilco binary end to end
+# (train a small task, export, inspect, eval, and every bad-input case with its exit code).
+add_executable(cli_unit_test task_file_test.cpp export_inspect_test.cpp)
+target_link_libraries(cli_unit_test PRIVATE safepilco::cli_lib GTest::gtest_main safepilco::warnings)
+gtest_discover_tests(cli_unit_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
+
+add_executable(cli_end_to_end_test cli_end_to_end_test.cpp cli_process.cpp)
+target_compile_definitions(cli_end_to_end_test PRIVATE
+  SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
+  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(cli_end_to_end_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
+add_dependencies(cli_end_to_end_test safepilco)
+# One process: the tests share the run the suite trains once.
+add_test(NAME cli_end_to_end COMMAND cli_end_to_end_test)
+set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 600 LABELS cli)

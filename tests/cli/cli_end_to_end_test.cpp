@@ -1,0 +1,265 @@
+// End-to-end: the safepilco binary as a user runs it. Exit codes and messages are the contract
+// (README.md, "Command line").
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cli_process.h"
+
+namespace safepilco::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CliProcess;
+using testing::CliResult;
+using testing::run_cli;
+
+const std::string kData = SAFEPILCO_CLI_TEST_DATA;
+const std::string kTinyPendulum = kData + "/tiny-pendulum.toml";
+const std::string kTinyCars = kData + "/tiny-cars.toml";
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+#define EXPECT_EXIT_CODE(result, code) \
+  EXPECT_EQ((result).exit_code, code) << "stdout:\n" << (result).out << "\nstderr:\n" << (result).err
+
+class Cli : public ::testing::Test {
+ protected:
+  // One trained run shared by the tests that only read it.
+  static void SetUpTestSuite() {
+    work_ = fs::temp_directory_path() / ("safepilco-cli-e2e-" + std::to_string(::getpid()));
+    fs::remove_all(work_);
+    fs::create_directories(work_);
+    const CliResult trained = run_cli({"train", kTinyPendulum, "--seed", "1", "--out", "run", "--quiet"}, work_.string());
+    ASSERT_EQ(trained.exit_code, 0) << trained.out << trained.err;
+  }
+  static void TearDownTestSuite() { fs::remove_all(work_); }
+
+  static CliResult cli(const std::vector<std::string>& args) { return run_cli(args, work_.string()); }
+  static fs::path path(const std::string& name) { return work_ / name; }
+
+  static fs::path work_;
+};
+fs::path Cli::work_;
+
+TEST_F(Cli, EveryCommandHasHelp) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"--help"}, {"train", "--help"}, {"eval", "--help"}, {"export", "--help"},
+           {"inspect", "--help"}, {"tasks", "--help"}, {"pil", "--help"}}) {
+    const CliResult result = cli(args);
+    EXPECT_EXIT_CODE(result, 0);
+    EXPECT_TRUE(contains(result.out, "Usage")) << result.out;
+  }
+  EXPECT_TRUE(contains(cli({"--help"}).out, "Exit codes"));
+  EXPECT_EXIT_CODE(cli({}), 2);
+  EXPECT_EXIT_CODE(cli({"inspect", "--no-such-flag", "x"}), 2);
+  EXPECT_EXIT_CODE(cli({"frobnicate"}), 2);
+}
+
+TEST_F(Cli, TasksListsTheEightPaperTasks) {
+  const CliResult result = cli({"tasks"});
+  EXPECT_EXIT_CODE(result, 0);
+  for (const char* name : {"mountain-car", "inverted-pendulum", "pendulum-swingup", "double-pendulum", "swimmer",
+                           "safe-cars", "bas", "safe-swimmer"}) {
+    EXPECT_TRUE(contains(result.out, name)) << name;
+  }
+  const CliResult shown = cli({"tasks", "--show", "bas"});
+  EXPECT_EXIT_CODE(shown, 0);
+  EXPECT_TRUE(contains(shown.out, "at_most = 20.5"));
+  EXPECT_EXIT_CODE(cli({"tasks", "--show", "nope"}), 2);
+}
+
+TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
+  for (const char* file : {"policy.blob", "policy.json", "run.json", "data.csv", "learning-curve.svg", "train.log",
+                           "task.toml", "checkpoint.json"}) {
+    EXPECT_TRUE(fs::exists(path("run") / file)) << file;
+  }
+  const nlohmann::json run = nlohmann::json::parse(slurp(path("run/run.json")));
+  EXPECT_EQ(run["status"], "complete");
+  EXPECT_EQ(run["iterations"].size(), 4u);
+  const nlohmann::json& summary = run["summary"];
+  for (const char* key : {"final_return", "best_return", "best_safe_return", "violations", "blocked_episodes", "episodes",
+                          "predicted_risk", "wall_time_s"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["episodes"], 2 + 4);
+  EXPECT_EQ(run["config"]["name"], "tiny-pendulum");
+  EXPECT_TRUE(run["versions"].contains("safepilco"));
+  const std::string csv = slurp(path("run/data.csv"));
+  EXPECT_EQ(csv.rfind("episode,x0,x1,x2,x3,u0,xn0,xn1,xn2,xn3\n", 0), 0u) << csv.substr(0, 80);
+  EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 30);
+  const std::string svg = slurp(path("run/learning-curve.svg"));
+  EXPECT_TRUE(contains(svg, "<svg") && contains(svg, "random policy") && contains(svg, "</svg>"));
+  EXPECT_TRUE(contains(slurp(path("run/train.log")), "iteration 4/4"));
+}
+
+TEST_F(Cli, SameSeedSameBlob) {
+  const CliResult again = cli({"train", kTinyPendulum, "--seed", "1", "--out", "run-again", "--quiet"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(slurp(path("run/policy.blob")), slurp(path("run-again/policy.blob")));
+  EXPECT_EQ(slurp(path("run/data.csv")), slurp(path("run-again/data.csv")));
+}
+
+TEST_F(Cli, ExportInspectEval) {
+  const CliResult exported = cli({"export", "run", "--out", "exported.blob", "--c-array"});
+  EXPECT_EXIT_CODE(exported, 0);
+  EXPECT_TRUE(contains(exported.out, "certified"));
+  EXPECT_EQ(slurp(path("exported.blob")), slurp(path("run/policy.blob")));
+  EXPECT_TRUE(contains(slurp(path("exported.h")), "extern const unsigned char safepilco_policy_blob["));
+  EXPECT_TRUE(contains(slurp(path("exported.c")), "#include \"exported.h\""));
+
+  const CliResult inspected = cli({"inspect", "run/policy.blob"});
+  EXPECT_EXIT_CODE(inspected, 0);
+  EXPECT_TRUE(contains(inspected.out, "valid SafePILCO policy blob"));
+  EXPECT_TRUE(contains(inspected.out, "rbf, state dim 4, action dim 1, 4 basis functions"));
+  EXPECT_TRUE(contains(inspected.out, "certified"));
+  const CliResult as_json = cli({"inspect", "--json", "run/policy.blob"});
+  EXPECT_EXIT_CODE(as_json, 0);
+  const nlohmann::json d = nlohmann::json::parse(as_json.out);
+  EXPECT_EQ(d["metadata"]["task"], "tiny-pendulum");
+  EXPECT_EQ(d["metadata"]["seed"], 1);
+  EXPECT_EQ(d["policy"]["centres"].size(), 4u);
+
+  const CliResult evaluated = cli({"eval", "run/policy.blob", "--task", kTinyPendulum, "--episodes", "3", "--json"});
+  EXPECT_EXIT_CODE(evaluated, 0);
+  const nlohmann::json report = nlohmann::json::parse(evaluated.out);
+  EXPECT_EQ(report["episodes"].size(), 3u);
+  EXPECT_GT(report["steps"].get<int>(), 0);
+  const CliResult text = cli({"eval", "run/policy.blob", "--task", kTinyPendulum});
+  EXPECT_EXIT_CODE(text, 0);
+  EXPECT_TRUE(contains(text.out, "gate interventions"));
+}
+
+TEST_F(Cli, ExportRefusesARiskAboveEpsilonUnlessForced) {
+  fs::copy(path("run"), path("risky"), fs::copy_options::recursive);
+  nlohmann::json policy = nlohmann::json::parse(slurp(path("risky/policy.json")));
+  policy["predicted_risk"] = 0.5;
+  write(path("risky/policy.json"), policy.dump());
+  fs::remove(path("risky/policy.blob"));
+  const CliResult refused = cli({"export", "risky"});
+  EXPECT_EXIT_CODE(refused, 8);
+  EXPECT_TRUE(contains(refused.err, "predicted risk 0.5 exceeds the task's epsilon 0.05")) << refused.err;
+  EXPECT_FALSE(fs::exists(path("risky/policy.blob")));
+  EXPECT_EXIT_CODE(cli({"export", "risky", "--force"}), 0);
+  const CliResult inspected = cli({"inspect", "risky/policy.blob"});
+  EXPECT_TRUE(contains(inspected.out, "NOT certified, export forced")) << inspected.out;
+}
+
+TEST_F(Cli, SafePilcoRunIsCertifiedOnlyWithinEpsilon) {
+  const CliResult trained = cli({"train", kTinyCars, "--out", "cars", "--quiet"});
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const nlohmann::json run = nlohmann::json::parse(slurp(path("cars/run.json")));
+  const double risk = run["summary"]["predicted_risk"].get<double>();
+  EXPECT_EQ(fs::exists(path("cars/policy.blob")), risk <= 0.05) << "risk " << risk;
+  EXPECT_EXIT_CODE(cli({"export", "cars", "--out", "cars.blob"}), risk <= 0.05 ? 0 : 8);
+  EXPECT_EXIT_CODE(cli({"export", "cars", "--out", "cars-forced.blob", "--force"}), 0);
+  const nlohmann::json d = nlohmann::json::parse(cli({"inspect", "--json", "cars-forced.blob"}).out);
+  EXPECT_EQ(d["gate"]["safe_set_text"], "x[0] outside [-1, 1] or x[2] outside [-1, 1]");
+  EXPECT_NEAR(d["metadata"]["predicted_risk"].get<double>(), risk, 1e-6);
+}
+
+TEST_F(Cli, BadTaskFilesNameTheKeyAndLine) {
+  const CliResult missing = cli({"train", "/nonexistent/task.toml", "--out", "x"});
+  EXPECT_EXIT_CODE(missing, 3);
+  EXPECT_TRUE(contains(missing.err, "/nonexistent/task.toml")) << missing.err;
+  EXPECT_EXIT_CODE(cli({"train", "no-such-task"}), 3);
+
+  const std::string good = slurp(kTinyPendulum);
+  struct Case {
+    std::string from, to, message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"J = 2", "J = = 2", "bad.toml:12: malformed TOML"},
+           {"J = 2", "J = 2\nhorizn = 4", "bad.toml:13: rollouts.horizn: unknown key"},
+           {"J = 2", "J = \"two\"", "bad.toml:12: rollouts.J: expected an integer, got a string"},
+           {"N = 4", "N = -1", "bad.toml:13: rollouts.N: value -1 out of range [1, 10000]"},
+           {"weights = 1.0", "weights = [1, 1]", "reward.weights: expected 4 numbers, got 2"},
+           {"state_dim = 4", "state_dim = 3", "but the task file declares state_dim=3"},
+       }) {
+    std::string text = good;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    write(path("bad.toml"), text);
+    const CliResult result = cli({"train", "bad.toml", "--out", "bad-run"});
+    EXPECT_EXIT_CODE(result, 4);
+    EXPECT_TRUE(contains(result.err, c.message)) << "expected '" << c.message << "' in:\n" << result.err;
+    EXPECT_FALSE(fs::exists(path("bad-run/policy.blob")));
+  }
+}
+
+TEST_F(Cli, BadBlobsAndMismatchedTasks) {
+  EXPECT_EXIT_CODE(cli({"inspect", "missing.blob"}), 3);
+  EXPECT_EXIT_CODE(cli({"inspect", "run"}), 3);  // a directory
+  std::string bytes = slurp(path("run/policy.blob"));
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);
+  write(path("corrupt.blob"), bytes);
+  const CliResult corrupt = cli({"inspect", "corrupt.blob"});
+  EXPECT_EXIT_CODE(corrupt, 5);
+  EXPECT_TRUE(contains(corrupt.err, "corrupt.blob: not a valid policy blob: crc_mismatch")) << corrupt.err;
+  EXPECT_EXIT_CODE(cli({"eval", "corrupt.blob", "--task", kTinyPendulum}), 5);
+  write(path("empty.blob"), "");
+  EXPECT_EXIT_CODE(cli({"inspect", "empty.blob"}), 5);
+  write(path("truncated.blob"), slurp(path("run/policy.blob")).substr(0, 60));
+  EXPECT_EXIT_CODE(cli({"inspect", "truncated.blob"}), 5);
+
+  const CliResult mismatch = cli({"eval", "run/policy.blob", "--task", "bas"});
+  EXPECT_EXIT_CODE(mismatch, 6);
+  EXPECT_TRUE(contains(mismatch.err, "blob has state dim 4 and action dim 1, but task 'bas' has 7 and 1")) << mismatch.err;
+  EXPECT_EXIT_CODE(cli({"export", "no-such-run"}), 3);
+}
+
+TEST_F(Cli, UnwritableOutputDirectory) {
+  write(path("a-file"), "not a directory");
+  const CliResult result = cli({"train", kTinyPendulum, "--out", "a-file/run"});
+  EXPECT_EXIT_CODE(result, 7);
+  EXPECT_TRUE(contains(result.err, "a-file/run")) << result.err;
+  const CliResult existing = cli({"train", kTinyPendulum, "--out", "run"});
+  EXPECT_EXIT_CODE(existing, 7);
+  EXPECT_TRUE(contains(existing.err, "already holds a run")) << existing.err;
+  EXPECT_EXIT_CODE(cli({"export", "run", "--out", "a-file/x.blob"}), 7);
+}
+
+TEST_F(Cli, InterruptedRunLeavesNoBlobAndResumesToTheSameResult) {
+  CliProcess training({"train", kTinyPendulum, "--seed", "1", "--out", "interrupted"}, work_.string());
+  const fs::path log = path("interrupted/train.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!contains(slurp(log), "iteration 1/4") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(contains(slurp(log), "iteration 1/4")) << "training never completed an iteration";
+  training.signal(SIGINT);
+  const CliResult interrupted = training.wait();
+  if (contains(slurp(log), "done:")) GTEST_SKIP() << "the run finished before the signal arrived";
+  EXPECT_EXIT_CODE(interrupted, 130);
+  EXPECT_TRUE(contains(interrupted.err, "resumable with --resume")) << interrupted.err;
+  EXPECT_FALSE(fs::exists(path("interrupted/policy.blob")));
+  for (const auto& entry : fs::directory_iterator(path("interrupted"))) {
+    EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp.")) << entry.path();
+  }
+  EXPECT_EQ(nlohmann::json::parse(slurp(path("interrupted/run.json")))["status"], "interrupted");
+
+  const CliResult resumed = cli({"train", "--resume", "--out", "interrupted", "--quiet"});
+  EXPECT_EXIT_CODE(resumed, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(path("interrupted/run.json")))["iterations"].size(), 4u);
+  // The trainer derives every random draw from (seed, stream, counter): resuming reproduces the
+  // uninterrupted run exactly.
+  EXPECT_EQ(slurp(path("interrupted/policy.blob")), slurp(path("run/policy.blob")));
+  EXPECT_EXIT_CODE(cli({"train", "--resume", "--out", "interrupted"}), 0);  // already complete
+}
+
+}  // namespace
+}  // namespace safepilco::cli

@@ -1,0 +1,192 @@
+// Task files: every built-in parses with the paper's values; every kind of bad input gets an
+// error that names the source, the line and the key.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "safepilco/cli/builtin_tasks.h"
+#include "safepilco/cli/exit_code.h"
+#include "safepilco/cli/task_file.h"
+
+namespace safepilco::cli {
+namespace {
+
+const char* const kMinimal = R"(name = "t"
+[env]
+id = "inverted-pendulum"
+state_dim = 4
+action_dim = 1
+[rollouts]
+J = 2
+N = 3
+horizon = 10
+[controller]
+type = "rbf"
+basis_functions = 5
+max_action = [1.0]
+[initial_state]
+covariance = 0.1
+[reward]
+kind = "exponential"
+target = [0, 0, 0, 0]
+weights = 1.0
+[policy_optimiser]
+maxiter = 10
+)";
+
+// Parses `text`, expecting CliError(kInvalidTask); returns the message.
+std::string parse_error(const std::string& text) {
+  try {
+    parse_task_file(text, "t.toml");
+  } catch (const CliError& error) {
+    EXPECT_EQ(error.code(), ExitCode::kInvalidTask);
+    return error.what();
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return "";
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(TaskFile, MinimalFileParses) {
+  const TaskFile file = parse_task_file(kMinimal, "t.toml");
+  EXPECT_EQ(file.config.name, "t");
+  EXPECT_EQ(file.config.J, 2);
+  EXPECT_EQ(file.config.N, 3);
+  EXPECT_EQ(file.config.horizon, 10);
+  EXPECT_EQ(file.config.subs, 1);
+  EXPECT_EQ(file.config.basis_functions, 5);
+  EXPECT_TRUE(file.config.S_init.isApprox(0.1 * Eigen::MatrixXd::Identity(4, 4)));
+  EXPECT_EQ(file.config.m_init.size(), 0);  // first data state
+  EXPECT_EQ(file.config.mode, learn::Mode::kPilco);
+  EXPECT_EQ(file.config.constraints.count, 0);
+}
+
+TEST(TaskFile, EveryBuiltinParsesWithTheScriptValues) {
+  ASSERT_EQ(builtin_tasks().size(), 8u);
+  for (const BuiltinTask& task : builtin_tasks()) {
+    const TaskFile file = parse_task_file(task.toml, std::string(task.name));
+    EXPECT_EQ(file.config.name, task.name);
+    EXPECT_EQ(file.config.env, task.name);
+  }
+  const TaskFile cars = load_task("safe-cars");
+  EXPECT_EQ(cars.config.mode, learn::Mode::kSafePilco);
+  EXPECT_EQ(cars.config.J, 5);
+  EXPECT_EQ(cars.config.N, 8);
+  EXPECT_EQ(cars.config.horizon, 25);
+  EXPECT_EQ(cars.config.basis_functions, 40);
+  EXPECT_DOUBLE_EQ(cars.config.epsilon, 0.05);
+  EXPECT_DOUBLE_EQ(cars.config.xi0, 300.0);
+  EXPECT_EQ(cars.config.policy_maxiter, 20);
+  EXPECT_EQ(cars.config.policy_restarts, 5);
+  ASSERT_EQ(cars.config.constraints.count, 1);
+  EXPECT_EQ(cars.config.constraints.clauses[0].count, 2);
+  EXPECT_EQ(cars.config.constraints.clauses[0].literals[1].dim, 2);
+  EXPECT_EQ(cars.config.constraints.clauses[0].literals[1].relation, Relation::kOutside);
+
+  const TaskFile bas = load_task("bas");
+  EXPECT_EQ(bas.config.controller, learn::ControllerKind::kLinear);
+  EXPECT_EQ(bas.config.horizon, 48);
+  EXPECT_EQ(bas.config.constraints.clauses[0].literals[0].relation, Relation::kAtMost);
+  EXPECT_FLOAT_EQ(bas.config.constraints.clauses[0].literals[0].hi, 20.5f);
+  ASSERT_TRUE(bas.config.fixed_noise.has_value());
+  EXPECT_DOUBLE_EQ(*bas.config.fixed_noise, 0.2);
+
+  // §10.3: where Table 3 and the scripts disagree, the scripts' values.
+  const TaskFile swimmer = load_task("swimmer");
+  EXPECT_EQ(swimmer.config.J, 10);
+  EXPECT_EQ(swimmer.config.N, 15);
+  EXPECT_EQ(swimmer.config.policy_maxiter, 120);
+  EXPECT_EQ(swimmer.config.reward.kind, learn::RewardKind::kCombined);
+  EXPECT_EQ(swimmer.config.reward.parts.size(), 5u);
+  EXPECT_EQ(load_task("double-pendulum").config.policy_maxiter, 100);
+  EXPECT_TRUE(load_task("double-pendulum").config.S_init.isApprox(0.005 * Eigen::MatrixXd::Identity(6, 6)));
+  EXPECT_EQ(load_task("mountain-car").config.policy_maxiter, 50);
+  const TaskFile swingup = load_task("pendulum-swingup");
+  EXPECT_TRUE(swingup.config.S_init.diagonal().isApprox(Eigen::Vector3d(0.01, 0.05, 0.01)));
+}
+
+TEST(TaskFile, MalformedTomlNamesTheLine) {
+  const std::string message = parse_error(replace(kMinimal, "J = 2", "J = = 2"));
+  EXPECT_NE(message.find("t.toml:7:"), std::string::npos) << message;
+  EXPECT_NE(message.find("malformed TOML"), std::string::npos) << message;
+}
+
+TEST(TaskFile, UnknownKeyNamesKeyAndLine) {
+  const std::string message = parse_error(replace(kMinimal, "N = 3", "N = 3\nhorizn = 4"));
+  EXPECT_NE(message.find("t.toml:9: rollouts.horizn: unknown key"), std::string::npos) << message;
+  EXPECT_NE(parse_error(std::string(kMinimal) + "colour = \"red\"\n").find("colour: unknown key"), std::string::npos);
+}
+
+TEST(TaskFile, WrongTypeNamesKeyAndLine) {
+  const std::string message = parse_error(replace(kMinimal, "J = 2", "J = \"two\""));
+  EXPECT_NE(message.find("t.toml:7: rollouts.J: expected an integer, got a string"), std::string::npos) << message;
+  const std::string vector_message = parse_error(replace(kMinimal, "max_action = [1.0]", "max_action = [true]"));
+  EXPECT_NE(vector_message.find("controller.max_action: element 0"), std::string::npos) << vector_message;
+}
+
+TEST(TaskFile, OutOfRangeNamesKeyAndLine) {
+  const std::string message = parse_error(replace(kMinimal, "N = 3", "N = 0"));
+  EXPECT_NE(message.find("t.toml:8: rollouts.N: value 0 out of range"), std::string::npos) << message;
+  EXPECT_NE(parse_error(replace(kMinimal, "basis_functions = 5", "basis_functions = 41")).find("controller.basis_functions"),
+            std::string::npos);
+  EXPECT_NE(parse_error(replace(kMinimal, "max_action = [1.0]", "max_action = [-1.0]")).find("controller.max_action"),
+            std::string::npos);
+  EXPECT_NE(parse_error(replace(kMinimal, "state_dim = 4", "state_dim = 400")).find("env.state_dim"), std::string::npos);
+}
+
+TEST(TaskFile, MissingKeyAndWrongSizes) {
+  EXPECT_NE(parse_error(replace(kMinimal, "horizon = 10\n", "")).find("rollouts.horizon: missing required key"),
+            std::string::npos);
+  EXPECT_NE(parse_error(replace(kMinimal, "target = [0, 0, 0, 0]", "target = [0, 0]")).find("reward.target: expected 4 numbers"),
+            std::string::npos);
+  EXPECT_NE(parse_error(replace(kMinimal, "covariance = 0.1", "covariance = [[1, 2, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]"))
+                .find("not symmetric"),
+            std::string::npos);
+  EXPECT_NE(parse_error(replace(kMinimal, "covariance = 0.1", "covariance = [1, -1, 1, 1]")).find("positive semi-definite"),
+            std::string::npos);
+}
+
+TEST(TaskFile, SafetyClauses) {
+  const std::string safe = replace(kMinimal, "name = \"t\"", "name = \"t\"\nmode = \"safe-pilco\"") +
+                           "[safety]\nepsilon = 0.1\nxi0 = 5\n[[safety.clause]]\n"
+                           "literals = [{ dim = 1, inside = [-0.2, 0.2] }, { dim = 0, at_least = 0.5 }]\n";
+  const TaskFile file = parse_task_file(safe, "t.toml");
+  ASSERT_EQ(file.config.constraints.count, 1);
+  EXPECT_EQ(file.config.constraints.clauses[0].literals[0].relation, Relation::kInside);
+  EXPECT_FLOAT_EQ(file.config.constraints.clauses[0].literals[0].lo, -0.2f);
+  EXPECT_EQ(file.config.constraints.clauses[0].literals[1].relation, Relation::kAtLeast);
+  EXPECT_FLOAT_EQ(file.config.constraints.clauses[0].literals[1].lo, 0.5f);
+  EXPECT_NE(parse_error(replace(safe, "dim = 1,", "dim = 4,")).find("safety.clause[0].literals[0].dim: value 4 out of range"),
+            std::string::npos);
+  EXPECT_NE(parse_error(replace(safe, "inside = [-0.2, 0.2]", "inside = [0.2, -0.2]")).find("lo <= hi"), std::string::npos);
+  EXPECT_NE(parse_error(replace(safe, "inside = [-0.2, 0.2]", "inside = [-0.2, 0.2], at_most = 1")).find("exactly one"),
+            std::string::npos);
+  EXPECT_NE(parse_error(replace(safe, "epsilon = 0.1", "epsilon = 1.5")).find("safety.epsilon"), std::string::npos);
+  EXPECT_NE(parse_error(replace(kMinimal, "name = \"t\"", "name = \"t\"\nmode = \"safe-pilco\"")).find("needs a [safety] table"),
+            std::string::npos);
+}
+
+TEST(TaskFile, MissingFileIsAnInputError) {
+  try {
+    load_task("/nonexistent/task.toml");
+    FAIL();
+  } catch (const CliError& error) {
+    EXPECT_EQ(error.code(), ExitCode::kInputFile);
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/task.toml"), std::string::npos);
+  }
+  try {
+    load_task("no-such-task");
+    FAIL();
+  } catch (const CliError& error) {
+    EXPECT_EQ(error.code(), ExitCode::kInputFile);
+    EXPECT_NE(std::string(error.what()).find("neither a built-in task"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace safepilco::cli
