@@ -120,7 +120,7 @@ TEST_F(Cli, ExportInspectEval) {
   EXPECT_EXIT_CODE(exported, 0);
   EXPECT_TRUE(contains(exported.out, "certified"));
   EXPECT_EQ(slurp(path("exported.blob")), slurp(path("run/policy.blob")));
-  EXPECT_TRUE(contains(slurp(path("exported.h")), "extern const unsigned char safepilco_policy_blob["));
+  EXPECT_TRUE(contains(slurp(path("exported.h")), "extern const unsigned char safepilco_blob["));
   EXPECT_TRUE(contains(slurp(path("exported.c")), "#include \"exported.h\""));
 
   const CliResult inspected = cli({"inspect", "run/policy.blob"});

@@ -16,7 +16,7 @@ struct ExportArgs {
   std::string run_dir;
   std::string out;
   bool c_array = false;
-  std::string symbol = "safepilco_policy_blob";
+  std::string symbol = "safepilco_blob";
   bool force = false;
 };
 

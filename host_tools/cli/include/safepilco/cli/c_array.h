@@ -1,6 +1,6 @@
 // `safepilco export --c-array`: the blob as a C header/source pair for firmware builds, e.g.
-//   extern const unsigned char safepilco_policy_blob[];   (4-byte aligned)
-//   extern const unsigned int safepilco_policy_blob_size;
+//   extern const unsigned char safepilco_blob[];   (4-byte aligned)
+//   extern const unsigned int safepilco_blob_size;
 // The firmware passes both to Controller::load(); the loader validates the bytes as from flash.
 #ifndef SAFEPILCO_CLI_C_ARRAY_H_
 #define SAFEPILCO_CLI_C_ARRAY_H_
