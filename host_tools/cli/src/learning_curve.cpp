@@ -151,14 +151,14 @@ void draw_legend(std::string& svg, const LearningCurve& curve) {
   double x = kLeft;
   svg += fmt::format(R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="#1f5fa8" stroke-width="2"/>)"
                      R"(<circle cx="{3}" cy="{1}" r="4" fill="#1f5fa8"/>)"
-                     R"(<text x="{4}" y="{5}" class="legend">evaluation return (mean, +-1 std)</text>)",
+                     R"(<text x="{4}" y="{5}" class="legend">evaluation return (mean ± 1 std)</text>)",
                      x, y, x + 24, x + 12, x + 30, y + 4);
-  x += 250;
+  x += 240;
   if (curve.random_mean) {
     svg += fmt::format(R"(<rect x="{}" y="{}" width="24" height="10" fill="#bbbbbb" fill-opacity="0.6"/>)"
-                       R"(<text x="{}" y="{}" class="legend">random policy (mean +- std)</text>)",
+                       R"(<text x="{}" y="{}" class="legend">random policy (mean ± std)</text>)",
                        x, y - 5, x + 30, y + 4);
-    x += 200;
+    x += 225;
   }
   svg += fmt::format(R"(<path d="M{0},{1} l8,8 m0,-8 l-8,8" stroke="#c62828" stroke-width="2.5"/>)"
                      R"(<text x="{2}" y="{3}" class="legend">blocked</text>)",
