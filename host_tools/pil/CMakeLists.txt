@@ -5,11 +5,6 @@
 set(SAFEPILCO_PIL_FIRMWARE_DIR "${PROJECT_SOURCE_DIR}/build" CACHE PATH
     "Build tree holding the cross presets' PIL firmware (<dir>/<preset>/ports/pil/safepilco-pil.elf)")
 
-if(NOT TARGET safepilco::pil_protocol)
-  message(STATUS "pil: no safepilco::runtime target yet; PIL host driver skipped")
-  return()
-endif()
-
 add_library(safepilco_pil STATIC
   src/firmware.cpp
   src/qemu_process.cpp
@@ -19,5 +14,5 @@ add_library(safepilco::pil ALIAS safepilco_pil)
 target_include_directories(safepilco_pil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(safepilco_pil PRIVATE SAFEPILCO_PIL_FIRMWARE_DIR="${SAFEPILCO_PIL_FIRMWARE_DIR}")
 target_link_libraries(safepilco_pil
-  PUBLIC safepilco::pil_protocol safepilco::runtime Eigen3::Eigen
+  PUBLIC safepilco::pil_protocol safepilco::runtime safepilco::envs Eigen3::Eigen
   PRIVATE safepilco::warnings)
