@@ -1,5 +1,7 @@
 # CLI tests: task-file parsing and the exporter in-process, then the safepilco binary end to end
 # (train a small task, export, inspect, eval, and every bad-input case with its exit code).
+find_package(nlohmann_json 3 REQUIRED)
+
 add_executable(cli_unit_test task_file_test.cpp export_inspect_test.cpp)
 target_link_libraries(cli_unit_test PRIVATE safepilco::cli_lib GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(cli_unit_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)

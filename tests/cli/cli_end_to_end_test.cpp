@@ -189,7 +189,8 @@ TEST_F(Cli, BadTaskFilesNameTheKeyAndLine) {
            {"J = 2", "J = \"two\"", "bad.toml:12: rollouts.J: expected an integer, got a string"},
            {"N = 4", "N = -1", "bad.toml:13: rollouts.N: value -1 out of range [1, 10000]"},
            {"weights = 1.0", "weights = [1, 1]", "reward.weights: expected 4 numbers, got 2"},
-           {"state_dim = 4", "state_dim = 3", "but the task file declares state_dim=3"},
+           {"id = \"inverted-pendulum\"", "id = \"bas\"", "'bas' has D=7, U=1 but the task file declares state_dim=4"},
+           {"id = \"inverted-pendulum\"", "id = \"no-such-env\"", "env: "},
        }) {
     std::string text = good;
     text.replace(text.find(c.from), c.from.size(), c.to);

@@ -29,11 +29,11 @@ struct Divergence {
 Divergence first_divergence(const EvalEpisode& host, const pil::EpisodeReport& device) {
   const std::size_t steps = std::min(host.trace.size(), device.trace.size());
   for (std::size_t t = 0; t < steps; ++t) {
-    const std::vector<double>& h = host.trace[t].action;
-    const std::vector<double>& d = device.trace[t].action;
+    const std::vector<float>& h = host.trace[t].action;
+    const std::vector<float>& d = device.trace[t].action;
     for (std::size_t a = 0; a < std::min(h.size(), d.size()); ++a) {
-      const double difference = std::fabs(h[a] - d[a]);
-      if (difference > kActionTolerance * std::max(1.0, std::fabs(h[a]))) {
+      const double difference = std::fabs(static_cast<double>(h[a]) - static_cast<double>(d[a]));
+      if (difference > kActionTolerance * std::max(1.0, std::fabs(static_cast<double>(h[a])))) {
         return {static_cast<int>(t), difference};
       }
     }

@@ -21,8 +21,8 @@ struct EvalOptions {
 };
 
 struct EvalStep {
-  std::vector<double> state;
-  std::vector<double> action;
+  std::vector<float> state;   // what the runtime received
+  std::vector<float> action;  // what it answered
   bool intervened = false;  // the gate ran the fallback or bounded the policy's action
 };
 
