@@ -20,7 +20,6 @@ struct TrainArgs {
   std::string task;
   std::optional<std::uint64_t> seed;
   std::string out;
-  std::string from_log;
   bool resume = false;
   bool quiet = false;
 };
@@ -123,7 +122,6 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("TASK", args->task, "Task file (.toml) or built-in task name (see `safepilco tasks`)");
   cmd->add_option("--seed", args->seed, "Seed of every random draw (default 0)");
   cmd->add_option("--out", args->out, "Run directory (default runs/<task>-seed<seed>)");
-  cmd->add_option("--from-log", args->from_log, "Train from logged transitions (CSV) instead of a simulator");
   cmd->add_flag("--resume", args->resume, "Continue the interrupted run in --out from its last completed iteration");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
   cmd->callback([args] { run(*args); });
