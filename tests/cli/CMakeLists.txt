@@ -9,7 +9,8 @@ gtest_discover_tests(cli_unit_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 add_executable(cli_end_to_end_test cli_end_to_end_test.cpp cli_process.cpp)
 target_compile_definitions(cli_end_to_end_test PRIVATE
   SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
-  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SAFEPILCO_CLI_PIL_FIRMWARE="${SAFEPILCO_PIL_FIRMWARE_DIR}/cortex-m4f/ports/pil/safepilco-pil.elf")
 target_link_libraries(cli_end_to_end_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
 add_dependencies(cli_end_to_end_test safepilco)
 # One process: the tests share the run the suite trains once.

@@ -234,6 +234,18 @@ TEST_F(Cli, UnwritableOutputDirectory) {
   EXPECT_EXIT_CODE(cli({"export", "run", "--out", "a-file/x.blob"}), 7);
 }
 
+// Needs the Cortex-M4F PIL firmware, which the cortex-m4f preset builds (.ci/test builds it
+// before host-asan, .ci/demo before its PIL step); skipped in a host-only build tree.
+TEST_F(Cli, PilAgreesWithTheHostEvaluation) {
+  if (!fs::exists(SAFEPILCO_CLI_PIL_FIRMWARE)) GTEST_SKIP() << "no PIL firmware at " << SAFEPILCO_CLI_PIL_FIRMWARE;
+  const CliResult result = cli({"pil", "--task", kTinyPendulum, "--blob", "run/policy.blob", "--board", "mps2-an386"});
+  EXPECT_EXIT_CODE(result, 0);
+  EXPECT_TRUE(contains(result.out, "device and host agree")) << result.out;
+  EXPECT_TRUE(contains(result.out, "instructions per control step")) << result.out;
+  EXPECT_EXIT_CODE(cli({"pil", "--task", "bas", "--blob", "run/policy.blob"}), 6);
+  EXPECT_EXIT_CODE(cli({"pil", "--blob", "run/policy.blob", "--board", "no-such-board"}), 2);
+}
+
 TEST_F(Cli, InterruptedRunLeavesNoBlobAndResumesToTheSameResult) {
   CliProcess training({"train", kTinyPendulum, "--seed", "1", "--out", "interrupted"}, work_.string());
   const fs::path log = path("interrupted/train.log");
