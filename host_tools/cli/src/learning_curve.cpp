@@ -76,7 +76,7 @@ class Canvas {
 void draw_axes(std::string& svg, const Canvas& c) {
   const Range& y = c.range();
   const double step = tick_step(y.lo, y.hi, 6);
-  for (double v = y.lo; v <= y.hi + step * 1e-6; v += step) {
+  for (double v = std::ceil(y.lo / step - 1e-9) * step; v <= y.hi + step * 1e-6; v += step) {
     const double py = c.y(v);
     svg += fmt::format(R"(<line x1="{:.1f}" y1="{:.1f}" x2="{:.1f}" y2="{:.1f}" stroke="#e3e3e3"/>)"
                        R"(<text x="{:.1f}" y="{:.1f}" text-anchor="end" class="tick">{:g}</text>)",
