@@ -1,9 +1,12 @@
-# Tests of host_tools/learn.
+# Tests of host_tools/learn. Unit tests run in seconds; learn_training_tests run the full loop
+# on LinearCars (each test well under the CTest timeout on one core).
 add_executable(learn_unit_tests
   gaussian_test.cc
+  objective_test.cc
   policy_optimiser_test.cc
   safe_probability_test.cc
   safety_schedule_test.cc
+  trainer_test.cc
 )
 target_link_libraries(learn_unit_tests PRIVATE safepilco::learn GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(learn_unit_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60)

@@ -228,7 +228,7 @@ class Trainer {
   void prepare_planning() {
     coordinates_ = {state_.norm_mean, state_.norm_std};
     const Eigen::VectorXd& mean = state_.norm_mean;
-    const Eigen::VectorXd inv = mean.size() ? state_.norm_std.cwiseInverse() : Eigen::VectorXd::Ones(D_);
+    const Eigen::VectorXd inv = mean.size() ? Eigen::VectorXd(state_.norm_std.cwiseInverse()) : Eigen::VectorXd::Ones(D_);
     auto planning_cov = [&](const Eigen::MatrixXd& S) { return Eigen::MatrixXd(inv.asDiagonal() * S * inv.asDiagonal()); };
     initial_states_.clear();
     InitialState first;

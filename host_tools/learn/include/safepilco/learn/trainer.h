@@ -91,7 +91,7 @@ struct TrainingState {
   double xi = 1.0;
   bool new_data = true;
   Eigen::VectorXd norm_mean, norm_std;  // planning coordinates (empty: none)
-  envs::TransitionDataset data{0, 0};   // planning coordinates
+  envs::TransitionDataset data{1, 1};   // planning coordinates (resized by the first rollouts)
   Eigen::VectorXd policy_params;
   Eigen::VectorXd accepted_params;  // last policy that ran on the system (empty: none yet)
   double accepted_risk = 1.0;

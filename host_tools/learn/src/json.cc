@@ -1,0 +1,231 @@
+#include "safepilco/learn/json.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace safepilco::learn {
+namespace {
+
+using nlohmann::json;
+
+json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+// Row-major nested arrays.
+json matrix_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) rows.push_back(vector_json(m.row(r).transpose()));
+  return json{{"rows", m.rows()}, {"cols", m.cols()}, {"data", rows}};
+}
+
+const json& at(const json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key)) throw std::invalid_argument(std::string("checkpoint: missing key '") + key + "'");
+  return j.at(key);
+}
+
+template <typename T>
+T get(const json& j, const char* key) {
+  try {
+    return at(j, key).get<T>();
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(std::string("checkpoint: key '") + key + "': " + e.what());
+  }
+}
+
+Eigen::VectorXd vector_from(const json& j, const char* key) {
+  const std::vector<double> v = get<std::vector<double>>(j, key);
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+Eigen::MatrixXd matrix_from(const json& j, const char* key) {
+  const json& m = at(j, key);
+  const auto rows = get<Eigen::Index>(m, "rows"), cols = get<Eigen::Index>(m, "cols");
+  const json& data = at(m, "data");
+  if (rows < 0 || cols < 0 || !data.is_array() || static_cast<Eigen::Index>(data.size()) != rows)
+    throw std::invalid_argument(std::string("checkpoint: matrix '") + key + "' is malformed");
+  Eigen::MatrixXd out(rows, cols);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const std::vector<double> row = data[static_cast<std::size_t>(r)].get<std::vector<double>>();
+    if (static_cast<Eigen::Index>(row.size()) != cols)
+      throw std::invalid_argument(std::string("checkpoint: matrix '") + key + "' has a short row");
+    for (Eigen::Index c = 0; c < cols; ++c) out(r, c) = row[static_cast<std::size_t>(c)];
+  }
+  return out;
+}
+
+EpisodeLog episode_from(const json& j) {
+  EpisodeLog e;
+  e.return_full = get<double>(j, "return");
+  e.steps = get<int>(j, "steps");
+  e.violation_steps = get<int>(j, "violation_steps");
+  e.terminated = get<bool>(j, "terminated");
+  return e;
+}
+
+ModelFitLog model_from(const json& j) {
+  ModelFitLog m;
+  m.refitted = get<bool>(j, "refitted");
+  m.data_points = get<int>(j, "data_points");
+  m.nlml = get<std::vector<double>>(j, "nlml");
+  m.noise_std = get<std::vector<double>>(j, "noise_std");
+  m.signal_std = get<std::vector<double>>(j, "signal_std");
+  m.jitter = get<std::vector<double>>(j, "jitter");
+  m.cholesky_failures = get<int>(j, "cholesky_failures");
+  m.new_data_rmse = get<std::vector<double>>(j, "new_data_rmse");
+  m.seconds = get<double>(j, "seconds");
+  return m;
+}
+
+PolicyOptimisationLog policy_from(const json& j) {
+  PolicyOptimisationLog p;
+  p.runs = get<int>(j, "runs");
+  p.evaluations = get<int>(j, "evaluations");
+  p.failed_evaluations = get<int>(j, "failed_evaluations");
+  p.best_run = get<int>(j, "best_run");
+  p.budget_exhausted = get<bool>(j, "budget_exhausted");
+  p.best_objective = get<double>(j, "best_objective");
+  p.failures = get<std::vector<std::string>>(j, "failures");
+  p.seconds = get<double>(j, "seconds");
+  return p;
+}
+
+// NaN (an unknown predicted risk) is not JSON: written as null, read back as NaN.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+double number_from(const json& j, const char* key) {
+  const json& v = at(j, key);
+  return v.is_null() ? std::nan("") : get<double>(j, key);
+}
+
+IterationLog iteration_from(const json& j) {
+  IterationLog l;
+  l.iteration = get<int>(j, "iteration");
+  l.verdict = get<std::string>(j, "verdict");
+  l.xi = get<double>(j, "xi");
+  l.next_xi = get<double>(j, "next_xi");
+  l.predicted_return = number_from(j, "predicted_return");
+  l.predicted_risk = number_from(j, "predicted_risk");
+  l.predicted_risk_error = get<double>(j, "predicted_risk_error");
+  l.model = model_from(at(j, "model"));
+  l.policy = policy_from(at(j, "policy"));
+  if (!at(j, "rollout").is_null()) l.rollout = episode_from(at(j, "rollout"));
+  for (const json& e : at(j, "evaluations")) l.evaluations.push_back(episode_from(e));
+  l.evaluation_mean_return = get<double>(j, "evaluation_mean_return");
+  l.rollout_seconds = get<double>(j, "rollout_seconds");
+  l.evaluation_seconds = get<double>(j, "evaluation_seconds");
+  l.seconds = get<double>(j, "seconds");
+  return l;
+}
+
+}  // namespace
+
+json to_json(const ModelFitLog& m) {
+  return {{"refitted", m.refitted},         {"data_points", m.data_points}, {"nlml", m.nlml},
+          {"noise_std", m.noise_std},       {"signal_std", m.signal_std},   {"jitter", m.jitter},
+          {"cholesky_failures", m.cholesky_failures}, {"new_data_rmse", m.new_data_rmse},
+          {"seconds", m.seconds}};
+}
+
+json to_json(const PolicyOptimisationLog& p) {
+  return {{"runs", p.runs},
+          {"evaluations", p.evaluations},
+          {"failed_evaluations", p.failed_evaluations},
+          {"best_run", p.best_run},
+          {"budget_exhausted", p.budget_exhausted},
+          {"best_objective", number(p.best_objective)},
+          {"failures", p.failures},
+          {"seconds", p.seconds}};
+}
+
+json to_json(const EpisodeLog& e) {
+  return {{"return", e.return_full}, {"steps", e.steps}, {"violation_steps", e.violation_steps},
+          {"terminated", e.terminated}};
+}
+
+json to_json(const IterationLog& l) {
+  json evaluations = json::array();
+  for (const EpisodeLog& e : l.evaluations) evaluations.push_back(to_json(e));
+  return {{"iteration", l.iteration},
+          {"verdict", l.verdict},
+          {"xi", l.xi},
+          {"next_xi", l.next_xi},
+          {"predicted_return", number(l.predicted_return)},
+          {"predicted_risk", number(l.predicted_risk)},
+          {"predicted_risk_error", l.predicted_risk_error},
+          {"model", to_json(l.model)},
+          {"policy", to_json(l.policy)},
+          {"rollout", l.rollout ? to_json(*l.rollout) : json(nullptr)},
+          {"evaluations", evaluations},
+          {"evaluation_mean_return", l.evaluation_mean_return},
+          {"rollout_seconds", l.rollout_seconds},
+          {"evaluation_seconds", l.evaluation_seconds},
+          {"seconds", l.seconds}};
+}
+
+json log_to_json(const std::vector<IterationLog>& log) {
+  json out = json::array();
+  for (const IterationLog& l : log) out.push_back(to_json(l));
+  return out;
+}
+
+json to_json(const TrainingState& s) {
+  json data = json::array();
+  for (const envs::Transition& t : s.data.transitions())
+    data.push_back({{"episode", t.episode}, {"x", vector_json(t.x)}, {"u", vector_json(t.u)}, {"x_next", vector_json(t.x_next)}});
+  json random = json::array();
+  for (const EpisodeLog& e : s.random_rollouts) random.push_back(to_json(e));
+  return {{"format", "safepilco-checkpoint-1"},
+          {"task_name", s.task_name},
+          {"seed", s.seed},
+          {"iterations_done", s.iterations_done},
+          {"episodes_started", s.episodes_started},
+          {"xi", s.xi},
+          {"new_data", s.new_data},
+          {"norm_mean", vector_json(s.norm_mean)},
+          {"norm_std", vector_json(s.norm_std)},
+          {"state_dim", s.data.state_dim()},
+          {"action_dim", s.data.action_dim()},
+          {"data", data},
+          {"policy_params", vector_json(s.policy_params)},
+          {"accepted_params", vector_json(s.accepted_params)},
+          {"accepted_risk", number(s.accepted_risk)},
+          {"model_hyp", matrix_json(s.model_hyp)},
+          {"model_inducing", matrix_json(s.model_inducing)},
+          {"blocked_episodes", s.blocked_episodes},
+          {"violation_episodes", s.violation_episodes},
+          {"violation_steps", s.violation_steps},
+          {"evaluation_violation_steps", s.evaluation_violation_steps},
+          {"random_rollouts", random},
+          {"log", log_to_json(s.log)}};
+}
+
+TrainingState training_state_from_json(const json& j) {
+  if (get<std::string>(j, "format") != "safepilco-checkpoint-1")
+    throw std::invalid_argument("checkpoint: unknown format (expected safepilco-checkpoint-1)");
+  TrainingState s;
+  s.task_name = get<std::string>(j, "task_name");
+  s.seed = get<std::uint64_t>(j, "seed");
+  s.iterations_done = get<int>(j, "iterations_done");
+  s.episodes_started = get<std::int64_t>(j, "episodes_started");
+  s.xi = get<double>(j, "xi");
+  s.new_data = get<bool>(j, "new_data");
+  s.norm_mean = vector_from(j, "norm_mean");
+  s.norm_std = vector_from(j, "norm_std");
+  s.data = envs::TransitionDataset(get<Eigen::Index>(j, "state_dim"), get<Eigen::Index>(j, "action_dim"));
+  for (const json& t : at(j, "data"))
+    s.data.add(get<std::int64_t>(t, "episode"), vector_from(t, "x"), vector_from(t, "u"), vector_from(t, "x_next"));
+  s.policy_params = vector_from(j, "policy_params");
+  s.accepted_params = vector_from(j, "accepted_params");
+  s.accepted_risk = number_from(j, "accepted_risk");
+  s.model_hyp = matrix_from(j, "model_hyp");
+  s.model_inducing = matrix_from(j, "model_inducing");
+  s.blocked_episodes = get<int>(j, "blocked_episodes");
+  s.violation_episodes = get<int>(j, "violation_episodes");
+  s.violation_steps = get<int>(j, "violation_steps");
+  s.evaluation_violation_steps = get<int>(j, "evaluation_violation_steps");
+  for (const json& e : at(j, "random_rollouts")) s.random_rollouts.push_back(episode_from(e));
+  for (const json& l : at(j, "log")) s.log.push_back(iteration_from(l));
+  if (s.iterations_done != static_cast<int>(s.log.size()))
+    throw std::invalid_argument("checkpoint: iterations_done does not match the log");
+  return s;
+}
+
+}  // namespace safepilco::learn

@@ -1,0 +1,187 @@
+// Loop mechanics: block/relax branches end to end, resume, determinism, bad input. Small
+// settings (linear controller, short horizon) keep these fast; learning itself is tested in
+// learning_test.cc.
+#include "safepilco/learn/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "safepilco/learn/json.h"
+#include "trainer_support.h"
+
+namespace safepilco::learn {
+namespace {
+
+using testing::CountingEnv;
+using testing::literal;
+
+TaskConfig small_cars_task() {
+  TaskConfig t = testing::safe_cars_task();
+  t.J = 2;
+  t.N = 3;
+  t.horizon = 10;
+  t.rollout_length = 10;
+  t.controller = ControllerKind::kLinear;
+  t.policy_maxiter = 5;
+  t.policy_restarts = 1;
+  t.model_restarts = 0;
+  t.model_maxiter = 50;
+  t.eval_runs = 1;
+  t.xi0 = 2.0;
+  return t;
+}
+
+CountingEnv cars() { return CountingEnv(envs::make_env("safe-cars")); }
+
+// A safe set the initial state already violates (x2 >= 100): risk ~ 1, every episode blocked.
+TEST(Trainer, ImpossibleConstraintBlocksEveryEpisodeAndRaisesXi) {
+  TaskConfig t = small_cars_task();
+  t.constraints.count = 1;
+  t.constraints.clauses[0].count = 1;
+  t.constraints.clauses[0].literals[0] = literal(2, Relation::kAtLeast, 100.0f, 0);
+  CountingEnv env = cars();
+  const RunResult r = train(t, env, {});
+  EXPECT_EQ(env.resets, t.J);  // only the random rollouts touched the system
+  EXPECT_EQ(r.state.blocked_episodes, t.N);
+  ASSERT_EQ(r.state.log.size(), 3u);
+  double xi = t.xi0;
+  for (const IterationLog& l : r.state.log) {
+    EXPECT_EQ(l.verdict, "blocked");
+    EXPECT_FALSE(l.rollout.has_value());
+    EXPECT_DOUBLE_EQ(l.xi, xi);
+    xi *= 1.5;
+    EXPECT_DOUBLE_EQ(l.next_xi, xi);
+    EXPECT_GT(l.predicted_risk, 0.99);
+  }
+  EXPECT_FALSE(r.policy_was_executed);
+  EXPECT_FALSE(r.state.log[1].model.refitted);  // no new data, no refit
+}
+
+// A safe set far from anything reachable: risk ~ 0, every episode runs and relaxes xi.
+TEST(Trainer, TrivialConstraintRunsEveryEpisodeAndRelaxesXi) {
+  TaskConfig t = small_cars_task();
+  t.constraints.count = 1;
+  t.constraints.clauses[0].count = 1;
+  t.constraints.clauses[0].literals[0] = literal(0, Relation::kAtMost, 0, 1000.0f);
+  CountingEnv env = cars();
+  const RunResult r = train(t, env, {});
+  EXPECT_EQ(env.resets, t.J + t.N * (1 + t.eval_runs));
+  EXPECT_EQ(r.state.blocked_episodes, 0);
+  double xi = t.xi0;
+  for (const IterationLog& l : r.state.log) {
+    EXPECT_EQ(l.verdict, "accepted_relaxed");
+    ASSERT_TRUE(l.rollout.has_value());
+    EXPECT_EQ(l.rollout->steps, t.rollout_length);
+    EXPECT_DOUBLE_EQ(l.xi, xi);
+    xi *= 0.75;
+    EXPECT_TRUE(l.model.refitted);
+    EXPECT_EQ(l.evaluations.size(), 1u);
+  }
+  EXPECT_TRUE(r.policy_was_executed);
+  EXPECT_EQ(r.state.data.size(), t.J * 10 + t.N * 10);
+}
+
+TEST(Trainer, PlainPilcoAlwaysExecutes) {
+  TaskConfig t = small_cars_task();
+  t.mode = Mode::kPilco;
+  t.N = 2;
+  t.data_kept_per_rollout = 4;
+  CountingEnv env = cars();
+  const RunResult r = train(t, env, {});
+  for (const IterationLog& l : r.state.log) EXPECT_EQ(l.verdict, "executed");
+  EXPECT_EQ(r.state.data.size(), t.J * 10 + t.N * 4);  // only the first 4 of each policy rollout
+  EXPECT_EQ(r.state.blocked_episodes, 0);
+}
+
+TEST(Trainer, SameSeedSameRunAndResumeContinuesExactly) {
+  TaskConfig t = small_cars_task();
+  t.mode = Mode::kPilco;
+  t.N = 2;
+  std::vector<TrainingState> checkpoints;
+  RunOptions options;
+  options.seed = 42;
+  options.hooks.on_checkpoint = [&](const TrainingState& s) { checkpoints.push_back(s); };
+  CountingEnv env1 = cars();
+  const RunResult full = train(t, env1, options);
+  ASSERT_EQ(checkpoints.size(), 3u);  // after the random rollouts and after each iteration
+
+  CountingEnv env2 = cars();
+  RunOptions again;
+  again.seed = 42;
+  const RunResult repeat = train(t, env2, again);
+  EXPECT_EQ(repeat.state.policy_params, full.state.policy_params);
+
+  // Through JSON, as the CLI's --resume does.
+  const TrainingState restored = training_state_from_json(nlohmann::json::parse(to_json(checkpoints[1]).dump()));
+  EXPECT_EQ(restored.policy_params, checkpoints[1].policy_params);
+  CountingEnv env3 = cars();
+  RunOptions resume;
+  resume.seed = 42;
+  resume.resume = &restored;
+  const RunResult resumed = train(t, env3, resume);
+  EXPECT_EQ(env3.resets, 1 + t.eval_runs);  // only iteration 2 ran
+  EXPECT_EQ(resumed.state.policy_params, full.state.policy_params);
+  EXPECT_EQ(resumed.state.log.size(), 2u);
+  EXPECT_EQ(resumed.state.log[1].rollout->return_full, full.state.log[1].rollout->return_full);
+
+  RunOptions wrong_seed = resume;
+  wrong_seed.seed = 7;
+  CountingEnv env4 = cars();
+  EXPECT_THROW(train(t, env4, wrong_seed), std::invalid_argument);
+}
+
+TEST(Trainer, ProgressReportsEveryPhase) {
+  TaskConfig t = small_cars_task();
+  t.N = 1;
+  std::set<Phase> seen;
+  RunOptions options;
+  options.hooks.on_progress = [&](const Progress& p) { seen.insert(p.phase); };
+  CountingEnv env = cars();
+  train(t, env, options);
+  for (Phase p : {Phase::kRandomRollouts, Phase::kModelFit, Phase::kPolicyOptimisation, Phase::kSafetyCheck, Phase::kDone})
+    EXPECT_TRUE(seen.count(p)) << to_string(p);
+}
+
+TEST(Trainer, RejectsInconsistentTasks) {
+  CountingEnv env = cars();
+  auto expect_rejected = [&](TaskConfig t, const std::string& field) {
+    try {
+      train(t, env, {});
+      ADD_FAILURE() << "accepted a task with a bad " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  TaskConfig t = small_cars_task();
+  t.J = 0;
+  expect_rejected(t, "J");
+  t = small_cars_task();
+  t.max_action = Eigen::Vector2d(0.2, 0.2);
+  expect_rejected(t, "max_action");
+  t = small_cars_task();
+  t.S_init = -Eigen::Matrix4d::Identity();
+  expect_rejected(t, "S_init");
+  t = small_cars_task();
+  t.constraints.count = 0;
+  expect_rejected(t, "constraints");
+  t = small_cars_task();
+  t.reward.weights = Eigen::Vector2d(1.0, 0.0);
+  expect_rejected(t, "reward");
+  EXPECT_EQ(env.resets, 0);  // nothing ran
+}
+
+TEST(Trainer, CheckpointErrorsNameTheKey) {
+  nlohmann::json j = nlohmann::json::parse(R"({"format": "safepilco-checkpoint-1", "task_name": "x"})");
+  try {
+    training_state_from_json(j);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(training_state_from_json(nlohmann::json::parse(R"({"format": "other"})")), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace safepilco::learn
