@@ -15,10 +15,9 @@ add_library(safepilco_learn
   src/trainer.cc
 )
 add_library(safepilco::learn ALIAS safepilco_learn)
-# The shared constraint language and blob contents are header-only parts of lib/.
 target_include_directories(safepilco_learn
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/lib/include
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(safepilco_learn
-  PUBLIC Eigen3::Eigen safepilco::core safepilco::gp safepilco::envs nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen safepilco::runtime safepilco::core safepilco::gp safepilco::envs nlohmann_json::nlohmann_json
   PRIVATE safepilco::warnings)

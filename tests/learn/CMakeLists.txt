@@ -1,6 +1,7 @@
 # Tests of host_tools/learn. Unit tests run in seconds; learn_training_tests run the full loop
 # on LinearCars (each test well under the CTest timeout on one core).
 add_executable(learn_unit_tests
+  controllers_test.cc
   gaussian_test.cc
   objective_test.cc
   policy_optimiser_test.cc
@@ -10,3 +11,7 @@ add_executable(learn_unit_tests
 )
 target_link_libraries(learn_unit_tests PRIVATE safepilco::learn GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(learn_unit_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60)
+
+add_executable(learn_training_tests learning_test.cc)
+target_link_libraries(learn_training_tests PRIVATE safepilco::learn GTest::gtest_main safepilco::warnings)
+gtest_discover_tests(learn_training_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS training)
