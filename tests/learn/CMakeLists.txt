@@ -14,4 +14,4 @@ gtest_discover_tests(learn_unit_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60)
 
 add_executable(learn_training_tests learning_test.cc)
 target_link_libraries(learn_training_tests PRIVATE safepilco::learn GTest::gtest_main safepilco::warnings)
-gtest_discover_tests(learn_training_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS training)
+gtest_discover_tests(learn_training_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS training TIMEOUT 1800)

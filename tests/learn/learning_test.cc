@@ -38,16 +38,16 @@ void expect_safe_cars_never_violates(const TaskConfig& task) {
   }
 }
 
-// CI size: the paper's SafeCars task with N = 3 iterations (paper 8), 2 policy runs per
+// CI size: the paper's SafeCars task with N = 5 iterations (paper 8), 2 policy runs per
 // iteration (paper 5), and S_init = the env's true reset distribution 0.03^2 I (raw) instead of
 // the script's 0.1 I in normalised coordinates (a 1.1 m std on car 2's start, which with
 // correctly scaled risk (standard deviations, not the script's variances) blocks every episode
-// within 3 iterations). Everything else as published (J = 5, H = 25, RBF 40, maxiter 20,
+// of the first 3 iterations). Everything else as published (J = 5, H = 25, RBF 40, maxiter 20,
 // epsilon 0.05, xi0 300).
 TEST(Learning, SafeCarsNeverViolates) {
   TaskConfig task = testing::safe_cars_task();
   task.S_init = 0.0009 * Eigen::Matrix4d::Identity();
-  task.N = 3;
+  task.N = 5;
   task.policy_restarts = 2;
   task.model_restarts = 1;
   task.eval_runs = 2;
