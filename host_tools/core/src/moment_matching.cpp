@@ -16,6 +16,11 @@ namespace {
 
 constexpr double kMeanOnlyJitter = 1e-6;  // gp2: added to the diagonal of S
 
+// Below this much work (n^2 D per pair, summed over pairs) threads cost more than they save.
+bool worth_threads(Eigen::Index n, Eigen::Index D, Eigen::Index pairs) {
+  return n * n * D * pairs >= (Eigen::Index{1} << 17);
+}
+
 Eigen::Index pair_index(Eigen::Index a, Eigen::Index b) { return a * (a + 1) / 2 + b; }
 
 }  // namespace
@@ -77,7 +82,7 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
   tp.pairs.resize(static_cast<size_t>(E * (E + 1) / 2));
   const bool full = kind_ == GpMomentKind::kFull;
   const Eigen::Index num_pairs = E * (E + 1) / 2;
-#pragma omp parallel
+#pragma omp parallel if (worth_threads(n, D, num_pairs))
   {
     PairWorkspace ws;
 #pragma omp for schedule(dynamic, 1)
@@ -134,7 +139,7 @@ void GpMomentMatcher::backward(const GpMomentTape& tp, const Eigen::VectorXd& dM
 
   const Eigen::Index num_pairs = E * (E + 1) / 2;
   std::vector<PairAdjoint> pair_adj(static_cast<size_t>(num_pairs));
-#pragma omp parallel
+#pragma omp parallel if (worth_threads(n, D, num_pairs))
   {
     PairWorkspace ws;
 #pragma omp for schedule(dynamic, 1)
