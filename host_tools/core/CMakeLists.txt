@@ -23,9 +23,23 @@ target_link_libraries(safepilco_core PUBLIC Eigen3::Eigen PRIVATE safepilco::war
 if(OpenMP_CXX_FOUND)
   target_link_libraries(safepilco_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# Opt-in: the build machine's vector units (AVX2/FMA: about 5x faster exp and matrix products).
+# PUBLIC so that every target sharing Eigen code with the core is compiled the same way, and
+# Eigen's heap alignment pinned to 16 bytes so that objects may cross into targets built without
+# it. Binaries then only run on CPUs like the build machine's.
+option(SAFEPILCO_CORE_NATIVE_ARCH "Compile the numerical core and its users with -march=native" OFF)
+if(SAFEPILCO_CORE_NATIVE_ARCH)
+  target_compile_options(safepilco_core PUBLIC -march=native)
+  target_compile_definitions(safepilco_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+endif()
 set_target_properties(safepilco_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS safepilco_core ARCHIVE DESTINATION lib)
 install(DIRECTORY include/ DESTINATION include)
+
+# CI has ../shared beside the clone; a worktree elsewhere points at it with
+# -DSAFEPILCO_CORE_REFERENCE_DIR=/path/to/shared/reference/octave (parity tests, benchmarks).
+set(SAFEPILCO_CORE_REFERENCE_DIR ${PROJECT_SOURCE_DIR}/../shared/reference/octave
+    CACHE PATH "Octave reference vectors (MATLAB PILCO) for the core parity tests and benchmarks")
 
 # Reference-vector checking: shared by the parity tests and the safepilco-refcheck tool.
 find_package(nlohmann_json 3 REQUIRED)

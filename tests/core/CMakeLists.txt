@@ -1,9 +1,5 @@
 # Numerical-core tests: finite-difference checks of every block, reference parity with MATLAB
 # PILCO (Octave vectors in ../shared), and the safepilco-refcheck CLI on good and bad files.
-# CI has ../shared beside the clone; a worktree elsewhere points at it with
-# -DSAFEPILCO_CORE_REFERENCE_DIR=/path/to/shared/reference/octave.
-set(SAFEPILCO_CORE_REFERENCE_DIR ${PROJECT_SOURCE_DIR}/../shared/reference/octave
-    CACHE PATH "Octave reference vectors for the core parity tests")
 set(SAFEPILCO_REFERENCE_DIR ${SAFEPILCO_CORE_REFERENCE_DIR})
 if(NOT EXISTS ${SAFEPILCO_REFERENCE_DIR}/losssat.json)
   message(WARNING "tests/core: no reference vectors in ${SAFEPILCO_REFERENCE_DIR}; the parity tests will fail. "

@@ -79,8 +79,17 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
     out.V.col(a) = tp.c(a) * (A * (tp.nu.transpose() * lb));
   }
 
+  tp.scaled_nu.resize(static_cast<size_t>(E));
+  tp.log_k.resize(n, E);
+  const Eigen::MatrixXd nu2 = tp.nu.cwiseAbs2();
+  for (Eigen::Index a = 0; a < E; ++a) {
+    tp.scaled_nu[static_cast<size_t>(a)] = tp.nu * tp.inv_lambda.col(a).asDiagonal();
+    tp.log_k.col(a) = (2.0 * gp.hyp(D, a)) - 0.5 * (nu2 * tp.inv_lambda.col(a)).array();
+  }
+
   tp.pairs.resize(static_cast<size_t>(E * (E + 1) / 2));
   const bool full = kind_ == GpMomentKind::kFull;
+  const bool gradient = tape != nullptr, model = gradient && !full;
   const Eigen::Index num_pairs = E * (E + 1) / 2;
 #pragma omp parallel if (worth_threads(n, D, num_pairs))
   {
@@ -90,11 +99,8 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
       const Eigen::Index a = static_cast<Eigen::Index>((std::sqrt(8.0 * static_cast<double>(p) + 1.0) - 1.0) / 2.0);
       const Eigen::Index b = p - a * (a + 1) / 2;
       GpMomentTape::Pair& pr = tp.pairs[static_cast<size_t>(p)];
-      setup_pair(gp, tp, a, b, &pr);
-      fill_pair_exponential(gp, tp, a, b, pr, &ws);
-      double sum = gp.beta.col(a).dot(ws.L * gp.beta.col(b));
-      if (full && a == b) sum -= gp.iK[static_cast<size_t>(a)].cwiseProduct(ws.L).sum();
-      pr.sum = sum;
+      setup_pair(tp, a, b, &pr);
+      pair_forward(gp, tp, a, b, full, gradient, model, &ws, &pr);
     }
   }
 
@@ -137,25 +143,14 @@ void GpMomentMatcher::backward(const GpMomentTape& tp, const Eigen::VectorXd& dM
     }
   }
 
-  const Eigen::Index num_pairs = E * (E + 1) / 2;
-  std::vector<PairAdjoint> pair_adj(static_cast<size_t>(num_pairs));
-#pragma omp parallel if (worth_threads(n, D, num_pairs))
-  {
-    PairWorkspace ws;
-#pragma omp for schedule(dynamic, 1)
-    for (Eigen::Index p = 0; p < num_pairs; ++p) {
-      const Eigen::Index a = static_cast<Eigen::Index>((std::sqrt(8.0 * static_cast<double>(p) + 1.0) - 1.0) / 2.0);
-      const Eigen::Index b = p - a * (a + 1) / 2;
-      const double w = omega(a, b);
-      if (w == 0.0) continue;
-      pair_backward(gp, tp, a, b, w, full, want_model, &ws, &pair_adj[static_cast<size_t>(p)]);
-    }
+  if (want_model && full) {
+    throw std::invalid_argument("GpMomentMatcher::backward: model adjoints are for gp2 (kMeanOnly) only");
   }
 
-  // Fixed-order reduction: the same bytes whatever the number of threads.
+  // Fixed-order reduction of the pairs' unit gradients: the same bytes whatever the threads.
   Eigen::VectorXd dnu_sum = Eigen::VectorXd::Zero(D);
   Eigen::MatrixXd ds_acc = Eigen::MatrixXd::Zero(D, D);
-  Eigen::MatrixXd dinv_lambda, dnu;
+  Eigen::MatrixXd dinv_lambda;
   if (want_model) {
     model->inputs = Eigen::MatrixXd::Zero(n, D);
     model->beta = Eigen::MatrixXd::Zero(n, E);
@@ -164,18 +159,19 @@ void GpMomentMatcher::backward(const GpMomentTape& tp, const Eigen::VectorXd& dM
   }
   for (Eigen::Index a = 0; a < E; ++a) {
     for (Eigen::Index b = 0; b <= a; ++b) {
-      const PairAdjoint& pa = pair_adj[static_cast<size_t>(pair_index(a, b))];
-      if (!pa.used) continue;
-      dnu_sum += pa.dnu_sum;
-      ds_acc += pa.ds;
+      const double w = omega(a, b);
+      if (w == 0.0) continue;
+      const GpMomentTape::PairGradient& u = tp.pairs[static_cast<size_t>(pair_index(a, b))].unit;
+      dnu_sum += w * u.dnu_sum;
+      ds_acc += w * u.ds;
       if (want_model) {
-        model->inputs += pa.dnu;
-        model->beta.col(a) += pa.dbeta_a;
-        model->beta.col(b) += pa.dbeta_b;
-        dinv_lambda.col(a) += pa.dinv_lambda_a;
-        dinv_lambda.col(b) += pa.dinv_lambda_b;
-        model->hyp(D, a) += pa.dlogsf_a;
-        model->hyp(D, b) += pa.dlogsf_b;
+        model->inputs += w * u.dnu;
+        model->beta.col(a) += w * u.dbeta_a;
+        model->beta.col(b) += w * u.dbeta_b;
+        dinv_lambda.col(a) += w * u.dinv_lambda_a;
+        dinv_lambda.col(b) += w * u.dinv_lambda_b;
+        model->hyp(D, a) += w * u.dlogsf_a;
+        model->hyp(D, b) += w * u.dlogsf_b;
       }
     }
   }

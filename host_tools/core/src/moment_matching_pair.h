@@ -1,5 +1,7 @@
-// The (a, b) output-pair block of gp0/gp2 moment matching: the n x n matrix L of algorithm.md 3.4
-// and its reverse pass. Internal to moment_matching.cpp.
+// The (a, b) output-pair block of gp0/gp2 moment matching: the n x n matrix L of algorithm.md 3.4,
+// never stored whole (row blocks stay in cache), and the gradient of its covariance term. That
+// term enters S(a, b) with a scalar adjoint, so its gradient for a unit adjoint is computed in the
+// forward pass and the reverse pass only scales it. Internal to moment_matching.cpp.
 #ifndef SAFEPILCO_CORE_SRC_MOMENT_MATCHING_PAIR_H_
 #define SAFEPILCO_CORE_SRC_MOMENT_MATCHING_PAIR_H_
 
@@ -12,34 +14,21 @@ namespace safepilco::core {
 
 // Per-thread scratch, reused across pairs.
 struct PairWorkspace {
-  Eigen::MatrixXd ii, ij;   // nu Lambda_a^-1, nu Lambda_b^-1 (n x D)
-  Eigen::VectorXd ka, kb;   // log sf^2 - nu' Lambda^-1 nu / 2 (n)
-  Eigen::MatrixXd L;        // n x n
-  Eigen::MatrixXd P1, P2;   // n x D
-};
-
-struct PairAdjoint {
-  bool used = false;
-  Eigen::VectorXd dnu_sum;        // sum_i dJ/dnu_i (D)
-  Eigen::MatrixXd ds;             // D x D (not symmetrised)
-  // Model adjoints (only when requested).
-  Eigen::MatrixXd dnu;            // n x D
-  Eigen::VectorXd dbeta_a, dbeta_b;
-  Eigen::VectorXd dinv_lambda_a, dinv_lambda_b;
-  double dlogsf_a = 0.0, dlogsf_b = 0.0;
+  Eigen::MatrixXd L, G;        // row block of L and of G = (beta_a beta_b' - delta iK_a) .* L
+  Eigen::MatrixXd iiQ2;        // 2 nu Lambda_a^-1 Q (n x D)
+  Eigen::VectorXd ea, eb;      // row and column parts of the exponent
+  Eigen::VectorXd r, c;        // row and column sums of G
+  Eigen::MatrixXd P1, P2;      // G nu Lambda_b^-1, G' nu Lambda_a^-1 (n x D)
+  Eigen::VectorXd Lb, La;      // L beta_b, L' beta_a
 };
 
 // R, R^-1, Xi = R^-1 s (symmetrised), t = det(R)^-1/2.
-void setup_pair(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                GpMomentTape::Pair* pair);
+void setup_pair(const GpMomentTape& tape, Eigen::Index a, Eigen::Index b, GpMomentTape::Pair* pair);
 
-// ws->L = L_ab; also fills ws->ii, ij, ka, kb.
-void fill_pair_exponential(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a,
-                           Eigen::Index b, const GpMomentTape::Pair& pair, PairWorkspace* ws);
-
-// Adjoint of omega * t * pair.sum (+ omega sf_a^2 for the full-GP diagonal).
-void pair_backward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                   double omega, bool full, bool want_model, PairWorkspace* ws, PairAdjoint* out);
+// pair->sum = sum(G); with a tape (gradient) also pair->unit = the gradient of t * sum for a unit
+// adjoint; with model, its model part too (beta, inputs, hyperparameters).
+void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
+                  bool full, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pair);
 
 }  // namespace safepilco::core
 
