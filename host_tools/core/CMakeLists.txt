@@ -23,13 +23,13 @@ target_link_libraries(safepilco_core PUBLIC Eigen3::Eigen PRIVATE safepilco::war
 if(OpenMP_CXX_FOUND)
   target_link_libraries(safepilco_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
-# Opt-in: the build machine's vector units (AVX2/FMA: about 5x faster exp and matrix products).
+# Opt-in: AVX2 + FMA vector units (about 5x faster exp and matrix products than baseline x86-64).
 # PUBLIC so that every target sharing Eigen code with the core is compiled the same way, and
 # Eigen's heap alignment pinned to 16 bytes so that objects may cross into targets built without
-# it. Binaries then only run on CPUs like the build machine's.
-option(SAFEPILCO_CORE_NATIVE_ARCH "Compile the numerical core and its users with -march=native" OFF)
-if(SAFEPILCO_CORE_NATIVE_ARCH)
-  target_compile_options(safepilco_core PUBLIC -march=native)
+# it. Binaries then need an AVX2/FMA CPU (x86-64-v3).
+option(SAFEPILCO_CORE_AVX2 "Compile the numerical core and its users for AVX2 + FMA" OFF)
+if(SAFEPILCO_CORE_AVX2)
+  target_compile_options(safepilco_core PUBLIC -mavx2 -mfma)
   target_compile_definitions(safepilco_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
 endif()
 set_target_properties(safepilco_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
