@@ -2,6 +2,7 @@
 // (hyperparameters and inducing inputs), the softplus/prior objective, the hypCurb penalty.
 #include <gtest/gtest.h>
 
+#include "cholesky.h"
 #include "fit_common.h"
 #include "fitc.h"
 #include "full_gp.h"
@@ -37,31 +38,34 @@ Problem make_problem(Eigen::Index n, Eigen::Index D, Eigen::Index M) {
 
 TEST(GradientCheck, FullGpNlmlInLogHyp) {
   const Problem p = make_problem(25, 3, 0);
+  detail::FullGpWorkspace ws;
   const auto f = [&](const Eigen::VectorXd& h) {
-    return detail::full_gp_nlml(p.X, p.y, h, nullptr, false).nlml;
+    return detail::full_gp_nlml(p.X, p.y, h, nullptr, false, ws).nlml;
   };
-  const detail::FullGpEval e = detail::full_gp_nlml(p.X, p.y, p.h, nullptr, true);
+  const detail::FullGpEval e = detail::full_gp_nlml(p.X, p.y, p.h, nullptr, true, ws);
   ASSERT_TRUE(e.ok);
   EXPECT_LT(gradient_error(e.dnlml, central_difference(f, p.h)), kFdTol);
 }
 
 TEST(GradientCheck, FitcNlmlInLogHyp) {
   const Problem p = make_problem(40, 3, 8);
+  detail::FitcWorkspace fws;
   const auto f = [&](const Eigen::VectorXd& h) {
-    return detail::fitc_nlml(p.X, p.y, p.Z, h, 1e-6, nullptr, false, false).nlml;
+    return detail::fitc_nlml(p.X, p.y, p.Z, h, 1e-6, nullptr, false, false, fws).nlml;
   };
-  const detail::FitcEval e = detail::fitc_nlml(p.X, p.y, p.Z, p.h, 1e-6, nullptr, true, true);
+  const detail::FitcEval e = detail::fitc_nlml(p.X, p.y, p.Z, p.h, 1e-6, nullptr, true, true, fws);
   ASSERT_TRUE(e.ok);
   EXPECT_LT(gradient_error(e.dnlml_dh, central_difference(f, p.h)), kFdTol);
 }
 
 TEST(GradientCheck, FitcNlmlInInducingInputs) {
   const Problem p = make_problem(40, 3, 8);
+  detail::FitcWorkspace fws;
   const auto f = [&](const Eigen::VectorXd& z) {
     const Eigen::MatrixXd Z = Eigen::Map<const Eigen::MatrixXd>(z.data(), p.Z.rows(), p.Z.cols());
-    return detail::fitc_nlml(p.X, p.y, Z, p.h, 1e-6, nullptr, false, false).nlml;
+    return detail::fitc_nlml(p.X, p.y, Z, p.h, 1e-6, nullptr, false, false, fws).nlml;
   };
-  const detail::FitcEval e = detail::fitc_nlml(p.X, p.y, p.Z, p.h, 1e-6, nullptr, true, true);
+  const detail::FitcEval e = detail::fitc_nlml(p.X, p.y, p.Z, p.h, 1e-6, nullptr, true, true, fws);
   ASSERT_TRUE(e.ok);
   const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(p.Z.data(), p.Z.size());
   const Eigen::VectorXd analytic = Eigen::Map<const Eigen::VectorXd>(e.dnlml_dZ.data(), e.dnlml_dZ.size());
@@ -73,10 +77,11 @@ class PenalisedObjective : public ::testing::TestWithParam<double> {};
 
 TEST_P(PenalisedObjective, GradientInUnconstrainedCoordinates) {
   const Problem p = make_problem(25, 3, 0);
+  detail::FullGpWorkspace ws;
   const detail::HyperTransform t(3, GetParam(), 1e-6, HyperPriors{});
   const Eigen::VectorXd u = t.from_log_hyp(p.h);
   const auto objective = [&](const Eigen::VectorXd& uu, Eigen::VectorXd& g) {
-    const detail::FullGpEval e = detail::full_gp_nlml(p.X, p.y, t.to_log_hyp(uu), nullptr, true);
+    const detail::FullGpEval e = detail::full_gp_nlml(p.X, p.y, t.to_log_hyp(uu), nullptr, true, ws);
     return detail::penalised_objective(t, {e.ok, e.nlml, e.dnlml, 0}, uu, g);
   };
   Eigen::VectorXd g(u.size());
@@ -102,6 +107,26 @@ TEST(GradientCheck, HypCurbPenaltyAwayFromTheReference) {
   const Eigen::VectorXd fd = central_difference(f, hyp.col(0), 1e-7);
   EXPECT_LT((r.dnlml.col(0) - fd).cwiseAbs().maxCoeff() / fd.cwiseAbs().maxCoeff(), kFdTol);
   EXPECT_GT(r.nlml(0) - matlab_gpr(p.X, Y, hyp).nlml(0), 1.0);  // the penalty is active
+}
+
+}  // namespace
+}  // namespace safepilco::gp
+
+namespace safepilco::gp {
+namespace {
+
+TEST(LinearAlgebra, InverseFromCholeskyMatchesTheDirectInverse) {
+  for (const Eigen::Index n : {5, 64, 65, 300}) {
+    const Eigen::MatrixXd R = testing::uniform_matrix(n, n, 3, -1.0, 1.0);
+    const Eigen::MatrixXd A = R * R.transpose() + Eigen::MatrixXd::Identity(n, n);
+    Eigen::MatrixXd factor;
+    ASSERT_TRUE(detail::shifted_cholesky(A, 0.0, nullptr, factor).ok);
+    Eigen::MatrixXd inv;
+    detail::inverse_from_factor(factor, inv);
+    const Eigen::MatrixXd direct = A.llt().solve(Eigen::MatrixXd::Identity(n, n));
+    EXPECT_LT((inv - direct).cwiseAbs().maxCoeff(), 1e-10 * direct.cwiseAbs().maxCoeff()) << n;
+    EXPECT_EQ(inv, inv.transpose()) << n;
+  }
 }
 
 }  // namespace

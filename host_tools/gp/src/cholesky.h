@@ -1,4 +1,6 @@
-// Cholesky factorisation with bounded, reported jitter escalation.
+// In-place Cholesky factorisation with bounded, reported jitter escalation, and the inverse from
+// the factor. Factors live in the lower triangle of caller-owned matrices, so workspaces are
+// reused across objective evaluations without allocation.
 #ifndef SAFEPILCO_GP_SRC_CHOLESKY_H_
 #define SAFEPILCO_GP_SRC_CHOLESKY_H_
 
@@ -8,23 +10,26 @@
 
 namespace safepilco::gp::detail {
 
-struct JitteredCholesky {
-  Eigen::LLT<Eigen::MatrixXd> llt;
-  double jitter = 0;  // added to the diagonal of the factorised matrix
-  int failures = 0;   // failed attempts before success (or in total when !ok)
+struct CholeskyOutcome {
   bool ok = false;
+  double jitter = 0;  // added to the diagonal beyond `shift`
+  int failures = 0;   // failed attempts (all of them when !ok)
 };
 
-// Factorises A, then A + j I with j = policy.initial * mean(diag A) * factor^k, k = 0..max-1,
-// until one succeeds. A non-finite A fails at once (ok = false). A pivot is accepted only if it
-// is positive and finite.
-JitteredCholesky cholesky_with_jitter(const Eigen::MatrixXd& A, const JitterPolicy& policy);
+// L (lower triangle of `factor`) with L L' = K + (shift + jitter) I. Without a policy only
+// jitter = 0 is tried (MATLAB parity). With one, jitter = initial * mean(diag) * factor^k,
+// k = 0..max_attempts-1, follows a failure. A non-finite K fails at once; a pivot counts only if
+// positive and finite.
+CholeskyOutcome shifted_cholesky(const Eigen::MatrixXd& K, double shift,
+                                 const JitterPolicy* policy, Eigen::MatrixXd& factor);
 
-// No jitter at all (MATLAB parity): ok = false when A is not positive definite.
-JitteredCholesky cholesky_exact(const Eigen::MatrixXd& A);
+// log det (L L') = 2 sum log diag L.
+double log_det_from_factor(const Eigen::MatrixXd& factor);
 
-// log det A = 2 sum log diag L.
-double log_det(const Eigen::LLT<Eigen::MatrixXd>& llt);
+// (L L')^-1 (symmetric, written into inv) by a recursive triangular inverse and a recursive
+// L^-T L^-1 product (LAPACK's potri scheme: n^3 flops in all, not the 2 n^3 of two triangular
+// solves against the identity). `factor` is overwritten with L^-1.
+void inverse_from_factor(Eigen::MatrixXd& factor, Eigen::MatrixXd& inv);
 
 }  // namespace safepilco::gp::detail
 

@@ -34,8 +34,9 @@ FittedGp fit_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
   detail::parallel_for_outputs(E, detail::thread_count(options), [&](Eigen::Index a) {
     const Eigen::VectorXd y = Y.col(a);
     const detail::HyperTransform transform = detail::make_transform(options, F, a, out.scale(a));
+    detail::FullGpWorkspace ws;
     const auto nlml_at = [&](const Eigen::VectorXd& h) {
-      const detail::FullGpEval e = detail::full_gp_nlml(X, y, h, &options.jitter, true);
+      const detail::FullGpEval e = detail::full_gp_nlml(X, y, h, &options.jitter, true, ws);
       return detail::NlmlAtHyp{e.ok, e.nlml, e.dnlml, e.failures};
     };
     detail::OutputResult fit = detail::fit_output(options, a, transform, detail::default_log_hyp(X, y),
@@ -48,7 +49,7 @@ FittedGp fit_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
     }
     OutputFitReport& report = fitted.report.outputs[static_cast<std::size_t>(a)];
     detail::report_runs(fit.runs, &report);
-    report.nlml = detail::full_gp_nlml(X, y, fit.h, &options.jitter, false).nlml;
+    report.nlml = detail::full_gp_nlml(X, y, fit.h, &options.jitter, false, ws).nlml;
     report.jitter = factor.jitter;
     report.cholesky_failures = fit.failures + factor.failures;
     // The posterior is a GP with noise sn^2 + jitter: report that noise.

@@ -86,6 +86,7 @@ JointResult fit_joint(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const 
   std::vector<double> term(static_cast<std::size_t>(E));
   std::vector<Eigen::VectorXd> grad_u(static_cast<std::size_t>(E));
   std::vector<Eigen::MatrixXd> grad_z(static_cast<std::size_t>(E));
+  std::vector<detail::FitcWorkspace> workspaces(static_cast<std::size_t>(E));
 
   const detail::Objective f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
     const Eigen::MatrixXd Z = inducing_of(theta);
@@ -101,7 +102,8 @@ JointResult fit_joint(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const 
         return;
       }
       const detail::FitcEval e =
-          detail::fitc_nlml(X, Y.col(a), Z, h, so.ridge, &options.jitter, true, true);
+          detail::fitc_nlml(X, Y.col(a), Z, h, so.ridge, &options.jitter, true, true,
+                            workspaces[static_cast<std::size_t>(a)]);
       result.failures[static_cast<std::size_t>(a)] += e.failures;
       term[static_cast<std::size_t>(a)] =
           detail::penalised_objective(transform, {e.ok, e.nlml, e.dnlml_dh, e.failures}, u, g);
@@ -182,8 +184,10 @@ FittedGp fit_sparse_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& tar
   } else {
     detail::parallel_for_outputs(E, detail::thread_count(options), [&](Eigen::Index a) {
       const Eigen::VectorXd y = Y.col(a);
+      detail::FitcWorkspace ws;
       const auto nlml_at = [&](const Eigen::VectorXd& hh) {
-        const detail::FitcEval e = detail::fitc_nlml(X, y, Z0, hh, so.ridge, &options.jitter, true, false);
+        const detail::FitcEval e =
+            detail::fitc_nlml(X, y, Z0, hh, so.ridge, &options.jitter, true, false, ws);
         return detail::NlmlAtHyp{e.ok, e.nlml, e.dnlml_dh, e.failures};
       };
       detail::OutputResult fit = detail::fit_output(options, a, transforms[static_cast<std::size_t>(a)],
@@ -208,7 +212,9 @@ FittedGp fit_sparse_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& tar
                                "with the largest allowed jitter on K_mm");
     }
     OutputFitReport& report = fitted.report.outputs[i];
-    report.nlml = detail::fitc_nlml(X, Y.col(a), Z, h[i], so.ridge, &options.jitter, false, false).nlml;
+    detail::FitcWorkspace ws;
+    report.nlml =
+        detail::fitc_nlml(X, Y.col(a), Z, h[i], so.ridge, &options.jitter, false, false, ws).nlml;
     report.jitter = factor.jitter;
     report.cholesky_failures = failures[i] + factor.failures;
     post.hyp.col(a) = h[i];

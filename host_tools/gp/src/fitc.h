@@ -11,6 +11,11 @@
 
 namespace safepilco::gp::detail {
 
+// Buffers reused across evaluations of one output (several are M x n).
+struct FitcWorkspace {
+  Eigen::MatrixXd Xs, Zs, Kmm, Lmm, Kmn, V0, V, VVt, La, S, RX, TZ;
+};
+
 struct FitcEval {
   bool ok = false;
   double nlml = 0;
@@ -24,7 +29,7 @@ struct FitcEval {
 // only when also `gradient_inducing`.
 FitcEval fitc_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
                    const Eigen::VectorXd& h, double ridge, const JitterPolicy* jitter,
-                   bool gradient, bool gradient_inducing);
+                   bool gradient, bool gradient_inducing, FitcWorkspace& ws);
 
 struct FitcFactor {
   bool ok = false;

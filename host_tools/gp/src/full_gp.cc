@@ -10,80 +10,69 @@ namespace {
 
 constexpr double kLog2Pi = 1.8378770664093454835606594728112;
 
-struct Factorised {
-  Eigen::MatrixXd Xs;  // scaled inputs
-  Eigen::MatrixXd K;   // noise-free kernel matrix
-  JitteredCholesky chol;
-  double sn2 = 0;
-};
-
-Factorised factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& h,
-                     const JitterPolicy* jitter) {
+// Kernel matrix and the Cholesky factor of K + sn^2 I (+ jitter) into the workspace.
+CholeskyOutcome factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& h,
+                          const JitterPolicy* jitter, FullGpWorkspace& ws) {
   const Eigen::Index D = X.cols();
-  Factorised f;
-  f.Xs = scale_inputs(X, h.head(D));
-  f.K = se_kernel(f.Xs, f.Xs, std::exp(2.0 * h(D)));
-  f.sn2 = std::exp(2.0 * h(D + 1));
-  Eigen::MatrixXd A = f.K;
-  A.diagonal().array() += f.sn2;
-  f.chol = jitter ? cholesky_with_jitter(A, *jitter) : cholesky_exact(A);
-  return f;
+  scale_inputs(X, h.head(D), ws.Xs);
+  se_kernel(ws.Xs, ws.Xs, std::exp(2.0 * h(D)), ws.K);
+  return shifted_cholesky(ws.K, std::exp(2.0 * h(D + 1)), jitter, ws.L);
+}
+
+Eigen::VectorXd solve(const Eigen::MatrixXd& L, const Eigen::VectorXd& y) {
+  Eigen::VectorXd x = L.triangularView<Eigen::Lower>().solve(y);
+  L.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
+  return x;
 }
 
 }  // namespace
 
-Eigen::MatrixXd inverse_from_cholesky(const Eigen::LLT<Eigen::MatrixXd>& llt) {
-  const Eigen::Index n = llt.rows();
-  Eigen::MatrixXd Linv = Eigen::MatrixXd::Identity(n, n);
-  llt.matrixL().solveInPlace(Linv);
-  Eigen::MatrixXd inv = Eigen::MatrixXd::Zero(n, n);
-  inv.selfadjointView<Eigen::Lower>().rankUpdate(Linv.transpose());
-  inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
-  return inv;
-}
-
 FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                        const Eigen::VectorXd& h, const JitterPolicy* jitter, bool gradient) {
+                        const Eigen::VectorXd& h, const JitterPolicy* jitter, bool gradient,
+                        FullGpWorkspace& ws) {
   const Eigen::Index n = X.rows();
   const Eigen::Index D = X.cols();
-  Factorised f = factorise(X, h, jitter);
+  const CholeskyOutcome chol = factorise(X, h, jitter, ws);
   FullGpEval out;
-  out.jitter = f.chol.jitter;
-  out.failures = f.chol.failures;
-  if (!f.chol.ok) return out;
-  const Eigen::VectorXd alpha = f.chol.llt.solve(y);
-  out.nlml = 0.5 * y.dot(alpha) + 0.5 * log_det(f.chol.llt) + 0.5 * static_cast<double>(n) * kLog2Pi;
+  out.jitter = chol.jitter;
+  out.failures = chol.failures;
+  if (!chol.ok) return out;
+  const Eigen::VectorXd alpha = solve(ws.L, y);
+  out.nlml = 0.5 * y.dot(alpha) + 0.5 * log_det_from_factor(ws.L) +
+             0.5 * static_cast<double>(n) * kLog2Pi;
   out.ok = std::isfinite(out.nlml);
   if (!gradient || !out.ok) return out;
 
   // d nlml / d theta = 1/2 tr(W dK/dtheta), W = (K + sn^2 I)^-1 - alpha alpha'.
-  Eigen::MatrixXd W = inverse_from_cholesky(f.chol.llt);
-  const double trace_inv = W.trace();
-  W.noalias() -= alpha * alpha.transpose();
-  const Eigen::MatrixXd G = W.cwiseProduct(f.K);
-  const Eigen::VectorXd g = G.rowwise().sum();
-  const Eigen::MatrixXd GX = G * f.Xs;
+  inverse_from_factor(ws.L, ws.W);
+  const double trace_w = ws.W.trace() - alpha.squaredNorm();
+  ws.W.noalias() -= alpha * alpha.transpose();
+  ws.W.array() *= ws.K.array();  // G = W .* K
+  const Eigen::VectorXd g = ws.W.rowwise().sum();
+  ws.GX.resize(n, D);
+  ws.GX.noalias() = ws.W * ws.Xs;
   out.dnlml.resize(D + 2);
   // dK/dlog l_d = K .* (xs_id - xs_jd)^2; sum_ij G_ij (a_i - a_j)^2 = 2 sum_i a_i^2 g_i - 2 a'Ga.
   for (Eigen::Index d = 0; d < D; ++d) {
-    const auto a = f.Xs.col(d);
-    out.dnlml(d) = a.cwiseAbs2().dot(g) - a.dot(GX.col(d));
+    const auto a = ws.Xs.col(d);
+    out.dnlml(d) = a.cwiseAbs2().dot(g) - a.dot(ws.GX.col(d));
   }
-  out.dnlml(D) = g.sum();                                             // dK/dlog sf = 2K
-  out.dnlml(D + 1) = f.sn2 * (trace_inv - alpha.squaredNorm());       // d/dlog sn = 2 sn^2 I
+  out.dnlml(D) = g.sum();                                      // dK/dlog sf = 2K
+  out.dnlml(D + 1) = std::exp(2.0 * h(D + 1)) * trace_w;       // d/dlog sn = 2 sn^2 I
   out.ok = out.dnlml.allFinite();
   return out;
 }
 
 FullGpFactor full_gp_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                                const Eigen::VectorXd& h, const JitterPolicy* jitter) {
-  Factorised f = factorise(X, h, jitter);
+  FullGpWorkspace ws;
+  const CholeskyOutcome chol = factorise(X, h, jitter, ws);
   FullGpFactor out;
-  out.jitter = f.chol.jitter;
-  out.failures = f.chol.failures;
-  if (!f.chol.ok) return out;
-  out.beta = f.chol.llt.solve(y);
-  out.iK = inverse_from_cholesky(f.chol.llt);
+  out.jitter = chol.jitter;
+  out.failures = chol.failures;
+  if (!chol.ok) return out;
+  out.beta = solve(ws.L, y);
+  inverse_from_factor(ws.L, out.iK);
   out.ok = out.beta.allFinite() && out.iK.allFinite();
   return out;
 }

@@ -9,6 +9,12 @@
 
 namespace safepilco::gp::detail {
 
+// Buffers reused across evaluations of one output (n x n matrices: allocating them afresh costs
+// more than the arithmetic for n ~ 1000).
+struct FullGpWorkspace {
+  Eigen::MatrixXd Xs, K, L, W, GX;
+};
+
 struct FullGpEval {
   bool ok = false;        // false: K + sn^2 I could not be factorised
   double nlml = 0;
@@ -19,7 +25,8 @@ struct FullGpEval {
 
 // jitter == nullptr: no jitter (MATLAB gpr.m). gradient == false leaves dnlml empty.
 FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                        const Eigen::VectorXd& h, const JitterPolicy* jitter, bool gradient);
+                        const Eigen::VectorXd& h, const JitterPolicy* jitter, bool gradient,
+                        FullGpWorkspace& ws);
 
 struct FullGpFactor {
   bool ok = false;
@@ -30,9 +37,6 @@ struct FullGpFactor {
 };
 FullGpFactor full_gp_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                                const Eigen::VectorXd& h, const JitterPolicy* jitter);
-
-// (LL')^-1 from a Cholesky factor, symmetric.
-Eigen::MatrixXd inverse_from_cholesky(const Eigen::LLT<Eigen::MatrixXd>& llt);
 
 }  // namespace safepilco::gp::detail
 

@@ -29,7 +29,8 @@ void validate_hyp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
 
 detail::FullGpEval gpr_column(const Eigen::MatrixXd& inputs, const Eigen::VectorXd& y,
                               const Eigen::VectorXd& h, Eigen::Index a) {
-  detail::FullGpEval e = detail::full_gp_nlml(inputs, y, h, nullptr, true);
+  detail::FullGpWorkspace ws;
+  detail::FullGpEval e = detail::full_gp_nlml(inputs, y, h, nullptr, true, ws);
   if (!e.ok) {
     throw FactorisationError("gpr: K + sn^2 I of output " + std::to_string(a) +
                              " is not positive definite");
@@ -114,8 +115,9 @@ MatlabTrainResult matlab_train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   settings.relative_ftol = 1e-14;
   for (Eigen::Index a = 0; a < targets.cols(); ++a) {
     const Eigen::VectorXd y = targets.col(a);
+    detail::FullGpWorkspace ws;
     const detail::Objective f = [&](const Eigen::VectorXd& h, Eigen::VectorXd& grad) {
-      const detail::FullGpEval e = detail::full_gp_nlml(inputs, y, h, nullptr, true);
+      const detail::FullGpEval e = detail::full_gp_nlml(inputs, y, h, nullptr, true, ws);
       if (!e.ok) return std::numeric_limits<double>::infinity();
       grad = e.dnlml;
       return e.nlml + curb_penalty(h, curb, grad);
