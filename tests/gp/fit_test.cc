@@ -59,31 +59,29 @@ TEST(DynamicsData, InputsAreStateAndControlTargetsAreDifferences) {
   EXPECT_THROW(make_dynamics_data(x, u.topRows(4), xn), InvalidDataError);
 }
 
+// fn() must throw InvalidDataError whose message contains `text`.
+template <typename F>
+void expect_data_error(const F& fn, const std::string& text) {
+  try {
+    fn();
+    ADD_FAILURE() << "no error for: " << text;
+  } catch (const InvalidDataError& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
 TEST(BadData, NonFiniteEntriesAreNamed) {
   Data d = smooth_data(20, 2, 1, 5);
   d.X(3, 1) = std::numeric_limits<double>::quiet_NaN();
-  try {
-    fit_gp(d.X, d.Y);
-    FAIL() << "NaN input accepted";
-  } catch (const InvalidDataError& e) {
-    EXPECT_NE(std::string(e.what()).find("NaN at row 3, column 1"), std::string::npos) << e.what();
-  }
+  expect_data_error([&] { fit_gp(d.X, d.Y); }, "inputs contain NaN at row 3, column 1");
   d = smooth_data(20, 2, 1, 5);
   d.Y(7, 0) = std::numeric_limits<double>::infinity();
-  try {
-    fit_sparse_gp(d.X, d.Y);
-    FAIL() << "Inf target accepted";
-  } catch (const InvalidDataError& e) {
-    EXPECT_NE(std::string(e.what()).find("targets contain Inf at row 7"), std::string::npos) << e.what();
-  }
+  expect_data_error([&] { fit_sparse_gp(d.X, d.Y); }, "targets contain Inf at row 7, column 0");
   Eigen::MatrixXd u = Eigen::MatrixXd::Zero(20, 1);
   u(2, 0) = std::numeric_limits<double>::quiet_NaN();
-  try {
-    make_dynamics_data(d.X, u, d.X);
-    FAIL() << "NaN control accepted";
-  } catch (const InvalidDataError& e) {
-    EXPECT_NE(std::string(e.what()).find("controls contain NaN"), std::string::npos) << e.what();
-  }
+  expect_data_error([&] { make_dynamics_data(d.X, u, d.X); }, "controls contain NaN at row 2");
+  expect_data_error([&] { predict_points(fit_gp(d.X.topRows(5), d.X.topRows(5)).posterior, u); },
+                    "test inputs have 1 columns");
 }
 
 TEST(BadOptions, AreRejectedWithTheirName) {

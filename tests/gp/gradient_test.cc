@@ -47,29 +47,20 @@ TEST(GradientCheck, FullGpNlmlInLogHyp) {
   EXPECT_LT(gradient_error(e.dnlml, central_difference(f, p.h)), kFdTol);
 }
 
-TEST(GradientCheck, FitcNlmlInLogHyp) {
+TEST(GradientCheck, FitcNlmlInLogHypAndInducingInputs) {
   const Problem p = make_problem(40, 3, 8);
   detail::FitcWorkspace fws;
-  const auto f = [&](const Eigen::VectorXd& h) {
+  const detail::FitcEval e = detail::fitc_nlml(p.X, p.y, p.Z, p.h, 1e-6, nullptr, true, true, fws);
+  ASSERT_TRUE(e.ok);
+  const auto in_h = [&](const Eigen::VectorXd& h) {
     return detail::fitc_nlml(p.X, p.y, p.Z, h, 1e-6, nullptr, false, false, fws).nlml;
   };
-  const detail::FitcEval e = detail::fitc_nlml(p.X, p.y, p.Z, p.h, 1e-6, nullptr, true, true, fws);
-  ASSERT_TRUE(e.ok);
-  EXPECT_LT(gradient_error(e.dnlml_dh, central_difference(f, p.h)), kFdTol);
-}
-
-TEST(GradientCheck, FitcNlmlInInducingInputs) {
-  const Problem p = make_problem(40, 3, 8);
-  detail::FitcWorkspace fws;
-  const auto f = [&](const Eigen::VectorXd& z) {
-    const Eigen::MatrixXd Z = Eigen::Map<const Eigen::MatrixXd>(z.data(), p.Z.rows(), p.Z.cols());
+  EXPECT_LT(gradient_error(e.dnlml_dh, central_difference(in_h, p.h)), kFdTol);
+  const auto in_z = [&](const Eigen::VectorXd& z) {
+    const Eigen::MatrixXd Z = z.reshaped(p.Z.rows(), p.Z.cols());
     return detail::fitc_nlml(p.X, p.y, Z, p.h, 1e-6, nullptr, false, false, fws).nlml;
   };
-  const detail::FitcEval e = detail::fitc_nlml(p.X, p.y, p.Z, p.h, 1e-6, nullptr, true, true, fws);
-  ASSERT_TRUE(e.ok);
-  const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(p.Z.data(), p.Z.size());
-  const Eigen::VectorXd analytic = Eigen::Map<const Eigen::VectorXd>(e.dnlml_dZ.data(), e.dnlml_dZ.size());
-  EXPECT_LT(gradient_error(analytic, central_difference(f, z)), kFdTol);
+  EXPECT_LT(gradient_error(e.dnlml_dZ.reshaped(), central_difference(in_z, p.Z.reshaped())), kFdTol);
 }
 
 // The minimised objective nlml(h(u)) - log prior(theta(u)), trained and fixed noise.

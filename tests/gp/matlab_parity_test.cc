@@ -2,8 +2,9 @@
 // factorisation and gp1's FITC factorisation (through gp0 moment matching).
 #include <gtest/gtest.h>
 
-#include "moment_match_reference.h"
 #include "reference_data.h"
+#include "safepilco/core/jacobian.h"
+#include "safepilco/core/moment_matching.h"
 #include "safepilco/gp/matlab_gp.h"
 
 namespace safepilco::gp {
@@ -13,6 +14,31 @@ using testing::max_relative_error;
 using testing::ReferenceFile;
 
 constexpr double kTol = 1e-9;
+
+// max |a - b| / max |b|: the normwise error used for derivative blocks, whose entries can be 0.
+double normwise_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return std::numeric_limits<double>::infinity();
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+// gp0 moment matching (safepilco::core) of a posterior, and its Jacobians in MATLAB's layout.
+struct Gp0 {
+  core::GpMoments moments;
+  core::BlockJacobians J;
+};
+
+Gp0 gp0(const core::GpPosterior& gp, const Eigen::VectorXd& m, const Eigen::MatrixXd& s) {
+  const core::GpMomentMatcher matcher(gp, core::GpMomentKind::kFull);
+  core::GpMomentTape tape;
+  Gp0 out{matcher.forward(m, s, &tape), {}};
+  const Eigen::Index D = gp.input_dim(), E = gp.output_dim();
+  out.J = core::block_jacobians({{E, 1}, {E, E}, {D, E}}, [&](const std::vector<Eigen::MatrixXd>& adj) {
+    core::BlockGradient g{Eigen::VectorXd::Zero(D), Eigen::MatrixXd::Zero(D, D), Eigen::VectorXd()};
+    matcher.backward(tape, adj[0].reshaped(), adj[1], adj[2], g.dm, g.ds, nullptr);
+    return g;
+  });
+  return out;
+}
 
 class GprParity : public ::testing::TestWithParam<const char*> {};
 
@@ -40,7 +66,7 @@ TEST_P(GprParity, FullPosteriorReproducesGp0) {
   const core::GpPosterior gp =
       matlab_full_posterior(f.matrix("inputs"), f.matrix("targets"), f.matrix("hyp"));
   EXPECT_LT(max_relative_error(gp.beta, f.matrix("beta")), kTol);
-  const testing::Moments mm = testing::gp0_moments(gp, f.matrix("m"), f.matrix("s"));
+  const core::GpMoments mm = gp0(gp, f.matrix("m"), f.matrix("s")).moments;
   EXPECT_LT(max_relative_error(mm.M, f.matrix("gp0/M")), kTol);
   EXPECT_LT(max_relative_error(mm.S, f.matrix("gp0/S")), kTol);
   EXPECT_LT(max_relative_error(mm.V, f.matrix("gp0/V")), kTol);
@@ -49,18 +75,23 @@ TEST_P(GprParity, FullPosteriorReproducesGp0) {
 INSTANTIATE_TEST_SUITE_P(Octave, GprParity,
                          ::testing::Values("gp_D3_E2_n20.json", "gp_D5_E4_n50.json"));
 
-TEST(FitcParity, Gp1MomentsThroughGp0) {
+// gp1 = gp0's moment matching on the FITC posterior: values and all six derivative blocks.
+TEST(FitcParity, Gp1AndGp1dThroughGp0) {
   const ReferenceFile f("gp1_D4_E3_n60_M15.json");
   const core::GpPosterior gp = matlab_fitc_posterior(f.matrix("inputs"), f.matrix("targets"),
                                                      f.matrix("hyp"), f.matrix("induce"), 1e-6);
   ASSERT_EQ(gp.size(), 15);
-  const testing::Moments mm = testing::gp0_moments(gp, f.matrix("m"), f.matrix("s"));
-  EXPECT_LT(max_relative_error(mm.M, f.matrix("gp1/M")), kTol);
-  EXPECT_LT(max_relative_error(mm.S, f.matrix("gp1/S")), kTol);
-  EXPECT_LT(max_relative_error(mm.V, f.matrix("gp1/V")), kTol);
-  // gp1d's values are the same moments.
-  EXPECT_LT(max_relative_error(mm.M, f.matrix("gp1d/M")), kTol);
-  EXPECT_LT(max_relative_error(mm.S, f.matrix("gp1d/S")), kTol);
+  const Gp0 r = gp0(gp, f.matrix("m"), f.matrix("s"));
+  const std::vector<Eigen::MatrixXd> values = {r.moments.M, r.moments.S, r.moments.V};
+  const char* names[] = {"M", "S", "V"};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::string name = names[k];
+    EXPECT_LT(max_relative_error(values[k], f.matrix("gp1/" + name)), kTol) << name;
+    EXPECT_LT(max_relative_error(values[k], f.matrix("gp1d/" + name)), kTol) << name;
+    EXPECT_LT(normwise_error(r.J.dm[k], f.matrix("gp1d/d" + name + "dm")), kTol) << name;
+    // Both sides give symmetric D x D blocks per output element (reference-vectors.md 4.4).
+    EXPECT_LT(normwise_error(r.J.ds[k], f.matrix("gp1d/d" + name + "ds")), kTol) << name;
+  }
 }
 
 // train.m is a loose anchor: a different optimiser (LBFGSpp vs minimize.m), same objective,
