@@ -94,27 +94,24 @@ TEST(FitcParity, Gp1AndGp1dThroughGp0) {
   }
 }
 
-// train.m is a loose anchor: a different optimiser (LBFGSpp vs minimize.m), same objective,
-// same start and evaluation budget. The penalised nlml we reach must be at least as good as
-// MATLAB's up to 1e-3 relative, and not implausibly better (which would mean a different
-// objective): within 2% of it.
-TEST(TrainParity, PenalisedNlmlMatchesLoosely) {
+// train.m is a loose anchor: a different optimiser (LBFGSpp, not minimize.m) on the same objective
+// from the same start within the same 300 evaluations. On this file both reach the same minimum
+// (measured: nlml within 1.4e-13, hyp within 2.8e-7, in 23 and 29 evaluations); the tolerances
+// below leave room for another optimiser version without admitting a different optimum.
+TEST(TrainParity, ReachesMatlabsMinimum) {
   const ReferenceFile f("train_D3_E2_n30.json");
   const Eigen::MatrixXd inputs = f.matrix("inputs");
   const Eigen::MatrixXd targets = f.matrix("targets");
   const Eigen::MatrixXd init = matlab_train_init(inputs, targets);
   EXPECT_LT(max_relative_error(init, f.matrix("hyp_init")), kTol);
   const MatlabTrainResult r = matlab_train(inputs, targets, init, 300);
-  const Eigen::RowVectorXd ref = f.matrix("nlml");
-  for (Eigen::Index a = 0; a < ref.size(); ++a) {
-    EXPECT_LE(r.nlml(a), ref(a) + 1e-3 * std::abs(ref(a))) << "output " << a;
-    EXPECT_GE(r.nlml(a), ref(a) - 2e-2 * std::abs(ref(a))) << "output " << a;
-    EXPECT_LE(r.evaluations(a), 300);
-  }
+  EXPECT_LT(max_relative_error(r.nlml, f.matrix("nlml")), 1e-8);
+  EXPECT_LT((r.hyp - f.matrix("hyp")).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LE(r.evaluations.maxCoeff(), 300);
   // The objective at MATLAB's end point, evaluated here, is MATLAB's reported nlml.
   const MatlabNlml at_ref =
       matlab_hyp_curb(inputs, targets, f.matrix("hyp"), train_curb_settings(inputs));
-  EXPECT_LT(max_relative_error(at_ref.nlml, ref), 1e-9);
+  EXPECT_LT(max_relative_error(at_ref.nlml, f.matrix("nlml")), kTol);
 }
 
 }  // namespace

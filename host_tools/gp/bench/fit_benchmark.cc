@@ -56,7 +56,7 @@ void BM_FitcNlmlGradient(benchmark::State& state) {
 }
 BENCHMARK(BM_FitcNlmlGradient)->Args({5000, 200})->Unit(benchmark::kMillisecond);
 
-// Complete fits, E = 8 outputs, 1 + 1 restarts, both cores.
+// Complete fits, E = 8 outputs, 1 + 1 restarts, both cores. CPU time is the whole process's.
 void BM_FitFullGp(benchmark::State& state) {
   const Eigen::MatrixXd X = uniform(state.range(0), kInputs, 1);
   const Eigen::MatrixXd Y = targets(X, 8);
@@ -69,7 +69,7 @@ void BM_FitFullGp(benchmark::State& state) {
     state.counters["evaluations"] = evaluations;
   }
 }
-BENCHMARK(BM_FitFullGp)->Arg(300)->Arg(1000)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_FitFullGp)->Arg(300)->Arg(1000)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_FitSparseGp(benchmark::State& state) {
   const Eigen::MatrixXd X = uniform(state.range(0), kInputs, 1);
@@ -83,7 +83,13 @@ void BM_FitSparseGp(benchmark::State& state) {
     state.counters["evaluations"] = fit.report.outputs[0].evaluations;
   }
 }
-BENCHMARK(BM_FitSparseGp)->Args({5000, 200, 0})->Args({5000, 200, 1})->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_FitSparseGp)
+    ->Args({5000, 200, 0})
+    ->Args({5000, 200, 1})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace safepilco::gp
