@@ -47,7 +47,8 @@ void expect_safe_cars_never_violates(const TaskConfig& task) {
 // DISABLED: with seed 0 this run blocks iterations 1-3 (risk 0.93, 0.93, 0.065), then accepts
 // iteration 4 at a predicted risk of 0.001 and the executed episode has 1 violating step (a
 // near miss at the crossing; one evaluation episode too): the GP, fitted on the 5 random
-// rollouts only, is over-confident for the braking policy. To be investigated (model noise
+// rollouts only, is over-confident for the braking policy. Seeds 1 and 2 pass (0 violations,
+// 1 and 0 blocked episodes; 57 s CPU each, seed 0 106 s). To be investigated (model noise
 // floor / S_init / Q over sub-steps) before this is a CI gate; see the learn report.
 TEST(Learning, DISABLED_SafeCarsNeverViolates) {
   TaskConfig task = testing::safe_cars_task();
