@@ -71,7 +71,9 @@ struct FitOptions {
   int threads = 0;  // OpenMP threads over outputs; 0 = OpenMP default. Results do not depend on it.
 };
 
-// What happened while fitting one output.
+// What happened while fitting one output. For a FITC fit that optimises the shared inducing
+// inputs, the runs are those of the joint problem: run_objectives, best_run, iterations and
+// evaluations are then the same for every output, and `objective` is this output's term.
 struct OutputFitReport {
   double nlml = 0;       // negative log marginal likelihood at the result, fitting coordinates
   double objective = 0;  // nlml - log prior: the minimised value
