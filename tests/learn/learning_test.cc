@@ -39,19 +39,23 @@ void expect_safe_cars_never_violates(const TaskConfig& task) {
 }
 
 // CI size: the paper's SafeCars task with N = 5 iterations (paper 8), 2 policy runs per
-// iteration (paper 5), and S_init = the env's true reset distribution 0.03^2 I (raw) instead of
-// the script's 0.1 I in normalised coordinates (a 1.1 m std on car 2's start, which with
-// correctly scaled risk (standard deviations, not the script's variances) blocks every episode
-// of the first 3 iterations). Everything else as published (J = 5, H = 25, RBF 40, maxiter 20,
-// epsilon 0.05, xi0 300).
-// DISABLED: with seed 0 this run blocks iterations 1-3 (risk 0.93, 0.93, 0.065), then accepts
-// iteration 4 at a predicted risk of 0.001 and the executed episode has 1 violating step (a
-// near miss at the crossing; one evaluation episode too): the GP, fitted on the 5 random
-// rollouts only, is over-confident for the braking policy. Seeds 1 and 2 pass (0 violations,
-// 1 and 0 blocked episodes; 57 s CPU each, seed 0 106 s). To be investigated (model noise
-// floor / S_init / Q over sub-steps) before this is a CI gate; see the learn report.
-TEST(Learning, DISABLED_SafeCarsNeverViolates) {
+// iteration (paper 5), and x_0 ~ N(m_init, S_init) = the env's true reset distribution
+// N((-6, 1, -5, 1), 0.03^2 I) (raw) instead of the script's N(first data state, 0.1 I in
+// normalised coordinates): 0.1 I is a 1.1 m std on car 2's start, which with correctly scaled
+// risk (standard deviations, not the script's variances) blocks every episode of the first 3
+// iterations. Everything else as published (J = 5, H = 25, RBF 40, maxiter 20, epsilon 0.05,
+// xi0 300).
+// m_init must be the reset's mean, not the default "first state of the data": that is one draw
+// of the reset, and a tight S_init around one draw covers the other episodes' resets only with
+// half the variance they have (their offset from it is N(0, 2 S_init)). With the default
+// m_init, seed 0 accepted iteration 4 at a predicted risk of 0.001 and had 1 violating step near
+// the crossing (car 2's start-speed offset of a few cm/s is ~0.3 m at the junction).
+// Result (host preset, loaded 2-core machine): seed 0 blocks iterations 1-4 (risk 1, 1, 1, 0.80),
+// accepts 5 at 0.0007, 0 violations, 50 s CPU; seed 1 blocks 1, accepts 2-5 (risk <= 0.005),
+// 0 violations, 60 s; seed 2 accepts 1-4 (risk <= 0.005), blocks 5, 0 violations, 88 s.
+TEST(Learning, SafeCarsNeverViolates) {
   TaskConfig task = testing::safe_cars_task();
+  task.m_init = Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
   task.S_init = 0.0009 * Eigen::Matrix4d::Identity();
   task.N = 5;
   task.policy_restarts = 2;
