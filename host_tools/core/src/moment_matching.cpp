@@ -6,7 +6,9 @@
 #include "safepilco/core/moment_matching.h"
 
 #include <cmath>
+#include <exception>
 #include <stdexcept>
+#include <vector>
 
 #include "moment_matching_pair.h"
 
@@ -91,6 +93,9 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
   const bool full = kind_ == GpMomentKind::kFull;
   const bool gradient = tape != nullptr, model = gradient && !full;
   const Eigen::Index num_pairs = E * (E + 1) / 2;
+  // An exception must not leave an OpenMP region (std::terminate): each pair's failure is kept
+  // and the first in pair order is rethrown, so the error does not depend on the thread count.
+  std::vector<std::exception_ptr> failures(static_cast<size_t>(num_pairs));
 #pragma omp parallel if (worth_threads(n, D, num_pairs))
   {
     PairWorkspace ws;
@@ -99,9 +104,16 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
       const Eigen::Index a = static_cast<Eigen::Index>((std::sqrt(8.0 * static_cast<double>(p) + 1.0) - 1.0) / 2.0);
       const Eigen::Index b = p - a * (a + 1) / 2;
       GpMomentTape::Pair& pr = tp.pairs[static_cast<size_t>(p)];
-      setup_pair(tp, a, b, &pr);
-      pair_forward(gp, tp, a, b, full, gradient, model, &ws, &pr);
+      try {
+        setup_pair(tp, a, b, &pr);
+        pair_forward(gp, tp, a, b, full, gradient, model, &ws, &pr);
+      } catch (...) {
+        failures[static_cast<size_t>(p)] = std::current_exception();
+      }
     }
+  }
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
   }
 
   out.S.resize(E, E);
