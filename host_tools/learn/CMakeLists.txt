@@ -12,6 +12,7 @@ add_library(safepilco_learn
   src/policy_optimiser.cc
   src/safe_probability.cc
   src/safety_schedule.cc
+  src/train_from_data.cc
   src/trainer.cc
 )
 add_library(safepilco::learn ALIAS safepilco_learn)

@@ -223,6 +223,40 @@ TEST_F(Cli, BadBlobsAndMismatchedTasks) {
   EXPECT_EXIT_CODE(cli({"export", "no-such-run"}), 3);
 }
 
+// The suite's simulated run's data.csv is a plant log: train on it offline, export, inspect.
+TEST_F(Cli, TrainFromLoggedData) {
+  const CliResult trained = cli({"train", kTinyPendulum, "--from-log", "run/data.csv", "--out", "offline", "--quiet"});
+  ASSERT_EQ(trained.exit_code, 0) << trained.out << trained.err;
+  const nlohmann::json run = nlohmann::json::parse(slurp(path("offline/run.json")));
+  const nlohmann::json simulated = nlohmann::json::parse(slurp(path("run/run.json")));
+  EXPECT_EQ(run.at("data_source").at("from_log"), "run/data.csv");
+  EXPECT_EQ(run.at("summary").at("episodes"), simulated.at("summary").at("episodes"));
+  EXPECT_TRUE(run.at("summary").at("final_return").is_null());  // nothing ran on a system
+  ASSERT_FALSE(run.at("iterations").empty());
+  EXPECT_TRUE(run.at("summary").at("predicted_risk").is_number());
+  EXPECT_EQ(slurp(path("offline/data.csv")).substr(0, 200), slurp(path("run/data.csv")).substr(0, 200));
+  EXPECT_EXIT_CODE(cli({"export", "offline", "--out", "offline.blob"}), 0);
+  EXPECT_EXIT_CODE(cli({"inspect", "offline.blob"}), 0);
+}
+
+TEST_F(Cli, TrainFromLogRejectsBadData) {
+  const CliResult missing = cli({"train", kTinyPendulum, "--from-log", "no-such.csv", "--out", "bad1", "--quiet"});
+  EXPECT_EXIT_CODE(missing, 3);
+  EXPECT_TRUE(contains(missing.err, "no-such.csv")) << missing.err;
+
+  write(path("two-states.csv"), "episode,x0,x1,u0,xn0,xn1\n0,1,2,3,4,5\n0,4,5,1,2,3\n");
+  const CliResult mismatch = cli({"train", kTinyPendulum, "--from-log", "two-states.csv", "--out", "bad2", "--quiet"});
+  EXPECT_EXIT_CODE(mismatch, 6);
+  EXPECT_TRUE(contains(mismatch.err, "two-states.csv: 2 state and 1 action columns, the task's plant has 4 and 1"))
+      << mismatch.err;
+
+  write(path("nan.csv"), "episode,x0,x1,x2,x3,u0,xn0,xn1,xn2,xn3\n0,0,0,0,0,1,0,0,0,0\n0,0,0,nan,0,1,0,0,0,0\n");
+  const CliResult nan = cli({"train", kTinyPendulum, "--from-log", "nan.csv", "--out", "bad3", "--quiet"});
+  EXPECT_EXIT_CODE(nan, 3);
+  EXPECT_TRUE(contains(nan.err, "nan.csv:3: column 'x2'")) << nan.err;
+  for (const char* dir : {"bad1", "bad2", "bad3"}) EXPECT_FALSE(fs::exists(path(dir))) << dir;
+}
+
 TEST_F(Cli, UnwritableOutputDirectory) {
   write(path("a-file"), "not a directory");
   const CliResult result = cli({"train", kTinyPendulum, "--out", "a-file/run"});

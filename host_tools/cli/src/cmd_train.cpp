@@ -10,6 +10,8 @@
 #include "safepilco/cli/run_directory.h"
 #include "safepilco/cli/task_file.h"
 #include "safepilco/learn/json.h"
+#include "safepilco/envs/csv.h"
+#include "safepilco/learn/train_from_data.h"
 #include "safepilco/learn/trainer.h"
 #include "training_session.h"
 
@@ -20,6 +22,7 @@ struct TrainArgs {
   std::string task;
   std::optional<std::uint64_t> seed;
   std::string out;
+  std::string from_log;
   bool resume = false;
   bool quiet = false;
 };
@@ -66,7 +69,56 @@ void check_task(const TaskFile& task, const envs::Env& plant) {
   }
 }
 
+// The logged plant data of --from-log, checked against the task's plant.
+envs::TransitionDataset load_log(const std::string& path, const envs::Env& plant) {
+  envs::TransitionDataset data(1, 1);
+  try {
+    data = envs::read_transitions_csv(path);
+  } catch (const envs::DataError& error) {
+    throw CliError(ExitCode::kInputFile, error.what());
+  }
+  const Eigen::Index D = plant.observation_space().dim(), U = plant.action_space().dim();
+  if (data.state_dim() != D || data.action_dim() != U) {
+    throw CliError(ExitCode::kMismatch, fmt::format("{}: {} state and {} action columns, the task's plant has {} and {}",
+                                                    path, data.state_dim(), data.action_dim(), D, U));
+  }
+  return data;
+}
+
+// train --from-log: one offline iteration on logged data (learn/train_from_data.h).
+void run_from_log(const TrainArgs& args) {
+  if (args.resume) throw CliError(ExitCode::kUsage, "--from-log trains in one step; it cannot be combined with --resume");
+  if (args.task.empty()) throw CliError(ExitCode::kUsage, "train needs a TASK (a task file or a built-in name)");
+  const TaskFile task = load_task(args.task);
+  const std::uint64_t seed = args.seed.value_or(0);
+  const std::string directory = args.out.empty() ? fmt::format("runs/{}-seed{}", task.config.name, seed) : args.out;
+  const auto plant = make_plant(task);
+  check_task(task, *plant);
+  const envs::TransitionDataset data = load_log(args.from_log, *plant);
+  prepare_new_run(directory, task);
+
+  const InterruptGuard interrupts;
+  TrainingSession session(directory, task, seed, args.quiet, 0.0);
+  const auto episodes = static_cast<int>(data.episode_ids().size());
+  session.set_logged_data(args.from_log, episodes);
+  session.note(fmt::format("training {} (seed {}) from {} ({} transitions, {} episodes) into {}", task.config.name, seed,
+                           args.from_log, data.size(), episodes, directory));
+  learn::OfflineOptions options;
+  options.seed = seed;
+  options.hooks = session.hooks();
+  learn::RunResult result;
+  try {
+    result = learn::train_from_data(task.config, data, plant->observation_space().dim(), plant->action_space().dim(), options);
+  } catch (const Interrupted&) {
+    throw CliError(ExitCode::kInterrupted, "interrupted; an offline run has nothing to resume, start it again");
+  } catch (const std::exception& error) {
+    throw CliError(ExitCode::kTrainingFailed, std::string("training failed: ") + error.what());
+  }
+  session.finish(result);
+}
+
 void run(const TrainArgs& args) {
+  if (!args.from_log.empty()) return run_from_log(args);
   std::unique_ptr<Resumed> resumed;
   TaskFile task;
   std::uint64_t seed = args.seed.value_or(0);
@@ -122,6 +174,9 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("TASK", args->task, "Task file (.toml) or built-in task name (see `safepilco tasks`)");
   cmd->add_option("--seed", args->seed, "Seed of every random draw (default 0)");
   cmd->add_option("--out", args->out, "Run directory (default runs/<task>-seed<seed>)");
+  cmd->add_option("--from-log", args->from_log,
+                  "Train from logged plant data (CSV, docs/environments-notes.md) instead of the simulator: one "
+                  "model fit, policy optimisation and safety check");
   cmd->add_flag("--resume", args->resume, "Continue the interrupted run in --out from its last completed iteration");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
   cmd->callback([args] { run(*args); });

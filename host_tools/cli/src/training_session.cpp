@@ -97,6 +97,11 @@ learn::Hooks TrainingSession::hooks() {
   return hooks;
 }
 
+void TrainingSession::set_logged_data(std::string file, int episodes) {
+  logged_data_file_ = std::move(file);
+  logged_episodes_ = episodes;
+}
+
 void TrainingSession::note(const std::string& text) {
   progress_.line(text);
   std::fprintf(log_, "%s %s\n", utc_now().c_str(), text.c_str());
@@ -132,7 +137,7 @@ void TrainingSession::write_run_files(const learn::TrainingState& state, const s
   write_file_atomically(run_path(directory_, run_file::kCurve), render_learning_curve_svg(learning_curve(state, title)));
   json random_rollouts = json::array();
   for (const learn::EpisodeLog& e : state.random_rollouts) random_rollouts.push_back(learn::to_json(e));
-  const json run = {{"format", 1},
+  json run = {{"format", 1},
                     {"status", status},
                     {"updated_at", utc_now()},
                     {"task", task_.config.name},
@@ -142,6 +147,10 @@ void TrainingSession::write_run_files(const learn::TrainingState& state, const s
                     {"random_rollouts", random_rollouts},
                     {"iterations", learn::log_to_json(state.log)},
                     {"summary", run_summary(state, predicted_risk, wall_time_s())}};
+  if (!logged_data_file_.empty()) {
+    run["data_source"] = {{"from_log", logged_data_file_}, {"episodes", logged_episodes_}};
+    run["summary"]["episodes"] = logged_episodes_;
+  }
   write_file_atomically(run_path(directory_, run_file::kRun), run.dump(2) + "\n");
 }
 

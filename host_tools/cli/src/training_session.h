@@ -23,6 +23,9 @@ class TrainingSession {
   ~TrainingSession();
 
   learn::Hooks hooks();
+  // A run on logged data (--from-log): run.json records the file, and its summary counts the
+  // logged episodes (the run itself executes none).
+  void set_logged_data(std::string file, int episodes);
   // A permanent line on the display and in train.log.
   void note(const std::string& text);
   // Writes policy.json, policy.blob (when certified), the final run.json and plot.
@@ -45,6 +48,8 @@ class TrainingSession {
   double previous_wall_s_;
   std::size_t iterations_reported_ = 0;
   std::unique_ptr<learn::TrainingState> last_state_;
+  std::string logged_data_file_;  // empty: the simulator
+  int logged_episodes_ = 0;
 };
 
 }  // namespace safepilco::cli

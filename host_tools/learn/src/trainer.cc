@@ -8,6 +8,7 @@
 
 #include "episodes.h"
 #include "model_fit.h"
+#include "offline_training.h"
 #include "safepilco/envs/random.h"
 #include "safepilco/learn/objective.h"
 #include "safepilco/learn/policy_optimiser.h"
@@ -132,16 +133,70 @@ void validate_task(const TaskConfig& task, Eigen::Index D, Eigen::Index U) {
 
 namespace {
 
+// The raw transitions of a dataset grouped by episode (in file order), with the episode ids.
+std::vector<detail::EpisodeTransitions> split_episodes(const envs::TransitionDataset& data, std::vector<std::int64_t>& ids) {
+  std::vector<detail::EpisodeTransitions> episodes;
+  Eigen::Index first = 0;
+  while (first < data.size()) {
+    Eigen::Index end = first;
+    while (end < data.size() && data[end].episode == data[first].episode) ++end;
+    detail::EpisodeTransitions e;
+    e.x.resize(end - first, data.state_dim());
+    e.u.resize(end - first, data.action_dim());
+    e.x_next.resize(end - first, data.state_dim());
+    for (Eigen::Index i = first; i < end; ++i) {
+      e.x.row(i - first) = data[i].x.transpose();
+      e.u.row(i - first) = data[i].u.transpose();
+      e.x_next.row(i - first) = data[i].x_next.transpose();
+    }
+    ids.push_back(data[first].episode);
+    episodes.push_back(std::move(e));
+    first = end;
+  }
+  return episodes;
+}
+
 class Trainer {
  public:
   Trainer(const TaskConfig& task, envs::Env& env, const RunOptions& options)
-      : task_(task), env_(env), options_(options) {
+      : task_(task), env_(&env), options_(options) {
     D_ = env.observation_space().dim();
     U_ = env.action_space().dim();
     validate_task(task, D_, U_);
     raw_region_ = make_safe_region(task.constraints, static_cast<int>(D_));
     const envs::Box actions = env.action_space();
     exploration_ = actions.bounded() ? actions : envs::Box{-task.max_action, task.max_action};
+  }
+
+  // Without a system: only run_offline() is available.
+  Trainer(const TaskConfig& task, Eigen::Index state_dim, Eigen::Index action_dim, const RunOptions& options)
+      : task_(task), env_(nullptr), options_(options), D_(state_dim), U_(action_dim) {
+    validate_task(task, D_, U_);
+    raw_region_ = make_safe_region(task.constraints, static_cast<int>(D_));
+  }
+
+  // One learning iteration on logged raw data instead of the random rollouts: nothing runs on a
+  // system, so a blocked policy is re-optimised (xi <- schedule's increase) up to `max_attempts`
+  // times; every attempt is one entry of the log.
+  RunResult run_offline(const envs::TransitionDataset& raw, int max_attempts) {
+    state_ = TrainingState{};
+    state_.task_name = task_.name;
+    state_.seed = options_.seed;
+    state_.xi = task_.xi0;
+    std::vector<std::int64_t> ids;
+    std::vector<detail::EpisodeTransitions> episodes = split_episodes(raw, ids);
+    state_.episodes_started = static_cast<std::int64_t>(episodes.size());
+    start_from(episodes, ids);
+    for (int attempt = 1; attempt <= max_attempts; ++attempt) {
+      const auto start = Clock::now();
+      IterationLog& log = plan_and_check(attempt, max_attempts);
+      log.seconds = seconds_since(start);
+      state_.iterations_done = attempt;
+      if (log.verdict == "blocked") ++state_.blocked_episodes;
+      else break;  // certified for the system, though it has not run there (accepted_params stays empty)
+    }
+    progress({Phase::kDone, state_.iterations_done, max_attempts, 0, 0, 0.0, 0});
+    return result();
   }
 
   RunResult run() {
@@ -195,10 +250,17 @@ class Trainer {
       envs::Rng rng(seed(kRandomActions, static_cast<std::uint64_t>(id)));
       const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &raw_region_};
       const EpisodeLog log = detail::run_episode(
-          env_, raw, spec, [&](const Eigen::VectorXd&) { return rng.sample(exploration_); },
+          *env_, raw, spec, [&](const Eigen::VectorXd&) { return rng.sample(exploration_); },
           &episodes[static_cast<std::size_t>(j)]);
       state_.random_rollouts.push_back(log);
     }
+    start_from(episodes, ids);
+    checkpoint();
+  }
+
+  // The first data (raw coordinates): fixes the normalisation, stores the data in planning
+  // coordinates and creates the initial controller.
+  void start_from(std::vector<detail::EpisodeTransitions>& episodes, const std::vector<std::int64_t>& ids) {
     if (task_.normalise_states) normalisation_from(episodes, state_.norm_mean, state_.norm_std);
     coordinates_ = {state_.norm_mean, state_.norm_std};
     state_.data = envs::TransitionDataset(D_, U_);
@@ -216,7 +278,6 @@ class Trainer {
     controller_ = make_controller(task_, D_, rng, centre_distribution());
     state_.policy_params = controller_->params();
     state_.new_data = true;
-    checkpoint();
   }
 
   CentreDistribution centre_distribution() const {
@@ -302,12 +363,13 @@ class Trainer {
 
   EpisodeLog run_policy_episode(int length, std::int64_t id, detail::EpisodeTransitions* transitions) {
     const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &raw_region_};
-    return detail::run_episode(env_, coordinates_, spec,
+    return detail::run_episode(*env_, coordinates_, spec,
                                [&](const Eigen::VectorXd& x) { return controller_->action(x); }, transitions);
   }
 
-  void iteration(int it) {
-    const auto start = Clock::now();
+  // Model fit (when there is new data), policy optimisation and the safety check of iteration
+  // `it` of `iterations`; appends its log entry, with the verdict, and adapts xi.
+  IterationLog& plan_and_check(int it, int iterations) {
     IterationLog log;
     log.iteration = it;
     log.xi = state_.xi;
@@ -322,43 +384,49 @@ class Trainer {
     log.predicted_risk = p.risk;
     log.predicted_risk_error = p.risk_error;
 
-    progress({Phase::kSafetyCheck, it, task_.N, 0, 0, p.objective, 0});
-    bool execute = true;
+    progress({Phase::kSafetyCheck, it, iterations, 0, 0, p.objective, 0});
     if (safe) {
       const SafetyDecision d = safety_check(
           p.risk, state_.xi, {task_.epsilon, task_.xi_increase, task_.xi_decrease, task_.xi_relax_fraction});
       log.verdict = to_string(d.verdict);
       state_.xi = d.next_xi;
-      execute = d.allows_interaction();
     } else {
       log.verdict = "executed";
     }
     log.next_xi = state_.xi;
+    state_.log.push_back(std::move(log));
+    return state_.log.back();
+  }
 
+  void iteration(int it) {
+    const auto start = Clock::now();
+    IterationLog& log = plan_and_check(it, task_.N);
+    const bool execute = log.verdict != "blocked";
     if (!execute) {
       ++state_.blocked_episodes;
     } else {
       const auto rollout_start = Clock::now();
-      progress({Phase::kRollout, it, task_.N, 0, 0, p.objective, 1});
+      progress({Phase::kRollout, it, task_.N, 0, 0, log.policy.best_objective, 1});
       const int length = or_default(task_.rollout_length, task_.horizon);
       const std::int64_t id = next_episode();
       detail::EpisodeTransitions t;
       const EpisodeLog episode = run_policy_episode(length, id, &t);
       log.rollout = episode;
+      const double risk = log.predicted_risk;
       log.model.new_data_rmse = detail::prediction_rmse(*model_, t.x, t.u, t.x_next);
       append(state_.data, id, t, task_.data_kept_per_rollout);
       state_.new_data = true;
       state_.violation_steps += episode.violation_steps;
       state_.violation_episodes += episode.violation_steps > 0;
       state_.accepted_params = state_.policy_params;
-      state_.accepted_risk = p.risk;
+      state_.accepted_risk = risk;
       log.rollout_seconds = seconds_since(rollout_start);
 
       const auto eval_start = Clock::now();
       const int eval_length = or_default(task_.eval_length, length);
       double sum = 0.0;
       for (int e = 0; e < task_.eval_runs; ++e) {
-        progress({Phase::kEvaluation, it, task_.N, 0, 0, p.objective, e + 1});
+        progress({Phase::kEvaluation, it, task_.N, 0, 0, log.policy.best_objective, e + 1});
         const EpisodeLog ev = run_policy_episode(eval_length, next_episode(), nullptr);
         state_.evaluation_violation_steps += ev.violation_steps;
         sum += ev.return_full;
@@ -368,7 +436,6 @@ class Trainer {
       log.evaluation_seconds = seconds_since(eval_start);
     }
     log.seconds = seconds_since(start);
-    state_.log.push_back(std::move(log));
     state_.iterations_done = it;
     checkpoint();
   }
@@ -392,7 +459,7 @@ class Trainer {
   }
 
   const TaskConfig& task_;
-  envs::Env& env_;
+  envs::Env* env_;
   const RunOptions& options_;
   Eigen::Index D_ = 0, U_ = 0;
   envs::Box exploration_;
@@ -411,5 +478,12 @@ class Trainer {
 RunResult train(const TaskConfig& task, envs::Env& env, const RunOptions& options) {
   return Trainer(task, env, options).run();
 }
+
+namespace detail {
+RunResult train_offline(const TaskConfig& task, const envs::TransitionDataset& raw, const RunOptions& options,
+                        int max_attempts) {
+  return Trainer(task, raw.state_dim(), raw.action_dim(), options).run_offline(raw, max_attempts);
+}
+}  // namespace detail
 
 }  // namespace safepilco::learn
