@@ -2,6 +2,7 @@
 #include "safepilco/controller.h"
 
 #include <cstring>
+#include <limits>
 
 #include "safepilco/eigen.h"
 
@@ -34,12 +35,35 @@ LoadResult refuse(BlobError error, BlobField field, std::size_t index = 0) {
 
 }  // namespace
 
-void Controller::GateView::combine(const SafeSet& firmware, const SafeSet* blob) {
-  clause_count = firmware.count;
-  std::memcpy(clauses, firmware.clauses, firmware.count * sizeof(Clause));
-  if (blob == nullptr) return;
-  std::memcpy(clauses + clause_count, blob->clauses, blob->count * sizeof(Clause));
-  clause_count = static_cast<std::uint8_t>(clause_count + blob->count);
+void Controller::GateView::append(const SafeSet& set, std::size_t state_dim) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (std::size_t c = 0; c < set.count; ++c) {
+    const Clause& clause = set.clauses[c];
+    const std::size_t first = literal_count;
+    for (std::size_t l = 0; l < clause.count; ++l) {
+      const Literal& literal = clause.literals[l];
+      GateLiteral& out = literals[literal_count++];
+      out = GateLiteral{};
+      out.dim = literal.dim;
+      switch (literal.relation) {
+        case Relation::kInside: out.lo = literal.lo, out.hi = literal.hi; break;
+        case Relation::kOutside: out.lo = literal.lo, out.hi = literal.hi, out.negate = true; break;
+        case Relation::kAtMost: out.lo = -kInf, out.hi = literal.hi; break;
+        case Relation::kAtLeast: out.lo = literal.lo, out.hi = kInf; break;
+      }
+      if (literal.dim >= state_dim) out = GateLiteral{kInf, -kInf, 0, false, false};  // never holds
+    }
+    // An empty clause never holds: an interval no finite value is in.
+    if (clause.count == 0) literals[literal_count++] = GateLiteral{kInf, -kInf, 0, false, true};
+    literals[literal_count - 1].clause_end = true;
+    for (std::size_t i = first; i < literal_count; ++i) literals[i].next_clause = literal_count;
+  }
+}
+
+void Controller::GateView::combine(const SafeSet& firmware, const SafeSet* blob, std::size_t state_dim) {
+  literal_count = 0;
+  append(firmware, state_dim);
+  if (blob != nullptr) append(*blob, state_dim);
 }
 
 ConfigError validate(const ControllerConfig& config) {
@@ -65,7 +89,7 @@ Controller::Controller(const ControllerConfig& config) : config_(config) {
   if (validate(config) != ConfigError::kOk) safepilco_assert_failed();
   std::memcpy(bare_.lo, config_.action_lo, sizeof bare_.lo);
   std::memcpy(bare_.hi, config_.action_hi, sizeof bare_.hi);
-  bare_.combine(config_.safe_set, nullptr);
+  bare_.combine(config_.safe_set, nullptr, config_.state_dim);
 }
 
 const BlobMetadata* Controller::active_metadata() const {
@@ -97,7 +121,9 @@ LoadResult Controller::install(Slot& slot) const {
     slot.view.lo[a] = lo;
     slot.view.hi[a] = hi;
   }
-  slot.view.combine(config_.safe_set, &g.safe_set);
+  slot.view.combine(config_.safe_set, &g.safe_set, config_.state_dim);
+  slot.view.slew_limit = (g.flags & blob::gate::kFlagSlewLimit) != 0;
+  slot.view.policy_propagates_non_finite = blob.policy.kind == blob::PolicyKind::kLinear && !slot.view.slew_limit;
   return {};
 }
 

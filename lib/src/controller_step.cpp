@@ -1,4 +1,9 @@
 // The per-step path of the Controller: gate checks, policy or fallback, slew limit, bounds.
+//
+// The common case (finite state inside the safe set, policy installed, not latched, finite
+// action within the bounds, no slew limit) runs straight through: one pass over the state for
+// finiteness, one over the prepared literals, the policy, one bounds compare per action. Any
+// other case takes the general path, which gives the reason codes and counters.
 #include "safepilco/controller.h"
 
 namespace safepilco {
@@ -7,6 +12,22 @@ namespace {
 bool finite(float v) { return v - v == 0.0f; }
 
 }  // namespace
+
+inline __attribute__((always_inline)) bool Controller::GateView::holds(const float* state) const {
+  for (std::size_t i = 0; i < literal_count;) {
+    const GateLiteral& literal = literals[i];
+    const float x = state[literal.dim];
+    const bool inside = literal.lo <= x && x <= literal.hi;
+    if (inside != literal.negate) {
+      i = literal.next_clause;  // this clause holds
+    } else if (literal.clause_end) {
+      return false;
+    } else {
+      ++i;
+    }
+  }
+  return true;
+}
 
 void Controller::run_fallback(const LoadedBlob* blob, const float* state, bool state_finite, float* action) const {
   const std::size_t D = config_.state_dim;
@@ -25,38 +46,40 @@ void Controller::run_fallback(const LoadedBlob* blob, const float* state, bool s
   }
 }
 
-StepStatus Controller::step(const float* state, float* action) {
-  ++counters_.steps;
-  const std::uint8_t active = active_.load(std::memory_order_acquire);
-  const LoadedBlob* blob = active != kNoSlot ? &slots_[active].blob : nullptr;
-  const GateView& view = blob != nullptr ? slots_[active].view : bare_;
-  const std::size_t D = config_.state_dim, U = config_.action_dim;
-  StepStatus status;
-  const bool state_finite = all_finite(state, D);
-  if (!state_finite) {
-    status.fallback = FallbackReason::kNonFiniteState;
+// Why the policy may not run on this state (kNone: it may), with its counter and the latch.
+// Inlined into step(): its only caller.
+inline __attribute__((always_inline)) FallbackReason Controller::check_state(const LoadedBlob* blob, const GateView& view, const float* state) {
+  if (!all_finite(state, config_.state_dim)) {
     ++counters_.non_finite_state;
-  } else if (!clauses_hold(view.clauses, view.clause_count, state, D)) {
-    latched_ = true;
-    status.fallback = FallbackReason::kOutsideSafeSet;
-    ++counters_.outside_safe_set;
-  } else if (latched_) {
-    status.fallback = FallbackReason::kLatched;
-    ++counters_.latched;
-  } else if (blob == nullptr) {
-    status.fallback = FallbackReason::kNoPolicy;
-    ++counters_.no_policy;
-  } else {
-    blob->policy.evaluate(state, action);
-    if (!all_finite(action, U)) {
-      status.fallback = FallbackReason::kNonFiniteAction;
-      ++counters_.non_finite_action;
-    }
+    return FallbackReason::kNonFiniteState;
   }
+  if (!view.holds(state)) {
+    latched_ = true;
+    ++counters_.outside_safe_set;
+    return FallbackReason::kOutsideSafeSet;
+  }
+  if (latched_) {
+    ++counters_.latched;
+    return FallbackReason::kLatched;
+  }
+  if (blob == nullptr) {
+    ++counters_.no_policy;
+    return FallbackReason::kNoPolicy;
+  }
+  return FallbackReason::kNone;
+}
 
+// The general tail of a step: the action check, fallback, slew limit and bounds.
+StepStatus Controller::finish(StepStatus status, const LoadedBlob* blob, const GateView& view, const float* state,
+                              float* action) {
+  const std::size_t U = config_.action_dim;
+  if (status.fallback == FallbackReason::kNone && !all_finite(action, U)) {
+    status.fallback = FallbackReason::kNonFiniteAction;
+    ++counters_.non_finite_action;
+  }
   if (status.fallback != FallbackReason::kNone) {
-    run_fallback(blob, state, state_finite, action);
-  } else if (has_previous_ && (blob->gate.flags & blob::gate::kFlagSlewLimit) != 0) {
+    run_fallback(blob, state, status.fallback != FallbackReason::kNonFiniteState, action);
+  } else if (has_previous_ && view.slew_limit) {
     const float* limit = blob->gate.slew_limit.data();
     bool limited = false;
     for (std::size_t a = 0; a < U; ++a) {
@@ -86,6 +109,42 @@ StepStatus Controller::step(const float* state, float* action) {
   has_previous_ = true;
   status.latched = latched_;
   return status;
+}
+
+// The fast path's last check: every action finite and inside the bounds (NaN fails both
+// compares). On success the action becomes the previous one, also without a slew limit: a blob
+// loaded later may have one, and its first step is limited against what was really applied.
+inline __attribute__((always_inline)) bool Controller::accept_unadjusted(const GateView& view, const float* action) {
+  for (std::size_t a = 0; a < config_.action_dim; ++a) {
+    if (!(action[a] >= view.lo[a] && action[a] <= view.hi[a])) return false;
+  }
+  for (std::size_t a = 0; a < config_.action_dim; ++a) previous_[a] = action[a];
+  has_previous_ = true;
+  return true;
+}
+
+StepStatus Controller::step(const float* state, float* action) {
+  ++counters_.steps;
+  const std::uint8_t active = active_.load(std::memory_order_acquire);
+  const LoadedBlob* blob = active != kNoSlot ? &slots_[active].blob : nullptr;
+  const GateView& view = blob != nullptr ? slots_[active].view : bare_;
+  bool evaluated = false;
+  if (view.policy_propagates_non_finite && !latched_ && view.holds(state)) {
+    // A linear policy's action is NaN or Inf whenever the state is (w * NaN, w * Inf, 0 * Inf
+    // and sin(+-Inf) are all non-finite), so a finite action inside the bounds proves the state
+    // finite too and the separate pass over the state is skipped. Literals read a non-finite
+    // state harmlessly; check_state() below then names the reason.
+    blob->policy.evaluate(state, action);
+    if (accept_unadjusted(view, action)) return StepStatus{};
+    evaluated = true;
+  }
+  StepStatus status;
+  status.fallback = check_state(blob, view, state);
+  if (status.fallback == FallbackReason::kNone) {
+    if (!evaluated) blob->policy.evaluate(state, action);
+    if (!view.slew_limit && accept_unadjusted(view, action)) return status;  // latched_ is false
+  }
+  return finish(status, blob, view, state, action);
 }
 
 }  // namespace safepilco

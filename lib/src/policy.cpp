@@ -107,48 +107,47 @@ float rbf_sum(const float* z_in, const float* centres, const float* beta, std::s
   return sum;
 }
 
-// b + w . (x - m)
+// pre[0 .. U) = b + W (x - m): x - m once, then one dot product per action.
 template <std::size_t D>
-float affine(const float* w, const float* x, const float* m, float b) {
-  float acc = b;
+void linear_preactivation(const Policy& policy, const float* x, float* pre) {
+  const float* m = policy.linear.mean.data();
+  float centred[D];
 #pragma GCC unroll 32
-  for (std::size_t d = 0; d < D; ++d) acc += w[d] * (x[d] - m[d]);
-  return acc;
+  for (std::size_t d = 0; d < D; ++d) centred[d] = x[d] - m[d];
+  const float* w = policy.linear.weights.data();
+  const float* b = policy.linear.bias.data();
+  for (std::size_t a = 0; a < policy.action_dim; ++a, w += D) {
+    float acc = b[a];
+#pragma GCC unroll 32
+    for (std::size_t d = 0; d < D; ++d) acc += w[d] * centred[d];
+    pre[a] = acc;
+  }
 }
 
 using RbfKernel = float (*)(const float*, const float*, const float*, std::size_t);
-using AffineKernel = float (*)(const float*, const float*, const float*, float);
+using LinearKernel = void (*)(const Policy&, const float*, float*);
 
 template <std::size_t... I>
 constexpr auto make_rbf_kernels(std::index_sequence<I...>) {
   return std::array<RbfKernel, sizeof...(I)>{&rbf_sum<I + 1>...};
 }
 template <std::size_t... I>
-constexpr auto make_affine_kernels(std::index_sequence<I...>) {
-  return std::array<AffineKernel, sizeof...(I)>{&affine<I + 1>...};
+constexpr auto make_linear_kernels(std::index_sequence<I...>) {
+  return std::array<LinearKernel, sizeof...(I)>{&linear_preactivation<I + 1>...};
 }
 constexpr auto kRbfKernels = make_rbf_kernels(std::make_index_sequence<kMaxStateDim>{});
-constexpr auto kAffineKernels = make_affine_kernels(std::make_index_sequence<kMaxStateDim>{});
+constexpr auto kLinearKernels = make_linear_kernels(std::make_index_sequence<kMaxStateDim>{});
 
-}  // namespace
-
-void Policy::evaluate(const float* state, float* action) const {
-  const std::size_t D = state_dim, U = action_dim;
-  const float* e = amplitude.data();
-  if (kind == blob::PolicyKind::kLinear) {
-    const AffineKernel kernel = kAffineKernels[D - 1];
-    const float* w = linear.weights.data();
-    const float* m = linear.mean.data();
-    const float* b = linear.bias.data();
-    for (std::size_t a = 0; a < U; ++a, w += D) action[a] = e[a] * fast_sinf(kernel(w, state, m, b[a]));
-    return;
-  }
+// Out of line so that the linear path does not pay for its registers and stack.
+__attribute__((noinline)) void rbf_actions(const Policy& policy, const float* state, float* action) {
+  const std::size_t D = policy.state_dim, U = policy.action_dim;
   const RbfKernel kernel = kRbfKernels[D - 1];
-  const float* mean = rbf.mean.data();
-  const float* scale = rbf.input_scale.data();
-  const float* centres = rbf.centres.data();
-  const float* beta = rbf.weights.data();
-  const std::size_t N = basis_count;
+  const float* e = policy.amplitude.data();
+  const float* mean = policy.rbf.mean.data();
+  const float* scale = policy.rbf.input_scale.data();
+  const float* centres = policy.rbf.centres.data();
+  const float* beta = policy.rbf.weights.data();
+  const std::size_t N = policy.basis_count;
   float centred[kMaxStateDim];
   for (std::size_t d = 0; d < D; ++d) centred[d] = state[d] - mean[d];
   for (std::size_t a = 0; a < U; ++a, scale += D, centres += N * D, beta += N) {
@@ -156,6 +155,15 @@ void Policy::evaluate(const float* state, float* action) const {
     for (std::size_t d = 0; d < D; ++d) z[d] = centred[d] * scale[d];
     action[a] = e[a] * fast_sinf(kernel(z, centres, beta, N));
   }
+}
+
+}  // namespace
+
+void Policy::evaluate(const float* state, float* action) const {
+  if (kind != blob::PolicyKind::kLinear) return rbf_actions(*this, state, action);
+  kLinearKernels[state_dim - 1](*this, state, action);
+  const float* e = amplitude.data();
+  for (std::size_t a = 0; a < action_dim; ++a) action[a] = e[a] * fast_sinf(action[a]);
 }
 
 }  // namespace safepilco

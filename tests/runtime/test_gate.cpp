@@ -245,6 +245,27 @@ void test_non_finite_and_latch() {
   harness::check(k.non_finite_state == 4 && k.outside_safe_set == 1 && k.latched == 1 && k.steps == 8 && k.no_policy == 0,
                  "counters: 4 non-finite, 1 outside, 1 latched, 8 steps");
 
+  // An outside-literal holds for NaN (it is "not inside"), so the linear fast path runs the
+  // policy on such a state; the non-finite action must still be reported as a non-finite state,
+  // also for a coordinate the policy gives zero weight (0 * Inf and 0 * NaN are NaN).
+  ControllerConfig outside_cfg = config_4x1();
+  outside_cfg.safe_set.count = 1;
+  outside_cfg.safe_set.clauses[0].count = 1;
+  outside_cfg.safe_set.clauses[0].literals[0] = {2, Relation::kOutside, -0.5f, 0.5f};
+  static Controller o(outside_cfg);
+  o.load(blob_a, write(simple_spec(), blob_a));
+  const float outside_nan_states[][4] = {{0, 0, kNaN, 0}, {0, kInf, 1, 0}, {0, 0, -kInf, 0}};
+  wrong = 0;
+  for (const auto& x : outside_nan_states) {
+    const StepStatus t = o.step(x, &u);
+    wrong += !(t.fallback == FallbackReason::kNonFiniteState && u == 0.1f && !t.latched);
+  }
+  const float safe_state[4] = {1.0f, 0, 1.0f, 0};
+  const StepStatus t = o.step(safe_state, &u);
+  harness::check(wrong == 0 && !o.latched() && o.counters().non_finite_state == 3 && t.used_policy() &&
+                     near(u, 2.0 * std::sin(0.5)),
+                 "non-finite state passing an outside-literal: still reported as non-finite state, no latch");
+
   // A valid policy whose output overflows: W / sigma = 1e9 / 1e-9, times x = 1e21 is Inf, and
   // sin(Inf) = NaN.
   Spec huge = simple_spec();

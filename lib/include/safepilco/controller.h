@@ -72,16 +72,33 @@ class Controller {
  private:
   static constexpr std::uint8_t kNoSlot = 0xff;
 
+  // One literal of the effective safe set, prepared for the step: every relation becomes the
+  // interval test lo <= x <= hi (open sides are +-Inf), negated for kOutside. The state is
+  // finite when it is evaluated, so the rewrite is exact.
+  struct GateLiteral {
+    float lo = 0.0f;
+    float hi = 0.0f;
+    std::uint8_t dim = 0;
+    bool negate = false;
+    bool clause_end = false;    // the last literal of its clause
+    std::uint8_t next_clause = 0;  // index of the first literal of the next clause
+  };
+
   // What a step needs besides the policy, prepared when a blob is installed: the effective
-  // action bounds (hardware intersected with the blob's) and the effective safe set (firmware
-  // clauses followed by the blob's). `bare_` is the same without a blob.
+  // action bounds (hardware intersected with the blob's), the effective safe set (firmware
+  // clauses followed by the blob's) as a flat literal list, and whether the slew limit applies.
+  // `bare_` is the same without a blob.
   struct GateView {
     float lo[kMaxActionDim] = {};
     float hi[kMaxActionDim] = {};
-    std::uint8_t clause_count = 0;
-    Clause clauses[2 * kMaxClauses] = {};
+    std::uint8_t literal_count = 0;
+    bool slew_limit = false;
+    bool policy_propagates_non_finite = false;  // linear policy without slew limit: the fast path
+    GateLiteral literals[2 * kMaxClauses * kMaxLiteralsPerClause] = {};
 
-    void combine(const SafeSet& firmware, const SafeSet* blob);
+    void combine(const SafeSet& firmware, const SafeSet* blob, std::size_t state_dim);
+    void append(const SafeSet& set, std::size_t state_dim);
+    bool holds(const float* state) const;
   };
 
   struct Slot {
@@ -91,6 +108,9 @@ class Controller {
 
   LoadResult install(Slot& slot) const;
   void run_fallback(const LoadedBlob* blob, const float* state, bool state_finite, float* action) const;
+  FallbackReason check_state(const LoadedBlob* blob, const GateView& view, const float* state);
+  bool accept_unadjusted(const GateView& view, const float* action);
+  StepStatus finish(StepStatus status, const LoadedBlob* blob, const GateView& view, const float* state, float* action);
 
   ControllerConfig config_;
   Slot slots_[2];

@@ -78,10 +78,11 @@ inline float fast_expf(float x) {
 
 inline float fast_sinf(float x) {
   using namespace fast_math_detail;
-  if (x - x != 0.0f) return x - x;  // NaN for NaN and +-Inf
   // The magic-number rounding needs |x * 2/pi| < 2^22; far beyond the accurate range anyway.
+  // One compare (__builtin_fabsf is one instruction, never a libm call) rejects NaN, +-Inf and
+  // huge x; x - x is then NaN for the first two and 0 for the last.
   constexpr float kReduceMax = 4.0e6f;
-  if (!(x <= kReduceMax && x >= -kReduceMax)) return 0.0f;
+  if (!(__builtin_fabsf(x) <= kReduceMax)) return x - x;
   constexpr float k2OverPi = 6.366197467e-01f;
   constexpr float kPio2Hi = 1.570800781e+00f;  // 12 significant bits each: n * hi, n * mid exact
   constexpr float kPio2Mid = -4.453584552e-06f;
