@@ -93,8 +93,8 @@ Controller::Controller(const ControllerConfig& config) : config_(config) {
 }
 
 const BlobMetadata* Controller::active_metadata() const {
-  const std::uint8_t active = active_.load(std::memory_order_acquire);
-  return active == kNoSlot ? nullptr : &slots_[active].blob.metadata;
+  const Slot* active = active_.load(std::memory_order_acquire);
+  return active == nullptr ? nullptr : &active->blob.metadata;
 }
 
 // Checks that a valid blob fits this firmware and prepares the slot's bounds and safe set.
@@ -128,15 +128,15 @@ LoadResult Controller::install(Slot& slot) const {
 }
 
 LoadResult Controller::load(const std::uint8_t* data, std::size_t size) {
-  const std::uint8_t active = active_.load(std::memory_order_acquire);
-  const std::uint8_t target = active == 0 ? 1 : 0;
+  const Slot* active = active_.load(std::memory_order_acquire);
+  const std::size_t target = active == &slots_[0] ? 1 : 0;
   LoadResult result = load_blob(data, size, &slots_[target].blob);
   if (result.ok()) result = install(slots_[target]);
   if (!result.ok()) {
     ++counters_.blobs_rejected;
     return result;
   }
-  active_.store(target, std::memory_order_release);
+  active_.store(&slots_[target], std::memory_order_release);
   ++counters_.blobs_accepted;
   return result;
 }

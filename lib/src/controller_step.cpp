@@ -125,9 +125,9 @@ inline __attribute__((always_inline)) bool Controller::accept_unadjusted(const G
 
 StepStatus Controller::step(const float* state, float* action) {
   ++counters_.steps;
-  const std::uint8_t active = active_.load(std::memory_order_acquire);
-  const LoadedBlob* blob = active != kNoSlot ? &slots_[active].blob : nullptr;
-  const GateView& view = blob != nullptr ? slots_[active].view : bare_;
+  const Slot* active = active_.load(std::memory_order_acquire);
+  const LoadedBlob* blob = active != nullptr ? &active->blob : nullptr;
+  const GateView& view = active != nullptr ? active->view : bare_;
   bool evaluated = false;
   if (view.policy_propagates_non_finite && !latched_ && view.holds(state)) {
     // A linear policy's action is NaN or Inf whenever the state is (w * NaN, w * Inf, 0 * Inf

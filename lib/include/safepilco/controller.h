@@ -61,17 +61,15 @@ class Controller {
 
   void reset_latch() { latched_ = false; }
   // Forget the active blob: the fallback runs until the next successful load().
-  void clear_policy() { active_.store(kNoSlot, std::memory_order_release); }
+  void clear_policy() { active_.store(nullptr, std::memory_order_release); }
 
-  bool has_policy() const { return active_.load(std::memory_order_acquire) != kNoSlot; }
+  bool has_policy() const { return active_.load(std::memory_order_acquire) != nullptr; }
   const BlobMetadata* active_metadata() const;  // nullptr without a policy
   bool latched() const { return latched_; }
   const GateCounters& counters() const { return counters_; }
   const ControllerConfig& config() const { return config_; }
 
  private:
-  static constexpr std::uint8_t kNoSlot = 0xff;
-
   // One literal of the effective safe set, prepared for the step: every relation becomes the
   // interval test lo <= x <= hi (open sides are +-Inf), negated for kOutside. The state is
   // finite when it is evaluated, so the rewrite is exact.
@@ -115,7 +113,7 @@ class Controller {
   ControllerConfig config_;
   Slot slots_[2];
   GateView bare_;
-  std::atomic<std::uint8_t> active_{kNoSlot};
+  std::atomic<const Slot*> active_{nullptr};  // one of slots_, or none; a pointer, so step() does no indexing
   bool latched_ = false;
   bool has_previous_ = false;
   float previous_[kMaxActionDim] = {};
