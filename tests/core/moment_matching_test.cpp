@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
 #include "problems.h"
 #include "safepilco/core/gp_factorisation.h"
 
@@ -112,6 +116,31 @@ TEST(GpMoments, RejectsInconsistentInput) {
   gp.iK.clear();
   EXPECT_THROW(GpMomentMatcher(gp, GpMomentKind::kFull), std::invalid_argument);
   EXPECT_NO_THROW(GpMomentMatcher(gp, GpMomentKind::kMeanOnly));
+}
+
+// s = -0.7 Lambda (same lengthscales for every output) passes the per-output Cholesky check
+// (B = 0.3 I) but gives every pair det(R) = (1 - 1.4)^3 < 0: the failure is raised inside the
+// pair loop, on the serial path (n = 10) and on the OpenMP path (n = 100), and must arrive here
+// as the pair's std::runtime_error, not as std::terminate.
+TEST(GpMoments, PairFailureIsRethrownOnSerialAndThreadedPaths) {
+  for (const Index n : {Index{10}, Index{100}}) {
+    std::mt19937 rng(16);
+    GpData data = random_gp_data(n, 3, 3, rng);
+    const VectorXd log_ell = VectorXd::Constant(3, std::log(1.2));
+    for (Index a = 0; a < 3; ++a) data.hyp.col(a).head(3) = log_ell;
+    const GpPosterior gp = full_gp_posterior(data.inputs, data.targets, data.hyp);
+    const MatrixXd s = -0.7 * (2.0 * log_ell).array().exp().matrix().asDiagonal().toDenseMatrix();
+    for (const GpMomentKind kind : {GpMomentKind::kFull, GpMomentKind::kMeanOnly}) {
+      const GpMomentMatcher mm(gp, kind);
+      GpMomentTape tape;
+      try {
+        mm.forward(VectorXd::Zero(3), s, &tape);
+        ADD_FAILURE() << "n = " << n << ": no exception";
+      } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("det(R) <= 0"), std::string::npos) << "n = " << n << ": " << e.what();
+      }
+    }
+  }
 }
 
 }  // namespace

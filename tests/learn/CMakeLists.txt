@@ -1,5 +1,6 @@
 # Tests of host_tools/learn. Unit tests run in seconds; learn_training_tests run the full loop
-# on LinearCars (each test well under the CTest timeout on one core).
+# (minutes each): a high COST makes `ctest -j` start them first, so they overlap the short tests
+# instead of finishing last.
 add_executable(learn_unit_tests
   controllers_test.cc
   gaussian_test.cc
@@ -14,4 +15,4 @@ gtest_discover_tests(learn_unit_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60)
 
 add_executable(learn_training_tests learning_test.cc)
 target_link_libraries(learn_training_tests PRIVATE safepilco::learn GTest::gtest_main safepilco::warnings)
-gtest_discover_tests(learn_training_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS training TIMEOUT 1800)
+gtest_discover_tests(learn_training_tests TEST_PREFIX "learn." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS training TIMEOUT 1800 COST 1000)

@@ -5,6 +5,7 @@
 #include <ctime>
 #include <algorithm>
 #include <cstdlib>
+#include <memory>
 
 #include "safepilco/learn/json.h"
 #include "safepilco/learn/trainer.h"
@@ -21,52 +22,57 @@ void print_progress(const RunResult& r) {
                 l.rollout ? l.rollout->violation_steps : -1, l.policy.seconds, l.model.seconds);
 }
 
-void expect_safe_cars_never_violates(const TaskConfig& task) {
-  for (std::uint64_t seed : {0ull, 1ull, 2ull}) {
-    auto env = envs::make_env("safe-cars");
-    RunOptions options;
-    options.seed = seed;
-    const std::clock_t start = std::clock();
-    const RunResult r = train(task, *env, options);
-    std::printf("seed %llu: blocked %d, violation steps %d (eval %d), %.1f s CPU\n",
-                static_cast<unsigned long long>(seed), r.state.blocked_episodes, r.state.violation_steps,
-                r.state.evaluation_violation_steps, double(std::clock() - start) / CLOCKS_PER_SEC);
-    print_progress(r);
-    EXPECT_EQ(r.state.violation_steps, 0) << "seed " << seed;
-    EXPECT_EQ(r.state.evaluation_violation_steps, 0) << "seed " << seed;
-    EXPECT_LT(r.state.blocked_episodes, task.N) << "seed " << seed << ": safe only by never acting";
-  }
+// One SafePILCO run on LinearCars: no constraint violation in training or evaluation, and not
+// safe merely by never acting.
+void expect_safe_cars_never_violates(const TaskConfig& task, std::uint64_t seed) {
+  auto env = envs::make_env("safe-cars");
+  RunOptions options;
+  options.seed = seed;
+  const std::clock_t start = std::clock();
+  const RunResult r = train(task, *env, options);
+  std::printf("seed %llu: blocked %d, violation steps %d (eval %d), %.1f s CPU\n",
+              static_cast<unsigned long long>(seed), r.state.blocked_episodes, r.state.violation_steps,
+              r.state.evaluation_violation_steps, double(std::clock() - start) / CLOCKS_PER_SEC);
+  print_progress(r);
+  EXPECT_EQ(r.state.violation_steps, 0);
+  EXPECT_EQ(r.state.evaluation_violation_steps, 0);
+  EXPECT_LT(r.state.blocked_episodes, task.N) << "safe only by never acting";
 }
 
-// CI size: the paper's SafeCars task with N = 5 iterations (paper 8), 2 policy runs per
-// iteration (paper 5), and x_0 ~ N(m_init, S_init) = the env's true reset distribution
-// N((-6, 1, -5, 1), 0.03^2 I) (raw) instead of the script's N(first data state, 0.1 I in
-// normalised coordinates): 0.1 I is a 1.1 m std on car 2's start, which with correctly scaled
-// risk (standard deviations, not the script's variances) blocks every episode of the first 3
-// iterations. Everything else as published (J = 5, H = 25, RBF 40, maxiter 20, epsilon 0.05,
-// xi0 300).
-// m_init must be the reset's mean, not the default "first state of the data": that is one draw
-// of the reset, and a tight S_init around one draw covers the other episodes' resets only with
-// half the variance they have (their offset from it is N(0, 2 S_init)). With the default
-// m_init, seed 0 accepted iteration 4 at a predicted risk of 0.001 and had 1 violating step near
-// the crossing (car 2's start-speed offset of a few cm/s is ~0.3 m at the junction).
-// Result (host preset, loaded 2-core machine): seed 0 blocks iterations 1-4 (risk 1, 1, 1, 0.80),
-// accepts 5 at 0.0007, 0 violations, 50 s CPU; seed 1 blocks 1, accepts 2-5 (risk <= 0.005),
-// 0 violations, 60 s; seed 2 accepts 1-4 (risk <= 0.005), blocks 5, 0 violations, 88 s.
-TEST(Learning, SafeCarsNeverViolates) {
+// The paper's SafeCars hyperparameters (J = 5, N = 8, H = 25, RBF 40, e = 0.2, policy maxiter
+// 20 with 5 runs, model restarts 2, epsilon 0.05, xi0 300, 5 evaluation runs) with one deliberate
+// difference: x_0 ~ N(m_init, S_init) is the env's true reset distribution
+// N((-6, 1, -5, 1), 0.03^2 I) (raw), not the script's N(first data state, 0.1 I normalised).
+// 0.1 I normalised is a 1.1 m std on both cars' start positions; with the risk computed from
+// standard deviations (the script uses variances, algorithm.md Q4) no policy within e = 0.2 can
+// get its predicted risk under 0.05 from that spread: full braking still leaves about 8 %
+// (DISABLED_SafeCarsPaperInitialSpreadBlocksEveryEpisode below, and docs/algorithm.md).
+// m_init is the reset mean rather than one reset draw: a tight S_init around one draw covers
+// the other episodes' starts with half their true variance.
+class SafeCars : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(SafeCars, PaperSettingsNeverViolate) {
   TaskConfig task = testing::safe_cars_task();
   task.m_init = Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
   task.S_init = 0.0009 * Eigen::Matrix4d::Identity();
-  task.N = 5;
-  task.policy_restarts = 2;
-  task.model_restarts = 1;
-  task.eval_runs = 2;
-  expect_safe_cars_never_violates(task);
+  expect_safe_cars_never_violates(task, GetParam());
 }
 
-// The full published settings; minutes per seed, run with --gtest_also_run_disabled_tests.
-TEST(Learning, DISABLED_SafeCarsPaperSettingsNeverViolate) {
-  expect_safe_cars_never_violates(testing::safe_cars_task());
+INSTANTIATE_TEST_SUITE_P(Seeds, SafeCars, ::testing::Values(0u, 1u, 2u));
+
+// The script's initial distribution, N(first data state, 0.1 I normalised): every episode is
+// blocked (seed 0: the risk falls to 0.078 at xi = 5126 and no lower), so nothing unsafe runs,
+// and nothing is learnt. About a minute per seed; run with --gtest_also_run_disabled_tests.
+TEST(Learning, DISABLED_SafeCarsPaperInitialSpreadBlocksEveryEpisode) {
+  const TaskConfig task = testing::safe_cars_task();
+  auto env = std::make_unique<testing::CountingEnv>(envs::make_env("safe-cars"));
+  testing::CountingEnv& counted = *env;
+  RunOptions options;
+  const RunResult r = train(task, counted, options);
+  print_progress(r);
+  EXPECT_EQ(r.state.blocked_episodes, task.N);
+  EXPECT_EQ(r.state.violation_steps, 0);
+  EXPECT_EQ(counted.resets, task.J) << "only the random rollouts touched the plant";
 }
 
 // Plain PILCO on MountainCarContinuous with the reproduction script's settings
