@@ -41,6 +41,7 @@ add_library(safepilco_runtime STATIC
   src/controller.cpp
   src/controller_step.cpp
   src/crc32.cpp
+  src/fast_math.cpp
   src/names.cpp
   src/policy.cpp
   src/safe_set.cpp
@@ -79,7 +80,7 @@ target_compile_options(safepilco_runtime PRIVATE -ffp-contract=fast)
 # The per-step code is built for speed, the rest (loader, encoder, set-up, names) for size.
 set_source_files_properties(src/blob_encoder.cpp src/blob_loader.cpp src/controller.cpp src/names.cpp
   PROPERTIES COMPILE_OPTIONS -Os)
-set_source_files_properties(src/policy.cpp src/controller_step.cpp src/safe_set.cpp
+set_source_files_properties(src/policy.cpp src/controller_step.cpp src/safe_set.cpp src/fast_math.cpp
   PROPERTIES COMPILE_OPTIONS -O2)
 if(TARGET safepilco_device_warnings)
   target_link_libraries(safepilco_runtime PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)

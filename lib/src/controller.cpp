@@ -40,23 +40,27 @@ void Controller::GateView::append(const SafeSet& set, std::size_t state_dim) {
   for (std::size_t c = 0; c < set.count; ++c) {
     const Clause& clause = set.clauses[c];
     const std::size_t first = literal_count;
-    for (std::size_t l = 0; l < clause.count; ++l) {
-      const Literal& literal = clause.literals[l];
+    // An empty clause never holds: one literal whose interval no value is in.
+    const std::size_t count = clause.count == 0 ? 1 : clause.count;
+    const auto clause_holds = static_cast<std::uint8_t>(first + count);  // the next clause
+    for (std::size_t l = 0; l < count; ++l) {
+      const auto next_literal = static_cast<std::uint8_t>(l + 1 < count ? first + l + 1 : kSetFails);
       GateLiteral& out = literals[literal_count++];
-      out = GateLiteral{};
+      out = GateLiteral{kInf, -kInf, 0, kSetFails, next_literal};  // never holds
+      if (l >= clause.count || clause.literals[l].dim >= state_dim) continue;
+      const Literal& literal = clause.literals[l];
       out.dim = literal.dim;
+      out.next_if_inside = clause_holds;
       switch (literal.relation) {
         case Relation::kInside: out.lo = literal.lo, out.hi = literal.hi; break;
-        case Relation::kOutside: out.lo = literal.lo, out.hi = literal.hi, out.negate = true; break;
+        case Relation::kOutside:
+          out.lo = literal.lo, out.hi = literal.hi;
+          out.next_if_inside = next_literal, out.next_if_outside = clause_holds;
+          break;
         case Relation::kAtMost: out.lo = -kInf, out.hi = literal.hi; break;
         case Relation::kAtLeast: out.lo = literal.lo, out.hi = kInf; break;
       }
-      if (literal.dim >= state_dim) out = GateLiteral{kInf, -kInf, 0, false, false};  // never holds
     }
-    // An empty clause never holds: an interval no finite value is in.
-    if (clause.count == 0) literals[literal_count++] = GateLiteral{kInf, -kInf, 0, false, true};
-    literals[literal_count - 1].clause_end = true;
-    for (std::size_t i = first; i < literal_count; ++i) literals[i].next_clause = literal_count;
   }
 }
 

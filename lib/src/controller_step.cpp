@@ -6,6 +6,8 @@
 // other case takes the general path, which gives the reason codes and counters.
 #include "safepilco/controller.h"
 
+#include "linear_actions.h"
+
 namespace safepilco {
 namespace {
 
@@ -14,19 +16,14 @@ bool finite(float v) { return v - v == 0.0f; }
 }  // namespace
 
 inline __attribute__((always_inline)) bool Controller::GateView::holds(const float* state) const {
-  for (std::size_t i = 0; i < literal_count;) {
+  const std::size_t n = literal_count;
+  std::size_t i = 0;
+  while (i < n) {  // ends at n (every clause held) or at kSetFails (> n: a clause failed)
     const GateLiteral& literal = literals[i];
     const float x = state[literal.dim];
-    const bool inside = literal.lo <= x && x <= literal.hi;
-    if (inside != literal.negate) {
-      i = literal.next_clause;  // this clause holds
-    } else if (literal.clause_end) {
-      return false;
-    } else {
-      ++i;
-    }
+    i = literal.lo <= x && x <= literal.hi ? literal.next_if_inside : literal.next_if_outside;
   }
-  return true;
+  return i == n;
 }
 
 void Controller::run_fallback(const LoadedBlob* blob, const float* state, bool state_finite, float* action) const {
@@ -114,35 +111,50 @@ StepStatus Controller::finish(StepStatus status, const LoadedBlob* blob, const G
 // The fast path's last check: every action finite and inside the bounds (NaN fails both
 // compares). On success the action becomes the previous one, also without a slew limit: a blob
 // loaded later may have one, and its first step is limited against what was really applied.
-inline __attribute__((always_inline)) bool Controller::accept_unadjusted(const GateView& view, const float* action) {
-  for (std::size_t a = 0; a < config_.action_dim; ++a) {
+inline __attribute__((always_inline)) bool Controller::accept_unadjusted(const GateView& view, std::size_t U,
+                                                                       const float* action) {
+  for (std::size_t a = 0; a < U; ++a) {
     if (!(action[a] >= view.lo[a] && action[a] <= view.hi[a])) return false;
   }
-  for (std::size_t a = 0; a < config_.action_dim; ++a) previous_[a] = action[a];
+  for (std::size_t a = 0; a < U; ++a) previous_[a] = action[a];
   has_previous_ = true;
   return true;
 }
 
+// The fast path of step(): a linear policy without slew limit (policy_propagates_non_finite), not
+// latched. Everything it needs is inlined here (literals, policy, sine, bounds), so the common
+// step is one function; the rest is checked_step().
 StepStatus Controller::step(const float* state, float* action) {
   ++counters_.steps;
   const Slot* active = active_.load(std::memory_order_acquire);
-  const LoadedBlob* blob = active != nullptr ? &active->blob : nullptr;
-  const GateView& view = active != nullptr ? active->view : bare_;
   bool evaluated = false;
-  if (view.policy_propagates_non_finite && !latched_ && view.holds(state)) {
+  if (active != nullptr && active->view.policy_propagates_non_finite && !latched_ && active->view.holds(state)) {
     // A linear policy's action is NaN or Inf whenever the state is (w * NaN, w * Inf, 0 * Inf
     // and sin(+-Inf) are all non-finite), so a finite action inside the bounds proves the state
     // finite too and the separate pass over the state is skipped. Literals read a non-finite
     // state harmlessly; check_state() below then names the reason.
-    blob->policy.evaluate(state, action);
-    if (accept_unadjusted(view, action)) return StepStatus{};
+    const auto accepted = [&](std::size_t U) __attribute__((always_inline)) {
+      linear_actions(active->blob.policy, U, state, action);
+      return accept_unadjusted(active->view, U, action);
+    };
+    // A single action (the common plant) as a constant: no loops around the policy and bounds.
+    const std::size_t U = config_.action_dim;
+    if (U == 1 ? accepted(1) : accepted(U)) return StepStatus{};
     evaluated = true;
   }
+  return checked_step(active, state, action, evaluated);
+}
+
+// Every step the fast path did not accept: the checks in their documented order. `evaluated`:
+// the fast path already wrote the policy's action (it is not evaluated a second time).
+StepStatus Controller::checked_step(const Slot* active, const float* state, float* action, bool evaluated) {
+  const LoadedBlob* blob = active != nullptr ? &active->blob : nullptr;
+  const GateView& view = active != nullptr ? active->view : bare_;
   StepStatus status;
   status.fallback = check_state(blob, view, state);
   if (status.fallback == FallbackReason::kNone) {
     if (!evaluated) blob->policy.evaluate(state, action);
-    if (!view.slew_limit && accept_unadjusted(view, action)) return status;  // latched_ is false
+    if (!view.slew_limit && accept_unadjusted(view, config_.action_dim, action)) return status;  // latched_ is false
   }
   return finish(status, blob, view, state, action);
 }

@@ -3,13 +3,15 @@
 #include <array>
 #include <utility>
 
+#include "linear_actions.h"
 #include "safepilco/fast_math.h"
 
 namespace safepilco {
 namespace {
 
-// Kernels specialised on the state dimension D (1 .. kMaxStateDim, chosen through a table at
-// run time): the inner loops unroll completely and the per-output inputs stay in registers.
+// RBF kernels specialised on the state dimension D (1 .. kMaxStateDim, chosen through a table at
+// run time): the inner loops unroll completely and the per-output inputs stay in registers. The
+// linear policy is linear_actions.h.
 
 // Loads centres[0 .. D) into c[0 .. D) and advances centres by D.
 #if defined(__ARM_FP) && (__ARM_FP & 4) && defined(__thumb2__)
@@ -107,36 +109,13 @@ float rbf_sum(const float* z_in, const float* centres, const float* beta, std::s
   return sum;
 }
 
-// pre[0 .. U) = b + W (x - m): x - m once, then one dot product per action.
-template <std::size_t D>
-void linear_preactivation(const Policy& policy, const float* x, float* pre) {
-  const float* m = policy.linear.mean.data();
-  float centred[D];
-#pragma GCC unroll 32
-  for (std::size_t d = 0; d < D; ++d) centred[d] = x[d] - m[d];
-  const float* w = policy.linear.weights.data();
-  const float* b = policy.linear.bias.data();
-  for (std::size_t a = 0; a < policy.action_dim; ++a, w += D) {
-    float acc = b[a];
-#pragma GCC unroll 32
-    for (std::size_t d = 0; d < D; ++d) acc += w[d] * centred[d];
-    pre[a] = acc;
-  }
-}
-
 using RbfKernel = float (*)(const float*, const float*, const float*, std::size_t);
-using LinearKernel = void (*)(const Policy&, const float*, float*);
 
 template <std::size_t... I>
 constexpr auto make_rbf_kernels(std::index_sequence<I...>) {
   return std::array<RbfKernel, sizeof...(I)>{&rbf_sum<I + 1>...};
 }
-template <std::size_t... I>
-constexpr auto make_linear_kernels(std::index_sequence<I...>) {
-  return std::array<LinearKernel, sizeof...(I)>{&linear_preactivation<I + 1>...};
-}
 constexpr auto kRbfKernels = make_rbf_kernels(std::make_index_sequence<kMaxStateDim>{});
-constexpr auto kLinearKernels = make_linear_kernels(std::make_index_sequence<kMaxStateDim>{});
 
 // Out of line so that the linear path does not pay for its registers and stack.
 __attribute__((noinline)) void rbf_actions(const Policy& policy, const float* state, float* action) {
@@ -161,9 +140,7 @@ __attribute__((noinline)) void rbf_actions(const Policy& policy, const float* st
 
 void Policy::evaluate(const float* state, float* action) const {
   if (kind != blob::PolicyKind::kLinear) return rbf_actions(*this, state, action);
-  kLinearKernels[state_dim - 1](*this, state, action);
-  const float* e = amplitude.data();
-  for (std::size_t a = 0; a < action_dim; ++a) action[a] = e[a] * fast_sinf(action[a]);
+  linear_actions(*this, action_dim, state, action);
 }
 
 }  // namespace safepilco

@@ -71,16 +71,19 @@ class Controller {
 
  private:
   // One literal of the effective safe set, prepared for the step: every relation becomes the
-  // interval test lo <= x <= hi (open sides are +-Inf), negated for kOutside. The state is
-  // finite when it is evaluated, so the rewrite is exact.
+  // interval test lo <= x <= hi (open sides are +-Inf), and the literal says where the walk goes
+  // next in either case: the next literal of its clause, the first literal of the next clause
+  // (this clause holds), or kSetFails. For kOutside the two are swapped. A NaN coordinate is not
+  // inside any interval, exactly as the relations of safe_set.h treat it.
+  static constexpr std::uint8_t kSetFails = 0xFF;
   struct GateLiteral {
     float lo = 0.0f;
     float hi = 0.0f;
     std::uint8_t dim = 0;
-    bool negate = false;
-    bool clause_end = false;    // the last literal of its clause
-    std::uint8_t next_clause = 0;  // index of the first literal of the next clause
+    std::uint8_t next_if_inside = kSetFails;   // literal index; literal_count: the set holds
+    std::uint8_t next_if_outside = kSetFails;
   };
+  static_assert(2 * kMaxClauses * kMaxLiteralsPerClause < kSetFails, "literal indices must fit below kSetFails");
 
   // What a step needs besides the policy, prepared when a blob is installed: the effective
   // action bounds (hardware intersected with the blob's), the effective safe set (firmware
@@ -107,7 +110,9 @@ class Controller {
   LoadResult install(Slot& slot) const;
   void run_fallback(const LoadedBlob* blob, const float* state, bool state_finite, float* action) const;
   FallbackReason check_state(const LoadedBlob* blob, const GateView& view, const float* state);
-  bool accept_unadjusted(const GateView& view, const float* action);
+  bool accept_unadjusted(const GateView& view, std::size_t U, const float* action);
+  __attribute__((noinline)) StepStatus checked_step(const Slot* active, const float* state, float* action,
+                                                    bool evaluated);
   StepStatus finish(StepStatus status, const LoadedBlob* blob, const GateView& view, const float* state, float* action);
 
   ControllerConfig config_;

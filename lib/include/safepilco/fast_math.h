@@ -76,13 +76,21 @@ inline float fast_expf(float x) {
   return scale_pow2(exp2_poly(r * kLog2e), shifted);
 }
 
-inline float fast_sinf(float x) {
-  using namespace fast_math_detail;
-  // The magic-number rounding needs |x * 2/pi| < 2^22; far beyond the accurate range anyway.
-  // One compare (__builtin_fabsf is one instruction, never a libm call) rejects NaN, +-Inf and
-  // huge x; x - x is then NaN for the first two and 0 for the last.
-  constexpr float kReduceMax = 4.0e6f;
-  if (!(__builtin_fabsf(x) <= kReduceMax)) return x - x;
+namespace fast_math_detail {
+
+// Below this |x| the reduction is accurate: n = round(x 2/pi) <= 4095 has 12 bits, so n * hi and
+// n * mid are exact.
+inline constexpr float kSinAccurateMax = 6433.0f;
+
+// sin(x) for |x| <= kSinAccurateMax, in [-1, 1] without a clamp. Proof: |r| <= pi/4 + 7e-5 (the
+// roundings of n and of 2/pi), so the sine kernel stays below sin(0.79) + 1e-6 < 0.72 in
+// magnitude. The cosine kernel is 1 - s/2 + s^2 h(s) with s = r^2 <= 0.62 and 0 < h < 1/24 (its
+// coefficients), so its exact value is at most 1 - 0.47 s. If s < 2^-24, 1 - s/2 rounds to 1 and
+// so does 1 + s^2 h. Otherwise 1 - s/2 rounds with an error of at most 2^-25 (half an ulp below
+// 1), so the sum before the last rounding is at most 1 - 0.47 s + 2^-25 < 1 + 2^-24 (half an ulp
+// above 1) and rounds to at most 1. It is above 0.7, so its negation is in range as well.
+// tests/runtime/test_fast_math.cpp checks |y| <= 1 over the whole dense sampling too.
+inline float sin_reduced(float x) {
   constexpr float k2OverPi = 6.366197467e-01f;
   constexpr float kPio2Hi = 1.570800781e+00f;  // 12 significant bits each: n * hi, n * mid exact
   constexpr float kPio2Mid = -4.453584552e-06f;
@@ -91,16 +99,29 @@ inline float fast_sinf(float x) {
   const float n = shifted - kRoundMagic;
   const float r = ((x - n * kPio2Hi) - n * kPio2Mid) - n * kPio2Lo;  // |r| <= pi/4 (+ rounding)
   const float s = r * r;
-  const std::uint32_t quadrant = bits_of(shifted) - bits_of(kRoundMagic);
+  // n mod 4 is in the low bits of `shifted` as they are: kRoundMagic's low mantissa bits are 0.
+  const std::uint32_t quadrant = bits_of(shifted);
   float y;
   if (quadrant & 1u) {
     y = 1.0f - 0.5f * s + (s * s) * (4.166666418e-02f + s * (-1.388830249e-03f + s * 2.454794230e-05f));
   } else {
     y = r + (r * s) * (-1.666666418e-01f + s * (8.332747966e-03f + s * -1.958789071e-04f));
   }
-  if (quadrant & 2u) y = -y;
-  // Beyond the accurate range the reduction is inexact; keep the result a valid sine value.
-  return y > 1.0f ? 1.0f : (y < -1.0f ? -1.0f : y);
+  return (quadrant & 2u) ? -y : y;
+}
+
+}  // namespace fast_math_detail
+
+// fast_sinf beyond the accurate range, NaN and +-Inf (lib/src/fast_math.cpp): out of line, so
+// that the common case carries neither the guard's second compare nor the clamp.
+float fast_sinf_wide(float x);
+
+inline float fast_sinf(float x) {
+  using namespace fast_math_detail;
+  // One compare (__builtin_fabsf is one instruction, never a libm call) sends NaN, +-Inf and
+  // |x| > kSinAccurateMax to the out-of-line path.
+  if (__builtin_expect(!(__builtin_fabsf(x) <= kSinAccurateMax), 0)) return fast_sinf_wide(x);
+  return sin_reduced(x);
 }
 
 }  // namespace safepilco

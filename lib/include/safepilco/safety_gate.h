@@ -29,7 +29,7 @@ enum Adjustment : std::uint8_t {
   kAdjustSlewLimited = 0x02,  // limited to the slew rate
 };
 
-struct StepStatus {
+struct alignas(4) StepStatus {  // alignas: one register, returned without byte shuffling
   FallbackReason fallback = FallbackReason::kNone;
   std::uint8_t adjustments = kAdjustNone;  // Adjustment bits
   bool latched = false;                    // the outside-safe-set latch is set (after this step)
