@@ -1,9 +1,10 @@
 // The per-step path of the Controller: gate checks, policy or fallback, slew limit, bounds.
 //
-// The common case (finite state inside the safe set, policy installed, not latched, finite
-// action within the bounds, no slew limit) runs straight through: one pass over the state for
-// finiteness, one over the prepared literals, the policy, one bounds compare per action. Any
-// other case takes the general path, which gives the reason codes and counters.
+// The common case of a linear policy (finite state inside the safe set, policy installed, not
+// latched, finite action within the bounds, no slew limit) runs straight through step(): the
+// prepared literals, the policy and one bounds compare per action, inlined. Any other case, and
+// every RBF or slew-limited step, takes checked_step(): the documented checks in their order,
+// which give the reason codes and counters.
 #include "safepilco/controller.h"
 
 #include "linear_actions.h"
@@ -129,17 +130,22 @@ StepStatus Controller::step(const float* state, float* action) {
   const Slot* active = active_.load(std::memory_order_acquire);
   bool evaluated = false;
   if (active != nullptr && active->view.policy_propagates_non_finite && !latched_ && active->view.holds(state)) {
-    // A linear policy's action is NaN or Inf whenever the state is (w * NaN, w * Inf, 0 * Inf
-    // and sin(+-Inf) are all non-finite), so a finite action inside the bounds proves the state
-    // finite too and the separate pass over the state is skipped. Literals read a non-finite
-    // state harmlessly; check_state() below then names the reason.
-    const auto accepted = [&](std::size_t U) __attribute__((always_inline)) {
-      linear_actions(active->blob.policy, U, state, action);
-      return accept_unadjusted(active->view, U, action);
-    };
-    // A single action (the common plant) as a constant: no loops around the policy and bounds.
+    // Why the finiteness pass over the state may be skipped here: a linear policy's action is
+    // NaN or Inf whenever the state is. centred_dot() has a multiply-add for every coordinate
+    // d < D, also one whose weight is 0; x - mu, w * NaN, w * Inf and 0 * Inf are non-finite, a
+    // non-finite term keeps the sum non-finite (Inf - Inf is NaN), fast_sinf of NaN or +-Inf is
+    // NaN and e * NaN is NaN. So a finite action inside the bounds proves the state finite.
+    // Literals read a non-finite state harmlessly; checked_step() then names the reason.
+    // A single action (the common plant) is inlined with U as a constant: no loops around the
+    // policy and the bounds. More actions call the same kernel through Policy::evaluate, so that
+    // this frame stays small for the checked path below.
     const std::size_t U = config_.action_dim;
-    if (U == 1 ? accepted(1) : accepted(U)) return StepStatus{};
+    if (U == 1) {
+      linear_actions(active->blob.policy, 1, state, action);
+    } else {
+      active->blob.policy.evaluate(state, action);
+    }
+    if (accept_unadjusted(active->view, U, action)) return StepStatus{};
     evaluated = true;
   }
   return checked_step(active, state, action, evaluated);

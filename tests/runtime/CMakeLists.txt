@@ -31,6 +31,7 @@ endfunction()
 safepilco_runtime_test(test_policy 60)
 safepilco_runtime_test(test_blob 120)
 safepilco_runtime_test(test_gate 60)
+safepilco_runtime_test(test_step_paths 120)
 safepilco_runtime_test(test_fast_math 120)
 
 # Install + find_package and add_subdirectory(lib) from a separate consumer project: host only,

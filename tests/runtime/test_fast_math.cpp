@@ -83,9 +83,12 @@ void test_exp2_nonpositive() {
 void test_sin() {
   double worst = 0.0, worst_rel = 0.0;
   float worst_x = 0.0f, worst_rel_x = 0.0f;
+  bool bounded_accurate = true;  // no clamp below 6433: fast_math.h proves |y| <= 1 there
   auto measure = [&](float x) {
     const double ref = std::sin(static_cast<double>(x));
-    const double err = std::fabs(safepilco::fast_sinf(x) - ref);
+    const float y = safepilco::fast_sinf(x);
+    bounded_accurate &= y <= 1.0f && y >= -1.0f;
+    const double err = std::fabs(y - ref);
     if (err > worst) worst = err, worst_x = x;
     if (std::fabs(x) <= 0.7853981f && ref != 0.0 && err / std::fabs(ref) > worst_rel) worst_rel = err / std::fabs(ref), worst_rel_x = x;
   };
@@ -95,6 +98,16 @@ void test_sin() {
                  static_cast<double>(worst_x), kSinMaxAbsolute);
   harness::check(worst_rel <= kSinMaxRelativeSmall, "fast_sinf on |x| <= pi/4: max relative error %.3g at x = %.9g (limit %.1e)",
                  worst_rel, static_cast<double>(worst_rel_x), kSinMaxRelativeSmall);
+  // Where the cosine kernel is near 1: every multiple of pi/2 up to 6433 and 4 ulps either side.
+  for (int n = 0; n <= 4095; ++n) {
+    float x = static_cast<float>(n * 1.5707963267948966);
+    for (int k = 0; k < 4; ++k) x = std::nextafter(x, 0.0f);
+    for (int k = 0; k < 9; ++k, x = std::nextafter(x, 7000.0f)) {
+      const float y = safepilco::fast_sinf(x), z = safepilco::fast_sinf(-x);
+      bounded_accurate &= y <= 1.0f && y >= -1.0f && z <= 1.0f && z >= -1.0f;
+    }
+  }
+  harness::check(bounded_accurate, "fast_sinf on |x| <= 6433 (unclamped) is in [-1, 1], also next to every multiple of pi/2");
   bool bounded = true;
   sample(6433.0f, 3.4e38f, [&](float x) {
     const float s = safepilco::fast_sinf(x), t = safepilco::fast_sinf(-x);

@@ -60,13 +60,21 @@ void check_size(const SizeCase& size) {
 
 int main() {
   for (const SizeCase& size : kSizeCases) check_size(size);
-  // Every state dimension the capacity allows has its own kernels: exercise each of them.
-  char names[2 * safepilco::kMaxStateDim][16];
+  // Every state dimension the capacity allows has its own RBF kernel: exercise each of them
+  // (the linear kernel is one for every D, entered at a D-dependent point: each entry is checked
+  // with one action and with the most actions).
+  char names[3 * safepilco::kMaxStateDim][20];
   for (std::size_t d = 1; d <= safepilco::kMaxStateDim; ++d) {
-    std::snprintf(names[2 * d - 2], sizeof names[0], "rbf-D%u", static_cast<unsigned>(d));
-    std::snprintf(names[2 * d - 1], sizeof names[0], "linear-D%u", static_cast<unsigned>(d));
-    check_size(SizeCase{names[2 * d - 2], d, safepilco::kMaxActionDim, 7});
-    check_size(SizeCase{names[2 * d - 1], d, 1, 0});
+    char* rbf = names[3 * d - 3];
+    char* linear = names[3 * d - 2];
+    char* linear_most = names[3 * d - 1];
+    std::snprintf(rbf, sizeof names[0], "rbf-D%u", static_cast<unsigned>(d));
+    std::snprintf(linear, sizeof names[0], "linear-D%u", static_cast<unsigned>(d));
+    std::snprintf(linear_most, sizeof names[0], "linear-D%uU%u", static_cast<unsigned>(d),
+                  static_cast<unsigned>(safepilco::kMaxActionDim));
+    check_size(SizeCase{rbf, d, safepilco::kMaxActionDim, 7});
+    check_size(SizeCase{linear, d, 1, 0});
+    check_size(SizeCase{linear_most, d, safepilco::kMaxActionDim, 0});
   }
   return harness::finish();
 }

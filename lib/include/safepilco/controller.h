@@ -103,8 +103,8 @@ class Controller {
   };
 
   struct Slot {
+    GateView view;  // first: the step's flags and literals at small offsets
     LoadedBlob blob;
-    GateView view;
   };
 
   LoadResult install(Slot& slot) const;
@@ -115,14 +115,15 @@ class Controller {
                                                     bool evaluated);
   StepStatus finish(StepStatus status, const LoadedBlob* blob, const GateView& view, const float* state, float* action);
 
-  ControllerConfig config_;
-  Slot slots_[2];
-  GateView bare_;
+  // What every step touches comes first: small offsets from `this` (a VLDR/VSTR reaches 1020 B).
   std::atomic<const Slot*> active_{nullptr};  // one of slots_, or none; a pointer, so step() does no indexing
   bool latched_ = false;
   bool has_previous_ = false;
   float previous_[kMaxActionDim] = {};
   GateCounters counters_;
+  ControllerConfig config_;
+  Slot slots_[2];
+  GateView bare_;
 };
 
 }  // namespace safepilco
