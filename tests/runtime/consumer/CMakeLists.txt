@@ -11,4 +11,5 @@ else()
 endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE safepilco::runtime)
-target_compile_definitions(consumer PRIVATE EXPECTED_MAX_BASIS=${EXPECTED_MAX_BASIS})
+target_compile_definitions(consumer PRIVATE EXPECTED_MAX_BASIS=${EXPECTED_MAX_BASIS}
+  EXPECTED_MAX_STATE_DIM=${EXPECTED_MAX_STATE_DIM})
