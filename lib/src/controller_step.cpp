@@ -1,10 +1,13 @@
 // The per-step path of the Controller: gate checks, policy or fallback, slew limit, bounds.
 //
-// The common case (finite state inside the safe set, policy installed, not latched, finite
-// action within the bounds, no slew limit) runs straight through: one pass over the state for
-// finiteness, one over the prepared literals, the policy, one bounds compare per action. Any
-// other case takes the general path, which gives the reason codes and counters.
+// The common case of a linear policy (finite state inside the safe set, policy installed, not
+// latched, finite action within the bounds, no slew limit) runs straight through step(): the
+// prepared literals, the policy and one bounds compare per action, inlined. Any other case, and
+// every RBF or slew-limited step, takes checked_step(): the documented checks in their order,
+// which give the reason codes and counters.
 #include "safepilco/controller.h"
+
+#include "linear_actions.h"
 
 namespace safepilco {
 namespace {
@@ -14,19 +17,14 @@ bool finite(float v) { return v - v == 0.0f; }
 }  // namespace
 
 inline __attribute__((always_inline)) bool Controller::GateView::holds(const float* state) const {
-  for (std::size_t i = 0; i < literal_count;) {
+  const std::size_t n = literal_count;
+  std::size_t i = 0;
+  while (i < n) {  // ends at n (every clause held) or at kSetFails (> n: a clause failed)
     const GateLiteral& literal = literals[i];
     const float x = state[literal.dim];
-    const bool inside = literal.lo <= x && x <= literal.hi;
-    if (inside != literal.negate) {
-      i = literal.next_clause;  // this clause holds
-    } else if (literal.clause_end) {
-      return false;
-    } else {
-      ++i;
-    }
+    i = literal.lo <= x && x <= literal.hi ? literal.next_if_inside : literal.next_if_outside;
   }
-  return true;
+  return i == n;
 }
 
 void Controller::run_fallback(const LoadedBlob* blob, const float* state, bool state_finite, float* action) const {
@@ -114,35 +112,55 @@ StepStatus Controller::finish(StepStatus status, const LoadedBlob* blob, const G
 // The fast path's last check: every action finite and inside the bounds (NaN fails both
 // compares). On success the action becomes the previous one, also without a slew limit: a blob
 // loaded later may have one, and its first step is limited against what was really applied.
-inline __attribute__((always_inline)) bool Controller::accept_unadjusted(const GateView& view, const float* action) {
-  for (std::size_t a = 0; a < config_.action_dim; ++a) {
+inline __attribute__((always_inline)) bool Controller::accept_unadjusted(const GateView& view, std::size_t U,
+                                                                       const float* action) {
+  for (std::size_t a = 0; a < U; ++a) {
     if (!(action[a] >= view.lo[a] && action[a] <= view.hi[a])) return false;
   }
-  for (std::size_t a = 0; a < config_.action_dim; ++a) previous_[a] = action[a];
+  for (std::size_t a = 0; a < U; ++a) previous_[a] = action[a];
   has_previous_ = true;
   return true;
 }
 
+// The fast path of step(): a linear policy without slew limit (policy_propagates_non_finite), not
+// latched. Everything it needs is inlined here (literals, policy, sine, bounds), so the common
+// step is one function; the rest is checked_step().
 StepStatus Controller::step(const float* state, float* action) {
   ++counters_.steps;
   const Slot* active = active_.load(std::memory_order_acquire);
-  const LoadedBlob* blob = active != nullptr ? &active->blob : nullptr;
-  const GateView& view = active != nullptr ? active->view : bare_;
   bool evaluated = false;
-  if (view.policy_propagates_non_finite && !latched_ && view.holds(state)) {
-    // A linear policy's action is NaN or Inf whenever the state is (w * NaN, w * Inf, 0 * Inf
-    // and sin(+-Inf) are all non-finite), so a finite action inside the bounds proves the state
-    // finite too and the separate pass over the state is skipped. Literals read a non-finite
-    // state harmlessly; check_state() below then names the reason.
-    blob->policy.evaluate(state, action);
-    if (accept_unadjusted(view, action)) return StepStatus{};
+  if (active != nullptr && active->view.policy_propagates_non_finite && !latched_ && active->view.holds(state)) {
+    // Why the finiteness pass over the state may be skipped here: a linear policy's action is
+    // NaN or Inf whenever the state is. centred_dot() has a multiply-add for every coordinate
+    // d < D, also one whose weight is 0; x - mu, w * NaN, w * Inf and 0 * Inf are non-finite, a
+    // non-finite term keeps the sum non-finite (Inf - Inf is NaN), fast_sinf of NaN or +-Inf is
+    // NaN and e * NaN is NaN. So a finite action inside the bounds proves the state finite.
+    // Literals read a non-finite state harmlessly; checked_step() then names the reason.
+    // A single action (the common plant) is inlined with U as a constant: no loops around the
+    // policy and the bounds. More actions call the same kernel through Policy::evaluate, so that
+    // this frame stays small for the checked path below.
+    const std::size_t U = config_.action_dim;
+    if (U == 1) {
+      linear_actions(active->blob.policy, 1, state, action);
+    } else {
+      active->blob.policy.evaluate(state, action);
+    }
+    if (accept_unadjusted(active->view, U, action)) return StepStatus{};
     evaluated = true;
   }
+  return checked_step(active, state, action, evaluated);
+}
+
+// Every step the fast path did not accept: the checks in their documented order. `evaluated`:
+// the fast path already wrote the policy's action (it is not evaluated a second time).
+StepStatus Controller::checked_step(const Slot* active, const float* state, float* action, bool evaluated) {
+  const LoadedBlob* blob = active != nullptr ? &active->blob : nullptr;
+  const GateView& view = active != nullptr ? active->view : bare_;
   StepStatus status;
   status.fallback = check_state(blob, view, state);
   if (status.fallback == FallbackReason::kNone) {
     if (!evaluated) blob->policy.evaluate(state, action);
-    if (!view.slew_limit && accept_unadjusted(view, action)) return status;  // latched_ is false
+    if (!view.slew_limit && accept_unadjusted(view, config_.action_dim, action)) return status;  // latched_ is false
   }
   return finish(status, blob, view, state, action);
 }
