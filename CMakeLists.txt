@@ -20,6 +20,9 @@ else()
 endif()
 option(SAFEPILCO_BUILD_HOST_TOOLS "Build the trainer, environments and CLI" ${SAFEPILCO_HOST_TOOLS_DEFAULT})
 option(SAFEPILCO_BUILD_BENCHMARKS "Build the host benchmarks (Google Benchmark)" ${SAFEPILCO_HOST_TOOLS_DEFAULT})
+# The end-to-end learning runs (label `training`, minutes of CPU each): off in the sanitizer
+# preset, where they would take many times longer and add no path the unit tests miss.
+option(SAFEPILCO_BUILD_TRAINING_TESTS "Build the end-to-end learning tests" ${SAFEPILCO_HOST_TOOLS_DEFAULT})
 
 if(SAFEPILCO_BUILD_TESTS)
   enable_testing()

@@ -39,7 +39,7 @@ target_compile_definitions(safepilco_cli_lib PRIVATE SAFEPILCO_VERSION="${PROJEC
 target_link_libraries(safepilco_cli_lib
   PUBLIC safepilco::learn safepilco::core safepilco::envs safepilco::runtime tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
          fmt::fmt
-  PRIVATE safepilco::warnings)
+  PRIVATE safepilco::pil safepilco::warnings)
 
 # The commands live beside main(): only the binary uses them.
 add_executable(safepilco

@@ -225,8 +225,12 @@ TEST_F(Cli, BadBlobsAndMismatchedTasks) {
 
 // The suite's simulated run's data.csv is a plant log: train on it offline, export, inspect.
 TEST_F(Cli, TrainFromLoggedData) {
-  const CliResult trained = cli({"train", kTinyPendulum, "--from-log", "run/data.csv", "--out", "offline", "--quiet"});
+  const CliResult trained = cli({"train", kTinyPendulum, "--from-log", "run/data.csv", "--out", "offline"});
   ASSERT_EQ(trained.exit_code, 0) << trained.out << trained.err;
+  // Progress and the log speak of attempts on the data, not of iterations with rollouts.
+  EXPECT_TRUE(contains(trained.err, "attempt 1/")) << trained.err;
+  EXPECT_FALSE(contains(trained.err, "iteration")) << trained.err;
+  EXPECT_TRUE(contains(slurp(path("offline/train.log")), " on logged data,")) << slurp(path("offline/train.log"));
   const nlohmann::json run = nlohmann::json::parse(slurp(path("offline/run.json")));
   const nlohmann::json simulated = nlohmann::json::parse(slurp(path("run/run.json")));
   EXPECT_EQ(run.at("data_source").at("from_log"), "run/data.csv");

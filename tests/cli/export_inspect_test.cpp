@@ -132,7 +132,7 @@ TEST_F(ExportTest, CArrayHoldsTheBytes) {
 TEST_F(ExportTest, HostEvaluationRunsTheGateAndRefusesOtherDimensions) {
   const TaskFile task = load_task("inverted-pendulum");
   const BlobFile blob = read_blob_file(write_blob(export_with(task, 0.0, false)));
-  const auto plant = make_task_env(task);
+  const auto plant = make_plant(task);
   EvalOptions options;
   options.episodes = 2;
   options.steps = 20;
@@ -141,12 +141,12 @@ TEST_F(ExportTest, HostEvaluationRunsTheGateAndRefusesOtherDimensions) {
   EXPECT_GT(report.steps, 0);
   EXPECT_EQ(report.violations, 0);
   // Deterministic: the same seed gives the same returns.
-  const EvalReport again = evaluate_blob(blob, task, *make_task_env(task), options);
+  const EvalReport again = evaluate_blob(blob, task, *make_plant(task), options);
   EXPECT_EQ(again.mean_return, report.mean_return);
 
   const TaskFile bas = load_task("bas");
   try {
-    evaluate_blob(blob, bas, *make_task_env(bas), options);
+    evaluate_blob(blob, bas, *make_plant(bas), options);
     FAIL();
   } catch (const CliError& error) {
     EXPECT_EQ(error.code(), ExitCode::kMismatch);

@@ -28,7 +28,7 @@ void add_eval_command(CLI::App& app) {
   cmd->callback([args] {
     const BlobFile blob = read_blob_file(args->blob);
     const TaskFile task = load_task(args->task.empty() ? std::string(blob.blob->metadata.task_name) : args->task);
-    const auto plant = make_task_env(task);
+    const auto plant = make_plant(task);
     const EvalOptions options = apply_overrides(default_eval_options(task), args->overrides);
     const EvalReport report = evaluate_blob(blob, task, *plant, options);
     const std::string text = args->json ? eval_report_json(report, task, options).dump(2) + "\n"

@@ -92,7 +92,7 @@ void add_pil_command(CLI::App& app) {
     const BlobFile blob = read_blob_file(args->blob);
     const TaskFile task = load_task(args->task.empty() ? std::string(blob.blob->metadata.task_name) : args->task);
     const EvalOptions options = apply_overrides(default_eval_options(task), args->overrides);
-    const auto host_plant = make_task_env(task);
+    const auto host_plant = make_plant(task);
     const EvalReport host = evaluate_blob(blob, task, *host_plant, options);
 
     pil::PilOptions pil_options;
@@ -100,9 +100,10 @@ void add_pil_command(CLI::App& app) {
     pil_options.firmware = args->firmware;
     pil_options.episodes = options.episodes;
     pil_options.steps_per_episode = options.steps;
+    pil_options.subs = task.config.subs;
     pil_options.seed = options.seed;
     pil_options.constraints = task.config.constraints;
-    const auto device_plant = make_task_env(task);
+    const auto device_plant = make_plant(task);
     pil::PilReport device;
     try {
       device = pil::run_pil(*device_plant, blob.bytes, pil_options);

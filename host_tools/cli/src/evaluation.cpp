@@ -6,7 +6,7 @@
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/controller.h"
 #include "safepilco/envs/registry.h"
-#include "safepilco/envs/wrappers.h"
+#include "safepilco/pil/monitored_plant.h"
 
 namespace safepilco::cli {
 namespace {
@@ -35,7 +35,8 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
                         std::uint64_t seed) {
   EvalEpisode episode;
   controller.reset_latch();
-  Eigen::VectorXd x = plant.reset(seed);
+  pil::MonitoredPlant monitored(plant, task.config.subs, task.config.constraints);
+  Eigen::VectorXd x = monitored.reset(seed);
   const auto D = static_cast<std::size_t>(x.size());
   const std::size_t U = static_cast<std::size_t>(plant.action_space().dim());
   std::vector<float> state(D), action(U);
@@ -46,12 +47,9 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
     record.state.assign(state.begin(), state.end());
     record.action.assign(action.begin(), action.end());
     record.intervened = intervened(status);
-    if (task.config.constraints.count > 0 && !safe_set_contains(task.config.constraints, state.data(), D)) {
-      ++episode.violations;
-    }
     episode.interventions += record.intervened ? 1 : 0;
     const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXf>(action.data(), static_cast<Eigen::Index>(U)).cast<double>();
-    const envs::StepResult result = plant.step(u);
+    const envs::StepResult result = monitored.apply(u);
     episode.episode_return += result.reward;
     episode.trace.push_back(std::move(record));
     ++episode.steps;
@@ -61,6 +59,7 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
       break;
     }
   }
+  episode.violations = monitored.violations();
   return episode;
 }
 
@@ -79,12 +78,6 @@ std::unique_ptr<envs::Env> make_plant(const TaskFile& task) {
                        ", U=" + std::to_string(env->action_space().dim()) + " but the task file declares state_dim=" +
                        std::to_string(task.state_dim) + ", action_dim=" + std::to_string(task.action_dim));
   }
-  return env;
-}
-
-std::unique_ptr<envs::Env> make_task_env(const TaskFile& task) {
-  std::unique_ptr<envs::Env> env = make_plant(task);
-  if (task.config.subs > 1) env = std::make_unique<envs::ActionRepeat>(std::move(env), task.config.subs);
   return env;
 }
 

@@ -28,8 +28,9 @@ std::string utc_now() {
   return text;
 }
 
-std::string status_text(const learn::Progress& p, const learn::TaskConfig& task) {
-  const std::string iteration = fmt::format("iteration {}/{}", p.iteration, p.iterations);
+// `offline`: a --from-log run, whose steps are attempts at a policy the check accepts.
+std::string status_text(const learn::Progress& p, const learn::TaskConfig& task, bool offline) {
+  const std::string iteration = fmt::format("{} {}/{}", offline ? "attempt" : "iteration", p.iteration, p.iterations);
   switch (p.phase) {
     case learn::Phase::kRandomRollouts: return fmt::format("random rollouts: episode {}/{}", p.episode + 1, task.J);
     case learn::Phase::kModelFit: return iteration + ": fitting the GP dynamics model";
@@ -114,7 +115,7 @@ double TrainingSession::wall_time_s() const {
 
 void TrainingSession::on_progress(const learn::Progress& progress) {
   InterruptGuard::check();
-  progress_.update(status_text(progress, task_.config));
+  progress_.update(status_text(progress, task_.config, !logged_data_file_.empty()));
 }
 
 void TrainingSession::on_checkpoint(const learn::TrainingState& state) {
@@ -190,8 +191,11 @@ void TrainingSession::finish(const learn::RunResult& result) {
                      result.predicted_risk, task_.config.epsilon, directory_));
   }
   const json summary = run_summary(result.state, result.predicted_risk, wall_time_s());
-  note(fmt::format("done: {} iterations, final return {}, best safe return {}, {} violating and {} blocked episodes, {:.1f} s",
-                   result.state.iterations_done, summary["final_return"].dump(), summary["best_safe_return"].dump(),
+  const int steps = result.state.iterations_done;
+  const std::string done = logged_data_file_.empty() ? fmt::format("{} iterations", steps)
+                                                      : fmt::format("{} attempt{} on logged data", steps, steps == 1 ? "" : "s");
+  note(fmt::format("done: {}, final return {}, best safe return {}, {} violating and {} blocked episodes, {:.1f} s", done,
+                   summary["final_return"].dump(), summary["best_safe_return"].dump(),
                    summary["violations"].get<int>(), summary["blocked_episodes"].get<int>(), summary["wall_time_s"].get<double>()));
 }
 

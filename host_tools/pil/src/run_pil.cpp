@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "safepilco/blob_error.h"
+#include "safepilco/pil/monitored_plant.h"
 #include "safepilco/pil/pil.h"
 #include "safepilco/pil/session.h"
 #include "safepilco/safety_gate.h"
@@ -64,7 +65,8 @@ EpisodeReport run_episode(PilSession& session, envs::Env& plant, const PilOption
                           std::vector<std::uint32_t>& counts) {
   EpisodeReport episode;
   session.reset_gate();
-  Eigen::VectorXd observation = plant.reset(seed);
+  MonitoredPlant monitored(plant, options.subs, options.constraints);
+  Eigen::VectorXd observation = monitored.reset(seed);
   for (int t = 0; t < options.steps_per_episode; ++t) {
     StepRecord record;
     record.state = to_floats(observation);
@@ -77,11 +79,10 @@ EpisodeReport run_episode(PilSession& session, envs::Env& plant, const PilOption
 
     Eigen::VectorXd action(reply.action_dim);
     for (std::size_t a = 0; a < reply.action_dim; ++a) action[static_cast<Eigen::Index>(a)] = reply.action[a];
-    const envs::StepResult result = plant.step(action);
+    const envs::StepResult result = monitored.apply(action);
     record.reward = result.reward;
 
     episode.episode_return += result.reward;
-    episode.violations += record.violation ? 1 : 0;
     episode.interventions = static_cast<int>(reply.interventions);
     counts.push_back(reply.instructions);
     episode.trace.push_back(std::move(record));
@@ -93,6 +94,7 @@ EpisodeReport run_episode(PilSession& session, envs::Env& plant, const PilOption
     }
     if (result.truncated) break;
   }
+  episode.violations = monitored.violations();
   return episode;
 }
 

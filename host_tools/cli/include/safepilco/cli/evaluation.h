@@ -29,7 +29,8 @@ struct EvalStep {
 struct EvalEpisode {
   double episode_return = 0.0;
   int steps = 0;
-  int violations = 0;     // steps whose state is outside the task's safe set
+  int violations = 0;     // observed states outside the task's safe set: the reset's and every env
+                          // step's, also between decisions when SUBS > 1 (as the trainer counts)
   int interventions = 0;
   bool terminated = false;
   std::vector<EvalStep> trace;
@@ -46,10 +47,9 @@ struct EvalReport {
 };
 
 // The task's plant: make_env(env, params), checked against the task file's dimensions. Unknown
-// environment names or parameters, or other dimensions, throw CliError(kInvalidTask).
+// environment names or parameters, or other dimensions, throw CliError(kInvalidTask). Evaluation
+// applies the task's action repeat (SUBS) itself, so that it sees every sub-step's state.
 std::unique_ptr<envs::Env> make_plant(const TaskFile& task);
-// The plant as the policy sees it: with the action repeat (SUBS).
-std::unique_ptr<envs::Env> make_task_env(const TaskFile& task);
 
 // Episodes, length and seed from the task's [evaluation] table (runs, length; the rollout length
 // when unset).
@@ -58,6 +58,7 @@ EvalOptions default_eval_options(const TaskFile& task);
 // Throws CliError(kMismatch) when the blob's state or action dimension differs from the plant's.
 void check_blob_fits(const BlobFile& blob, const envs::Env& plant, const TaskFile& task);
 
+// `plant`: make_plant()'s, without the action repeat.
 EvalReport evaluate_blob(const BlobFile& blob, const TaskFile& task, envs::Env& plant, const EvalOptions& options);
 
 }  // namespace safepilco::cli

@@ -45,6 +45,7 @@ struct PilOptions {
   std::string qemu = "qemu-system-arm";
   int episodes = 1;
   int steps_per_episode = 100;         // control decisions per episode
+  int subs = 1;                        // env steps per decision (the task's SUBS; the plant has no action repeat)
   std::uint64_t seed = 0;              // episode e resets the plant with seed + e
   bool stop_on_termination = true;     // end an episode when the plant reports terminated
   SafeSet constraints;                 // safe set for counting violations (raw state); empty: none
@@ -73,13 +74,13 @@ struct StepRecord {
   std::uint8_t fallback_reason = 0;  // safepilco::FallbackReason (safety_gate.h); 0: the policy ran
   std::uint8_t adjustments = 0;      // safepilco::Adjustment bits: clamped, slew-limited
   std::uint32_t instructions = 0;    // gate + policy on the device
-  bool violation = false;            // state outside options.constraints
+  bool violation = false;            // this decision's state outside options.constraints
 };
 
 struct EpisodeReport {
   double episode_return = 0.0;
   int steps = 0;
-  int violations = 0;     // steps whose state was outside the constraints
+  int violations = 0;     // observed states outside the constraints (the reset's, every env step's)
   int interventions = 0;  // steps where the gate replaced or adjusted the policy's action
   bool terminated = false;
   std::vector<StepRecord> trace;
