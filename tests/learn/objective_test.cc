@@ -6,6 +6,7 @@
 #include <random>
 
 #include "safepilco/core/gp_factorisation.h"
+#include "trainer_support.h"
 
 namespace safepilco::learn {
 namespace {
@@ -26,14 +27,7 @@ core::GpPosterior small_model(std::uint64_t seed) {
   return core::full_gp_posterior(X, Y, hyp);
 }
 
-Literal literal(int dim, Relation relation, float lo, float hi) {
-  Literal l;
-  l.dim = static_cast<std::uint8_t>(dim);
-  l.relation = relation;
-  l.lo = lo;
-  l.hi = hi;
-  return l;
-}
+using testing::literal;
 
 RewardSpec exponential_reward() {
   RewardSpec r;

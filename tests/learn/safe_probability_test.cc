@@ -6,18 +6,12 @@
 #include <random>
 
 #include "safepilco/learn/gaussian.h"
+#include "trainer_support.h"
 
 namespace safepilco::learn {
 namespace {
 
-Literal literal(int dim, Relation relation, float lo, float hi) {
-  Literal l;
-  l.dim = static_cast<std::uint8_t>(dim);
-  l.relation = relation;
-  l.lo = lo;
-  l.hi = hi;
-  return l;
-}
+using testing::literal;
 
 SafeSet make_set(std::initializer_list<std::initializer_list<Literal>> clauses) {
   SafeSet set;
