@@ -98,7 +98,12 @@ TEST(MonitoredPlant, EmptySafeSetCountsNothingAndSubsMustBePositive) {
   monitored.reset(0);
   monitored.apply(kAction);
   EXPECT_EQ(monitored.violations(), 0);
-  EXPECT_THROW(MonitoredPlant(plant, 0, none), std::invalid_argument);
+  try {
+    MonitoredPlant(plant, 0, none);
+    ADD_FAILURE() << "subs = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "monitored plant: subs must be at least 1, got 0");
+  }
 }
 
 }  // namespace
