@@ -31,6 +31,7 @@ add_library(safepilco_cli_lib STATIC
   src/progress.cpp
   src/run_directory.cpp
   src/task_file.cpp
+  src/task_overrides.cpp
   src/toml_reader.cpp
   ${builtin_tasks_cpp})
 add_library(safepilco::cli_lib ALIAS safepilco_cli_lib)

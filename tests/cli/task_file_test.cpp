@@ -7,6 +7,7 @@
 #include "safepilco/cli/builtin_tasks.h"
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/task_file.h"
+#include "safepilco/cli/task_overrides.h"
 
 namespace safepilco::cli {
 namespace {
@@ -108,6 +109,71 @@ TEST(TaskFile, EveryBuiltinParsesWithTheScriptValues) {
   EXPECT_EQ(load_task("mountain-car").config.policy_maxiter, 50);
   const TaskFile swingup = load_task("pendulum-swingup");
   EXPECT_TRUE(swingup.config.S_init.diagonal().isApprox(Eigen::Vector3d(0.01, 0.05, 0.01)));
+
+  // The script's normalised S_init and W carry over unchanged (scales = "normalised").
+  const TaskFile car = load_task("mountain-car");
+  EXPECT_TRUE(car.config.initial_cov_normalised);
+  EXPECT_TRUE(car.config.S_init.isApprox(0.5 * Eigen::MatrixXd::Identity(2, 2)));
+  EXPECT_TRUE(car.config.reward.weights_normalised);
+  EXPECT_TRUE(car.config.reward.weights.diagonal().isApprox(Eigen::Vector2d(0.5, 0.1)));
+  EXPECT_TRUE(car.config.reward.target.isApprox(Eigen::Vector2d(0.5, 0.0)));
+  // The safe tasks plan from their plant's reset distribution (docs/environments-notes.md).
+  EXPECT_TRUE(cars.config.m_init.isApprox(Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0)));
+  EXPECT_TRUE(cars.config.S_init.isApprox(0.0009 * Eigen::MatrixXd::Identity(4, 4)));
+  EXPECT_TRUE(bas.config.S_init.isApprox(0.0001 * Eigen::MatrixXd::Identity(7, 7)));
+  const TaskFile safe_swimmer = load_task("safe-swimmer");
+  EXPECT_EQ(safe_swimmer.config.random_rollout_length, 25);
+  EXPECT_DOUBLE_EQ(safe_swimmer.config.xi_relax_fraction, 0.1);
+}
+
+TEST(TaskFile, ScalesMustBeRawOrNormalised) {
+  const std::string message = parse_error(replace(kMinimal, "covariance = 0.1", "scales = \"std\"\ncovariance = 0.1"));
+  EXPECT_NE(message.find("initial_state.scales: unknown scales 'std'"), std::string::npos) << message;
+  const std::string uncovered = parse_error(replace(kMinimal, "covariance = 0.1", "scales = \"normalised\""));
+  EXPECT_NE(uncovered.find("covariance, which is not given"), std::string::npos) << uncovered;
+}
+
+TEST(TaskOverrides, SetChangesValuesAndTheTaskIsValidatedAgain) {
+  const TaskFile base = parse_task_file(kMinimal, "t.toml");
+  const TaskFile changed = override_task(base, {"rollouts.N=1", "rollouts.random_length=4", "initial_state.covariance=[0.1, 0.2, 0.3, 0.4]",
+                                                "controller.basis_functions=7", "evaluation.runs=2"});
+  EXPECT_EQ(changed.config.N, 1);
+  EXPECT_EQ(changed.config.random_rollout_length, 4);
+  EXPECT_TRUE(changed.config.S_init.diagonal().isApprox(Eigen::Vector4d(0.1, 0.2, 0.3, 0.4)));
+  EXPECT_EQ(changed.config.basis_functions, 7);
+  EXPECT_EQ(changed.config.eval_runs, 2);
+  EXPECT_EQ(changed.source, "t.toml with --set rollouts.N=1 --set rollouts.random_length=4 --set "
+                            "initial_state.covariance=[0.1, 0.2, 0.3, 0.4] --set controller.basis_functions=7 --set evaluation.runs=2");
+  // The text a run directory keeps parses to the same task, and names what was overridden.
+  EXPECT_EQ(changed.text.rfind("# t.toml with --set rollouts.N=1", 0), 0u) << changed.text;
+  EXPECT_EQ(parse_task_file(changed.text, "task.toml").config.N, 1);
+  // No overrides: the task itself, text included.
+  EXPECT_EQ(override_task(base, {}).text, base.text);
+}
+
+TEST(TaskOverrides, BadOverridesAreUsageErrorsAndBadValuesTaskErrors) {
+  const TaskFile base = parse_task_file(kMinimal, "t.toml");
+  auto code_and_message = [&](const std::string& set) -> std::pair<ExitCode, std::string> {
+    try {
+      override_task(base, {set});
+    } catch (const CliError& error) {
+      return {error.code(), error.what()};
+    }
+    ADD_FAILURE() << "no error for --set " << set;
+    return {ExitCode::kOk, ""};
+  };
+  for (const char* set : {"rollouts.N", "=2", "rollouts..N=2", "rollouts.=2", "rollouts.N=[1,", "name.x=1", "rollouts=3"}) {
+    const auto [code, message] = code_and_message(set);
+    EXPECT_EQ(code, ExitCode::kUsage) << set;
+    EXPECT_NE(message.find(std::string("--set ") + set), std::string::npos) << message;
+  }
+  // A well-formed override with a wrong value fails like the same value written in the file.
+  const auto [code, message] = code_and_message("rollouts.N=\"three\"");
+  EXPECT_EQ(code, ExitCode::kInvalidTask);
+  EXPECT_NE(message.find("rollouts.N: expected an integer"), std::string::npos) << message;
+  const auto [typo_code, typo] = code_and_message("rollouts.NN=3");
+  EXPECT_EQ(typo_code, ExitCode::kInvalidTask);
+  EXPECT_NE(typo.find("rollouts.NN: unknown key"), std::string::npos) << typo;
 }
 
 TEST(TaskFile, MalformedTomlNamesTheLine) {

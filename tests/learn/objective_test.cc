@@ -108,7 +108,34 @@ TEST(PlanningObjective, RewardInPlanningCoordinatesEqualsRawReward) {
   for (const RewardSpec& spec : {exp_spec, lin, combined}) {
     const auto raw = make_planning_reward(spec, 2);
     const auto planning = make_planning_reward(spec, 2, mean, sd);
-    EXPECT_NEAR(planning->moments(z, zero).mean + reward_offset(spec, mean), raw->moments(x, zero).mean, 1e-12);
+    EXPECT_NEAR(planning->moments(z, zero).mean + reward_offset(spec, mean, sd), raw->moments(x, zero).mean, 1e-12);
+  }
+}
+
+// Weights stated in planning units (the scripts' normalised W and w) give the reward of the raw
+// weights W_raw = diag(1/std) W diag(1/std), w_raw = w / std: same value, same offset.
+TEST(PlanningObjective, NormalisedWeightsEqualTheirRawConversion) {
+  const Eigen::Vector2d mean(1.0, -2.0), sd(2.0, 0.5);
+  RewardSpec exp_n = exponential_reward();
+  exp_n.weights << 0.5, 0.0, 0.0, 0.1;
+  exp_n.weights_normalised = true;
+  RewardSpec exp_raw = exp_n;
+  exp_raw.weights_normalised = false;
+  exp_raw.weights = sd.cwiseInverse().asDiagonal() * exp_n.weights * sd.cwiseInverse().asDiagonal();
+  RewardSpec lin_n;
+  lin_n.kind = RewardKind::kLinear;
+  lin_n.weights = Eigen::Vector2d(0.7, -1.2);
+  lin_n.weights_normalised = true;
+  RewardSpec lin_raw = lin_n;
+  lin_raw.weights_normalised = false;
+  lin_raw.weights = Eigen::Vector2d(0.7 / sd(0), -1.2 / sd(1));
+  const Eigen::Vector2d z(0.3, -0.8);
+  const Eigen::Matrix2d S = (Eigen::Matrix2d() << 0.2, 0.05, 0.05, 0.1).finished();
+  for (const auto& [normalised, raw] : {std::pair{exp_n, exp_raw}, std::pair{lin_n, lin_raw}}) {
+    const auto a = make_planning_reward(normalised, 2, mean, sd);
+    const auto b = make_planning_reward(raw, 2, mean, sd);
+    EXPECT_NEAR(a->moments(z, S).mean, b->moments(z, S).mean, 1e-12);
+    EXPECT_NEAR(reward_offset(normalised, mean, sd), reward_offset(raw, mean, sd), 1e-12);
   }
 }
 

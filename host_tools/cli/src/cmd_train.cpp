@@ -9,6 +9,7 @@
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/run_directory.h"
 #include "safepilco/cli/task_file.h"
+#include "safepilco/cli/task_overrides.h"
 #include "safepilco/learn/json.h"
 #include "safepilco/envs/csv.h"
 #include "safepilco/learn/train_from_data.h"
@@ -23,6 +24,7 @@ struct TrainArgs {
   std::optional<std::uint64_t> seed;
   std::string out;
   std::string from_log;
+  std::vector<std::string> overrides;  // --set KEY=VALUE
   bool resume = false;
   bool quiet = false;
 };
@@ -89,7 +91,7 @@ envs::TransitionDataset load_log(const std::string& path, const envs::Env& plant
 void run_from_log(const TrainArgs& args) {
   if (args.resume) throw CliError(ExitCode::kUsage, "--from-log trains in one step; it cannot be combined with --resume");
   if (args.task.empty()) throw CliError(ExitCode::kUsage, "train needs a TASK (a task file or a built-in name)");
-  const TaskFile task = load_task(args.task);
+  const TaskFile task = override_task(load_task(args.task), args.overrides);
   const std::uint64_t seed = args.seed.value_or(0);
   const std::string directory = args.out.empty() ? fmt::format("runs/{}-seed{}", task.config.name, seed) : args.out;
   const auto plant = make_plant(task);
@@ -125,6 +127,9 @@ void run(const TrainArgs& args) {
   std::string directory = args.out;
   if (args.resume) {
     if (directory.empty()) throw CliError(ExitCode::kUsage, "--resume needs --out DIR, the run directory to continue");
+    if (!args.overrides.empty()) {
+      throw CliError(ExitCode::kUsage, "--resume continues the run's own task (its task.toml); --set cannot change it");
+    }
     task = load_run_task(directory);
     if (!args.task.empty() && load_task(args.task).config.name != task.config.name) {
       throw CliError(ExitCode::kMismatch, directory + " holds a run of task '" + task.config.name + "', not '" + args.task + "'");
@@ -140,7 +145,7 @@ void run(const TrainArgs& args) {
     seed = resumed->state.seed;
   } else {
     if (args.task.empty()) throw CliError(ExitCode::kUsage, "train needs a TASK (a task file or a built-in name)");
-    task = load_task(args.task);
+    task = override_task(load_task(args.task), args.overrides);
     if (directory.empty()) directory = fmt::format("runs/{}-seed{}", task.config.name, seed);
   }
   const auto plant = make_plant(task);
@@ -177,6 +182,10 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--from-log", args->from_log,
                   "Train from logged plant data (CSV, docs/environments-notes.md) instead of the simulator: one "
                   "model fit, policy optimisation and safety check");
+  cmd->add_option("--set", args->overrides,
+                  "Override one value of the task file, KEY=VALUE with a dotted key and a TOML value, e.g. "
+                  "--set rollouts.N=2 (repeatable; the run's task.toml records the result)")
+      ->allow_extra_args(false);
   cmd->add_flag("--resume", args->resume, "Continue the interrupted run in --out from its last completed iteration");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
   cmd->callback([args] { run(*args); });

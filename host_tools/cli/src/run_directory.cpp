@@ -51,6 +51,7 @@ json reward_json(const learn::RewardSpec& reward) {
   if (reward.target.size() > 0) j["target"] = std::vector<double>(reward.target.data(), reward.target.data() + reward.target.size());
   if (reward.weights.size() > 0) {
     j["weights"] = std::vector<double>(reward.weights.data(), reward.weights.data() + reward.weights.size());
+    j["scales"] = reward.weights_normalised ? "normalised" : "raw";
   }
   for (std::size_t i = 0; i < reward.parts.size(); ++i) {
     json part = reward_json(reward.parts[i]);
@@ -165,6 +166,7 @@ json task_config_json(const TaskFile& task) {
             {"max_action", to_vector(c.max_action)},
             {"m_init", to_vector(c.m_init)},
             {"S_init", to_vector(c.S_init)},
+            {"initial_state_scales", c.initial_cov_normalised ? "normalised" : "raw"},
             {"reward", reward_json(c.reward)},
             {"constraints", safe_set_json(c.constraints)},
             {"constraints_text", format_safe_set(c.constraints)},

@@ -33,9 +33,18 @@ learn::RewardKind reward_kind(const TomlReader& reader) {
   reader.fail("kind", "unknown reward kind '" + kind + "' (exponential, linear or combined)");
 }
 
+// `scales = "raw"` (default) or `"normalised"`: the units of covariances and weights (task.h).
+bool normalised_scales(const TomlReader& reader) {
+  const std::string scales = reader.optional_string("scales").value_or("raw");
+  if (scales == "raw") return false;
+  if (scales == "normalised") return true;
+  reader.fail("scales", "unknown scales '" + scales + "' (raw or normalised)");
+}
+
 learn::RewardSpec parse_reward(const TomlReader& reader, int state_dim, bool allow_combined) {
   learn::RewardSpec reward;
   reward.kind = reward_kind(reader);
+  if (reward.kind != learn::RewardKind::kCombined) reward.weights_normalised = normalised_scales(reader);
   switch (reward.kind) {
     case learn::RewardKind::kExponential:
       reward.target = reader.vector("target", state_dim);
@@ -174,6 +183,10 @@ learn::InitialState parse_distribution(const TomlReader& r, int state_dim) {
 void parse_initial_state(const TomlReader& r, int state_dim, learn::TaskConfig& task) {
   // Without a mean planning starts from the first state of the random data; without a
   // covariance from 0.1 I in the planning coordinates (the reference's defaults).
+  task.initial_cov_normalised = normalised_scales(r);
+  if (task.initial_cov_normalised && !r.has("covariance") && r.array_size("extra") == 0) {
+    r.fail("scales", "\"normalised\" applies to covariance, which is not given");
+  }
   if (r.has("mean")) task.m_init = r.vector("mean", state_dim);
   if (r.has("covariance")) {
     task.S_init = r.square_matrix("covariance", state_dim);

@@ -20,7 +20,7 @@ std::unique_ptr<core::StateCost> make_planning_reward(const RewardSpec& spec, Ei
       if (spec.weights.rows() != D || spec.weights.cols() != D)
         throw std::invalid_argument("reward: exponential weights must be a D x D matrix");
       // (x - t)' W (x - t) with x = shift + scale x~: target (t - shift) / scale, W scaled both sides.
-      Eigen::MatrixXd W = scale.asDiagonal() * spec.weights * scale.asDiagonal();
+      Eigen::MatrixXd W = spec.weights_normalised ? spec.weights : scale.asDiagonal() * spec.weights * scale.asDiagonal();
       W = 0.5 * (W + W.transpose());
       return std::make_unique<core::ExponentialReward>(
           W, ((spec.target - shift).array() / scale.array()).matrix(), /*clamp_variance=*/true);
@@ -28,7 +28,7 @@ std::unique_ptr<core::StateCost> make_planning_reward(const RewardSpec& spec, Ei
     case RewardKind::kLinear: {
       if (spec.weights.size() != D) throw std::invalid_argument("reward: linear weights must have D entries");
       const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(spec.weights.data(), D);
-      return std::make_unique<core::LinearReward>(scale.cwiseProduct(w));
+      return std::make_unique<core::LinearReward>(spec.weights_normalised ? w : scale.cwiseProduct(w));
     }
     case RewardKind::kCombined: {
       if (spec.parts.empty() || spec.parts.size() != spec.coefficients.size())
@@ -41,15 +41,19 @@ std::unique_ptr<core::StateCost> make_planning_reward(const RewardSpec& spec, Ei
   throw std::invalid_argument("reward: unknown kind");
 }
 
-double reward_offset(const RewardSpec& spec, const Eigen::VectorXd& mean) {
+double reward_offset(const RewardSpec& spec, const Eigen::VectorXd& mean, const Eigen::VectorXd& std) {
   if (mean.size() == 0) return 0.0;
   switch (spec.kind) {
     case RewardKind::kExponential: return 0.0;
-    case RewardKind::kLinear: return Eigen::Map<const Eigen::VectorXd>(spec.weights.data(), mean.size()).dot(mean);
+    case RewardKind::kLinear: {
+      const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(spec.weights.data(), mean.size());
+      // Raw weights w_raw = w / std when w is stated in planning units.
+      return (spec.weights_normalised ? Eigen::VectorXd(w.cwiseQuotient(std)) : w).dot(mean);
+    }
     case RewardKind::kCombined: {
       double offset = 0.0;
       for (std::size_t i = 0; i < spec.parts.size(); ++i)
-        offset += spec.coefficients[i] * reward_offset(spec.parts[i], mean);
+        offset += spec.coefficients[i] * reward_offset(spec.parts[i], mean, std);
       return offset;
     }
   }

@@ -41,6 +41,11 @@ bool symmetric_psd(const Eigen::MatrixXd& S) {
 
 int or_default(int value, int fallback) { return value > 0 ? value : fallback; }
 
+bool uses_normalised_weights(const RewardSpec& reward) {
+  return reward.weights_normalised ||
+         std::any_of(reward.parts.begin(), reward.parts.end(), [](const RewardSpec& p) { return uses_normalised_weights(p); });
+}
+
 // The transitions of one episode, the first `keep` of them (0 = all), appended under `episode`.
 void append(envs::TransitionDataset& data, std::int64_t episode, const detail::EpisodeTransitions& t, int keep) {
   const Eigen::Index n = keep > 0 ? std::min<Eigen::Index>(keep, t.x.rows()) : t.x.rows();
@@ -128,6 +133,10 @@ void validate_task(const TaskConfig& task, Eigen::Index D, Eigen::Index U) {
   require(task.inducing_points >= 0, "inducing_points", "must not be negative");
   require(task.eval_runs >= 0, "eval_runs", "must not be negative");
   make_planning_reward(task.reward, D);           // throws naming the reward field
+  require(!task.initial_cov_normalised || task.normalise_states, "initial_state.scales",
+          "\"normalised\" needs normalise_states (without it the planning units are the raw ones)");
+  require(!uses_normalised_weights(task.reward) || task.normalise_states, "reward.scales",
+          "\"normalised\" needs normalise_states (without it the planning units are the raw ones)");
   make_safe_region(task.constraints, static_cast<int>(D));  // throws naming the clause
 }
 
@@ -290,7 +299,9 @@ class Trainer {
     coordinates_ = {state_.norm_mean, state_.norm_std};
     const Eigen::VectorXd& mean = state_.norm_mean;
     const Eigen::VectorXd inv = mean.size() ? Eigen::VectorXd(state_.norm_std.cwiseInverse()) : Eigen::VectorXd::Ones(D_);
-    auto planning_cov = [&](const Eigen::MatrixXd& S) { return Eigen::MatrixXd(inv.asDiagonal() * S * inv.asDiagonal()); };
+    auto planning_cov = [&](const Eigen::MatrixXd& S) {
+      return task_.initial_cov_normalised ? S : Eigen::MatrixXd(inv.asDiagonal() * S * inv.asDiagonal());
+    };
     initial_states_.clear();
     InitialState first;
     first.mean = task_.m_init.size() ? coordinates_.to_planning(task_.m_init) : state_.data[0].x;
@@ -299,7 +310,7 @@ class Trainer {
     for (const InitialState& s : task_.extra_initial_states)
       initial_states_.push_back({coordinates_.to_planning(s.mean), planning_cov(s.cov)});
     reward_ = make_planning_reward(task_.reward, D_, state_.norm_mean, state_.norm_std);
-    reward_offset_ = reward_offset(task_.reward, state_.norm_mean);
+    reward_offset_ = reward_offset(task_.reward, state_.norm_mean, state_.norm_std);
     planning_region_ = make_safe_region(task_.constraints, static_cast<int>(D_), state_.norm_mean, state_.norm_std);
     if (state_.model_hyp.size() > 0 && !model_)
       model_ = std::make_unique<core::GpPosterior>(detail::rebuild_dynamics(state_.data, state_.model_hyp, state_.model_inducing));

@@ -28,12 +28,13 @@
 namespace safepilco::learn {
 
 // The task's reward in planning coordinates x~ = (x - mean) / std (empty vectors: identity).
-// Linear rewards lose their constant w'mean, which reward_offset() returns per step. Throws
+// Linear rewards lose their constant w'mean, which reward_offset() returns per step. Weights
+// stated in planning units (RewardSpec::weights_normalised) are used as they are. Throws
 // std::invalid_argument naming the field for inconsistent sizes.
 std::unique_ptr<core::StateCost> make_planning_reward(const RewardSpec& spec, Eigen::Index state_dim,
                                                       const Eigen::VectorXd& mean = {},
                                                       const Eigen::VectorXd& std = {});
-double reward_offset(const RewardSpec& spec, const Eigen::VectorXd& mean);
+double reward_offset(const RewardSpec& spec, const Eigen::VectorXd& mean, const Eigen::VectorXd& std);
 
 struct Prediction {
   double objective = 0.0;         // J

@@ -2,7 +2,11 @@
 // file (host_tools/cli), the learning loop (host_tools/learn) consumes it.
 // Every state-space quantity here (m_init, S_init, reward target/weights, constraints, extra
 // initial states) is in the raw coordinates the plant reports. With normalise_states the learner
-// maps them to its planning coordinates x~ = (x - mean) / std itself.
+// maps them to its planning coordinates x~ = (x - mean) / std itself. Scales (covariances,
+// reward weights) may instead be given in planning units (`*_normalised`), as the reference
+// scripts state them: the std that fixes those units is measured by the random rollouts, so a
+// script value converted to raw units would change with every seed. Points (means, targets,
+// safe-set bounds) are places on the plant and always raw.
 #ifndef SAFEPILCO_LEARN_TASK_H_
 #define SAFEPILCO_LEARN_TASK_H_
 
@@ -23,6 +27,7 @@ struct RewardSpec {
   RewardKind kind = RewardKind::kExponential;
   Eigen::VectorXd target;   // exponential reward: t
   Eigen::MatrixXd weights;  // exponential: W (D x D); linear: a D x 1 weight vector
+  bool weights_normalised = false;  // weights in planning units (needs normalise_states)
   // Combined reward: sum of coefficient_i * reward_i over the parts.
   std::vector<RewardSpec> parts;
   std::vector<double> coefficients;
@@ -52,6 +57,7 @@ struct TaskConfig {
   // More initial distributions, planned for jointly: the objective averages over all of them
   // (m_init/S_init first), the predicted risk is the worst of them.
   std::vector<InitialState> extra_initial_states;
+  bool initial_cov_normalised = false;  // S_init and the extra covariances in planning units
   // RBF centres (initialisation and restarts) drawn from N(m_init, S_init) as in MATLAB PILCO
   // instead of the reference's N(0, I).
   bool rbf_centres_from_initial_state = false;
