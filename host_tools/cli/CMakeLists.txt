@@ -1,4 +1,5 @@
-# The `safepilco` command line: task files, training runs, export, inspection, evaluation, PIL.
+# The `safepilco` command line: task files, training runs, export, inspection, evaluation, PIL,
+# sweeps over tasks x seeds and the report over their runs.
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -29,6 +30,7 @@ add_library(safepilco_cli_lib STATIC
   src/exporter.cpp
   src/learning_curve.cpp
   src/progress.cpp
+  src/report.cpp
   src/run_directory.cpp
   src/task_file.cpp
   src/toml_reader.cpp
@@ -47,6 +49,8 @@ add_executable(safepilco
   src/cmd_export.cpp
   src/cmd_inspect.cpp
   src/cmd_pil.cpp
+  src/cmd_report.cpp
+  src/cmd_sweep.cpp
   src/cmd_tasks.cpp
   src/cmd_train.cpp
   src/eval_output.cpp

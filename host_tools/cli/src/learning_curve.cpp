@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <iterator>
 
 namespace safepilco::cli {
 namespace {
@@ -45,14 +46,16 @@ struct Range {
 
 Range y_range(const LearningCurve& curve) {
   Range r{HUGE_VAL, -HUGE_VAL};
-  for (const CurvePoint& p : curve.points) {
-    if (!p.mean_return) continue;
-    r.include(*p.mean_return - p.std_return);
-    r.include(*p.mean_return + p.std_return);
+  for (const std::vector<CurvePoint>* series : {&curve.points, &curve.best_so_far}) {
+    for (const CurvePoint& p : *series) {
+      if (!p.mean_return) continue;
+      r.include(*p.mean_return - p.std_return);
+      r.include(*p.mean_return + p.std_return);
+    }
   }
-  if (curve.random_mean) {
-    r.include(*curve.random_mean - curve.random_std);
-    r.include(*curve.random_mean + curve.random_std);
+  for (const ReturnBand& band : curve.bands) {
+    r.include(band.mean - band.std);
+    r.include(band.mean + band.std);
   }
   if (r.lo > r.hi) return {0.0, 1.0};
   const double pad = std::max(1e-9, (r.hi - r.lo) * 0.08 + (r.hi == r.lo ? std::max(1.0, std::fabs(r.hi) * 0.1) : 0.0));
@@ -96,45 +99,62 @@ void draw_axes(std::string& svg, const Canvas& c) {
   svg += "\n";
 }
 
-void draw_random_band(std::string& svg, const Canvas& c, const LearningCurve& curve) {
-  if (!curve.random_mean) return;
-  const double top = c.y(*curve.random_mean + curve.random_std);
-  const double bottom = c.y(*curve.random_mean - curve.random_std);
-  svg += fmt::format(R"(<rect x="{}" y="{:.1f}" width="{}" height="{:.1f}" fill="#bbbbbb" fill-opacity="0.35"/>)",
-                     kLeft, top, kPlotW, std::max(0.5, bottom - top));
-  svg += fmt::format(R"(<line x1="{}" y1="{:.1f}" x2="{}" y2="{:.1f}" stroke="#888" stroke-dasharray="6,4"/>)",
-                     kLeft, c.y(*curve.random_mean), kLeft + kPlotW, c.y(*curve.random_mean));
-  svg += "\n";
+struct BandStyle {
+  const char* fill;
+  double opacity;
+  const char* stroke;
+};
+constexpr BandStyle kBandStyles[] = {{"#bbbbbb", 0.35, "#888"}, {"#e57373", 0.18, "#c62828"}};
+
+void draw_bands(std::string& svg, const Canvas& c, const LearningCurve& curve) {
+  for (std::size_t i = 0; i < curve.bands.size() && i < std::size(kBandStyles); ++i) {
+    const ReturnBand& band = curve.bands[i];
+    const BandStyle& style = kBandStyles[i];
+    const double top = c.y(band.mean + band.std);
+    const double bottom = c.y(band.mean - band.std);
+    svg += fmt::format(R"(<rect x="{}" y="{:.1f}" width="{}" height="{:.1f}" fill="{}" fill-opacity="{}"/>)", kLeft, top, kPlotW,
+                       std::max(0.5, bottom - top), style.fill, style.opacity);
+    svg += fmt::format(R"(<line x1="{}" y1="{:.1f}" x2="{}" y2="{:.1f}" stroke="{}" stroke-dasharray="6,4"/>)", kLeft,
+                       c.y(band.mean), kLeft + kPlotW, c.y(band.mean), style.stroke);
+    svg += "\n";
+  }
 }
 
-void draw_returns(std::string& svg, const Canvas& c, const LearningCurve& curve) {
+constexpr const char* kMainColour = "#1f5fa8";
+constexpr const char* kBestColour = "#2e7d32";
+
+void draw_series(std::string& svg, const Canvas& c, const std::vector<CurvePoint>& points, const char* colour) {
   std::string path;
-  for (const CurvePoint& p : curve.points) {
+  for (const CurvePoint& p : points) {
     if (!p.mean_return) continue;
     const double px = c.x(p.iteration), py = c.y(*p.mean_return);
     path += fmt::format("{}{:.1f},{:.1f} ", path.empty() ? "M" : "L", px, py);
     if (p.std_return > 0.0) {
-      svg += fmt::format(R"(<line x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}" stroke="#1f5fa8" stroke-width="1.2"/>)",
-                         px, c.y(*p.mean_return + p.std_return), c.y(*p.mean_return - p.std_return));
+      svg += fmt::format(R"(<line x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}" stroke="{3}" stroke-width="1.2"/>)",
+                         px, c.y(*p.mean_return + p.std_return), c.y(*p.mean_return - p.std_return), colour);
     }
   }
-  if (!path.empty()) svg += fmt::format(R"(<path d="{}" fill="none" stroke="#1f5fa8" stroke-width="2"/>)", path);
-  for (const CurvePoint& p : curve.points) {
+  if (!path.empty()) svg += fmt::format(R"(<path d="{}" fill="none" stroke="{}" stroke-width="2"/>)", path, colour);
+  for (const CurvePoint& p : points) {
     if (p.mean_return) {
-      svg += fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="4" fill="#1f5fa8"/>)", c.x(p.iteration), c.y(*p.mean_return));
+      svg += fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="4" fill="{}"/>)", c.x(p.iteration), c.y(*p.mean_return), colour);
     }
   }
   svg += "\n";
 }
 
-// Blocked iterations: a red cross under the axis. Violations: an orange triangle with the count.
+// Blocked iterations: a red cross under the axis (with the count when more than one). Violations:
+// an orange triangle with the count.
 void draw_markers(std::string& svg, const Canvas& c, const LearningCurve& curve) {
   const double base = kTop + kPlotH - 10;
   for (const CurvePoint& p : curve.points) {
     const double px = c.x(p.iteration);
-    if (p.blocked) {
+    if (p.blocked > 0) {
       svg += fmt::format(R"(<path d="M{0:.1f},{1:.1f} l10,10 m0,-10 l-10,10" stroke="#c62828" stroke-width="2.5"/>)",
                          px - 5, base - 5);
+    }
+    if (p.blocked > 1) {
+      svg += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" class="mark" fill="#c62828">{}</text>)", px + 8, base + 4, p.blocked);
     }
     if (p.violations > 0) {
       const double py = p.mean_return ? c.y(*p.mean_return) - 12 : base - 18;
@@ -146,26 +166,44 @@ void draw_markers(std::string& svg, const Canvas& c, const LearningCurve& curve)
   svg += "\n";
 }
 
+double label_width(std::size_t characters) { return 30.0 + 6.3 * static_cast<double>(characters); }
+
+// Legend entries left to right, wrapping onto a second row when the first is full.
 void draw_legend(std::string& svg, const LearningCurve& curve) {
-  const double y = kHeight - 26;
-  double x = kLeft;
-  svg += fmt::format(R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="#1f5fa8" stroke-width="2"/>)"
-                     R"(<circle cx="{3}" cy="{1}" r="4" fill="#1f5fa8"/>)"
-                     R"(<text x="{4}" y="{5}" class="legend">evaluation return (mean ± 1 std)</text>)",
-                     x, y, x + 24, x + 12, x + 30, y + 4);
-  x += 240;
-  if (curve.random_mean) {
-    svg += fmt::format(R"(<rect x="{}" y="{}" width="24" height="10" fill="#bbbbbb" fill-opacity="0.6"/>)"
-                       R"(<text x="{}" y="{}" class="legend">random policy (mean ± std)</text>)",
-                       x, y - 5, x + 30, y + 4);
-    x += 225;
+  // `symbol`: a format string of x (the entry's left edge), the row's baseline y, offsets of both
+  // ({2} x + 24, {3} x + 12, {4} y - 5, {5} y - 4, {6} y - 6, {7} x + 6) and {8} its colour.
+  struct Entry {
+    const char* symbol;
+    const char* colour;
+    std::string text;
+    double width;
+  };
+  constexpr const char* kLine =
+      R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{8}" stroke-width="2"/><circle cx="{3}" cy="{1}" r="4" fill="{8}"/>)";
+  std::vector<Entry> entries;
+  entries.push_back({kLine, kMainColour, curve.points_label, label_width(curve.points_label.size())});
+  if (!curve.best_so_far.empty()) {
+    entries.push_back({kLine, kBestColour, curve.best_so_far_label, label_width(curve.best_so_far_label.size())});
   }
-  svg += fmt::format(R"(<path d="M{0},{1} l8,8 m0,-8 l-8,8" stroke="#c62828" stroke-width="2.5"/>)"
-                     R"(<text x="{2}" y="{3}" class="legend">blocked</text>)",
-                     x, y - 4, x + 14, y + 4);
-  x += 75;
-  svg += fmt::format(R"(<path d="M{0},{1} l6,10 h-12 z" fill="#ef8a00"/><text x="{2}" y="{3}" class="legend">violations</text>)",
-                     x + 6, y - 6, x + 16, y + 4);
+  for (std::size_t i = 0; i < curve.bands.size() && i < std::size(kBandStyles); ++i) {
+    entries.push_back({R"(<rect x="{0}" y="{4}" width="24" height="10" fill="{8}" fill-opacity="0.6"/>)", kBandStyles[i].fill,
+                       curve.bands[i].label, label_width(curve.bands[i].label.size())});
+  }
+  entries.push_back({R"(<path d="M{0},{5} l8,8 m0,-8 l-8,8" stroke="{8}" stroke-width="2.5"/>)", "#c62828", "blocked", 75.0});
+  entries.push_back({R"(<path d="M{7},{6} l6,10 h-12 z" fill="{8}"/>)", "#ef8a00", "violations", 90.0});
+  double width = 0.0;
+  for (const Entry& e : entries) width += e.width;
+  const int rows = width > kWidth - kLeft - kRight ? 2 : 1;
+  double x = kLeft, y = kHeight - 26 - 10.0 * (rows - 1);
+  for (const Entry& e : entries) {
+    if (x + e.width > kWidth - kRight && x > kLeft) {
+      x = kLeft;
+      y += 20;
+    }
+    svg += fmt::format(fmt::runtime(e.symbol), x, y, x + 24, x + 12, y - 5, y - 4, y - 6, x + 6, e.colour);
+    svg += fmt::format(R"(<text x="{}" y="{}" class="legend">{}</text>)", x + 30, y + 4, escape(e.text));
+    x += e.width;
+  }
   svg += "\n";
 }
 
@@ -183,9 +221,10 @@ std::string render_learning_curve_svg(const LearningCurve& curve) {
 <text x="{2}" y="28" class="title">{3}</text>
 )",
       kWidth, kHeight, kLeft, escape(curve.title));
-  draw_random_band(svg, canvas, curve);
+  draw_bands(svg, canvas, curve);
   draw_axes(svg, canvas);
-  draw_returns(svg, canvas, curve);
+  if (!curve.best_so_far.empty()) draw_series(svg, canvas, curve.best_so_far, kBestColour);
+  draw_series(svg, canvas, curve.points, kMainColour);
   draw_markers(svg, canvas, curve);
   draw_legend(svg, curve);
   svg += "</svg>\n";

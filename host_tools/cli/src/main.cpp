@@ -13,7 +13,8 @@ using safepilco::cli::ExitCode;
 constexpr const char* kExitCodes =
     "Exit codes: 0 ok, 1 internal error, 2 usage, 3 input file missing or unreadable, 4 invalid task file,\n"
     "5 invalid blob, 6 task/blob/data mismatch, 7 output not writable, 8 export refused (risk > epsilon),\n"
-    "9 processor-in-the-loop failed, 10 device and host disagree, 11 training failed, 130 interrupted.";
+    "9 processor-in-the-loop failed, 10 device and host disagree, 11 training failed (sweep: a cell failed),\n"
+    "12 a required program is missing (GNU parallel), 130 interrupted.";
 
 int code(ExitCode c) { return static_cast<int>(c); }
 
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
   safepilco::cli::add_inspect_command(app);
   safepilco::cli::add_tasks_command(app);
   safepilco::cli::add_pil_command(app);
+  safepilco::cli::add_sweep_command(app);
+  safepilco::cli::add_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -26,18 +26,6 @@ std::vector<const learn::EpisodeLog*> episodes_of(const learn::IterationLog& log
   return episodes;
 }
 
-// Mean and population std of the evaluation returns (the rollout's return when none).
-std::optional<std::pair<double, double>> iteration_return(const learn::IterationLog& log) {
-  std::vector<double> returns;
-  for (const learn::EpisodeLog& e : log.evaluations) returns.push_back(e.return_full);
-  if (returns.empty() && log.rollout) returns.push_back(log.rollout->return_full);
-  if (returns.empty()) return std::nullopt;
-  double mean = 0.0, squares = 0.0;
-  for (const double r : returns) mean += r / static_cast<double>(returns.size());
-  for (const double r : returns) squares += (r - mean) * (r - mean);
-  return std::make_pair(mean, std::sqrt(squares / static_cast<double>(returns.size())));
-}
-
 json optional_number(const std::optional<double>& value) { return value ? json(*value) : json(nullptr); }
 
 Eigen::VectorXd to_raw(const Eigen::VectorXd& x, const learn::TrainingState& state) {
@@ -63,6 +51,27 @@ json reward_json(const learn::RewardSpec& reward) {
 std::vector<double> to_vector(const Eigen::MatrixXd& m) { return {m.data(), m.data() + m.size()}; }
 
 }  // namespace
+
+std::optional<std::pair<double, double>> mean_and_std(const std::vector<double>& values) {
+  if (values.empty()) return std::nullopt;
+  const auto n = static_cast<double>(values.size());
+  double mean = 0.0, squares = 0.0;
+  for (const double v : values) mean += v / n;
+  for (const double v : values) squares += (v - mean) * (v - mean);
+  return std::make_pair(mean, std::sqrt(squares / n));
+}
+
+std::optional<std::pair<double, double>> iteration_return(const learn::IterationLog& log) {
+  std::vector<double> returns;
+  for (const learn::EpisodeLog& e : log.evaluations) returns.push_back(e.return_full);
+  if (returns.empty() && log.rollout) returns.push_back(log.rollout->return_full);
+  return mean_and_std(returns);
+}
+
+bool iteration_respects_constraints(const learn::IterationLog& log) {
+  const auto episodes = episodes_of(log);
+  return std::all_of(episodes.begin(), episodes.end(), [](const learn::EpisodeLog* e) { return e->violation_steps == 0; });
+}
 
 std::string run_path(const std::string& directory, const char* file) {
   return (std::filesystem::path(directory) / file).string();
@@ -95,9 +104,7 @@ json run_summary(const learn::TrainingState& state, double predicted_risk, doubl
     if (blocked(log) || !result) continue;
     final_return = result->first;
     best_return = std::max(best_return.value_or(-HUGE_VAL), result->first);
-    const auto episodes = episodes_of(log);
-    const bool safe = std::all_of(episodes.begin(), episodes.end(), [](const learn::EpisodeLog* e) { return e->violation_steps == 0; });
-    if (safe) best_safe_return = std::max(best_safe_return.value_or(-HUGE_VAL), result->first);
+    if (iteration_respects_constraints(log)) best_safe_return = std::max(best_safe_return.value_or(-HUGE_VAL), result->first);
   }
   return {{"final_return", optional_number(final_return)},
           {"best_return", optional_number(best_return)},
@@ -114,13 +121,10 @@ json run_summary(const learn::TrainingState& state, double predicted_risk, doubl
 LearningCurve learning_curve(const learn::TrainingState& state, const std::string& title) {
   LearningCurve curve;
   curve.title = title;
-  if (!state.random_rollouts.empty()) {
-    double mean = 0.0, squares = 0.0;
-    const auto n = static_cast<double>(state.random_rollouts.size());
-    for (const learn::EpisodeLog& e : state.random_rollouts) mean += e.return_full / n;
-    for (const learn::EpisodeLog& e : state.random_rollouts) squares += (e.return_full - mean) * (e.return_full - mean);
-    curve.random_mean = mean;
-    curve.random_std = std::sqrt(squares / n);
+  std::vector<double> random_returns;
+  for (const learn::EpisodeLog& e : state.random_rollouts) random_returns.push_back(e.return_full);
+  if (const auto random = mean_and_std(random_returns)) {
+    curve.bands.push_back({"random policy (mean ± std)", random->first, random->second});
   }
   for (const learn::IterationLog& log : state.log) {
     CurvePoint point;

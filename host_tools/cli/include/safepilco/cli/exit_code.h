@@ -20,7 +20,8 @@ enum class ExitCode : int {
   kRiskAboveEpsilon = 8,  // export refused: predicted risk above the task's epsilon
   kPilFailure = 9,        // processor-in-the-loop: QEMU or the firmware failed
   kPilDisagrees = 10,     // processor-in-the-loop ran, but device and host returns disagree
-  kTrainingFailed = 11,   // the learning loop failed (e.g. a non-finite model)
+  kTrainingFailed = 11,   // the learning loop failed (e.g. a non-finite model); sweep: a cell failed
+  kToolMissing = 12,      // a program the command runs is missing (sweep: GNU parallel, flock)
   kInterrupted = 130,     // SIGINT; the run directory is resumable with --resume
 };
 

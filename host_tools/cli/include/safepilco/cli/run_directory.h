@@ -12,7 +12,10 @@
 #define SAFEPILCO_CLI_RUN_DIRECTORY_H_
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "safepilco/cli/learning_curve.h"
 #include "safepilco/cli/task_file.h"
@@ -43,6 +46,17 @@ nlohmann::json load_run_json(const std::string& directory, const char* file);
 // The `summary` object of run.json (final_return, best_return, best_safe_return, violations,
 // blocked_episodes, episodes, predicted_risk, wall_time_s).
 nlohmann::json run_summary(const learn::TrainingState& state, double predicted_risk, double wall_time_s);
+
+// Mean and population std (divide by n) of the values; none for no values.
+std::optional<std::pair<double, double>> mean_and_std(const std::vector<double>& values);
+
+// The return of an iteration: mean and population std of its evaluation returns (the rollout's
+// return when it has none); none when no policy ran.
+std::optional<std::pair<double, double>> iteration_return(const learn::IterationLog& log);
+
+// Whether every episode of the iteration that ran on the system (the training rollout and the
+// evaluation rollouts) stayed in the safe set; summary.best_safe_return takes only these.
+bool iteration_respects_constraints(const learn::IterationLog& log);
 
 // The learning curve of a (possibly partial) run.
 LearningCurve learning_curve(const learn::TrainingState& state, const std::string& title);
