@@ -1,5 +1,6 @@
 # CLI tests: task-file parsing and the exporter in-process, then the safepilco binary end to end
-# (train a small task, export, inspect, eval, and every bad-input case with its exit code).
+# (train a small task, export, inspect, eval, and every bad-input case with its exit code), and
+# sweep (GNU parallel, Slurm script) and report on tiny runs and crafted run.json fixtures.
 find_package(nlohmann_json 3 REQUIRED)
 
 add_executable(cli_unit_test task_file_test.cpp export_inspect_test.cpp)
@@ -16,3 +17,13 @@ add_dependencies(cli_end_to_end_test safepilco)
 # One process: the tests share the run the suite trains once.
 add_test(NAME cli_end_to_end COMMAND cli_end_to_end_test)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 600 LABELS cli)
+
+add_executable(cli_sweep_report_test sweep_report_test.cpp cli_process.cpp)
+target_compile_definitions(cli_sweep_report_test PRIVATE
+  SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
+  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(cli_sweep_report_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
+add_dependencies(cli_sweep_report_test safepilco)
+# One process: the tests share the sweep the suite runs once (GNU parallel, .ci/install-deps).
+add_test(NAME cli_sweep_report COMMAND cli_sweep_report_test)
+set_tests_properties(cli_sweep_report PROPERTIES TIMEOUT 300 LABELS cli)
