@@ -60,7 +60,7 @@ fs::path Cli::work_;
 TEST_F(Cli, EveryCommandHasHelp) {
   for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
            {"--help"}, {"train", "--help"}, {"eval", "--help"}, {"export", "--help"},
-           {"inspect", "--help"}, {"tasks", "--help"}, {"pil", "--help"}}) {
+           {"inspect", "--help"}, {"tasks", "--help"}, {"pil", "--help"}, {"sweep", "--help"}, {"report", "--help"}}) {
     const CliResult result = cli(args);
     EXPECT_EXIT_CODE(result, 0);
     EXPECT_TRUE(contains(result.out, "Usage")) << result.out;

@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "commands.h"
 #include "safepilco/cli/atomic_file.h"
@@ -204,6 +205,7 @@ void write_slurm(const SweepArgs& args, const fs::path& root, const std::vector<
   if (args.cpus > 0) script += fmt::format("#SBATCH --cpus-per-task={}\n", args.cpus);
   script += fmt::format(
       "set -euo pipefail\n"
+      "export OMP_NUM_THREADS=${{OMP_NUM_THREADS:-${{SLURM_CPUS_PER_TASK:-1}}}}  # the CPUs Slurm gave this task\n"
       "line=$((SLURM_ARRAY_TASK_ID + 1))\n"
       "command=$(sed -n \"${{line}}p\" {0})\n"
       "if [ -z \"$command\" ]; then echo \"sweep.sbatch: {0} has no line $line\" >&2; exit 2; fi\n"
@@ -287,8 +289,13 @@ void run_local(const SweepArgs& args, const fs::path& root, const std::vector<co
   }
   const fs::path commands = root / kCommandsFile, joblog = root / kJoblogFile;
   write_file_atomically(commands.string(), commands_text(cells));
-  std::fprintf(stderr, "sweep: running %zu cells with GNU parallel, %d at a time (joblog %s)\n", cells.size(), args.jobs,
-               joblog.c_str());
+  // Each train uses OpenMP; unless told otherwise, the cells running at once share the cores.
+  if (std::getenv("OMP_NUM_THREADS") == nullptr) {
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    ::setenv("OMP_NUM_THREADS", std::to_string(std::max(1u, cores / static_cast<unsigned>(args.jobs))).c_str(), 1);
+  }
+  std::fprintf(stderr, "sweep: running %zu cells with GNU parallel, %d at a time, OMP_NUM_THREADS=%s (joblog %s)\n",
+               cells.size(), args.jobs, std::getenv("OMP_NUM_THREADS"), joblog.c_str());
   std::fflush(stderr);
   const int status = run_forwarding_signals({parallel, "--jobs", std::to_string(args.jobs), "--joblog", joblog.string(),
                                              "--halt", "never", "::::", commands.string()});
