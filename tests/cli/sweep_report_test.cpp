@@ -287,6 +287,25 @@ TEST_F(SweepReport, ReportComputesTheTable2MetricsOfTheFixtures) {
   EXPECT_EQ(slurp(path("again/report.md")), slurp(path("fixtures/report.md")));
 }
 
+TEST_F(SweepReport, ReportDrawsTheSwimmersBestSoFarAndFlagsAnIncompleteRun) {
+  const CliResult report = cli({"report", kFixtures + "/swimmer-seed0", "--out", "swimmer"});
+  EXPECT_EXIT_CODE(report, 0);
+  const json task = json::parse(slurp(path("swimmer/report.json")))["tasks"]["swimmer-fixture"];
+  EXPECT_EQ(task["runs"][0]["evaluation_returns"], json::parse("[2.0, 1.0, 4.0]"));
+  EXPECT_EQ(task["runs"][0]["best_so_far"], json::parse("[2.0, 2.0, 4.0]"));
+  EXPECT_EQ(task["iterations"][1]["best_so_far"], json::parse(R"({"mean": 2.0, "std": 0.0, "n": 1})"));
+  // The published swimmer baseline is 200 x 5 steps, as the evaluation rollouts: drawn. The run's
+  // own random rollouts are 15 x 5 steps: listed, not drawn.
+  ASSERT_EQ(task["random_bands"].size(), 2u);
+  EXPECT_EQ(task["random_bands"][0]["steps"], 1000);
+  EXPECT_EQ(task["random_bands"][0]["drawn"], true);
+  EXPECT_EQ(task["random_bands"][1]["steps"], 75);
+  EXPECT_EQ(task["random_bands"][1]["drawn"], false);
+  const std::string svg = slurp(path("swimmer/swimmer-fixture.svg"));
+  EXPECT_TRUE(contains(svg, "best so far") && contains(svg, "random policy, published") && !contains(svg, "own rollouts")) << svg;
+  EXPECT_TRUE(contains(slurp(path("swimmer/report.md")), "is not complete (status \"running\")"));
+}
+
 TEST_F(SweepReport, ReportNamesTheMissingOrMalformedInput) {
   fs::create_directories(path("empty-run"));
   const CliResult missing = cli({"report", "empty-run", "--out", "bad-report"});

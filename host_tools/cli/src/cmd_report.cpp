@@ -1,5 +1,6 @@
 // safepilco report RUN_DIR...: the runs grouped by task, as report.md, report.json and one SVG per
 // task (safepilco/cli/report.h).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>

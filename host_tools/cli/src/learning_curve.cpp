@@ -166,7 +166,11 @@ void draw_markers(std::string& svg, const Canvas& c, const LearningCurve& curve)
   svg += "\n";
 }
 
-double label_width(std::size_t characters) { return 30.0 + 6.3 * static_cast<double>(characters); }
+// The width of a legend text at 12 px: about 6.9 px per character (UTF-8 continuation bytes do not count).
+double text_width(const std::string& text) {
+  const auto characters = std::count_if(text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; });
+  return 6.9 * static_cast<double>(characters);
+}
 
 // Legend entries left to right, wrapping onto a second row when the first is full.
 void draw_legend(std::string& svg, const LearningCurve& curve) {
@@ -176,33 +180,33 @@ void draw_legend(std::string& svg, const LearningCurve& curve) {
     const char* symbol;
     const char* colour;
     std::string text;
-    double width;
+    double text_dx;  // where the text starts, after the symbol
   };
   constexpr const char* kLine =
       R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{8}" stroke-width="2"/><circle cx="{3}" cy="{1}" r="4" fill="{8}"/>)";
   std::vector<Entry> entries;
-  entries.push_back({kLine, kMainColour, curve.points_label, label_width(curve.points_label.size())});
-  if (!curve.best_so_far.empty()) {
-    entries.push_back({kLine, kBestColour, curve.best_so_far_label, label_width(curve.best_so_far_label.size())});
-  }
+  entries.push_back({kLine, kMainColour, curve.points_label, 30.0});
+  if (!curve.best_so_far.empty()) entries.push_back({kLine, kBestColour, curve.best_so_far_label, 30.0});
   for (std::size_t i = 0; i < curve.bands.size() && i < std::size(kBandStyles); ++i) {
     entries.push_back({R"(<rect x="{0}" y="{4}" width="24" height="10" fill="{8}" fill-opacity="0.6"/>)", kBandStyles[i].fill,
-                       curve.bands[i].label, label_width(curve.bands[i].label.size())});
+                       curve.bands[i].label, 30.0});
   }
-  entries.push_back({R"(<path d="M{0},{5} l8,8 m0,-8 l-8,8" stroke="{8}" stroke-width="2.5"/>)", "#c62828", "blocked", 75.0});
-  entries.push_back({R"(<path d="M{7},{6} l6,10 h-12 z" fill="{8}"/>)", "#ef8a00", "violations", 90.0});
+  entries.push_back({R"(<path d="M{0},{5} l8,8 m0,-8 l-8,8" stroke="{8}" stroke-width="2.5"/>)", "#c62828", "blocked", 14.0});
+  entries.push_back({R"(<path d="M{7},{6} l6,10 h-12 z" fill="{8}"/>)", "#ef8a00", "violations", 16.0});
+  constexpr double kGap = 16.0;
+  auto width_of = [](const Entry& e) { return e.text_dx + text_width(e.text) + kGap; };
   double width = 0.0;
-  for (const Entry& e : entries) width += e.width;
-  const int rows = width > kWidth - kLeft - kRight ? 2 : 1;
+  for (const Entry& e : entries) width += width_of(e);
+  const int rows = width > kWidth - kLeft - kRight + kGap ? 2 : 1;
   double x = kLeft, y = kHeight - 26 - 10.0 * (rows - 1);
   for (const Entry& e : entries) {
-    if (x + e.width > kWidth - kRight && x > kLeft) {
+    if (x + width_of(e) > kWidth - kRight + kGap && x > kLeft) {
       x = kLeft;
       y += 20;
     }
     svg += fmt::format(fmt::runtime(e.symbol), x, y, x + 24, x + 12, y - 5, y - 4, y - 6, x + 6, e.colour);
-    svg += fmt::format(R"(<text x="{}" y="{}" class="legend">{}</text>)", x + 30, y + 4, escape(e.text));
-    x += e.width;
+    svg += fmt::format(R"(<text x="{}" y="{}" class="legend">{}</text>)", x + e.text_dx, y + 4, escape(e.text));
+    x += width_of(e);
   }
   svg += "\n";
 }

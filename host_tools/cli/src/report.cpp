@@ -1,6 +1,7 @@
 #include "safepilco/cli/report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
