@@ -1,7 +1,10 @@
 // End-to-end: `safepilco sweep` through GNU parallel and as a Slurm array script, and `safepilco
 // report` on swept runs and on crafted run.json fixtures (tests/cli/data/report) whose metrics are
 // known exactly. Exit codes and messages are the contract (README.md, "Command line").
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -121,6 +124,18 @@ TEST_F(SweepReport, InterruptedCellIsResumedAndAFailedCellIsListed) {
   const CliResult failed = cli({"sweep", kTinySweep, "--seeds", "3", "--root", "broken"});
   EXPECT_EXIT_CODE(failed, 11);
   EXPECT_TRUE(contains(failed.err, "1 of 1 cells failed") && contains(failed.err, "tiny-sweep-seed3 (exit code 3")) << failed.err;
+}
+
+TEST_F(SweepReport, ACellLockedByAnotherProcessDoesNotRunTwice) {
+  fs::create_directories(path("locked/.locks"));
+  const int fd = ::open(path("locked/.locks/tiny-sweep-seed0.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);  // as a running cell holds it
+  const CliResult locked = cli({"sweep", kTinySweep, "--seeds", "0", "--root", "locked"});
+  ::close(fd);
+  EXPECT_EXIT_CODE(locked, 11);
+  EXPECT_TRUE(contains(locked.err, "tiny-sweep-seed0 (another process is running this cell")) << locked.err;
+  EXPECT_FALSE(fs::exists(path("locked/tiny-sweep-seed0")));
 }
 
 TEST_F(SweepReport, DryRunPrintsTheCommandsWithOverridesAndWritesNothing) {
