@@ -65,7 +65,8 @@ class SweepReport : public ::testing::Test {
     work_ = fs::temp_directory_path() / ("safepilco-sweep-e2e-" + std::to_string(::getpid()));
     fs::remove_all(work_);
     fs::create_directories(work_);
-    first_ = run_cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "swept", "--jobs", "2"}, work_.string());
+    first_ = run_cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "swept", "--jobs", "2", "--set", "evaluation.runs=2"},
+                     work_.string());
   }
   static void TearDownTestSuite() { fs::remove_all(work_); }
 
@@ -85,6 +86,9 @@ TEST_F(SweepReport, SweepRunsEveryCellThroughParallelThenSkipsThem) {
     EXPECT_EQ(run_json(path(cell))["status"], "complete") << cell;
   }
   EXPECT_EQ(run_json(path("swept/tiny-sweep-seed1"))["seed"], 1);
+  // The override reached every train, and each run's task.toml records it.
+  EXPECT_EQ(run_json(path("swept/tiny-sweep-seed1"))["config"]["eval_runs"], 2);
+  EXPECT_TRUE(contains(slurp(path("swept/tiny-sweep-seed0/task.toml")), "--set evaluation.runs=2"));
   const std::vector<std::string> joblog = lines_of(slurp(path("swept/parallel.joblog")));
   ASSERT_EQ(joblog.size(), 3u) << slurp(path("swept/parallel.joblog"));  // header and one line per cell
   EXPECT_EQ(lines_of(slurp(path("swept/commands.txt"))).size(), 2u);
@@ -103,12 +107,15 @@ TEST_F(SweepReport, InterruptedCellIsResumedAndAFailedCellIsListed) {
   json run = run_json(path("resume/tiny-sweep-seed0"));
   run["status"] = "interrupted";
   write(path("resume/tiny-sweep-seed0/run.json"), run.dump(2));
-  const CliResult dry = cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "resume", "--dry-run"});
+  const CliResult dry = cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "resume", "--set", "evaluation.runs=2", "--dry-run"});
   EXPECT_EXIT_CODE(dry, 0);
   const std::vector<std::string> commands = lines_of(dry.out);
   ASSERT_EQ(commands.size(), 2u) << dry.out;
+  // A resumed run continues its own task.toml (overrides included): no --set, which train refuses there.
   EXPECT_TRUE(contains(commands[0], "--seed 0") && contains(commands[0], "--resume")) << commands[0];
+  EXPECT_FALSE(contains(commands[0], "--set")) << commands[0];
   EXPECT_FALSE(contains(commands[1], "--resume")) << commands[1];
+  EXPECT_TRUE(contains(commands[1], "--set evaluation.runs=2")) << commands[1];
   EXPECT_TRUE(contains(dry.err, "0 complete (skipped), 1 to resume, 1 new")) << dry.err;
 
   const CliResult resumed = cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "resume"});

@@ -28,6 +28,7 @@
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/run_directory.h"
 #include "safepilco/cli/task_file.h"
+#include "safepilco/cli/task_overrides.h"
 
 extern char** environ;
 
@@ -132,21 +133,16 @@ CellState cell_state(const Cell& cell) {
 
 std::vector<Cell> make_cells(const SweepArgs& args, const fs::path& root, const std::string& binary) {
   const std::vector<std::uint64_t> seeds = parse_seeds(args.seeds);
-  // Every task is loaded first, so that a typo fails before anything runs.
+  // Every task is loaded with the overrides first, so that a typo fails before anything runs.
   std::map<std::string, std::string> tasks;  // name -> train argument, sorted by name
   for (const std::string& name_or_path : args.tasks) {
-    const TaskFile task = load_task(name_or_path);
+    const TaskFile task = override_task(load_task(name_or_path), args.sets);
     const bool builtin = task.source.rfind("built-in:", 0) == 0;
     const std::string argument = builtin ? name_or_path : fs::absolute(name_or_path).lexically_normal().string();
     const auto [it, inserted] = tasks.emplace(task.config.name, argument);
     if (!inserted && it->second != argument) {
       throw CliError(ExitCode::kUsage, fmt::format("two tasks are named '{}' ({} and {}); their run directories would collide",
                                                    task.config.name, it->second, argument));
-    }
-  }
-  for (const std::string& set : args.sets) {
-    if (set.find('=') == std::string::npos || set.front() == '=') {
-      throw CliError(ExitCode::kUsage, "--set '" + set + "': expected KEY=VALUE (a dotted TOML key and a TOML value)");
     }
   }
   std::vector<Cell> cells;
@@ -163,8 +159,9 @@ std::vector<Cell> make_cells(const SweepArgs& args, const fs::path& root, const 
                                         (root / kLockDirectory / (cell_name + ".lock")).string(),
                                         binary, "train", argument, "--seed", std::to_string(seed),
                                         "--out", cell.directory.string(), "--quiet"};
+      // A resumed run continues the task its task.toml holds, overrides included.
       if (cell.state == CellState::kInterrupted) words.push_back("--resume");
-      for (const std::string& set : args.sets) {
+      for (const std::string& set : cell.state == CellState::kInterrupted ? std::vector<std::string>{} : args.sets) {
         words.push_back("--set");
         words.push_back(set);
       }
