@@ -5,6 +5,7 @@ add_library(safepilco_learn
   src/controllers.cc
   src/episodes.cc
   src/gaussian.cc
+  src/initial_risk.cc
   src/json.cc
   src/model_fit.cc
   src/mvn_qmc.cc

@@ -5,6 +5,8 @@
 add_executable(learn_unit_tests
   controllers_test.cc
   gaussian_test.cc
+  horizon_risk_test.cc
+  initial_risk_test.cc
   objective_test.cc
   policy_optimiser_test.cc
   safe_probability_test.cc

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 
+#include "safepilco/learn/initial_risk.h"
 #include "safepilco/learn/json.h"
 #include "trainer_support.h"
 
@@ -35,12 +36,45 @@ TaskConfig small_cars_task() {
 
 CountingEnv cars() { return CountingEnv(envs::make_env("safe-cars")); }
 
-// A safe set the initial state already violates (x2 >= 100): risk ~ 1, every episode blocked.
-TEST(Trainer, ImpossibleConstraintBlocksEveryEpisodeAndRaisesXi) {
+// A safe set the initial state already violates (x2 >= 100): no policy can help, so the run
+// stops after the random rollouts, before the first model fit, naming the literal.
+TEST(Trainer, InfeasibleInitialStateStopsBeforeTheFirstModelFit) {
   TaskConfig t = small_cars_task();
   t.constraints.count = 1;
   t.constraints.clauses[0].count = 1;
   t.constraints.clauses[0].literals[0] = literal(2, Relation::kAtLeast, 100.0f, 0);
+  CountingEnv env = cars();
+  std::set<Phase> seen;
+  RunOptions options;
+  options.hooks.on_progress = [&](const Progress& p) { seen.insert(p.phase); };
+  try {
+    train(t, env, options);
+    FAIL() << "an infeasible task ran";
+  } catch (const InfeasibleInitialState& e) {
+    EXPECT_EQ(e.distribution(), 0u);
+    EXPECT_GT(e.risk().risk, 0.99);
+    EXPECT_EQ(e.risk().worst_clause, 0);
+    EXPECT_EQ(e.risk().worst_literal, 0);
+    EXPECT_DOUBLE_EQ(e.epsilon(), t.epsilon);
+    EXPECT_NE(std::string(e.what()).find("clause 0 literal 0 fails with probability 1"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(env.resets, t.J);
+  EXPECT_EQ(seen.count(Phase::kModelFit), 0u);
+  t.mode = Mode::kPilco;  // nothing blocks in PILCO mode: no check
+  CountingEnv pilco = cars();
+  EXPECT_NO_THROW(train(t, pilco, {}));
+}
+
+// Car 2 drives at 0.5 m per step whatever the policy does: from x2 = -5 it passes x2 = -2 within
+// the 10-step horizon, but the reset's tight spread starts far inside the set. Risk ~ 1 from the
+// model's prediction, so every episode is blocked.
+TEST(Trainer, UnavoidableViolationBlocksEveryEpisodeAndRaisesXi) {
+  TaskConfig t = small_cars_task();
+  t.m_init = Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
+  t.S_init = 0.03 * 0.03 * Eigen::Matrix4d::Identity();
+  t.constraints.count = 1;
+  t.constraints.clauses[0].count = 1;
+  t.constraints.clauses[0].literals[0] = literal(2, Relation::kAtMost, 0, -2.0f);
   CountingEnv env = cars();
   const RunResult r = train(t, env, {});
   EXPECT_EQ(env.resets, t.J);  // only the random rollouts touched the system

@@ -10,6 +10,7 @@
 #include "model_fit.h"
 #include "offline_training.h"
 #include "safepilco/envs/random.h"
+#include "safepilco/learn/initial_risk.h"
 #include "safepilco/learn/objective.h"
 #include "safepilco/learn/policy_optimiser.h"
 #include "safepilco/learn/safety_schedule.h"
@@ -187,6 +188,7 @@ class Trainer {
     std::vector<detail::EpisodeTransitions> episodes = split_episodes(raw, ids);
     state_.episodes_started = static_cast<std::int64_t>(episodes.size());
     start_from(episodes, ids);
+    check_initial_risk();
     for (int attempt = 1; attempt <= max_attempts; ++attempt) {
       const auto start = Clock::now();
       IterationLog& log = plan_and_check(attempt, max_attempts);
@@ -210,6 +212,7 @@ class Trainer {
     } else {
       random_rollouts();
     }
+    check_initial_risk();
     for (int it = state_.iterations_done + 1; it <= task_.N; ++it) iteration(it);
     progress({Phase::kDone, task_.N, task_.N, 0, 0, 0.0, 0});
     return result();
@@ -303,6 +306,16 @@ class Trainer {
     planning_region_ = make_safe_region(task_.constraints, static_cast<int>(D_), state_.norm_mean, state_.norm_std);
     if (state_.model_hyp.size() > 0 && !model_)
       model_ = std::make_unique<core::GpPosterior>(detail::rebuild_dynamics(state_.data, state_.model_hyp, state_.model_inducing));
+  }
+
+  // No policy changes the first factor q(x_0) of Q: an initial distribution whose risk alone
+  // reaches epsilon would block every episode. Planning coordinates, as the objective sees x_0.
+  void check_initial_risk() const {
+    if (task_.mode != Mode::kSafePilco) return;
+    for (std::size_t i = 0; i < initial_states_.size(); ++i) {
+      InitialRisk r = initial_risk(planning_region_, initial_states_[i]);
+      if (!r.feasible(task_.epsilon)) throw InfeasibleInitialState(i, std::move(r), task_.epsilon);
+    }
   }
 
   void fit_model(IterationLog& log) {

@@ -143,7 +143,9 @@ struct RunResult {
 
 // Runs the task on `env` (raw coordinates; the trainer adds the normalisation and the action
 // repeat itself so that it can check the safe set at every environment step). Throws
-// std::invalid_argument for an inconsistent task (the message names the field).
+// std::invalid_argument for an inconsistent task (the message names the field), and, in
+// SafePILCO mode, InfeasibleInitialState (initial_risk.h) after the random rollouts when an
+// initial distribution's risk alone is at least epsilon.
 RunResult train(const TaskConfig& task, envs::Env& env, const RunOptions& options = {});
 
 // Checks a task against an env's dimensions; throws std::invalid_argument naming the field.
