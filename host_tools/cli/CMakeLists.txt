@@ -27,6 +27,7 @@ add_library(safepilco_cli_lib STATIC
   src/c_array.cpp
   src/evaluation.cpp
   src/exporter.cpp
+  src/feasibility.cpp
   src/learning_curve.cpp
   src/progress.cpp
   src/run_directory.cpp

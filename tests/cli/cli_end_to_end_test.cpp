@@ -23,6 +23,7 @@ using testing::run_cli;
 const std::string kData = SAFEPILCO_CLI_TEST_DATA;
 const std::string kTinyPendulum = kData + "/tiny-pendulum.toml";
 const std::string kTinyCars = kData + "/tiny-cars.toml";
+const std::string kInfeasibleBas = kData + "/infeasible-bas.toml";
 
 std::string slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -200,6 +201,88 @@ TEST_F(Cli, BadTaskFilesNameTheKeyAndLine) {
     EXPECT_TRUE(contains(result.err, c.message)) << "expected '" << c.message << "' in:\n" << result.err;
     EXPECT_FALSE(fs::exists(path("bad-run/policy.blob")));
   }
+}
+
+// The task states its initial distribution: checked before anything runs or is written.
+TEST_F(Cli, InfeasibleInitialStateStopsBeforeAnyRollout) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"train", kInfeasibleBas, "--out", "infeasible"},
+        std::vector<std::string>{"train", kInfeasibleBas, "--from-log", "run/data.csv", "--out", "infeasible"}}) {
+    const CliResult result = cli(args);
+    EXPECT_EXIT_CODE(result, 4);
+    for (const std::string& part :
+         {kInfeasibleBas + ": infeasible task: initial_state alone carries a total risk of 0.1318",
+          std::string(">= safety.epsilon 0.05"), std::string("every episode would be blocked"),
+          std::string("most likely to fail: safety.clause[0] literal {dim = 1, at_most = 20.5}, probability 0.1318"),
+          std::string("give the reset's real spread as initial_state.covariance")})
+      EXPECT_TRUE(contains(result.err, part)) << "expected '" << part << "' in:\n" << result.err;
+    EXPECT_FALSE(fs::exists(path("infeasible")));
+  }
+}
+
+// Default m_init (the first data state) and S_init: known only after the random rollouts, so
+// the trainer checks there, before the first model fit, and run.json records why it stopped.
+TEST_F(Cli, InfeasibleDerivedInitialStateStopsAfterTheRandomRollouts) {
+  std::string text = slurp(kTinyCars);
+  const std::string literals = "literals = [{ dim = 0, outside = [-1.0, 1.0] }, { dim = 2, outside = [-1.0, 1.0] }]";
+  ASSERT_NE(text.find(literals), std::string::npos);
+  text.replace(text.find(literals), literals.size(), "literals = [{ dim = 2, at_least = 100.0 }]");
+  write(path("far.toml"), text);
+  const CliResult result = cli({"train", "far.toml", "--out", "far", "--quiet"});
+  EXPECT_EXIT_CODE(result, 4);
+  const std::string message =
+      "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts; covariance: the default "
+      "0.1 I in normalised coordinates) alone carries a total risk of 1";
+  EXPECT_TRUE(contains(result.err, message)) << result.err;
+  EXPECT_TRUE(contains(result.err, "safety.clause[0] literal {dim = 2, at_least = 100}, probability 1")) << result.err;
+  const nlohmann::json run = nlohmann::json::parse(slurp(path("far/run.json")));
+  EXPECT_EQ(run["status"], "infeasible");
+  EXPECT_TRUE(contains(run["stop_reason"].get<std::string>(), message)) << run["stop_reason"];
+  EXPECT_TRUE(run["iterations"].empty());
+  EXPECT_EQ(run["summary"]["episodes"], 2);  // the random rollouts only
+  EXPECT_TRUE(contains(slurp(path("far/train.log")), message));
+  EXPECT_FALSE(fs::exists(path("far/policy.blob")));
+}
+
+TEST_F(Cli, TasksCheckPrintsTheInitialRisk) {
+  const CliResult infeasible = cli({"tasks", "--check", kInfeasibleBas});
+  EXPECT_EXIT_CODE(infeasible, 4);
+  EXPECT_TRUE(contains(infeasible.out, "initial_state: initial risk 0.1318: INFEASIBLE")) << infeasible.out;
+  EXPECT_TRUE(contains(infeasible.out, "  safety.clause[0] fails with probability 0.1318\n"
+                                       "    literal {dim = 1, at_most = 20.5} fails with probability 0.1318"))
+      << infeasible.out;
+  EXPECT_TRUE(contains(infeasible.err, "infeasible task: initial_state alone")) << infeasible.err;
+
+  // The reset's real spread passes; an extra distribution with the old spread still blocks.
+  std::string text = slurp(kInfeasibleBas);
+  text.replace(text.find("covariance = 0.2"), 16,
+               "covariance = 0.0001\n[[initial_state.extra]]\nmean = [15.0, 20.0, 18.0, 18.0, 18.0, 18.0, 18.0]\n"
+               "covariance = 0.2");
+  write(path("extra.toml"), text);
+  const CliResult extra = cli({"tasks", "--check", "extra.toml"});
+  EXPECT_EXIT_CODE(extra, 4);
+  EXPECT_TRUE(contains(extra.out, "initial_state: initial risk 0: feasible")) << extra.out;
+  EXPECT_TRUE(contains(extra.out, "initial_state.extra[0]: initial risk 0.1318: INFEASIBLE")) << extra.out;
+  EXPECT_TRUE(contains(extra.err, "infeasible task: initial_state.extra[0] alone carries a total risk of 0.1318")) << extra.err;
+  EXPECT_TRUE(contains(extra.err, "initial_state.extra[0].covariance")) << extra.err;
+  const CliResult trained = cli({"train", "extra.toml", "--out", "extra-run"});
+  EXPECT_EXIT_CODE(trained, 4);
+  EXPECT_TRUE(contains(trained.err, "initial_state.extra[0] alone")) << trained.err;
+
+  text.replace(text.find("covariance = 0.2"), 16, "covariance = 0.0001");
+  write(path("feasible.toml"), text);
+  const CliResult feasible = cli({"tasks", "--check", "feasible.toml"});
+  EXPECT_EXIT_CODE(feasible, 0);
+  EXPECT_TRUE(contains(feasible.out, "initial_state.extra[0]: initial risk 0: feasible")) << feasible.out;
+
+  const CliResult derived = cli({"tasks", "--check", kTinyCars});
+  EXPECT_EXIT_CODE(derived, 0);
+  EXPECT_TRUE(contains(derived.out, "initial_state: needs the random rollouts (the task gives no mean and no covariance)"))
+      << derived.out;
+  const CliResult pilco = cli({"tasks", "--check", kTinyPendulum});
+  EXPECT_EXIT_CODE(pilco, 0);
+  EXPECT_TRUE(contains(pilco.out, "no safe set: nothing to check")) << pilco.out;
+  EXPECT_EXIT_CODE(cli({"tasks", "--check", "no-such.toml"}), 3);
 }
 
 TEST_F(Cli, BadBlobsAndMismatchedTasks) {

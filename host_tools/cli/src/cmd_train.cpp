@@ -7,10 +7,12 @@
 #include "safepilco/cli/atomic_file.h"
 #include "safepilco/cli/evaluation.h"
 #include "safepilco/cli/exit_code.h"
+#include "safepilco/cli/feasibility.h"
 #include "safepilco/cli/run_directory.h"
 #include "safepilco/cli/task_file.h"
-#include "safepilco/learn/json.h"
 #include "safepilco/envs/csv.h"
+#include "safepilco/learn/initial_risk.h"
+#include "safepilco/learn/json.h"
 #include "safepilco/learn/train_from_data.h"
 #include "safepilco/learn/trainer.h"
 #include "training_session.h"
@@ -61,12 +63,23 @@ void prepare_new_run(const std::string& directory, const TaskFile& task) {
   write_file_atomically(run_path(directory, run_file::kTask), task.text);
 }
 
+// A valid task, and one that can pass the safety check from the initial distributions it states
+// (those that depend on the random rollouts are checked by the trainer after them).
 void check_task(const TaskFile& task, const envs::Env& plant) {
   try {
     learn::validate_task(task.config, plant.observation_space().dim(), plant.action_space().dim());
   } catch (const std::invalid_argument& error) {
     throw CliError(ExitCode::kInvalidTask, task.source + ": " + error.what());
   }
+  require_feasible_initial_states(task);
+}
+
+// The trainer's check failed on a distribution it derived from the data: run.json and the log
+// record why, and the exit code is the one of an infeasible task file.
+[[noreturn]] void stop_infeasible(TrainingSession& session, const TaskFile& task, const learn::InfeasibleInitialState& e) {
+  const std::string message = infeasible_message(task, e.distribution(), e.risk());
+  session.infeasible(message);
+  throw CliError(ExitCode::kInvalidTask, message);
 }
 
 // The logged plant data of --from-log, checked against the task's plant.
@@ -111,6 +124,8 @@ void run_from_log(const TrainArgs& args) {
     result = learn::train_from_data(task.config, data, plant->observation_space().dim(), plant->action_space().dim(), options);
   } catch (const Interrupted&) {
     throw CliError(ExitCode::kInterrupted, "interrupted; an offline run has nothing to resume, start it again");
+  } catch (const learn::InfeasibleInitialState& e) {
+    stop_infeasible(session, task, e);
   } catch (const std::exception& error) {
     throw CliError(ExitCode::kTrainingFailed, std::string("training failed: ") + error.what());
   }
@@ -160,6 +175,8 @@ void run(const TrainArgs& args) {
   } catch (const Interrupted&) {
     session.interrupted();
     throw CliError(ExitCode::kInterrupted, "interrupted; the run directory is resumable with --resume");
+  } catch (const learn::InfeasibleInitialState& e) {
+    stop_infeasible(session, task, e);
   } catch (const std::exception& error) {
     throw CliError(ExitCode::kTrainingFailed, std::string("training failed: ") + error.what());
   }

@@ -148,6 +148,7 @@ void TrainingSession::write_run_files(const learn::TrainingState& state, const s
                     {"random_rollouts", random_rollouts},
                     {"iterations", learn::log_to_json(state.log)},
                     {"summary", run_summary(state, predicted_risk, wall_time_s())}};
+  if (!stop_reason_.empty()) run["stop_reason"] = stop_reason_;
   if (!logged_data_file_.empty()) {
     run["data_source"] = {{"from_log", logged_data_file_}, {"episodes", logged_episodes_}};
     run["summary"]["episodes"] = logged_episodes_;
@@ -163,6 +164,13 @@ void TrainingSession::interrupted() {
   }
   note(fmt::format("interrupted after {} completed iterations; continue with: safepilco train --resume --out {}",
                    last_state_ ? last_state_->iterations_done : 0, directory_));
+}
+
+void TrainingSession::infeasible(const std::string& message) {
+  progress_.finish();
+  stop_reason_ = message;
+  if (last_state_) write_run_files(*last_state_, "infeasible", 1.0);
+  note(message);
 }
 
 void TrainingSession::finish(const learn::RunResult& result) {

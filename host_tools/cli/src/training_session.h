@@ -32,6 +32,8 @@ class TrainingSession {
   void finish(const learn::RunResult& result);
   // Records the interruption in run.json (status "interrupted").
   void interrupted();
+  // Records an infeasible task in run.json (status "infeasible", `stop_reason`) and the log.
+  void infeasible(const std::string& message);
 
  private:
   void on_progress(const learn::Progress& progress);
@@ -50,6 +52,7 @@ class TrainingSession {
   std::unique_ptr<learn::TrainingState> last_state_;
   std::string logged_data_file_;  // empty: the simulator
   int logged_episodes_ = 0;
+  std::string stop_reason_;  // why the run stopped early (run.json); empty: it did not
 };
 
 }  // namespace safepilco::cli

@@ -13,7 +13,7 @@ enum class ExitCode : int {
   kInternal = 1,          // a bug or an unexpected failure
   kUsage = 2,             // bad command line (unknown flag, missing argument)
   kInputFile = 3,         // a file to read is missing or unreadable
-  kInvalidTask = 4,       // task file: malformed TOML, unknown key, wrong type, out of range
+  kInvalidTask = 4,       // task file: malformed TOML, unknown key, wrong type, out of range; infeasible (initial risk >= epsilon)
   kInvalidBlob = 5,       // the blob failed decoding or validation
   kMismatch = 6,          // inputs disagree (task vs blob dimensions, task vs logged data)
   kOutput = 7,            // an output file or directory cannot be written
