@@ -30,7 +30,9 @@ add_library(safepilco_cli_lib STATIC
   src/feasibility.cpp
   src/learning_curve.cpp
   src/progress.cpp
+  src/rollout_plot.cpp
   src/run_directory.cpp
+  src/svg.cpp
   src/task_file.cpp
   src/toml_reader.cpp
   ${builtin_tasks_cpp})

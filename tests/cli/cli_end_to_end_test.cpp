@@ -36,6 +36,14 @@ void write(const fs::path& path, const std::string& text) { std::ofstream(path, 
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
+std::size_t count(const std::string& text, const std::string& part) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + part.size())) ++n;
+  return n;
+}
+
+std::string fmt_panel(int d) { return "<g class=\"panel\" id=\"x" + std::to_string(d) + "\">"; }
+
 #define EXPECT_EXIT_CODE(result, code) \
   EXPECT_EQ((result).exit_code, code) << "stdout:\n" << (result).out << "\nstderr:\n" << (result).err
 
@@ -86,8 +94,8 @@ TEST_F(Cli, TasksListsTheEightPaperTasks) {
 }
 
 TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
-  for (const char* file : {"policy.blob", "policy.json", "run.json", "data.csv", "learning-curve.svg", "train.log",
-                           "task.toml", "checkpoint.json"}) {
+  for (const char* file : {"policy.blob", "policy.json", "run.json", "data.csv", "learning-curve.svg", "rollout.svg",
+                           "train.log", "task.toml", "checkpoint.json"}) {
     EXPECT_TRUE(fs::exists(path("run") / file)) << file;
   }
   const nlohmann::json run = nlohmann::json::parse(slurp(path("run/run.json")));
@@ -107,6 +115,38 @@ TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
   const std::string svg = slurp(path("run/learning-curve.svg"));
   EXPECT_TRUE(contains(svg, "<svg") && contains(svg, "random policy") && contains(svg, "</svg>"));
   EXPECT_TRUE(contains(slurp(path("run/train.log")), "iteration 4/4"));
+  const std::string rollout = slurp(path("run/rollout.svg"));
+  EXPECT_EQ(count(rollout, "<g class=\"panel\""), 4u);  // one per state dimension
+  EXPECT_EQ(count(rollout, "class=\"bound\""), 0u);      // a PILCO task without a safe set
+  EXPECT_TRUE(contains(rollout, "planned against executed rollout, iteration 4")) << rollout.substr(0, 600);
+}
+
+// The planned rollout of SafeCars (raw coordinates) with the junction box's bounds on the two
+// constrained dimensions only.
+TEST_F(Cli, RolloutPlotShowsPredictionEpisodeAndSafeSetBounds) {
+  const CliResult trained = cli({"train", kTinyCars, "--out", "cars-plot", "--quiet"});
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const nlohmann::json run = nlohmann::json::parse(slurp(path("cars-plot/run.json")));
+  ASSERT_NE(run["iterations"].back()["verdict"], "blocked") << "seed 0 executes its last policy";
+  const std::string svg = slurp(path("cars-plot/rollout.svg"));
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_TRUE(contains(svg, "</svg>\n"));
+  EXPECT_EQ(count(svg, "<g class=\"panel\""), 4u);
+  EXPECT_EQ(count(svg, "</g>"), 4u);
+  EXPECT_EQ(count(svg, "class=\"bound\""), 4u);  // outside [-1, 1] on x0 and on x2
+  auto panel = [&](int d) {
+    const std::size_t start = svg.find(fmt_panel(d));
+    return start == std::string::npos ? std::string() : svg.substr(start, svg.find("</g>", start) - start);
+  };
+  EXPECT_EQ(count(panel(0), "class=\"bound\""), 2u);
+  EXPECT_EQ(count(panel(1), "class=\"bound\""), 0u);
+  EXPECT_EQ(count(panel(2), "class=\"bound\""), 2u);
+  EXPECT_TRUE(contains(panel(2), "x2 outside [-1, 1]"));
+  // Band, mean and episode: one path each per panel, 11 episode states (10 decisions).
+  EXPECT_EQ(count(panel(3), "<path"), 3u);
+  EXPECT_EQ(count(panel(3), "<circle"), 11u);
+  for (const char* legend : {"predicted mean ± 2 std", "executed episode", "bound of a safe-set literal"})
+    EXPECT_TRUE(contains(svg, legend)) << legend;
 }
 
 TEST_F(Cli, SameSeedSameBlob) {
@@ -242,6 +282,7 @@ TEST_F(Cli, InfeasibleDerivedInitialStateStopsAfterTheRandomRollouts) {
   EXPECT_EQ(run["summary"]["episodes"], 2);  // the random rollouts only
   EXPECT_TRUE(contains(slurp(path("far/train.log")), message));
   EXPECT_FALSE(fs::exists(path("far/policy.blob")));
+  EXPECT_FALSE(fs::exists(path("far/rollout.svg")));  // no policy ran
 }
 
 TEST_F(Cli, TasksCheckPrintsTheInitialRisk) {

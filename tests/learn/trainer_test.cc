@@ -117,6 +117,34 @@ TEST(Trainer, TrivialConstraintRunsEveryEpisodeAndRelaxesXi) {
   EXPECT_EQ(r.state.data.size(), t.J * 10 + t.N * 10);
 }
 
+// The prediction the last executed policy was judged by, next to its episode, in raw coordinates.
+TEST(Trainer, RecordsThePlannedRolloutOfTheLastExecutedPolicy) {
+  TaskConfig t = small_cars_task();
+  t.N = 2;
+  t.m_init = Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
+  t.S_init = 0.03 * 0.03 * Eigen::Matrix4d::Identity();
+  t.constraints.clauses[0].count = 1;
+  t.constraints.clauses[0].literals[0] = literal(0, Relation::kAtMost, 0, 1000.0f);
+  CountingEnv env = cars();
+  const RunResult r = train(t, env, {});
+  ASSERT_TRUE(r.state.planned_rollout.has_value());
+  const PlannedRollout& p = *r.state.planned_rollout;
+  EXPECT_EQ(p.iteration, 2);
+  ASSERT_EQ(p.mean.rows(), t.horizon + 1);
+  ASSERT_EQ(p.variance.rows(), t.horizon + 1);
+  ASSERT_EQ(p.executed.rows(), t.rollout_length + 1);
+  EXPECT_EQ(p.mean.cols(), 4);
+  EXPECT_TRUE(p.mean.row(0).transpose().isApprox(t.m_init, 1e-12));  // x_0 ~ N(m_init, S_init), undone normalisation
+  EXPECT_TRUE(p.variance.row(0).transpose().isApprox(t.S_init.diagonal(), 1e-9));
+  EXPECT_LT((p.executed.row(0).transpose() - t.m_init).cwiseAbs().maxCoeff(), 0.2);  // the reset: 0.03 spread
+  EXPECT_NEAR(p.executed(10, 2), -5.0 + 10 * 0.5, 0.2);  // car 2 drives 0.5 m per step
+  EXPECT_NEAR(p.mean(10, 2), p.executed(10, 2), 0.5);     // and the model knows it
+  const TrainingState back = training_state_from_json(nlohmann::json::parse(to_json(r.state).dump()));
+  ASSERT_TRUE(back.planned_rollout.has_value());
+  EXPECT_EQ(back.planned_rollout->executed, p.executed);
+  EXPECT_EQ(back.planned_rollout->variance, p.variance);
+}
+
 TEST(Trainer, PlainPilcoAlwaysExecutes) {
   TaskConfig t = small_cars_task();
   t.mode = Mode::kPilco;

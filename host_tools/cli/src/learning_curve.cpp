@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "svg.h"
+
 namespace safepilco::cli {
 namespace {
 
@@ -11,40 +13,10 @@ constexpr double kWidth = 720, kHeight = 420;
 constexpr double kLeft = 78, kRight = 24, kTop = 48, kBottom = 92;
 constexpr double kPlotW = kWidth - kLeft - kRight, kPlotH = kHeight - kTop - kBottom;
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-// A 1-2-5 tick step giving about `target` intervals over [lo, hi].
-double tick_step(double lo, double hi, int target) {
-  const double raw = (hi - lo) / target;
-  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0}) {
-    if (m * magnitude >= raw) return m * magnitude;
-  }
-  return 10.0 * magnitude;
-}
-
-struct Range {
-  double lo = 0.0, hi = 1.0;
-  void include(double v) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-};
+using svg::Range;
 
 Range y_range(const LearningCurve& curve) {
-  Range r{HUGE_VAL, -HUGE_VAL};
+  Range r;
   for (const CurvePoint& p : curve.points) {
     if (!p.mean_return) continue;
     r.include(*p.mean_return - p.std_return);
@@ -54,10 +26,7 @@ Range y_range(const LearningCurve& curve) {
     r.include(*curve.random_mean - curve.random_std);
     r.include(*curve.random_mean + curve.random_std);
   }
-  if (r.lo > r.hi) return {0.0, 1.0};
-  const double pad = std::max(1e-9, (r.hi - r.lo) * 0.08 + (r.hi == r.lo ? std::max(1.0, std::fabs(r.hi) * 0.1) : 0.0));
-  const double step = tick_step(r.lo - pad, r.hi + pad, 6);
-  return {std::floor((r.lo - pad) / step) * step, std::ceil((r.hi + pad) / step) * step};
+  return r.nice(6);
 }
 
 class Canvas {
@@ -74,15 +43,7 @@ class Canvas {
 };
 
 void draw_axes(std::string& svg, const Canvas& c) {
-  const Range& y = c.range();
-  const double step = tick_step(y.lo, y.hi, 6);
-  for (double v = std::ceil(y.lo / step - 1e-9) * step; v <= y.hi + step * 1e-6; v += step) {
-    const double py = c.y(v);
-    svg += fmt::format(R"(<line x1="{:.1f}" y1="{:.1f}" x2="{:.1f}" y2="{:.1f}" stroke="#e3e3e3"/>)"
-                       R"(<text x="{:.1f}" y="{:.1f}" text-anchor="end" class="tick">{:g}</text>)",
-                       kLeft, py, kLeft + kPlotW, py, kLeft - 6, py + 4, std::fabs(v) < step * 1e-6 ? 0.0 : v);
-    svg += "\n";
-  }
+  svg::y_ticks(svg, c.range(), 6, kLeft, kLeft + kPlotW, [&](double v) { return c.y(v); });
   const int every = std::max(1, c.iterations() / 12);
   for (int i = 1; i <= c.iterations(); i += every) {
     svg += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" text-anchor="middle" class="tick">{}</text>)",
@@ -175,20 +136,13 @@ std::string render_learning_curve_svg(const LearningCurve& curve) {
   int iterations = 1;
   for (const CurvePoint& p : curve.points) iterations = std::max(iterations, p.iteration);
   const Canvas canvas(iterations, y_range(curve));
-  std::string svg = fmt::format(
-      R"(<?xml version="1.0" encoding="UTF-8"?>
-<svg xmlns="http://www.w3.org/2000/svg" width="{0}" height="{1}" viewBox="0 0 {0} {1}" font-family="DejaVu Sans, Helvetica, Arial, sans-serif">
-<style>.tick{{font-size:11px;fill:#333}} .label{{font-size:13px;fill:#222}} .legend{{font-size:12px;fill:#222}} .mark{{font-size:10px;fill:#ef8a00;font-weight:bold}} .title{{font-size:15px;fill:#111;font-weight:bold}}</style>
-<rect width="100%" height="100%" fill="white"/>
-<text x="{2}" y="28" class="title">{3}</text>
-)",
-      kWidth, kHeight, kLeft, escape(curve.title));
+  std::string svg = svg::begin(kWidth, kHeight, curve.title, kLeft);
   draw_random_band(svg, canvas, curve);
   draw_axes(svg, canvas);
   draw_returns(svg, canvas, curve);
   draw_markers(svg, canvas, curve);
   draw_legend(svg, curve);
-  svg += "</svg>\n";
+  svg += svg::kEnd;
   return svg;
 }
 

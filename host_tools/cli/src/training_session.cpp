@@ -10,6 +10,7 @@
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/exporter.h"
 #include "safepilco/cli/learning_curve.h"
+#include "safepilco/cli/rollout_plot.h"
 #include "safepilco/cli/run_directory.h"
 #include "safepilco/envs/csv.h"
 #include "safepilco/learn/json.h"
@@ -136,6 +137,12 @@ void TrainingSession::write_run_files(const learn::TrainingState& state, const s
   write_file_atomically(run_path(directory_, run_file::kData), csv.str());
   const std::string title = fmt::format("{} (seed {}): return per iteration", task_.config.name, seed_);
   write_file_atomically(run_path(directory_, run_file::kCurve), render_learning_curve_svg(learning_curve(state, title)));
+  if (state.planned_rollout) {
+    const std::string rollout_title = fmt::format("{} (seed {}): planned against executed rollout, iteration {}",
+                                                  task_.config.name, seed_, state.planned_rollout->iteration);
+    write_file_atomically(run_path(directory_, run_file::kRollout),
+                          render_rollout_svg(*state.planned_rollout, task_.config.constraints, rollout_title));
+  }
   json random_rollouts = json::array();
   for (const learn::EpisodeLog& e : state.random_rollouts) random_rollouts.push_back(learn::to_json(e));
   json run = {{"format", 1},

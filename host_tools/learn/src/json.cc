@@ -166,6 +166,13 @@ json log_to_json(const std::vector<IterationLog>& log) {
   return out;
 }
 
+json to_json(const PlannedRollout& r) {
+  return {{"iteration", r.iteration},
+          {"mean", matrix_json(r.mean)},
+          {"variance", matrix_json(r.variance)},
+          {"executed", matrix_json(r.executed)}};
+}
+
 json to_json(const TrainingState& s) {
   json data = json::array();
   for (const envs::Transition& t : s.data.transitions())
@@ -194,7 +201,8 @@ json to_json(const TrainingState& s) {
           {"violation_steps", s.violation_steps},
           {"evaluation_violation_steps", s.evaluation_violation_steps},
           {"random_rollouts", random},
-          {"log", log_to_json(s.log)}};
+          {"log", log_to_json(s.log)},
+          {"planned_rollout", s.planned_rollout ? to_json(*s.planned_rollout) : json(nullptr)}};
 }
 
 TrainingState training_state_from_json(const json& j) {
@@ -223,6 +231,12 @@ TrainingState training_state_from_json(const json& j) {
   s.evaluation_violation_steps = get<int>(j, "evaluation_violation_steps");
   for (const json& e : at(j, "random_rollouts")) s.random_rollouts.push_back(episode_from(e));
   for (const json& l : at(j, "log")) s.log.push_back(iteration_from(l));
+  // Checkpoints written before rollout.svg existed have no key: no planned rollout yet.
+  if (j.contains("planned_rollout") && !j.at("planned_rollout").is_null()) {
+    const json& r = j.at("planned_rollout");
+    s.planned_rollout = PlannedRollout{get<int>(r, "iteration"), matrix_from(r, "mean"), matrix_from(r, "variance"),
+                                       matrix_from(r, "executed")};
+  }
   if (s.iterations_done != static_cast<int>(s.log.size()))
     throw std::invalid_argument("checkpoint: iterations_done does not match the log");
   return s;

@@ -380,6 +380,19 @@ class Trainer {
                                [&](const Eigen::VectorXd& x) { return controller_->action(x); }, transitions);
   }
 
+  // The marginals of a prediction in raw coordinates (mean and variance per dimension).
+  PlannedRollout planned(const core::Rollout& rollout) const {
+    const Eigen::VectorXd scale = coordinates_.std.size() ? coordinates_.std : Eigen::VectorXd::Ones(D_);
+    PlannedRollout out;
+    out.mean.resize(rollout.steps() + 1, D_);
+    out.variance.resize(rollout.steps() + 1, D_);
+    for (int t = 0; t <= rollout.steps(); ++t) {
+      out.mean.row(t) = coordinates_.to_raw(rollout.mean(t)).transpose();
+      out.variance.row(t) = (rollout.covariance(t).diagonal().array() * scale.array().square()).matrix().transpose();
+    }
+    return out;
+  }
+
   // Model fit (when there is new data), policy optimisation and the safety check of iteration
   // `it` of `iterations`; appends its log entry, with the verdict, and adapts xi.
   IterationLog& plan_and_check(int it, int iterations) {
@@ -392,6 +405,8 @@ class Trainer {
     PlanningObjective objective(*model_, *controller_, *reward_, planning_region_, initial_states_, task_.horizon, safe);
     objective.set_xi(state_.xi);
     const Prediction p = optimise_policy(log, objective);
+    prediction_.reset();
+    if (std::isfinite(p.predicted_return)) prediction_ = planned(objective.rollout(0));
     controller_->set_params(state_.policy_params);
     log.predicted_return = p.predicted_return + task_.horizon * reward_offset_;
     log.predicted_risk = p.risk;
@@ -426,6 +441,13 @@ class Trainer {
       const EpisodeLog episode = run_policy_episode(length, id, &t);
       log.rollout = episode;
       const double risk = log.predicted_risk;
+      if (prediction_ && t.x.rows() > 0) {
+        PlannedRollout& planned = state_.planned_rollout.emplace(*prediction_);
+        planned.iteration = it;
+        planned.executed.resize(t.x.rows() + 1, D_);
+        for (Eigen::Index i = 0; i < t.x.rows(); ++i) planned.executed.row(i) = coordinates_.to_raw(t.x.row(i).transpose()).transpose();
+        planned.executed.row(t.x.rows()) = coordinates_.to_raw(t.x_next.row(t.x.rows() - 1).transpose()).transpose();
+      }
       log.model.new_data_rmse = detail::prediction_rmse(*model_, t.x, t.u, t.x_next);
       append(state_.data, id, t, task_.data_kept_per_rollout);
       state_.new_data = true;
@@ -484,6 +506,7 @@ class Trainer {
   double reward_offset_ = 0.0;
   std::unique_ptr<TrainableController> controller_;
   std::unique_ptr<core::GpPosterior> model_;
+  std::optional<PlannedRollout> prediction_;  // of the policy plan_and_check() last optimised
 };
 
 }  // namespace

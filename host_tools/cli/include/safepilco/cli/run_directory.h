@@ -3,6 +3,8 @@
 //   run.json            config, per-iteration metrics and timings, versions, and `summary`
 //   data.csv            every transition, raw plant coordinates (episode,x*,u*,xn*)
 //   learning-curve.svg  return per iteration against the random-policy band
+//   rollout.svg         the last executed policy's predicted rollout (mean +- 2 std) against its
+//                       episode, with the safe set's bounds (once a policy has run)
 //   train.log           the progress lines, appended
 //   checkpoint.json     the trainer's state after the last completed iteration (--resume)
 //   policy.json         the final policy in device form (float32), the exporter's input
@@ -26,6 +28,7 @@ inline constexpr const char* kTask = "task.toml";
 inline constexpr const char* kRun = "run.json";
 inline constexpr const char* kData = "data.csv";
 inline constexpr const char* kCurve = "learning-curve.svg";
+inline constexpr const char* kRollout = "rollout.svg";
 inline constexpr const char* kLog = "train.log";
 inline constexpr const char* kCheckpoint = "checkpoint.json";
 inline constexpr const char* kPolicy = "policy.json";

@@ -14,6 +14,7 @@ nlohmann::json to_json(const PolicyOptimisationLog& log);
 nlohmann::json to_json(const EpisodeLog& log);
 nlohmann::json to_json(const IterationLog& log);
 nlohmann::json log_to_json(const std::vector<IterationLog>& log);
+nlohmann::json to_json(const PlannedRollout& rollout);
 
 // Checkpoint. from_json throws std::invalid_argument naming the missing or malformed key.
 nlohmann::json to_json(const TrainingState& state);

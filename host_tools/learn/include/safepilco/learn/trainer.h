@@ -82,6 +82,16 @@ struct IterationLog {
   double seconds = 0.0;
 };
 
+// What the model predicted for the last executed policy next to what the system did: the plot
+// PILCO users judge the model by (the CLI's rollout.svg). Raw coordinates, the first initial
+// distribution (m_init/S_init), from the moment-matched prediction the safety check judged.
+struct PlannedRollout {
+  int iteration = 0;         // 1-based, of the executed policy
+  Eigen::MatrixXd mean;      // (H + 1) x D: predicted mean of x_t, t = 0..H
+  Eigen::MatrixXd variance;  // (H + 1) x D: predicted marginal variance of x_t
+  Eigen::MatrixXd executed;  // (decisions + 1) x D: the executed episode's state at every decision
+};
+
 // Everything needed to continue a run: serialised after every completed iteration.
 struct TrainingState {
   std::string task_name;
@@ -104,6 +114,7 @@ struct TrainingState {
   int evaluation_violation_steps = 0;
   std::vector<EpisodeLog> random_rollouts;
   std::vector<IterationLog> log;
+  std::optional<PlannedRollout> planned_rollout;  // of the last executed policy (none yet: unset)
 };
 
 enum class Phase { kRandomRollouts, kModelFit, kPolicyOptimisation, kSafetyCheck, kRollout, kEvaluation, kDone };
