@@ -271,7 +271,7 @@ TEST_F(Cli, InfeasibleDerivedInitialStateStopsAfterTheRandomRollouts) {
   const CliResult result = cli({"train", "far.toml", "--out", "far", "--quiet"});
   EXPECT_EXIT_CODE(result, 4);
   const std::string message =
-      "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts; covariance: the default "
+      "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts, or of the log; covariance: the default "
       "0.1 I in normalised coordinates) alone carries a total risk of 1";
   EXPECT_TRUE(contains(result.err, message)) << result.err;
   EXPECT_TRUE(contains(result.err, "safety.clause[0] literal {dim = 2, at_least = 100}, probability 1")) << result.err;
@@ -283,6 +283,14 @@ TEST_F(Cli, InfeasibleDerivedInitialStateStopsAfterTheRandomRollouts) {
   EXPECT_TRUE(contains(slurp(path("far/train.log")), message));
   EXPECT_FALSE(fs::exists(path("far/policy.blob")));
   EXPECT_FALSE(fs::exists(path("far/rollout.svg")));  // no policy ran
+
+  // From logged data the default m_init is the first logged state: checked before the model fit.
+  const CliResult offline = cli({"train", "far.toml", "--from-log", "run/data.csv", "--out", "far-offline", "--quiet"});
+  EXPECT_EXIT_CODE(offline, 4);
+  EXPECT_TRUE(contains(offline.err, "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts"))
+      << offline.err;
+  EXPECT_TRUE(contains(slurp(path("far-offline/train.log")), "safety.clause[0] literal {dim = 2, at_least = 100}"));
+  EXPECT_FALSE(fs::exists(path("far-offline/policy.json")));
 }
 
 TEST_F(Cli, TasksCheckPrintsTheInitialRisk) {

@@ -18,7 +18,8 @@
 namespace safepilco::learn {
 namespace {
 
-constexpr double kM0 = 0.0, kS0 = 0.04, kDrift = 0.02, kStepVariance = 0.004, kBound = 0.375;  // exact in float32, the safe set's precision
+// kBound is exact in float32, the precision of the safe set.
+constexpr double kM0 = 0.0, kS0 = 0.04, kDrift = 0.02, kStepVariance = 0.004, kBound = 0.375;
 constexpr int kHorizon = 8;
 
 core::GpPosterior random_walk_model() {

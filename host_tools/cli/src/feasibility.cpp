@@ -12,7 +12,7 @@ namespace {
 std::string defaults_note(const learn::TaskConfig& task, std::size_t distribution) {
   if (distribution > 0 || (task.m_init.size() > 0 && task.S_init.size() > 0)) return "";
   std::string note = " (";
-  if (task.m_init.size() == 0) note += "mean: the first state of the random rollouts";
+  if (task.m_init.size() == 0) note += "mean: the first state of the random rollouts, or of the log";
   if (task.S_init.size() == 0)
     note += fmt::format("{}covariance: the default 0.1 I in {} coordinates", task.m_init.size() == 0 ? "; " : "",
                         task.normalise_states ? "normalised" : "raw");
