@@ -28,10 +28,13 @@ add_library(safepilco_cli_lib STATIC
   src/c_array.cpp
   src/evaluation.cpp
   src/exporter.cpp
+  src/feasibility.cpp
   src/learning_curve.cpp
   src/progress.cpp
   src/report.cpp
+  src/rollout_plot.cpp
   src/run_directory.cpp
+  src/svg.cpp
   src/task_file.cpp
   src/task_overrides.cpp
   src/toml_reader.cpp

@@ -23,6 +23,7 @@ using testing::run_cli;
 const std::string kData = SAFEPILCO_CLI_TEST_DATA;
 const std::string kTinyPendulum = kData + "/tiny-pendulum.toml";
 const std::string kTinyCars = kData + "/tiny-cars.toml";
+const std::string kInfeasibleBas = kData + "/infeasible-bas.toml";
 
 std::string slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -34,6 +35,14 @@ std::string slurp(const fs::path& path) {
 void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+std::size_t count(const std::string& text, const std::string& part) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + part.size())) ++n;
+  return n;
+}
+
+std::string fmt_panel(int d) { return "<g class=\"panel\" id=\"x" + std::to_string(d) + "\">"; }
 
 #define EXPECT_EXIT_CODE(result, code) \
   EXPECT_EQ((result).exit_code, code) << "stdout:\n" << (result).out << "\nstderr:\n" << (result).err
@@ -85,8 +94,8 @@ TEST_F(Cli, TasksListsTheEightPaperTasks) {
 }
 
 TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
-  for (const char* file : {"policy.blob", "policy.json", "run.json", "data.csv", "learning-curve.svg", "train.log",
-                           "task.toml", "checkpoint.json"}) {
+  for (const char* file : {"policy.blob", "policy.json", "run.json", "data.csv", "learning-curve.svg", "rollout.svg",
+                           "train.log", "task.toml", "checkpoint.json"}) {
     EXPECT_TRUE(fs::exists(path("run") / file)) << file;
   }
   const nlohmann::json run = nlohmann::json::parse(slurp(path("run/run.json")));
@@ -106,6 +115,38 @@ TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
   const std::string svg = slurp(path("run/learning-curve.svg"));
   EXPECT_TRUE(contains(svg, "<svg") && contains(svg, "random policy") && contains(svg, "</svg>"));
   EXPECT_TRUE(contains(slurp(path("run/train.log")), "iteration 4/4"));
+  const std::string rollout = slurp(path("run/rollout.svg"));
+  EXPECT_EQ(count(rollout, "<g class=\"panel\""), 4u);  // one per state dimension
+  EXPECT_EQ(count(rollout, "class=\"bound\""), 0u);      // a PILCO task without a safe set
+  EXPECT_TRUE(contains(rollout, "planned against executed rollout, iteration 4")) << rollout.substr(0, 600);
+}
+
+// The planned rollout of SafeCars (raw coordinates) with the junction box's bounds on the two
+// constrained dimensions only.
+TEST_F(Cli, RolloutPlotShowsPredictionEpisodeAndSafeSetBounds) {
+  const CliResult trained = cli({"train", kTinyCars, "--out", "cars-plot", "--quiet"});
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const nlohmann::json run = nlohmann::json::parse(slurp(path("cars-plot/run.json")));
+  ASSERT_NE(run["iterations"].back()["verdict"], "blocked") << "seed 0 executes its last policy";
+  const std::string svg = slurp(path("cars-plot/rollout.svg"));
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_TRUE(contains(svg, "</svg>\n"));
+  EXPECT_EQ(count(svg, "<g class=\"panel\""), 4u);
+  EXPECT_EQ(count(svg, "</g>"), 4u);
+  EXPECT_EQ(count(svg, "class=\"bound\""), 4u);  // outside [-1, 1] on x0 and on x2
+  auto panel = [&](int d) {
+    const std::size_t start = svg.find(fmt_panel(d));
+    return start == std::string::npos ? std::string() : svg.substr(start, svg.find("</g>", start) - start);
+  };
+  EXPECT_EQ(count(panel(0), "class=\"bound\""), 2u);
+  EXPECT_EQ(count(panel(1), "class=\"bound\""), 0u);
+  EXPECT_EQ(count(panel(2), "class=\"bound\""), 2u);
+  EXPECT_TRUE(contains(panel(2), "x2 outside [-1, 1]"));
+  // Band, mean and episode: one path each per panel, 11 episode states (10 decisions).
+  EXPECT_EQ(count(panel(3), "<path"), 3u);
+  EXPECT_EQ(count(panel(3), "<circle"), 11u);
+  for (const char* legend : {"predicted mean ± 2 std", "executed episode", "bound of a safe-set literal"})
+    EXPECT_TRUE(contains(svg, legend)) << legend;
 }
 
 TEST_F(Cli, SameSeedSameBlob) {
@@ -200,6 +241,97 @@ TEST_F(Cli, BadTaskFilesNameTheKeyAndLine) {
     EXPECT_TRUE(contains(result.err, c.message)) << "expected '" << c.message << "' in:\n" << result.err;
     EXPECT_FALSE(fs::exists(path("bad-run/policy.blob")));
   }
+}
+
+// The task states its initial distribution: checked before anything runs or is written.
+TEST_F(Cli, InfeasibleInitialStateStopsBeforeAnyRollout) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"train", kInfeasibleBas, "--out", "infeasible"},
+        std::vector<std::string>{"train", kInfeasibleBas, "--from-log", "run/data.csv", "--out", "infeasible"}}) {
+    const CliResult result = cli(args);
+    EXPECT_EXIT_CODE(result, 4);
+    for (const std::string& part :
+         {kInfeasibleBas + ": infeasible task: initial_state alone carries a total risk of 0.1318",
+          std::string(">= safety.epsilon 0.05"), std::string("every episode would be blocked"),
+          std::string("most likely to fail: safety.clause[0] literal {dim = 1, at_most = 20.5}, probability 0.1318"),
+          std::string("give the reset's real spread as initial_state.covariance")})
+      EXPECT_TRUE(contains(result.err, part)) << "expected '" << part << "' in:\n" << result.err;
+    EXPECT_FALSE(fs::exists(path("infeasible")));
+  }
+}
+
+// Default m_init (the first data state) and S_init: known only after the random rollouts, so
+// the trainer checks there, before the first model fit, and run.json records why it stopped.
+TEST_F(Cli, InfeasibleDerivedInitialStateStopsAfterTheRandomRollouts) {
+  std::string text = slurp(kTinyCars);
+  const std::string literals = "literals = [{ dim = 0, outside = [-1.0, 1.0] }, { dim = 2, outside = [-1.0, 1.0] }]";
+  ASSERT_NE(text.find(literals), std::string::npos);
+  text.replace(text.find(literals), literals.size(), "literals = [{ dim = 2, at_least = 100.0 }]");
+  write(path("far.toml"), text);
+  const CliResult result = cli({"train", "far.toml", "--out", "far", "--quiet"});
+  EXPECT_EXIT_CODE(result, 4);
+  const std::string message =
+      "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts, or of the log; covariance: the default "
+      "0.1 I in normalised coordinates) alone carries a total risk of 1";
+  EXPECT_TRUE(contains(result.err, message)) << result.err;
+  EXPECT_TRUE(contains(result.err, "safety.clause[0] literal {dim = 2, at_least = 100}, probability 1")) << result.err;
+  const nlohmann::json run = nlohmann::json::parse(slurp(path("far/run.json")));
+  EXPECT_EQ(run["status"], "infeasible");
+  EXPECT_TRUE(contains(run["stop_reason"].get<std::string>(), message)) << run["stop_reason"];
+  EXPECT_TRUE(run["iterations"].empty());
+  EXPECT_EQ(run["summary"]["episodes"], 2);  // the random rollouts only
+  EXPECT_TRUE(contains(slurp(path("far/train.log")), message));
+  EXPECT_FALSE(fs::exists(path("far/policy.blob")));
+  EXPECT_FALSE(fs::exists(path("far/rollout.svg")));  // no policy ran
+
+  // From logged data the default m_init is the first logged state: checked before the model fit.
+  const CliResult offline = cli({"train", "far.toml", "--from-log", "run/data.csv", "--out", "far-offline", "--quiet"});
+  EXPECT_EXIT_CODE(offline, 4);
+  EXPECT_TRUE(contains(offline.err, "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts"))
+      << offline.err;
+  EXPECT_TRUE(contains(slurp(path("far-offline/train.log")), "safety.clause[0] literal {dim = 2, at_least = 100}"));
+  EXPECT_FALSE(fs::exists(path("far-offline/policy.json")));
+}
+
+TEST_F(Cli, TasksCheckPrintsTheInitialRisk) {
+  const CliResult infeasible = cli({"tasks", "--check", kInfeasibleBas});
+  EXPECT_EXIT_CODE(infeasible, 4);
+  EXPECT_TRUE(contains(infeasible.out, "initial_state: initial risk 0.1318: INFEASIBLE")) << infeasible.out;
+  EXPECT_TRUE(contains(infeasible.out, "  safety.clause[0] fails with probability 0.1318\n"
+                                       "    literal {dim = 1, at_most = 20.5} fails with probability 0.1318"))
+      << infeasible.out;
+  EXPECT_TRUE(contains(infeasible.err, "infeasible task: initial_state alone")) << infeasible.err;
+
+  // The reset's real spread passes; an extra distribution with the old spread still blocks.
+  std::string text = slurp(kInfeasibleBas);
+  text.replace(text.find("covariance = 0.2"), 16,
+               "covariance = 0.0001\n[[initial_state.extra]]\nmean = [15.0, 20.0, 18.0, 18.0, 18.0, 18.0, 18.0]\n"
+               "covariance = 0.2");
+  write(path("extra.toml"), text);
+  const CliResult extra = cli({"tasks", "--check", "extra.toml"});
+  EXPECT_EXIT_CODE(extra, 4);
+  EXPECT_TRUE(contains(extra.out, "initial_state: initial risk 0: feasible")) << extra.out;
+  EXPECT_TRUE(contains(extra.out, "initial_state.extra[0]: initial risk 0.1318: INFEASIBLE")) << extra.out;
+  EXPECT_TRUE(contains(extra.err, "infeasible task: initial_state.extra[0] alone carries a total risk of 0.1318")) << extra.err;
+  EXPECT_TRUE(contains(extra.err, "initial_state.extra[0].covariance")) << extra.err;
+  const CliResult trained = cli({"train", "extra.toml", "--out", "extra-run"});
+  EXPECT_EXIT_CODE(trained, 4);
+  EXPECT_TRUE(contains(trained.err, "initial_state.extra[0] alone")) << trained.err;
+
+  text.replace(text.find("covariance = 0.2"), 16, "covariance = 0.0001");
+  write(path("feasible.toml"), text);
+  const CliResult feasible = cli({"tasks", "--check", "feasible.toml"});
+  EXPECT_EXIT_CODE(feasible, 0);
+  EXPECT_TRUE(contains(feasible.out, "initial_state.extra[0]: initial risk 0: feasible")) << feasible.out;
+
+  const CliResult derived = cli({"tasks", "--check", kTinyCars});
+  EXPECT_EXIT_CODE(derived, 0);
+  EXPECT_TRUE(contains(derived.out, "initial_state: needs the random rollouts (the task gives no mean and no covariance)"))
+      << derived.out;
+  const CliResult pilco = cli({"tasks", "--check", kTinyPendulum});
+  EXPECT_EXIT_CODE(pilco, 0);
+  EXPECT_TRUE(contains(pilco.out, "no safe set: nothing to check")) << pilco.out;
+  EXPECT_EXIT_CODE(cli({"tasks", "--check", "no-such.toml"}), 3);
 }
 
 TEST_F(Cli, BadBlobsAndMismatchedTasks) {

@@ -10,6 +10,7 @@
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/exporter.h"
 #include "safepilco/cli/learning_curve.h"
+#include "safepilco/cli/rollout_plot.h"
 #include "safepilco/cli/run_directory.h"
 #include "safepilco/envs/csv.h"
 #include "safepilco/learn/json.h"
@@ -136,6 +137,12 @@ void TrainingSession::write_run_files(const learn::TrainingState& state, const s
   write_file_atomically(run_path(directory_, run_file::kData), csv.str());
   const std::string title = fmt::format("{} (seed {}): return per iteration", task_.config.name, seed_);
   write_file_atomically(run_path(directory_, run_file::kCurve), render_learning_curve_svg(learning_curve(state, title)));
+  if (state.planned_rollout) {
+    const std::string rollout_title = fmt::format("{} (seed {}): planned against executed rollout, iteration {}",
+                                                  task_.config.name, seed_, state.planned_rollout->iteration);
+    write_file_atomically(run_path(directory_, run_file::kRollout),
+                          render_rollout_svg(*state.planned_rollout, task_.config.constraints, rollout_title));
+  }
   json random_rollouts = json::array();
   for (const learn::EpisodeLog& e : state.random_rollouts) random_rollouts.push_back(learn::to_json(e));
   json run = {{"format", 1},
@@ -148,6 +155,7 @@ void TrainingSession::write_run_files(const learn::TrainingState& state, const s
                     {"random_rollouts", random_rollouts},
                     {"iterations", learn::log_to_json(state.log)},
                     {"summary", run_summary(state, predicted_risk, wall_time_s())}};
+  if (!stop_reason_.empty()) run["stop_reason"] = stop_reason_;
   if (!logged_data_file_.empty()) {
     run["data_source"] = {{"from_log", logged_data_file_}, {"episodes", logged_episodes_}};
     run["summary"]["episodes"] = logged_episodes_;
@@ -163,6 +171,13 @@ void TrainingSession::interrupted() {
   }
   note(fmt::format("interrupted after {} completed iterations; continue with: safepilco train --resume --out {}",
                    last_state_ ? last_state_->iterations_done : 0, directory_));
+}
+
+void TrainingSession::infeasible(const std::string& message) {
+  progress_.finish();
+  stop_reason_ = message;
+  if (last_state_) write_run_files(*last_state_, "infeasible", 1.0);
+  note(message);
 }
 
 void TrainingSession::finish(const learn::RunResult& result) {

@@ -10,6 +10,7 @@
 #include "model_fit.h"
 #include "offline_training.h"
 #include "safepilco/envs/random.h"
+#include "safepilco/learn/initial_risk.h"
 #include "safepilco/learn/objective.h"
 #include "safepilco/learn/policy_optimiser.h"
 #include "safepilco/learn/safety_schedule.h"
@@ -196,6 +197,7 @@ class Trainer {
     std::vector<detail::EpisodeTransitions> episodes = split_episodes(raw, ids);
     state_.episodes_started = static_cast<std::int64_t>(episodes.size());
     start_from(episodes, ids);
+    check_initial_risk();
     for (int attempt = 1; attempt <= max_attempts; ++attempt) {
       const auto start = Clock::now();
       IterationLog& log = plan_and_check(attempt, max_attempts);
@@ -219,6 +221,7 @@ class Trainer {
     } else {
       random_rollouts();
     }
+    check_initial_risk();
     for (int it = state_.iterations_done + 1; it <= task_.N; ++it) iteration(it);
     progress({Phase::kDone, task_.N, task_.N, 0, 0, 0.0, 0});
     return result();
@@ -316,6 +319,16 @@ class Trainer {
       model_ = std::make_unique<core::GpPosterior>(detail::rebuild_dynamics(state_.data, state_.model_hyp, state_.model_inducing));
   }
 
+  // No policy changes the first factor q(x_0) of Q: an initial distribution whose risk alone
+  // reaches epsilon would block every episode. Planning coordinates, as the objective sees x_0.
+  void check_initial_risk() const {
+    if (task_.mode != Mode::kSafePilco) return;
+    for (std::size_t i = 0; i < initial_states_.size(); ++i) {
+      InitialRisk r = initial_risk(planning_region_, initial_states_[i]);
+      if (!r.feasible(task_.epsilon)) throw InfeasibleInitialState(i, std::move(r), task_.epsilon);
+    }
+  }
+
   void fit_model(IterationLog& log) {
     if (!state_.new_data && model_) return;
     progress({Phase::kModelFit, log.iteration, task_.N, 0, 0, 0.0, 0});
@@ -378,6 +391,19 @@ class Trainer {
                                [&](const Eigen::VectorXd& x) { return controller_->action(x); }, transitions);
   }
 
+  // The marginals of a prediction in raw coordinates (mean and variance per dimension).
+  PlannedRollout planned(const core::Rollout& rollout) const {
+    const Eigen::VectorXd scale = coordinates_.std.size() ? coordinates_.std : Eigen::VectorXd::Ones(D_);
+    PlannedRollout out;
+    out.mean.resize(rollout.steps() + 1, D_);
+    out.variance.resize(rollout.steps() + 1, D_);
+    for (int t = 0; t <= rollout.steps(); ++t) {
+      out.mean.row(t) = coordinates_.to_raw(rollout.mean(t)).transpose();
+      out.variance.row(t) = (rollout.covariance(t).diagonal().array() * scale.array().square()).matrix().transpose();
+    }
+    return out;
+  }
+
   // Model fit (when there is new data), policy optimisation and the safety check of iteration
   // `it` of `iterations`; appends its log entry, with the verdict, and adapts xi.
   IterationLog& plan_and_check(int it, int iterations) {
@@ -390,6 +416,8 @@ class Trainer {
     PlanningObjective objective(*model_, *controller_, *reward_, planning_region_, initial_states_, task_.horizon, safe);
     objective.set_xi(state_.xi);
     const Prediction p = optimise_policy(log, objective);
+    prediction_.reset();
+    if (std::isfinite(p.predicted_return)) prediction_ = planned(objective.rollout(0));
     controller_->set_params(state_.policy_params);
     log.predicted_return = p.predicted_return + task_.horizon * reward_offset_;
     log.predicted_risk = p.risk;
@@ -424,6 +452,13 @@ class Trainer {
       const EpisodeLog episode = run_policy_episode(length, id, &t);
       log.rollout = episode;
       const double risk = log.predicted_risk;
+      if (prediction_ && t.x.rows() > 0) {
+        PlannedRollout& planned = state_.planned_rollout.emplace(*prediction_);
+        planned.iteration = it;
+        planned.executed.resize(t.x.rows() + 1, D_);
+        for (Eigen::Index i = 0; i < t.x.rows(); ++i) planned.executed.row(i) = coordinates_.to_raw(t.x.row(i).transpose()).transpose();
+        planned.executed.row(t.x.rows()) = coordinates_.to_raw(t.x_next.row(t.x.rows() - 1).transpose()).transpose();
+      }
       log.model.new_data_rmse = detail::prediction_rmse(*model_, t.x, t.u, t.x_next);
       append(state_.data, id, t, task_.data_kept_per_rollout);
       state_.new_data = true;
@@ -482,6 +517,7 @@ class Trainer {
   double reward_offset_ = 0.0;
   std::unique_ptr<TrainableController> controller_;
   std::unique_ptr<core::GpPosterior> model_;
+  std::optional<PlannedRollout> prediction_;  // of the policy plan_and_check() last optimised
 };
 
 }  // namespace
