@@ -24,19 +24,9 @@ const std::string kData = SAFEPILCO_CLI_TEST_DATA;
 const std::string kTinyPendulum = kData + "/tiny-pendulum.toml";
 const std::string kTinyCars = kData + "/tiny-cars.toml";
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-#define EXPECT_EXIT_CODE(result, code) \
-  EXPECT_EQ((result).exit_code, code) << "stdout:\n" << (result).out << "\nstderr:\n" << (result).err
+using testing::contains;
+using testing::slurp;
+using testing::write;
 
 class Cli : public ::testing::Test {
  protected:
@@ -273,9 +263,9 @@ TEST_F(Cli, UnwritableOutputDirectory) {
 }
 
 // Needs the Cortex-M4F PIL firmware, which the cortex-m4f preset builds (.ci/test builds it
-// before host-asan, .ci/demo before its PIL step); skipped in a host-only build tree.
+// before host-asan, .ci/demo before its PIL step); skipped in a host-only build tree (fails in CI).
 TEST_F(Cli, PilAgreesWithTheHostEvaluation) {
-  if (!fs::exists(SAFEPILCO_CLI_PIL_FIRMWARE)) GTEST_SKIP() << "no PIL firmware at " << SAFEPILCO_CLI_PIL_FIRMWARE;
+  if (!fs::exists(SAFEPILCO_CLI_PIL_FIRMWARE)) SKIP_UNLESS_CI() << "no PIL firmware at " << SAFEPILCO_CLI_PIL_FIRMWARE;
   const CliResult result = cli({"pil", "--task", kTinyPendulum, "--blob", "run/policy.blob", "--board", "mps2-an386"});
   EXPECT_EXIT_CODE(result, 0);
   EXPECT_TRUE(contains(result.out, "device and host agree")) << result.out;
@@ -294,7 +284,7 @@ TEST_F(Cli, InterruptedRunLeavesNoBlobAndResumesToTheSameResult) {
   ASSERT_TRUE(contains(slurp(log), "iteration 1/4")) << "training never completed an iteration";
   training.signal(SIGINT);
   const CliResult interrupted = training.wait();
-  if (contains(slurp(log), "done:")) GTEST_SKIP() << "the run finished before the signal arrived";
+  if (contains(slurp(log), "done:")) SKIP_UNLESS_CI() << "the run finished before the signal arrived";
   EXPECT_EXIT_CODE(interrupted, 130);
   EXPECT_TRUE(contains(interrupted.err, "resumable with --resume")) << interrupted.err;
   EXPECT_FALSE(fs::exists(path("interrupted/policy.blob")));

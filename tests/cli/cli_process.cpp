@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -15,13 +16,6 @@ extern char** environ;
 
 namespace safepilco::cli::testing {
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::atomic<int> g_counter{0};
 
@@ -67,6 +61,17 @@ CliResult CliProcess::wait() {
   result.err = slurp(err_path_);
   return result;
 }
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+bool in_ci() { return std::getenv("CI") != nullptr; }
 
 CliResult run_cli(const std::vector<std::string>& args, const std::string& work_dir) {
   return CliProcess(args, work_dir).wait();

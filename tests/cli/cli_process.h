@@ -36,6 +36,28 @@ class CliProcess {
 // Runs to completion.
 CliResult run_cli(const std::vector<std::string>& args, const std::string& work_dir);
 
+// A whole file as bytes ("" when it cannot be read); a file with exactly `text`.
+std::string slurp(const std::string& path);
+void write(const std::string& path, const std::string& text);
+inline bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// True when the environment variable CI is set: a test that cannot run is then a failure.
+bool in_ci();
+
+}  // namespace safepilco::cli::testing
+
+#define EXPECT_EXIT_CODE(result, code) \
+  EXPECT_EQ((result).exit_code, code) << "stdout:\n" << (result).out << "\nstderr:\n" << (result).err
+
+// GTEST_SKIP() outside CI, a fatal failure inside it (there a skip would hide a broken setup).
+#define SKIP_UNLESS_CI()                                                                          \
+  return GTEST_MESSAGE_(::safepilco::cli::testing::in_ci() ? "CI is set, so this test may not skip" \
+                                                           : "Skipped",                          \
+                        ::safepilco::cli::testing::in_ci() ? ::testing::TestPartResult::kFatalFailure \
+                                                           : ::testing::TestPartResult::kSkip)
+
+namespace safepilco::cli::testing {
+
 }  // namespace safepilco::cli::testing
 
 #endif  // SAFEPILCO_TESTS_CLI_CLI_PROCESS_H_

@@ -2,7 +2,8 @@
 // arguments): boot, closed-loop control of a plant with the device's actions checked against the
 // host's evaluation of the same blob, corrupt and truncated frames, blob updates over the link
 // (good, corrupt, truncated, mismatched), and QEMU failures (death, stall) without stray
-// processes. Exits with 77 (CTest SKIP_RETURN_CODE) when the firmware has not been built.
+// processes. Exits with 77 (CTest SKIP_RETURN_CODE) when the firmware has not been built, with 1
+// when the environment variable CI is set.
 #include <dirent.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -410,6 +412,11 @@ int main(int argc, char** argv) {
                 "(cmake --preset %s && cmake --build --preset %s), see docs/pil.md.\n",
                 g_board.c_str(), g_firmware.c_str(), g_board == "mps2-an386" ? "cortex-m4f" : "cortex-m3",
                 g_board == "mps2-an386" ? "cortex-m4f" : "cortex-m3");
+    // In CI (CI set, as CI services do) a missing firmware is a broken pipeline, not a skip.
+    if (std::getenv("CI") != nullptr) {
+      std::printf("FAIL: CI is set, so the firmware must have been built\n");
+      return 1;
+    }
     return 77;
   }
   return RUN_ALL_TESTS();

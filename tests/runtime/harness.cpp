@@ -32,7 +32,7 @@ void note(const char* format, ...) {
 int finish() {
   std::printf("%d passed, %d failed\n", passed, failed);
   std::fflush(stdout);
-  return failed;
+  return failed == 0 ? 0 : 1;
 }
 
 }  // namespace harness
