@@ -160,7 +160,7 @@ TEST(AtomicFile, ReplacesWholeFilesAndReportsUnwritablePaths) {
   const std::string path = (dir / "f.txt").string();
   write_file_atomically(path, "first");
   write_file_atomically(path, "second");
-  EXPECT_EQ(read_file_bytes(path, "file"), "second");
+  EXPECT_EQ(read_file_bytes(path, "file", 16), "second");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // no temporaries left
   // A regular file as a parent directory cannot be written, even by root.
   try {

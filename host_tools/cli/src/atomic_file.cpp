@@ -4,11 +4,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "safepilco/cli/exit_code.h"
 
@@ -79,6 +79,15 @@ void write_file_atomically(const std::string& path, std::string_view content) {
   sync_directory(target.parent_path());
 }
 
+void check_output_file(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const std::string directory = parent.empty() ? "." : parent.string();
+  std::error_code error;
+  if (!std::filesystem::is_directory(directory, error)) throw CliError(ExitCode::kOutput, path + ": no directory " + directory);
+  if (::access(directory.c_str(), W_OK | X_OK) != 0) fail(path, "directory not writable", errno);
+  if (std::filesystem::is_directory(path, error)) throw CliError(ExitCode::kOutput, path + ": is a directory");
+}
+
 void ensure_writable_directory(const std::string& path) {
   std::error_code error;
   std::filesystem::create_directories(path, error);
@@ -87,17 +96,39 @@ void ensure_writable_directory(const std::string& path) {
   if (::access(path.c_str(), W_OK | X_OK) != 0) fail(path, "directory not writable", errno);
 }
 
-std::string read_file_bytes(const std::string& path, const std::string& what) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) {
-    throw CliError(ExitCode::kInputFile, path + ": is a directory, expected " + what);
+std::string read_file_bytes(const std::string& path, const std::string& what, std::size_t max_bytes) {
+  const auto refuse = [&](const std::string& problem) {
+    throw CliError(ExitCode::kInputFile, path + ": cannot read " + what + ": " + problem);
+  };
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; the type check below refuses it.
+  Fd fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC));
+  if (fd.get() < 0) refuse(std::strerror(errno));
+  struct stat info {};
+  if (::fstat(fd.get(), &info) != 0) refuse(std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) refuse("is a directory");
+  if (S_ISFIFO(info.st_mode)) refuse("is a FIFO, not a regular file");
+  if (S_ISCHR(info.st_mode) || S_ISBLK(info.st_mode)) refuse("is a device, not a regular file");
+  if (!S_ISREG(info.st_mode)) refuse("not a regular file");
+  const auto too_large = [&] { refuse("larger than " + std::to_string(max_bytes) + " bytes, the most a " + what + " may hold"); };
+  if (static_cast<std::uintmax_t>(info.st_size) > max_bytes) too_large();
+  // The size may change while reading: read at most max_bytes + 1 bytes, whatever fstat said.
+  std::string bytes(static_cast<std::size_t>(info.st_size) + 1, '\0');
+  std::size_t used = 0;
+  for (;;) {
+    if (used == bytes.size()) {
+      if (bytes.size() > max_bytes) too_large();
+      bytes.resize(std::min(max_bytes + 1, 2 * bytes.size()));
+    }
+    const ssize_t got = ::read(fd.get(), &bytes[used], bytes.size() - used);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      refuse(std::string("read error: ") + std::strerror(errno));
+    }
+    if (got == 0) break;
+    used += static_cast<std::size_t>(got);
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CliError(ExitCode::kInputFile, path + ": cannot open " + what + ": " + std::strerror(errno));
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) throw CliError(ExitCode::kInputFile, path + ": read error");
-  return bytes.str();
+  bytes.resize(used);
+  return bytes;
 }
 
 }  // namespace safepilco::cli

@@ -15,7 +15,7 @@ std::string describe_load_error(const LoadResult& result) {
 }
 
 BlobFile read_blob_file(const std::string& path) {
-  const std::string bytes = read_file_bytes(path, "blob");
+  const std::string bytes = read_file_bytes(path, "blob", input_limit::kBlob);
   BlobFile file;
   file.path = path;
   file.bytes.assign(bytes.begin(), bytes.end());

@@ -16,6 +16,21 @@ bool is_c_identifier(const std::string& name) {
   return true;
 }
 
+constexpr const char* kKeywords[] = {
+    // C23
+    "alignas", "alignof", "auto", "bool", "break", "case", "char", "const", "constexpr", "continue", "default", "do",
+    "double", "else", "enum", "extern", "false", "float", "for", "goto", "if", "inline", "int", "long", "nullptr",
+    "register", "restrict", "return", "short", "signed", "sizeof", "static", "static_assert", "struct", "switch",
+    "thread_local", "true", "typedef", "typeof", "typeof_unqual", "union", "unsigned", "void", "volatile", "while",
+    "_Alignas", "_Alignof", "_Atomic", "_BitInt", "_Bool", "_Complex", "_Decimal128", "_Decimal32", "_Decimal64",
+    "_Generic", "_Imaginary", "_Noreturn", "_Static_assert", "_Thread_local",
+    // C++ only
+    "and", "and_eq", "asm", "bitand", "bitor", "catch", "char8_t", "char16_t", "char32_t", "class", "compl", "concept",
+    "consteval", "constinit", "const_cast", "co_await", "co_return", "co_yield", "decltype", "delete", "dynamic_cast",
+    "explicit", "export", "friend", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "operator", "or",
+    "or_eq", "private", "protected", "public", "reinterpret_cast", "requires", "static_cast", "template", "this",
+    "throw", "try", "typeid", "typename", "using", "virtual", "wchar_t", "xor", "xor_eq"};
+
 std::string include_guard(const std::string& header_name) {
   std::string guard;
   for (const char c : header_name) guard += std::isalnum(static_cast<unsigned char>(c)) != 0 ? static_cast<char>(std::toupper(c)) : '_';
@@ -24,9 +39,16 @@ std::string include_guard(const std::string& header_name) {
 
 }  // namespace
 
+void check_c_symbol(const std::string& symbol) {
+  if (!is_c_identifier(symbol)) throw CliError(ExitCode::kUsage, "--symbol '" + symbol + "' is not a C identifier");
+  for (const char* keyword : kKeywords) {
+    if (symbol == keyword) throw CliError(ExitCode::kUsage, "--symbol '" + symbol + "' is a C or C++ keyword");
+  }
+}
+
 CArraySource render_c_array(const std::vector<std::uint8_t>& bytes, const std::string& symbol,
                             const std::string& header_name, const std::string& comment) {
-  if (!is_c_identifier(symbol)) throw CliError(ExitCode::kUsage, "--symbol '" + symbol + "' is not a C identifier");
+  check_c_symbol(symbol);
   const std::string guard = include_guard(header_name);
   CArraySource out;
   out.header = fmt::format(

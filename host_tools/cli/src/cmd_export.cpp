@@ -20,21 +20,54 @@ struct ExportArgs {
   bool force = false;
 };
 
-void write_c_array(const std::vector<std::uint8_t>& bytes, const std::string& blob_path, const ExportArgs& args,
+// Every file an export writes: the blob and, with --c-array, <stem>.h and <stem>.c.
+struct Outputs {
+  std::string blob, header, source;
+};
+
+// Checked before anything is written: the symbol, that no output overwrites another, that each
+// can be written.
+Outputs plan_outputs(const ExportArgs& args) {
+  check_c_symbol(args.symbol);
+  Outputs outputs;
+  outputs.blob = args.out.empty() ? run_path(args.run_dir, run_file::kBlob) : args.out;
+  std::vector<std::string> files = {outputs.blob};
+  if (args.c_array) {
+    std::filesystem::path stem(outputs.blob);
+    stem.replace_extension();
+    outputs.header = stem.string() + ".h";
+    outputs.source = stem.string() + ".c";
+    files.push_back(outputs.header);
+    files.push_back(outputs.source);
+  }
+  const auto same = [](const std::string& a, const std::string& b) {
+    std::error_code error;
+    return std::filesystem::weakly_canonical(a, error) == std::filesystem::weakly_canonical(b, error);
+  };
+  for (std::size_t i = 1; i < files.size(); ++i) {
+    if (same(files[0], files[i])) {
+      throw CliError(ExitCode::kUsage, "-o " + outputs.blob + ": --c-array would write " + files[i] +
+                                           " over the blob; give the blob another extension (e.g. .blob)");
+    }
+  }
+  for (const std::string& file : files) check_output_file(file);
+  return outputs;
+}
+
+void write_c_array(const std::vector<std::uint8_t>& bytes, const Outputs& outputs, const ExportArgs& args,
                    const std::string& comment) {
-  std::filesystem::path stem(blob_path);
-  stem.replace_extension();
-  const std::string header = stem.string() + ".h";
   const CArraySource files =
-      render_c_array(bytes, args.symbol, std::filesystem::path(header).filename().string(), comment);
-  write_file_atomically(header, files.header);
-  write_file_atomically(stem.string() + ".c", files.source);
-  std::printf("wrote %s and %s.c (symbols %s, %s_size)\n", header.c_str(), stem.string().c_str(), args.symbol.c_str(),
-              args.symbol.c_str());
+      render_c_array(bytes, args.symbol, std::filesystem::path(outputs.header).filename().string(), comment);
+  write_file_atomically(outputs.header, files.header);
+  write_file_atomically(outputs.source, files.source);
+  std::printf("wrote %s and %s (symbols %s, %s_size)\n", outputs.header.c_str(), outputs.source.c_str(),
+              args.symbol.c_str(), args.symbol.c_str());
 }
 
 void run(const ExportArgs& args) {
   const TaskFile task = load_run_task(args.run_dir);
+  const RunDirectoryLock lock(args.run_dir);
+  const Outputs outputs = plan_outputs(args);
   const nlohmann::json policy_file = load_run_json(args.run_dir, run_file::kPolicy);
   const nlohmann::json run = load_run_json(args.run_dir, run_file::kRun);
   const std::string policy_source = run_path(args.run_dir, run_file::kPolicy);
@@ -47,18 +80,18 @@ void run(const ExportArgs& args) {
   ExportRequest request;
   request.policy = &policy;
   request.task = &task;
-  request.seed = run.value("seed", std::uint64_t{0});
-  request.predicted_risk = policy_file.value("predicted_risk", 1.0);
+  request.seed = seed_field(run, "seed", run_path(args.run_dir, run_file::kRun));
+  request.predicted_risk = number_field(policy_file, "predicted_risk", policy_source, 0.0, 1.0);
   request.force = args.force;
   const std::vector<std::uint8_t> bytes = build_blob(request);
-  const std::string out = args.out.empty() ? run_path(args.run_dir, run_file::kBlob) : args.out;
-  write_file_atomically(out, std::string(bytes.begin(), bytes.end()));
+  write_file_atomically(outputs.blob, std::string(bytes.begin(), bytes.end()));
   const bool certified = request.predicted_risk <= task.config.epsilon;
   const std::string verdict = fmt::format("{}: predicted risk {:.4g}, epsilon {:.3g}",
                                           certified ? "certified" : "NOT certified, forced", request.predicted_risk,
                                           task.config.epsilon);
-  std::printf("wrote %s (%zu bytes; task %s; %s)\n", out.c_str(), bytes.size(), task.config.name.c_str(), verdict.c_str());
-  if (args.c_array) write_c_array(bytes, out, args, fmt::format("Task {}, seed {}; {}.", task.config.name, request.seed, verdict));
+  std::printf("wrote %s (%zu bytes; task %s; %s)\n", outputs.blob.c_str(), bytes.size(), task.config.name.c_str(),
+              verdict.c_str());
+  if (args.c_array) write_c_array(bytes, outputs, args, fmt::format("Task {}, seed {}; {}.", task.config.name, request.seed, verdict));
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // safepilco train TASK: a PILCO / SafePILCO run into a run directory (run_directory.h).
 #include <filesystem>
+#include <limits>
 #include <fmt/format.h>
+#include <sstream>
 
 #include "commands.h"
 #include "interrupt.h"
@@ -35,11 +37,16 @@ struct Resumed {
 };
 
 Resumed load_resumable(const std::string& directory) {
-  const nlohmann::json run = load_run_json(directory, run_file::kRun);
+  const std::string run_json = run_path(directory, run_file::kRun);
   Resumed resumed;
-  resumed.complete = run.value("status", "") == "complete";
-  resumed.wall_time_s = run.at("summary").value("wall_time_s", 0.0);
-  if (resumed.complete) return resumed;
+  // run.json is missing when writing it failed (e.g. a full disk) after the first checkpoint.
+  if (std::filesystem::exists(run_json)) {
+    const nlohmann::json run = load_run_json(directory, run_file::kRun);
+    resumed.complete = string_field(run, "status", run_json) == "complete";
+    resumed.wall_time_s = number_field(run.value("summary", nlohmann::json::object()), "wall_time_s",
+                                       run_json + ": summary", 0.0, std::numeric_limits<double>::max());
+    if (resumed.complete) return resumed;
+  }
   const std::string checkpoint = run_path(directory, run_file::kCheckpoint);
   if (!std::filesystem::exists(checkpoint)) {
     throw CliError(ExitCode::kInputFile, directory + ": nothing to resume yet (no " + run_file::kCheckpoint +
@@ -49,16 +56,22 @@ Resumed load_resumable(const std::string& directory) {
     resumed.state = learn::training_state_from_json(load_run_json(directory, run_file::kCheckpoint));
   } catch (const std::invalid_argument& error) {
     throw CliError(ExitCode::kInputFile, checkpoint + ": " + error.what());
+  } catch (const nlohmann::json::exception& error) {
+    throw CliError(ExitCode::kInputFile, checkpoint + ": " + error.what());
   }
   return resumed;
 }
 
-void prepare_new_run(const std::string& directory, const TaskFile& task) {
+// Creates and locks the run directory of a new run; the caller holds the lock to the end.
+std::unique_ptr<RunDirectoryLock> prepare_new_run(const std::string& directory, const TaskFile& task) {
+  check_new_run_directory(directory);
+  ensure_writable_directory(directory);
+  auto lock = std::make_unique<RunDirectoryLock>(directory);
   if (std::filesystem::exists(run_path(directory, run_file::kRun))) {
     throw CliError(ExitCode::kOutput, directory + " already holds a run; continue it with --resume, or choose another --out");
   }
-  ensure_writable_directory(directory);
   write_file_atomically(run_path(directory, run_file::kTask), task.text);
+  return lock;
 }
 
 void check_task(const TaskFile& task, const envs::Env& plant) {
@@ -73,7 +86,8 @@ void check_task(const TaskFile& task, const envs::Env& plant) {
 envs::TransitionDataset load_log(const std::string& path, const envs::Env& plant) {
   envs::TransitionDataset data(1, 1);
   try {
-    data = envs::read_transitions_csv(path);
+    std::istringstream text(read_file_bytes(path, "CSV log", input_limit::kCsvLog));
+    data = envs::parse_transitions_csv(text, path);
   } catch (const envs::DataError& error) {
     throw CliError(ExitCode::kInputFile, error.what());
   }
@@ -95,7 +109,7 @@ void run_from_log(const TrainArgs& args) {
   const auto plant = make_plant(task);
   check_task(task, *plant);
   const envs::TransitionDataset data = load_log(args.from_log, *plant);
-  prepare_new_run(directory, task);
+  const auto lock = prepare_new_run(directory, task);
 
   const InterruptGuard interrupts;
   TrainingSession session(directory, task, seed, args.quiet, 0.0);
@@ -111,6 +125,8 @@ void run_from_log(const TrainArgs& args) {
     result = learn::train_from_data(task.config, data, plant->observation_space().dim(), plant->action_space().dim(), options);
   } catch (const Interrupted&) {
     throw CliError(ExitCode::kInterrupted, "interrupted; an offline run has nothing to resume, start it again");
+  } catch (const CliError&) {
+    throw;  // from the session's hooks: an output failure (exit 7)
   } catch (const std::exception& error) {
     throw CliError(ExitCode::kTrainingFailed, std::string("training failed: ") + error.what());
   }
@@ -120,6 +136,7 @@ void run_from_log(const TrainArgs& args) {
 void run(const TrainArgs& args) {
   if (!args.from_log.empty()) return run_from_log(args);
   std::unique_ptr<Resumed> resumed;
+  std::unique_ptr<RunDirectoryLock> lock;
   TaskFile task;
   std::uint64_t seed = args.seed.value_or(0);
   std::string directory = args.out;
@@ -129,6 +146,7 @@ void run(const TrainArgs& args) {
     if (!args.task.empty() && load_task(args.task).config.name != task.config.name) {
       throw CliError(ExitCode::kMismatch, directory + " holds a run of task '" + task.config.name + "', not '" + args.task + "'");
     }
+    lock = std::make_unique<RunDirectoryLock>(directory);
     resumed = std::make_unique<Resumed>(load_resumable(directory));
     if (resumed->complete) {
       std::printf("%s: the run is already complete\n", directory.c_str());
@@ -145,7 +163,7 @@ void run(const TrainArgs& args) {
   }
   const auto plant = make_plant(task);
   check_task(task, *plant);
-  if (!args.resume) prepare_new_run(directory, task);
+  if (!args.resume) lock = prepare_new_run(directory, task);
 
   const InterruptGuard interrupts;
   TrainingSession session(directory, task, seed, args.quiet, resumed ? resumed->wall_time_s : 0.0);
@@ -160,6 +178,8 @@ void run(const TrainArgs& args) {
   } catch (const Interrupted&) {
     session.interrupted();
     throw CliError(ExitCode::kInterrupted, "interrupted; the run directory is resumable with --resume");
+  } catch (const CliError&) {
+    throw;  // from the session's hooks: an output failure (exit 7), the run directory stays resumable
   } catch (const std::exception& error) {
     throw CliError(ExitCode::kTrainingFailed, std::string("training failed: ") + error.what());
   }
@@ -172,7 +192,7 @@ void add_train_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("train", "Learn a policy for a task (PILCO, or SafePILCO with constraints)");
   auto args = std::make_shared<TrainArgs>();
   cmd->add_option("TASK", args->task, "Task file (.toml) or built-in task name (see `safepilco tasks`)");
-  cmd->add_option("--seed", args->seed, "Seed of every random draw (default 0)");
+  cmd->add_option("--seed", args->seed, "Seed of every random draw (default 0)")->check(seed_validator());
   cmd->add_option("--out", args->out, "Run directory (default runs/<task>-seed<seed>)");
   cmd->add_option("--from-log", args->from_log,
                   "Train from logged plant data (CSV, docs/environments-notes.md) instead of the simulator: one "

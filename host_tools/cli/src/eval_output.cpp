@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "commands.h"
+
 namespace safepilco::cli {
 
 void add_eval_overrides(CLI::App& cmd, EvalOverrides& overrides) {
@@ -9,7 +11,7 @@ void add_eval_overrides(CLI::App& cmd, EvalOverrides& overrides) {
       ->check(CLI::Range(1, 100000));
   cmd.add_option("--steps", overrides.steps, "Control decisions per episode (default: the task's evaluation length)")
       ->check(CLI::Range(1, 10000000));
-  cmd.add_option("--seed", overrides.seed, "Episode e resets the plant with seed + e")->capture_default_str();
+  cmd.add_option("--seed", overrides.seed, "Episode e resets the plant with seed + e")->capture_default_str()->check(seed_validator());
 }
 
 EvalOptions apply_overrides(EvalOptions options, const EvalOverrides& overrides) {

@@ -1,5 +1,6 @@
 // safepilco: the command line of SafePILCO-C++ (README.md, "Command line").
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -20,6 +21,9 @@ int code(ExitCode c) { return static_cast<int>(c); }
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) then fails the write with EFBIG, reported as exit 7, instead
+  // of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"SafePILCO-C++: safe, data-efficient policy search for Cortex-M controllers", "safepilco"};
   app.set_version_flag("--version", "safepilco " SAFEPILCO_VERSION);
   app.require_subcommand(1);
@@ -30,6 +34,12 @@ int main(int argc, char** argv) {
   safepilco::cli::add_inspect_command(app);
   safepilco::cli::add_tasks_command(app);
   safepilco::cli::add_pil_command(app);
+  const auto named = [&](CLI::App* command) { return command->check_name(argv[1]); };
+  if (argc > 1 && argv[1][0] != '-' && app.get_subcommands(named).empty()) {
+    std::fprintf(stderr, "safepilco: error: unknown command '%s' (train, eval, export, inspect, tasks, pil; see --help)\n",
+                 argv[1]);
+    return code(ExitCode::kUsage);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

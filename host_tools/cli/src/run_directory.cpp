@@ -1,8 +1,14 @@
 #include "safepilco/cli/run_directory.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
 
@@ -68,22 +74,95 @@ std::string run_path(const std::string& directory, const char* file) {
   return (std::filesystem::path(directory) / file).string();
 }
 
+RunDirectoryLock::RunDirectoryLock(const std::string& directory) {
+  const std::string path = run_path(directory, run_file::kLock);
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw CliError(ExitCode::kOutput, path + ": cannot create the run directory's lock: " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    char holder[32] = {};
+    const ssize_t got = ::pread(fd_, holder, sizeof holder - 1, 0);
+    ::close(fd_);
+    if (error != EWOULDBLOCK) throw CliError(ExitCode::kOutput, path + ": cannot lock: " + std::strerror(error));
+    const std::string pid = got > 0 ? std::string(holder, static_cast<std::size_t>(got)) : std::string("not yet recorded");
+    throw CliError(ExitCode::kOutput, directory + ": in use by another safepilco process (PID " + pid +
+                                          ", holding " + path + "); wait for it to finish");
+  }
+  const std::string pid = std::to_string(::getpid());
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    const int error = errno;
+    ::close(fd_);
+    throw CliError(ExitCode::kOutput, path + ": cannot write the lock: " + std::strerror(error));
+  }
+}
+
+RunDirectoryLock::~RunDirectoryLock() { ::close(fd_); }
+
+void check_new_run_directory(const std::string& directory) {
+  std::error_code error;
+  if (!std::filesystem::is_directory(directory, error)) return;  // created later, or refused as not a directory
+  if (std::filesystem::exists(run_path(directory, run_file::kTask)) || std::filesystem::exists(run_path(directory, run_file::kLock))) {
+    return;
+  }
+  if (std::filesystem::directory_iterator(directory, error) != std::filesystem::directory_iterator()) {
+    throw CliError(ExitCode::kOutput, directory + ": not empty and not a run directory; choose a new or empty --out");
+  }
+}
+
 TaskFile load_run_task(const std::string& directory) {
   const std::string path = run_path(directory, run_file::kTask);
   if (!std::filesystem::exists(path)) {
     throw CliError(ExitCode::kInputFile, directory + ": not a run directory (no " + run_file::kTask + ")");
   }
-  return parse_task_file(read_file_bytes(path, "task file"), path);
+  return parse_task_file(read_file_bytes(path, "task file", input_limit::kTaskFile), path);
 }
 
 json load_run_json(const std::string& directory, const char* file) {
   const std::string path = run_path(directory, file);
-  const std::string text = read_file_bytes(path, file);
+  const std::string text = read_file_bytes(path, file, input_limit::kRunFile);
+  json parsed;
   try {
-    return json::parse(text);
+    parsed = json::parse(text);
   } catch (const json::parse_error& error) {
     throw CliError(ExitCode::kInputFile, path + ": malformed JSON: " + error.what());
   }
+  if (!parsed.is_object()) throw CliError(ExitCode::kInputFile, path + ": expected a JSON object, got " + parsed.type_name());
+  return parsed;
+}
+
+namespace {
+
+const json& field(const json& object, const std::string& key, const std::string& where) {
+  if (!object.is_object() || !object.contains(key)) throw CliError(ExitCode::kInputFile, where + ": " + key + ": missing");
+  return object[key];
+}
+
+[[noreturn]] void bad_field(const std::string& key, const std::string& where, const std::string& problem) {
+  throw CliError(ExitCode::kInputFile, where + ": " + key + ": " + problem);
+}
+
+}  // namespace
+
+std::string string_field(const json& object, const std::string& key, const std::string& where) {
+  const json& value = field(object, key, where);
+  if (!value.is_string()) bad_field(key, where, std::string("expected a string, got ") + value.type_name());
+  return value.get<std::string>();
+}
+
+double number_field(const json& object, const std::string& key, const std::string& where, double lo, double hi) {
+  const json& value = field(object, key, where);
+  if (!value.is_number()) bad_field(key, where, std::string("expected a number, got ") + value.type_name());
+  const double number = value.get<double>();
+  if (!(number >= lo && number <= hi)) bad_field(key, where, fmt::format("{} outside [{}, {}]", value.dump(), lo, hi));
+  return number;
+}
+
+std::uint64_t seed_field(const json& object, const std::string& key, const std::string& where) {
+  const json& value = field(object, key, where);
+  if (!value.is_number_unsigned()) {
+    bad_field(key, where, "expected an integer in 0 .. 18446744073709551615, got " + value.dump());
+  }
+  return value.get<std::uint64_t>();
 }
 
 json run_summary(const learn::TrainingState& state, double predicted_risk, double wall_time_s) {

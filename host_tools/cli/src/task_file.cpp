@@ -1,6 +1,7 @@
 #include "safepilco/cli/task_file.h"
 
 #include <cmath>
+#include <fmt/format.h>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include "safepilco/cli/atomic_file.h"
 #include "safepilco/cli/builtin_tasks.h"
 #include "safepilco/cli/exit_code.h"
+#include "safepilco/blob_layout.h"
 #include "safepilco/config.h"
 #include "toml_reader.h"
 
@@ -216,6 +218,26 @@ learn::Mode parse_mode(const TomlReader& root) {
   root.fail("mode", "unknown mode '" + mode + "' (pilco or safe-pilco)");
 }
 
+// `text` for a message: control and non-ASCII bytes as \xNN, at most 40 characters shown.
+std::string printable(const std::string& text) {
+  std::string shown;
+  for (const char c : text.substr(0, 40)) {
+    const auto byte = static_cast<unsigned char>(c);
+    shown += byte >= 0x20 && byte < 0x7f ? std::string(1, c) : fmt::format("\\x{:02x}", byte);
+  }
+  return text.size() > 40 ? shown + "..." : shown;
+}
+
+// A task name becomes a file name (runs/<name>-seed<S>) and the blob's task field.
+void check_task_name(const TomlReader& root, const std::string& name) {
+  constexpr std::size_t kMaxLength = blob::metadata::kTaskNameSize - 1;
+  const bool charset = name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") == std::string::npos;
+  if (name.empty() || name.size() > kMaxLength || name[0] == '.' || !charset) {
+    root.fail("name", "'" + printable(name) + "' is not a task name: 1 to " + std::to_string(kMaxLength) +
+                          " characters from A-Z a-z 0-9 . _ -, not starting with '.'");
+  }
+}
+
 toml::table parse_toml(std::string_view text, const std::string& source) {
   try {
     return toml::parse(text, source);
@@ -237,6 +259,7 @@ TaskFile parse_task_file(std::string_view text, const std::string& source) {
   learn::TaskConfig& task = file.config;
 
   task.name = root.string("name");
+  check_task_name(root, task.name);
   file.description = root.optional_string("description").value_or("");
   const TomlReader env = root.table("env");
   task.env = env.string("id");
@@ -270,7 +293,7 @@ TaskFile load_task(const std::string& name_or_path) {
                      "'" + name_or_path + "' is neither a built-in task (see `safepilco tasks`) nor a task file");
     }
   }
-  return parse_task_file(read_file_bytes(name_or_path, "task file"), name_or_path);
+  return parse_task_file(read_file_bytes(name_or_path, "task file", input_limit::kTaskFile), name_or_path);
 }
 
 }  // namespace safepilco::cli

@@ -1,7 +1,10 @@
 #include "safepilco/learn/json.h"
 
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace safepilco::learn {
 namespace {
@@ -22,12 +25,34 @@ const json& at(const json& j, const char* key) {
   return j.at(key);
 }
 
+[[noreturn]] void bad_value(const char* key, const std::string& what) {
+  throw std::invalid_argument(std::string("checkpoint: key '") + key + "': " + what);
+}
+
+// An integer of T's range written as an integer: JSON's -1, 1.5 or 2^64 never become another T.
+template <typename T>
+void check_integer(const json& v, const char* key) {
+  if (!v.is_number_integer()) bad_value(key, std::string("expected an integer, got ") + (v.is_number() ? "a fraction" : v.type_name()));
+  const auto max = static_cast<std::uint64_t>(std::numeric_limits<T>::max());
+  bool fits = false;
+  if (v.is_number_unsigned()) {
+    fits = v.get<std::uint64_t>() <= max;
+  } else {
+    const auto value = v.get<std::int64_t>();
+    fits = value >= 0 ? static_cast<std::uint64_t>(value) <= max
+                      : std::is_signed_v<T> && value >= static_cast<std::int64_t>(std::numeric_limits<T>::min());
+  }
+  if (!fits) bad_value(key, "integer " + v.dump() + " out of range");
+}
+
 template <typename T>
 T get(const json& j, const char* key) {
+  const json& v = at(j, key);
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) check_integer<T>(v, key);
   try {
-    return at(j, key).get<T>();
+    return v.get<T>();
   } catch (const json::exception& e) {
-    throw std::invalid_argument(std::string("checkpoint: key '") + key + "': " + e.what());
+    bad_value(key, e.what());
   }
 }
 
@@ -94,6 +119,12 @@ double number_from(const json& j, const char* key) {
   const json& v = at(j, key);
   return v.is_null() ? std::nan("") : get<double>(j, key);
 }
+// A predicted risk: a probability in [0, 1], or unknown (NaN).
+double risk_from(const json& j, const char* key) {
+  const double risk = number_from(j, key);
+  if (risk < 0.0 || risk > 1.0) bad_value(key, "risk " + at(j, key).dump() + " outside [0, 1]");
+  return risk;
+}
 
 IterationLog iteration_from(const json& j) {
   IterationLog l;
@@ -102,7 +133,7 @@ IterationLog iteration_from(const json& j) {
   l.xi = get<double>(j, "xi");
   l.next_xi = get<double>(j, "next_xi");
   l.predicted_return = number_from(j, "predicted_return");
-  l.predicted_risk = number_from(j, "predicted_risk");
+  l.predicted_risk = risk_from(j, "predicted_risk");
   l.predicted_risk_error = get<double>(j, "predicted_risk_error");
   l.model = model_from(at(j, "model"));
   l.policy = policy_from(at(j, "policy"));
@@ -214,7 +245,7 @@ TrainingState training_state_from_json(const json& j) {
     s.data.add(get<std::int64_t>(t, "episode"), vector_from(t, "x"), vector_from(t, "u"), vector_from(t, "x_next"));
   s.policy_params = vector_from(j, "policy_params");
   s.accepted_params = vector_from(j, "accepted_params");
-  s.accepted_risk = number_from(j, "accepted_risk");
+  s.accepted_risk = risk_from(j, "accepted_risk");
   s.model_hyp = matrix_from(j, "model_hyp");
   s.model_inducing = matrix_from(j, "model_inducing");
   s.blocked_episodes = get<int>(j, "blocked_episodes");

@@ -16,7 +16,11 @@ struct CArraySource {
   std::string source;  // <stem>.c, includes the header by its file name
 };
 
-// `symbol` must be a C identifier (CliError(kUsage) otherwise); `header_name` is the header's file
+// Throws CliError(kUsage) unless `symbol` is an identifier and not a keyword of C (C23) or C++
+// (the header is included from both).
+void check_c_symbol(const std::string& symbol);
+
+// `symbol` must pass check_c_symbol; `header_name` is the header's file
 // name as the source includes it; `comment` (e.g. task and risk) goes into both files.
 CArraySource render_c_array(const std::vector<std::uint8_t>& bytes, const std::string& symbol,
                             const std::string& header_name, const std::string& comment);

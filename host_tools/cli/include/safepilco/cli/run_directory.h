@@ -7,6 +7,7 @@
 //   checkpoint.json     the trainer's state after the last completed iteration (--resume)
 //   policy.json         the final policy in device form (float32), the exporter's input
 //   policy.blob         the certified blob (written when the predicted risk is within epsilon)
+//   .lock               the lock of the one process writing the directory (RunDirectoryLock)
 // Every file but the log is replaced atomically, so an interrupted run leaves complete files.
 #ifndef SAFEPILCO_CLI_RUN_DIRECTORY_H_
 #define SAFEPILCO_CLI_RUN_DIRECTORY_H_
@@ -30,15 +31,43 @@ inline constexpr const char* kLog = "train.log";
 inline constexpr const char* kCheckpoint = "checkpoint.json";
 inline constexpr const char* kPolicy = "policy.json";
 inline constexpr const char* kBlob = "policy.blob";
+inline constexpr const char* kLock = ".lock";
 }  // namespace run_file
 
 std::string run_path(const std::string& directory, const char* file);
 
+// One writer per run directory: an advisory lock (flock) on DIR/.lock, which holds the owner's
+// PID, taken by train, train --resume and export before they write anything and held until the
+// object is destroyed (or the process ends, however it ends). A second writer gets
+// CliError(kOutput) naming the holder's PID; a directory that cannot hold the lock file too.
+class RunDirectoryLock {
+ public:
+  explicit RunDirectoryLock(const std::string& directory);
+  RunDirectoryLock(const RunDirectoryLock&) = delete;
+  RunDirectoryLock& operator=(const RunDirectoryLock&) = delete;
+  ~RunDirectoryLock();
+
+ private:
+  int fd_;
+};
+
+// Checks that `directory` may receive a new run: absent, empty, or a run directory (it holds
+// task.toml or .lock); throws CliError(kOutput) for a directory with other files in it.
+void check_new_run_directory(const std::string& directory);
+
 // The task of an existing run (its task.toml); throws CliError(kInputFile) for a directory that
 // holds no run.
 TaskFile load_run_task(const std::string& directory);
-// A JSON file of the run; throws CliError(kInputFile) when it is missing or malformed.
+// A JSON object from a file of the run; throws CliError(kInputFile) when it is missing, larger
+// than input_limit::kRunFile, malformed or not an object.
 nlohmann::json load_run_json(const std::string& directory, const char* file);
+
+// Typed fields of a run file. Each throws CliError(kInputFile) "<where>: <key>: <problem>" for a
+// missing field or a wrong type: a string; a finite number in [lo, hi]; a seed, an integer in
+// 0 .. 2^64-1 written as one (never -1, 1.5 or 2^64 turned into another seed).
+std::string string_field(const nlohmann::json& object, const std::string& key, const std::string& where);
+double number_field(const nlohmann::json& object, const std::string& key, const std::string& where, double lo, double hi);
+std::uint64_t seed_field(const nlohmann::json& object, const std::string& key, const std::string& where);
 
 // The `summary` object of run.json (final_return, best_return, best_safe_return, violations,
 // blocked_episodes, episodes, predicted_risk, wall_time_s).
