@@ -20,9 +20,12 @@ set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 600 LABELS cli)
 # Every bad-input class of docs/robustness.md. The timeout turns a reader that blocks (a FIFO, a
 # device) into a failure instead of a hang.
 add_executable(cli_robustness_test cli_robustness_test.cpp cli_process.cpp)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 target_compile_definitions(cli_robustness_test PRIVATE
   SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
-  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SAFEPILCO_ENVS_TEST_DIR="${CMAKE_SOURCE_DIR}/tests/envs"
+  SAFEPILCO_PYTHON="${Python3_EXECUTABLE}")
 target_link_libraries(cli_robustness_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
 add_dependencies(cli_robustness_test safepilco)
 add_test(NAME cli_robustness COMMAND cli_robustness_test)

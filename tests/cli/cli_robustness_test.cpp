@@ -347,5 +347,68 @@ TEST_F(Robustness, OutputFailuresDuringTrainingExit7AndStayResumable) {
   }
 }
 
+// A task on the external-environment bridge: tests/envs/fake_env.py (a double integrator,
+// standard library only) served by the documented adapter, in one of its fault modes.
+std::string external_task(const std::string& mode, const std::string& timeout_s = "2") {
+  const std::string envs_dir = SAFEPILCO_ENVS_TEST_DIR;
+  return "name = \"external-integrator\"\n"
+         "[env]\nid = \"external\"\nstate_dim = 2\naction_dim = 1\n"
+         "command = [\"" SAFEPILCO_PYTHON "\", \"-B\", \"" + envs_dir + "/fake_env.py\", \"" + envs_dir +
+         "/../../host_tools/envs/python\", \"" + mode + "\"]\n"
+         "timeout_s = " + timeout_s + "\n"
+         "[rollouts]\nJ = 1\nN = 2\nhorizon = 10\nlength = 10\n"
+         "[controller]\ntype = \"linear\"\nmax_action = [1.0]\n"
+         "[initial_state]\ncovariance = 0.1\n"
+         "[reward]\nkind = \"exponential\"\ntarget = [0.0, 0.0]\nweights = 1.0\n"
+         "[model]\nfixed_noise = 0.001\nmaxiter = 20\nrestarts = 0\n"
+         "[policy_optimiser]\nmaxiter = 5\n"
+         "[evaluation]\nruns = 1\nlength = 10\n";
+}
+
+TEST_F(Robustness, ExternalEnvironmentFromATaskFile) {
+  write(path("external.toml"), external_task("ok"));
+  const CliResult trained = cli({"train", "external.toml", "--out", "external", "--quiet"});
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  EXPECT_EQ(json_of("external/run.json")["iterations"].size(), 2u);
+  EXPECT_EXIT_CODE(cli({"eval", "external/policy.blob", "--task", "external.toml", "--episodes", "1"}), 0);
+  EXPECT_EXIT_CODE(cli({"train", "--resume", "--out", "external"}), 0);  // complete; task.toml keeps the command
+
+  // Every failure of the child: exit 12, naming the child and the request, never a hang.
+  struct Failure {
+    std::string mode, message;
+  };
+  for (const Failure& f : std::vector<Failure>{
+           {"die-on-step", "exited with status 3"},
+           {"hang-on-step", "no reply to 'step' within 1 s"},
+           {"malformed-on-step", "malformed reply to 'step' (not a JSON object): this is not json"},
+           {"wrong-dim", "'observation' has 3 entries, expected 2"},
+           {"nan-on-step", "Out of range float values are not JSON compliant"},
+           {"error-on-reset", "ValueError: cannot reset from seed"},
+           {"crash-on-start", "exited with status 2"},
+       }) {
+    SCOPED_TRACE(f.mode);
+    write(path("failing.toml"), external_task(f.mode, "1"));
+    const CliResult failed = cli({"train", "failing.toml", "--out", "failing-" + f.mode, "--quiet"});
+    EXPECT_FAILS_WITH(failed, 12, "safepilco: error: environment failed: external env '");
+    EXPECT_TRUE(contains(failed.err, "fake_env.py")) << failed.err;
+    EXPECT_TRUE(contains(failed.err, f.message)) << failed.err;
+  }
+
+  std::string text = external_task("ok");
+  text.replace(text.find("command = "), 0, "# ");
+  write(path("no-command.toml"), text);
+  EXPECT_FAILS_WITH(cli({"train", "no-command.toml", "--out", "never"}), 4, "no-command.toml:2: env.command: missing required key");
+  text = external_task("ok");
+  text.replace(text.find("\"-B\""), 4, "7");
+  write(path("bad-command.toml"), text);
+  EXPECT_FAILS_WITH(cli({"train", "bad-command.toml", "--out", "never"}), 4, "env.command: expected an array of strings");
+  text = slurp(kTinyPendulum);
+  text.replace(text.find("state_dim"), 0, "timeout_s = 5\n");
+  write(path("not-external.toml"), text);
+  EXPECT_FAILS_WITH(cli({"train", "not-external.toml", "--out", "never"}), 4,
+                    "env.timeout_s: only for id = \"external\"");
+  EXPECT_FALSE(fs::exists(path("never")));
+}
+
 }  // namespace
 }  // namespace safepilco::cli

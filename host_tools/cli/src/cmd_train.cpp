@@ -13,6 +13,7 @@
 #include "safepilco/cli/task_file.h"
 #include "safepilco/learn/json.h"
 #include "safepilco/envs/csv.h"
+#include "safepilco/envs/external_env.h"
 #include "safepilco/learn/train_from_data.h"
 #include "safepilco/learn/trainer.h"
 #include "training_session.h"
@@ -180,6 +181,8 @@ void run(const TrainArgs& args) {
     throw CliError(ExitCode::kInterrupted, "interrupted; the run directory is resumable with --resume");
   } catch (const CliError&) {
     throw;  // from the session's hooks: an output failure (exit 7), the run directory stays resumable
+  } catch (const envs::ExternalEnvError&) {
+    throw;  // the environment's child failed (exit 12); resumable from the last checkpoint
   } catch (const std::exception& error) {
     throw CliError(ExitCode::kTrainingFailed, std::string("training failed: ") + error.what());
   }

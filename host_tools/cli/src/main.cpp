@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "safepilco/cli/exit_code.h"
+#include "safepilco/envs/external_env.h"
 
 namespace {
 
@@ -14,7 +15,8 @@ using safepilco::cli::ExitCode;
 constexpr const char* kExitCodes =
     "Exit codes: 0 ok, 1 internal error, 2 usage, 3 input file missing or unreadable, 4 invalid task file,\n"
     "5 invalid blob, 6 task/blob/data mismatch, 7 output not writable, 8 export refused (risk > epsilon),\n"
-    "9 processor-in-the-loop failed, 10 device and host disagree, 11 training failed, 130 interrupted.";
+    "9 processor-in-the-loop failed, 10 device and host disagree, 11 training failed, 12 external environment failed,\n"
+    "130 interrupted.";
 
 int code(ExitCode c) { return static_cast<int>(c); }
 
@@ -55,6 +57,10 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     std::fprintf(stderr, "safepilco: error: %s\n", e.what());
     return code(e.code());
+  } catch (const safepilco::envs::ExternalEnvError& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "safepilco: error: environment failed: %s\n", e.what());
+    return code(ExitCode::kEnvironment);
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "safepilco: internal error: %s\n", e.what());

@@ -238,6 +238,24 @@ void check_task_name(const TomlReader& root, const std::string& name) {
   }
 }
 
+// [env] command and timeout_s: the child process of id = "external" (docs/external-env-protocol.md).
+void parse_external_env(const TomlReader& env, const std::string& id, envs::EnvOptions& options) {
+  if (id != "external") {
+    for (const char* key : {"command", "timeout_s"}) {
+      if (env.has(key)) env.fail(key, "only for id = \"external\"");
+    }
+    return;
+  }
+  const toml::array& command = env.array("command");
+  if (command.empty()) env.fail("command", "expected the child's command line, e.g. [\"python3\", \"my_env.py\"]");
+  for (const toml::node& word : command) {
+    const toml::value<std::string>* text = word.as_string();
+    if (text == nullptr) env.fail_at(word, "command", "expected an array of strings");
+    options.command.push_back(text->get());
+  }
+  options.timeout_s = env.optional_number("timeout_s", 1e-3, 86400.0).value_or(options.timeout_s);
+}
+
 toml::table parse_toml(std::string_view text, const std::string& source) {
   try {
     return toml::parse(text, source);
@@ -268,6 +286,7 @@ TaskFile parse_task_file(std::string_view text, const std::string& source) {
   if (const std::optional<TomlReader> params = env.optional_table("params")) {
     file.env_options.params = params->string_map();
   }
+  parse_external_env(env, task.env, file.env_options);
   env.finish();
   task.mode = parse_mode(root);
 

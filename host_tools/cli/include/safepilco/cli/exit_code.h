@@ -21,6 +21,7 @@ enum class ExitCode : int {
   kPilFailure = 9,        // processor-in-the-loop: QEMU or the firmware failed
   kPilDisagrees = 10,     // processor-in-the-loop ran, but device and host returns disagree
   kTrainingFailed = 11,   // the learning loop failed (e.g. a non-finite model)
+  kEnvironment = 12,      // the external environment's child failed (exit, hang, bad reply)
   kInterrupted = 130,     // SIGINT; the run directory is resumable with --resume
 };
 
