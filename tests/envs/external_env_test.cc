@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "safepilco/envs/registry.h"
@@ -42,6 +44,43 @@ void expect_error(F body, const std::string& needle) {
   } catch (const ExternalEnvError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
+}
+
+// Runs `body` expecting a std::runtime_error (the protocol parser's) containing `needle`.
+template <typename F>
+void expect_parse_error(F body, const std::string& needle) {
+  try {
+    body();
+    FAIL() << "no error, expected one mentioning '" << needle << "'";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExternalProtocol, RepliesAreParsedApartFromTheProcess) {
+  namespace protocol = external_protocol;
+  const nlohmann::json spec = protocol::parse_line(
+      R"({"protocol": 1, "name": "n", "observation_space": {"low": [null, -1], "high": [null, 1]},)"
+      R"( "action_space": {"low": [-2], "high": [2]}})" "\r",
+      "spec");
+  const protocol::Spec parsed = protocol::parse_spec(spec);
+  EXPECT_EQ(parsed.name, "n");
+  EXPECT_EQ(parsed.observation_space.dim(), 2);
+  EXPECT_TRUE(std::isinf(parsed.observation_space.low[0]));
+  EXPECT_EQ(parsed.action_space.high[0], 2.0);
+  expect_parse_error([] { protocol::parse_line("garbage", "step"); }, "malformed reply to 'step' (not a JSON object): garbage");
+  expect_parse_error([] { protocol::parse_line(R"({"error": "boom"})", "reset"); },
+                     "the child reported an error for 'reset': boom");
+  const double inf = std::numeric_limits<double>::infinity();
+  nlohmann::json step = {{"observation", {inf, 0.0}}, {"reward", 0.0}, {"terminated", false}, {"truncated", false}};
+  expect_parse_error([&] { protocol::parse_step(step, 2); }, "'observation' entry 0 is not finite");
+  step["observation"] = {0.0, 0.0};
+  step["reward"] = inf;
+  expect_parse_error([&] { protocol::parse_step(step, 2); }, "'reward' is not a finite number");
+  step["reward"] = 1.5;
+  EXPECT_EQ(protocol::parse_step(step, 2).reward, 1.5);
+  expect_parse_error([] { protocol::parse_reset(nlohmann::json{{"observation", {1.0}}}, 2); },
+                     "'observation' has 1 entries, expected 2");
 }
 
 TEST(ExternalEnv, SpecResetStepFollowTheChild) {

@@ -69,8 +69,10 @@ Eigen::VectorXd numbers(const Json& value, const std::string& field, Eigen::Inde
     const Json& entry = value[i];
     if (null_is_infinite && entry.is_null()) {
       out[static_cast<Eigen::Index>(i)] = infinity_sign * std::numeric_limits<double>::infinity();
-    } else if (entry.is_number()) {
+    } else if (entry.is_number() && (null_is_infinite || std::isfinite(entry.get<double>()))) {
       out[static_cast<Eigen::Index>(i)] = entry.get<double>();
+    } else if (entry.is_number()) {
+      throw std::runtime_error("'" + field + "' entry " + std::to_string(i) + " is not finite");
     } else {
       throw std::runtime_error("'" + field + "' entry " + std::to_string(i) + " is not a number");
     }
@@ -105,6 +107,53 @@ bool boolean(const Json& object, const std::string& key) {
 }
 
 }  // namespace
+
+namespace external_protocol {
+
+Json parse_line(const std::string& line, const std::string& what) {
+  std::string reply = line;
+  if (!reply.empty() && reply.back() == '\r') reply.pop_back();
+  const Json parsed = Json::parse(reply, nullptr, false);
+  if (parsed.is_discarded() || !parsed.is_object()) {
+    throw std::runtime_error("malformed reply to '" + what + "' (not a JSON object): " + excerpt(reply));
+  }
+  const auto error = parsed.find("error");
+  if (error != parsed.end()) {
+    throw std::runtime_error("the child reported an error for '" + what +
+                             "': " + (error->is_string() ? error->get<std::string>() : error->dump()));
+  }
+  return parsed;
+}
+
+Spec parse_spec(const Json& reply) {
+  const Json& version = member(reply, "protocol");
+  if (!version.is_number_integer() || version.get<std::int64_t>() != kProtocolVersion) {
+    throw std::runtime_error("protocol version " + version.dump() + " is not " + std::to_string(kProtocolVersion));
+  }
+  Spec spec;
+  const auto name = reply.find("name");
+  if (name != reply.end() && name->is_string()) spec.name = name->get<std::string>();
+  spec.observation_space = parse_box(reply, "observation_space");
+  spec.action_space = parse_box(reply, "action_space");
+  return spec;
+}
+
+Eigen::VectorXd parse_reset(const Json& reply, Eigen::Index state_dim) {
+  return numbers(member(reply, "observation"), "observation", state_dim, false, 0.0);
+}
+
+StepResult parse_step(const Json& reply, Eigen::Index state_dim) {
+  StepResult result;
+  result.observation = numbers(member(reply, "observation"), "observation", state_dim, false, 0.0);
+  const Json& reward = member(reply, "reward");
+  if (!reward.is_number() || !std::isfinite(reward.get<double>())) throw std::runtime_error("'reward' is not a finite number");
+  result.reward = reward.get<double>();
+  result.terminated = boolean(reply, "terminated");
+  result.truncated = boolean(reply, "truncated");
+  return result;
+}
+
+}  // namespace external_protocol
 
 ExternalEnv::ExternalEnv(ExternalEnvConfig config) : config_(std::move(config)) {
   if (config_.command.empty()) throw ExternalEnvError("external env: empty command");
@@ -146,17 +195,12 @@ ExternalEnv::ExternalEnv(ExternalEnvConfig config) : config_(std::move(config)) 
 }
 
 void ExternalEnv::read_spec() {
-  const Json spec = request(Json{{"cmd", "spec"}}.dump(), "spec", config_.startup_timeout_s);
+  const Json reply = request(Json{{"cmd", "spec"}}.dump(), "spec", config_.startup_timeout_s);
   try {
-    const Json& version = member(spec, "protocol");
-    if (!version.is_number_integer() || version.get<int>() != kProtocolVersion) {
-      throw std::runtime_error("protocol version " + version.dump() + " is not " +
-                               std::to_string(kProtocolVersion));
-    }
-    const auto name = spec.find("name");
-    if (name != spec.end() && name->is_string()) name_ = name->get<std::string>();
-    observation_space_ = parse_box(spec, "observation_space");
-    action_space_ = parse_box(spec, "action_space");
+    const external_protocol::Spec spec = external_protocol::parse_spec(reply);
+    if (!spec.name.empty()) name_ = spec.name;
+    observation_space_ = spec.observation_space;
+    action_space_ = spec.action_space;
   } catch (const std::runtime_error& e) {
     fail("bad reply to 'spec': " + std::string(e.what()));
   }
@@ -219,19 +263,13 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
   while (true) {
     const std::size_t newline = buffer_.find('\n');
     if (newline != std::string::npos) {
-      std::string reply = buffer_.substr(0, newline);
+      const std::string reply = buffer_.substr(0, newline);
       buffer_.erase(0, newline + 1);
-      if (!reply.empty() && reply.back() == '\r') reply.pop_back();
-      const Json parsed = Json::parse(reply, nullptr, false);
-      if (parsed.is_discarded() || !parsed.is_object()) {
-        fail("malformed reply to '" + what + "' (not a JSON object): " + excerpt(reply));
+      try {
+        return external_protocol::parse_line(reply, what);
+      } catch (const std::runtime_error& e) {
+        fail(e.what());
       }
-      const auto error = parsed.find("error");
-      if (error != parsed.end()) {
-        fail("the child reported an error for '" + what +
-             "': " + (error->is_string() ? error->get<std::string>() : error->dump()));
-      }
-      return parsed;
     }
     if (buffer_.size() > kMaxLineBytes) fail("reply to '" + what + "' exceeds 64 MiB");
     const auto remaining =
@@ -258,8 +296,7 @@ Eigen::VectorXd ExternalEnv::reset(std::optional<std::uint64_t> seed) {
   const Json reply = request(message.dump(), "reset", config_.timeout_s);
   Eigen::VectorXd observation;
   try {
-    observation =
-        numbers(member(reply, "observation"), "observation", observation_space_.dim(), false, 0.0);
+    observation = external_protocol::parse_reset(reply, observation_space_.dim());
   } catch (const std::runtime_error& e) {
     fail("bad reply to 'reset': " + std::string(e.what()));
   }
@@ -275,13 +312,7 @@ StepResult ExternalEnv::step(const Eigen::VectorXd& action) {
   const Json reply = request(message.dump(), "step", config_.timeout_s);
   StepResult result;
   try {
-    result.observation =
-        numbers(member(reply, "observation"), "observation", observation_space_.dim(), false, 0.0);
-    const Json& reward = member(reply, "reward");
-    if (!reward.is_number()) throw std::runtime_error("'reward' is not a number");
-    result.reward = reward.get<double>();
-    result.terminated = boolean(reply, "terminated");
-    result.truncated = boolean(reply, "truncated");
+    result = external_protocol::parse_step(reply, observation_space_.dim());
   } catch (const std::runtime_error& e) {
     fail("bad reply to 'step': " + std::string(e.what()));
   }

@@ -29,6 +29,27 @@ class ExternalEnvError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The protocol's reply parsing, apart from the process (ExternalEnv uses it; so does the fuzz
+// target fuzz/external_reply_fuzzer.cc). Each function throws std::runtime_error naming the
+// problem (ExternalEnv adds the command and the request).
+namespace external_protocol {
+
+struct Spec {
+  std::string name;  // empty when the reply names none
+  Box observation_space;
+  Box action_space;
+};
+
+// One reply line (a trailing '\r' tolerated) as a JSON object; an {"error": ...} reply throws
+// "the child reported an error for '<what>': ...".
+nlohmann::json parse_line(const std::string& line, const std::string& what);
+Spec parse_spec(const nlohmann::json& reply);
+// `state_dim`: the observation space's dimension; observations and rewards must be finite.
+Eigen::VectorXd parse_reset(const nlohmann::json& reply, Eigen::Index state_dim);
+StepResult parse_step(const nlohmann::json& reply, Eigen::Index state_dim);
+
+}  // namespace external_protocol
+
 class ExternalEnv final : public Env {
  public:
   // Starts the child and asks for its spec (name and spaces).
