@@ -23,6 +23,7 @@ option(SAFEPILCO_BUILD_BENCHMARKS "Build the host benchmarks (Google Benchmark)"
 # The end-to-end learning runs (label `training`, minutes of CPU each): off in the sanitizer
 # preset, where they would take many times longer and add no path the unit tests miss.
 option(SAFEPILCO_BUILD_TRAINING_TESTS "Build the end-to-end learning tests" ${SAFEPILCO_HOST_TOOLS_DEFAULT})
+option(SAFEPILCO_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; preset fuzz)" OFF)
 
 if(SAFEPILCO_BUILD_TESTS)
   enable_testing()
@@ -48,4 +49,7 @@ if(SAFEPILCO_BUILD_HOST_TOOLS)
 endif()
 if(SAFEPILCO_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(SAFEPILCO_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -199,6 +199,8 @@ TEST_F(Robustness, TaskNamesAreDataNeverPaths) {
   // eval without --task: the blob's task name selects only among the built-in tasks.
   EXPECT_FAILS_WITH(cli({"eval", "run/policy.blob"}), 2,
                     "run/policy.blob: the blob's task 'tiny-pendulum' is not a built-in task; give its task file with --task");
+  EXPECT_FAILS_WITH(cli({"pil", "--blob", "run/policy.blob"}), 2,
+                    "run/policy.blob: the blob's task 'tiny-pendulum' is not a built-in task; give its task file with --task");
   write(path("tiny-pendulum"), good);  // a file of that name is never opened
   EXPECT_EXIT_CODE(cli({"eval", "run/policy.blob"}), 2);
 }

@@ -1,6 +1,7 @@
 #include "safepilco/cli/blob_file.h"
 
 #include "safepilco/cli/atomic_file.h"
+#include "safepilco/cli/builtin_tasks.h"
 #include "safepilco/cli/exit_code.h"
 
 namespace safepilco::cli {
@@ -12,6 +13,16 @@ std::string describe_load_error(const LoadResult& result) {
     if (result.index != 0) text += "[" + std::to_string(result.index) + "]";
   }
   return text + " at byte " + std::to_string(result.offset);
+}
+
+TaskFile load_task_for_blob(const BlobFile& blob, const std::string& task) {
+  if (!task.empty()) return load_task(task);
+  const std::string named = blob.blob->metadata.task_name;
+  if (!builtin_task(named)) {
+    throw CliError(ExitCode::kUsage,
+                   blob.path + ": the blob's task '" + named + "' is not a built-in task; give its task file with --task");
+  }
+  return load_task(named);
 }
 
 BlobFile read_blob_file(const std::string& path) {

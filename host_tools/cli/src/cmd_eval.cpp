@@ -6,7 +6,6 @@
 #include "commands.h"
 #include "eval_output.h"
 #include "safepilco/cli/blob_file.h"
-#include "safepilco/cli/builtin_tasks.h"
 #include "safepilco/cli/evaluation.h"
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/task_file.h"
@@ -28,13 +27,7 @@ void add_eval_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "Print the report as JSON");
   cmd->callback([args] {
     const BlobFile blob = read_blob_file(args->blob);
-    // The blob's task name is data, never a path: it selects only among the built-in tasks.
-    const std::string blob_task = blob.blob->metadata.task_name;
-    if (args->task.empty() && !builtin_task(blob_task)) {
-      throw CliError(ExitCode::kUsage, args->blob + ": the blob's task '" + blob_task +
-                                           "' is not a built-in task; give its task file with --task");
-    }
-    const TaskFile task = load_task(args->task.empty() ? blob_task : args->task);
+    const TaskFile task = load_task_for_blob(blob, args->task);
     const auto plant = make_plant(task);
     const EvalOptions options = apply_overrides(default_eval_options(task), args->overrides);
     const EvalReport report = evaluate_blob(blob, task, *plant, options);

@@ -81,7 +81,7 @@ void add_pil_command(CLI::App& app) {
     EvalOverrides overrides;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--task", args->task, "Task file or built-in name (default: the task named in the blob)");
+  cmd->add_option("--task", args->task, "Task file or built-in name (default: the built-in task named in the blob)");
   cmd->add_option("--blob", args->blob, "The blob file")->required();
   cmd->add_option("--board", args->board, "mps2-an386 (Cortex-M4F) or mps2-an385 (Cortex-M3)")
       ->check(CLI::IsMember(pil::supported_boards()))
@@ -90,7 +90,7 @@ void add_pil_command(CLI::App& app) {
   add_eval_overrides(*cmd, args->overrides);
   cmd->callback([args] {
     const BlobFile blob = read_blob_file(args->blob);
-    const TaskFile task = load_task(args->task.empty() ? std::string(blob.blob->metadata.task_name) : args->task);
+    const TaskFile task = load_task_for_blob(blob, args->task);
     const EvalOptions options = apply_overrides(default_eval_options(task), args->overrides);
     const auto host_plant = make_plant(task);
     const EvalReport host = evaluate_blob(blob, task, *host_plant, options);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "safepilco/blob_loader.h"
+#include "safepilco/cli/task_file.h"
 
 namespace safepilco::cli {
 
@@ -21,6 +22,11 @@ struct BlobFile {
 // Throws CliError(kInputFile) when the file cannot be read, CliError(kInvalidBlob) naming the
 // loader's error, field and byte offset when the blob is refused.
 BlobFile read_blob_file(const std::string& path);
+
+// The task to run a blob on (eval, pil): `task` (a task file or built-in name) when given, else
+// the built-in task the blob names. A name in a blob is data, never a path: one that is not
+// built in throws CliError(kUsage) asking for --task.
+TaskFile load_task_for_blob(const BlobFile& blob, const std::string& task);
 
 // "crc_mismatch in crc at byte 412" (for messages).
 std::string describe_load_error(const LoadResult& result);
