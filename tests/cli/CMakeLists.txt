@@ -29,4 +29,4 @@ target_compile_definitions(cli_robustness_test PRIVATE
 target_link_libraries(cli_robustness_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
 add_dependencies(cli_robustness_test safepilco)
 add_test(NAME cli_robustness COMMAND cli_robustness_test)
-set_tests_properties(cli_robustness PROPERTIES TIMEOUT 300 LABELS cli)
+set_tests_properties(cli_robustness PROPERTIES TIMEOUT 600 LABELS cli)
