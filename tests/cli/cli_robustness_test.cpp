@@ -299,7 +299,7 @@ TEST_F(Robustness, SeedsAndCommandsOnTheCommandLine) {
       cli({"eval", "run/policy.blob", "--task", kTinyPendulum, "--seed", "18446744073709551615", "--episodes", "1", "--json"});
   EXPECT_EXIT_CODE(largest, 0);
   EXPECT_EQ(nlohmann::json::parse(largest.out)["seed"], 18446744073709551615ull);
-  EXPECT_FAILS_WITH(cli({"bogus"}), 2, "unknown command 'bogus'");
+  EXPECT_FAILS_WITH(cli({"bogus"}), 2, "unknown command 'bogus' (train, eval, export, inspect, tasks, pil; see --help)");
 }
 
 // Every write failure exits 7 and leaves a run that resumes (or restarts) to the uninterrupted
@@ -320,6 +320,16 @@ class FileSizeLimit {
  private:
   rlimit saved_{};
 };
+
+TEST_F(Robustness, StandardOutputFailureExits7) {
+  CliResult result;
+  {
+    const FileSizeLimit full(16);  // stdout is a file in the work directory
+    result = cli({"inspect", "run/policy.blob"});
+  }
+  EXPECT_EXIT_CODE(result, 7);
+  EXPECT_EQ(result.err.rfind("safepilco: error", 0), 0u) << result.err;  // the rest is cut at 16 bytes too
+}
 
 TEST_F(Robustness, OutputFailuresDuringTrainingExit7AndStayResumable) {
   const std::string reference = slurp(path("run/policy.blob"));

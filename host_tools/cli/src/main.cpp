@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <string>
 #include <exception>
 
 #include "commands.h"
@@ -38,8 +39,11 @@ int main(int argc, char** argv) {
   safepilco::cli::add_pil_command(app);
   const auto named = [&](CLI::App* command) { return command->check_name(argv[1]); };
   if (argc > 1 && argv[1][0] != '-' && app.get_subcommands(named).empty()) {
-    std::fprintf(stderr, "safepilco: error: unknown command '%s' (train, eval, export, inspect, tasks, pil; see --help)\n",
-                 argv[1]);
+    std::string commands;
+    for (const CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+      commands += (commands.empty() ? "" : ", ") + command->get_name();
+    }
+    std::fprintf(stderr, "safepilco: error: unknown command '%s' (%s; see --help)\n", argv[1], commands.c_str());
     return code(ExitCode::kUsage);
   }
   try {
@@ -65,6 +69,11 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     std::fprintf(stderr, "safepilco: internal error: %s\n", e.what());
     return code(ExitCode::kInternal);
+  }
+  // Output to a full disk or a closed pipe is an output failure too, not a silent success.
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
+    std::fprintf(stderr, "safepilco: error: standard output: write failed\n");
+    return code(ExitCode::kOutput);
   }
   return code(ExitCode::kOk);
 }
