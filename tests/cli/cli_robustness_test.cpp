@@ -4,10 +4,13 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
+#include <sys/mount.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -354,6 +357,58 @@ TEST_F(Robustness, OutputFailuresDuringTrainingExit7AndStayResumable) {
     const bool checkpointed = fs::exists(path(run + "/checkpoint.json"));
     const CliResult again = checkpointed ? cli({"train", "--resume", "--out", run, "--quiet"})
                                          : cli({"train", kTinyPendulum, "--seed", "1", "--out", run, "--quiet"});
+    EXPECT_EXIT_CODE(again, 0);
+    EXPECT_EQ(slurp(path(run + "/policy.blob")), reference);
+  }
+}
+
+// A small tmpfs mounted for the life of the object (mount privileges: root with CAP_SYS_ADMIN).
+class Tmpfs {
+ public:
+  Tmpfs(const std::string& directory, const std::string& size) : directory_(directory) {
+    fs::create_directories(directory);
+    mounted_ = ::mount("tmpfs", directory.c_str(), "tmpfs", 0, ("size=" + size).c_str()) == 0;
+    error_ = errno;
+  }
+  Tmpfs(const Tmpfs&) = delete;
+  Tmpfs& operator=(const Tmpfs&) = delete;
+  ~Tmpfs() {
+    if (mounted_) ::umount(directory_.c_str());
+  }
+  bool mounted() const { return mounted_; }
+  int error() const { return error_; }
+
+ private:
+  std::string directory_;
+  bool mounted_ = false;
+  int error_ = 0;
+};
+
+// The same with a real ENOSPC, where the test may mount a tmpfs; the run directory is copied off
+// the full file system and continued there.
+TEST_F(Robustness, FullDiskDuringTrainingExits7AndStaysResumable) {
+  const std::string reference = slurp(path("run/policy.blob"));
+  for (const std::string size : {"16k", "32k", "48k", "64k"}) {
+    SCOPED_TRACE("tmpfs of " + size);
+    const std::string disk = "tmpfs-" + size;
+    CliResult failed;
+    {
+      const Tmpfs tmpfs(path(disk), size);
+      if (!tmpfs.mounted()) {
+        GTEST_SKIP() << "cannot mount a tmpfs (" << std::strerror(tmpfs.error())
+                     << "); OutputFailuresDuringTrainingExit7AndStayResumable covers the same path with RLIMIT_FSIZE";
+      }
+      failed = cli({"train", kTinyPendulum, "--seed", "1", "--out", disk + "/run", "--quiet"});
+      fs::copy(path(disk + "/run"), path(disk + "-copy"), fs::copy_options::recursive);
+    }
+    EXPECT_FAILS_WITH(failed, 7, "No space left on device");
+    const std::string run = disk + "-copy";
+    for (const auto& entry : fs::directory_iterator(path(run))) {
+      EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp.")) << entry.path();
+    }
+    const CliResult again = fs::exists(path(run + "/checkpoint.json"))
+                                ? cli({"train", "--resume", "--out", run, "--quiet"})
+                                : cli({"train", kTinyPendulum, "--seed", "1", "--out", run, "--quiet"});
     EXPECT_EXIT_CODE(again, 0);
     EXPECT_EQ(slurp(path(run + "/policy.blob")), reference);
   }
