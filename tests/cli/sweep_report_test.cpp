@@ -206,12 +206,12 @@ TEST_F(SweepReport, SweepRejectsBadInputBeforeRunningAnything) {
   EXPECT_EXIT_CODE(mismatch, 6);
   EXPECT_TRUE(contains(mismatch.err, "seed 5")) << mismatch.err;
 
-  // GNU parallel missing from PATH: exit 12 with a clear message (the child inherits PATH).
+  // GNU parallel missing from PATH: exit 13 with a clear message (the child inherits PATH).
   const std::string saved = std::getenv("PATH");
   ::setenv("PATH", "/nonexistent", 1);
   const CliResult missing = cli({"sweep", kTinySweep, "--seeds", "0", "--root", "no-parallel"});
   ::setenv("PATH", saved.c_str(), 1);
-  EXPECT_EXIT_CODE(missing, 12);
+  EXPECT_EXIT_CODE(missing, 13);
   EXPECT_TRUE(contains(missing.err, "GNU parallel is not installed")) << missing.err;
 }
 

@@ -22,12 +22,12 @@ void add_eval_command(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("BLOB", args->blob, "The blob file")->required();
-  cmd->add_option("--task", args->task, "Task file or built-in name (default: the task named in the blob)");
+  cmd->add_option("--task", args->task, "Task file or built-in name (default: the built-in task named in the blob)");
   add_eval_overrides(*cmd, args->overrides);
   cmd->add_flag("--json", args->json, "Print the report as JSON");
   cmd->callback([args] {
     const BlobFile blob = read_blob_file(args->blob);
-    const TaskFile task = load_task(args->task.empty() ? std::string(blob.blob->metadata.task_name) : args->task);
+    const TaskFile task = load_task_for_blob(blob, args->task);
     const auto plant = make_plant(task);
     const EvalOptions options = apply_overrides(default_eval_options(task), args->overrides);
     const EvalReport report = evaluate_blob(blob, task, *plant, options);

@@ -255,7 +255,7 @@ int run_forwarding_signals(const std::vector<std::string>& argv_words) {
 // by a signal counts as 128 + signal.
 std::map<int, int> joblog_results(const fs::path& joblog) {
   std::map<int, int> results;
-  std::istringstream lines(read_file_bytes(joblog.string(), "GNU parallel joblog"));
+  std::istringstream lines(read_file_bytes(joblog.string(), "GNU parallel joblog", input_limit::kRunFile));
   std::string line;
   std::getline(lines, line);  // header: Seq Host Starttime JobRuntime Send Receive Exitval Signal Command
   while (std::getline(lines, line)) {

@@ -12,7 +12,6 @@
 
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/run_directory.h"
-#include "safepilco/envs/csv.h"
 
 namespace safepilco::cli {
 namespace {
@@ -100,12 +99,7 @@ int or_default(int value, int fallback) { return value > 0 ? value : fallback; }
 // BAS comfort (post_process.py): RMS of (T_z - 20) over both zones and every row of data.csv
 // after the random rollouts' rows.
 std::optional<double> comfort_rms(const std::string& directory, std::size_t random_rollouts) {
-  envs::TransitionDataset data(1, 1);
-  try {
-    data = envs::read_transitions_csv(run_path(directory, run_file::kData));
-  } catch (const envs::DataError& error) {
-    throw CliError(ExitCode::kInputFile, error.what());
-  }
+  const envs::TransitionDataset data = read_transitions_file(run_path(directory, run_file::kData), "data.csv");
   if (data.state_dim() < 2) {
     throw CliError(ExitCode::kInputFile, run_path(directory, run_file::kData) + ": BAS data needs the two zone temperatures x0, x1");
   }

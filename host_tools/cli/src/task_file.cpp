@@ -1,6 +1,7 @@
 #include "safepilco/cli/task_file.h"
 
 #include <cmath>
+#include <fmt/format.h>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include "safepilco/cli/atomic_file.h"
 #include "safepilco/cli/builtin_tasks.h"
 #include "safepilco/cli/exit_code.h"
+#include "safepilco/blob_layout.h"
 #include "safepilco/config.h"
 #include "toml_reader.h"
 
@@ -229,6 +231,44 @@ learn::Mode parse_mode(const TomlReader& root) {
   root.fail("mode", "unknown mode '" + mode + "' (pilco or safe-pilco)");
 }
 
+// `text` for a message: control and non-ASCII bytes as \xNN, at most 40 characters shown.
+std::string printable(const std::string& text) {
+  std::string shown;
+  for (const char c : text.substr(0, 40)) {
+    const auto byte = static_cast<unsigned char>(c);
+    shown += byte >= 0x20 && byte < 0x7f ? std::string(1, c) : fmt::format("\\x{:02x}", byte);
+  }
+  return text.size() > 40 ? shown + "..." : shown;
+}
+
+// A task name becomes a file name (runs/<name>-seed<S>) and the blob's task field.
+void check_task_name(const TomlReader& root, const std::string& name) {
+  constexpr std::size_t kMaxLength = blob::metadata::kTaskNameSize - 1;
+  const bool charset = name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") == std::string::npos;
+  if (name.empty() || name.size() > kMaxLength || name[0] == '.' || !charset) {
+    root.fail("name", "'" + printable(name) + "' is not a task name: 1 to " + std::to_string(kMaxLength) +
+                          " characters from A-Z a-z 0-9 . _ -, not starting with '.'");
+  }
+}
+
+// [env] command and timeout_s: the child process of id = "external" (docs/external-env-protocol.md).
+void parse_external_env(const TomlReader& env, const std::string& id, envs::EnvOptions& options) {
+  if (id != "external") {
+    for (const char* key : {"command", "timeout_s"}) {
+      if (env.has(key)) env.fail(key, "only for id = \"external\"");
+    }
+    return;
+  }
+  const toml::array& command = env.array("command");
+  if (command.empty()) env.fail("command", "expected the child's command line, e.g. [\"python3\", \"my_env.py\"]");
+  for (const toml::node& word : command) {
+    const toml::value<std::string>* text = word.as_string();
+    if (text == nullptr) env.fail_at(word, "command", "expected an array of strings");
+    options.command.push_back(text->get());
+  }
+  options.timeout_s = env.optional_number("timeout_s", 1e-3, 86400.0).value_or(options.timeout_s);
+}
+
 toml::table parse_toml(std::string_view text, const std::string& source) {
   try {
     return toml::parse(text, source);
@@ -250,6 +290,7 @@ TaskFile parse_task_file(std::string_view text, const std::string& source) {
   learn::TaskConfig& task = file.config;
 
   task.name = root.string("name");
+  check_task_name(root, task.name);
   file.description = root.optional_string("description").value_or("");
   const TomlReader env = root.table("env");
   task.env = env.string("id");
@@ -258,6 +299,7 @@ TaskFile parse_task_file(std::string_view text, const std::string& source) {
   if (const std::optional<TomlReader> params = env.optional_table("params")) {
     file.env_options.params = params->string_map();
   }
+  parse_external_env(env, task.env, file.env_options);
   env.finish();
   task.mode = parse_mode(root);
 
@@ -283,7 +325,7 @@ TaskFile load_task(const std::string& name_or_path) {
                      "'" + name_or_path + "' is neither a built-in task (see `safepilco tasks`) nor a task file");
     }
   }
-  return parse_task_file(read_file_bytes(name_or_path, "task file"), name_or_path);
+  return parse_task_file(read_file_bytes(name_or_path, "task file", input_limit::kTaskFile), name_or_path);
 }
 
 }  // namespace safepilco::cli
