@@ -44,17 +44,15 @@ class Cursor {
   std::size_t end_;
 };
 
-// What a float array must satisfy. Policy values are bounded so that every value the loader
-// derives from them (W / sigma, c * s, s / sigma with s ~ 1 / l) is finite and
-// non-zero where it must be: |v| <= 1e9 and scales in [1e-9, 1e9] (docs/blob-format.md).
+// What a float array must satisfy (the policy bounds: blob_layout.h, docs/blob-format.md).
 enum class Rule : std::uint8_t {
   kFinite,       // any finite value (gate bounds)
   kPositive,     // finite and > 0 (slew limit)
   kPolicyValue,  // |v| <= kMaxMagnitude
   kPolicyScale,  // kMinScale <= v <= kMaxMagnitude (sigma, amplitude, lengthscale)
 };
-constexpr float kMaxMagnitude = 1e9f;
-constexpr float kMinScale = 1e-9f;
+constexpr float kMaxMagnitude = blob::kMaxPolicyMagnitude;
+constexpr float kMinScale = blob::kMinPolicyScale;
 
 // Reads count float32 values under `rule` into dest (when not null).
 LoadResult read_floats(Cursor& in, std::size_t count, BlobField field, Rule rule, float* dest) {

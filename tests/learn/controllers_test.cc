@@ -53,6 +53,23 @@ TEST(Controllers, RbfExportEvaluatesLikeTheTrainerOnTheRuntime) {
   expect_runtime_matches(two, {}, {}, rng);
 }
 
+// The optimiser switches inputs off with unbounded lengthscales (a SafeCars run reached 2.8e16
+// and 2.5e14, which the blob refuses above 1e9): the export saturates them at the blob's bound
+// and the runtime still computes the trainer's action.
+TEST(Controllers, HugeLengthscalesExportAtTheBlobBoundAndEvaluateTheSame) {
+  envs::Rng rng(3);
+  RbfController c = RbfController::reference_init(4, 40, Eigen::VectorXd::Constant(1, 0.2), rng);
+  c.randomise(rng);
+  Eigen::VectorXd p = c.params();
+  p(0) = std::log(2.8e16);  // hyp(0, 0): log lengthscale of input 0
+  p(3) = std::log(2.5e14);
+  c.set_params(p);
+  const ExportedPolicy exported = c.export_policy({}, {});
+  EXPECT_EQ(exported.rbf_lengthscales[0], blob::kMaxPolicyMagnitude);
+  EXPECT_EQ(exported.rbf_lengthscales[3], blob::kMaxPolicyMagnitude);
+  expect_runtime_matches(c, {}, {}, rng);
+}
+
 TEST(Controllers, LinearExportEvaluatesLikeTheTrainerOnTheRuntime) {
   envs::Rng rng(2);
   LinearController c = LinearController::reference_init(7, Eigen::VectorXd::Constant(1, 1.0), rng);

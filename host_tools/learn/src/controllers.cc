@@ -200,7 +200,10 @@ ExportedPolicy RbfController::export_policy(const Eigen::VectorXd& input_mean,
   ExportedPolicy out = export_common(blob::PolicyKind::kRbf, input_mean, input_scale);
   out.basis_count = static_cast<int>(centres().rows());
   out.rbf_centres = to_floats_row_major(centres());
-  out.rbf_lengthscales = to_floats_row_major(lengthscales());
+  // The optimiser switches an input off by growing its lengthscale without bound (seen: 2.8e16);
+  // the blob holds at most kMaxPolicyMagnitude. Saturating there is exact in float32: the
+  // factor exp(-(x - c)^2 / (2 l^2)) stays 1 to within half an ulp for |x - c| < 3e5 input units.
+  out.rbf_lengthscales = to_floats_row_major(lengthscales().cwiseMin(double{blob::kMaxPolicyMagnitude}));
   out.rbf_weights = to_floats_row_major(weights());
   return out;
 }

@@ -133,6 +133,12 @@ inline constexpr std::uint64_t kFnvPrime = 0x00000100000001b3ull;
 // Largest blob the default capacity can produce is far below this; a header claiming more is refused.
 inline constexpr std::size_t kMaxTotalSize = 1u << 20;
 
+// Policy values are bounded so that every value the loader derives from them (W / sigma, c * s,
+// s / sigma with s ~ 1 / l) is finite and non-zero where it must be: |v| <= kMaxPolicyMagnitude,
+// scales (sigma, amplitude, lengthscale) in [kMinPolicyScale, kMaxPolicyMagnitude].
+inline constexpr float kMaxPolicyMagnitude = 1e9f;
+inline constexpr float kMinPolicyScale = 1e-9f;
+
 }  // namespace safepilco::blob
 
 #endif  // SAFEPILCO_BLOB_LAYOUT_H_
