@@ -134,6 +134,30 @@ TEST(SafeProbability, ThreeDimensionalBoxMatchesMonteCarlo) {
   }
 }
 
+// The input that gave NaN derivatives (formerly drawn by the 3-D test after the cars test): at
+// some lattice points the second conditional interval lies ~8.4 standard deviations above its
+// mean, Phi(alpha) = 1 - 1e-16, Phi(beta) = 1, and the point Phi^-1(Phi(alpha) + w (Phi(beta) -
+// Phi(alpha))) rounded to Phi^-1(1) = inf; its derivative and the next row's were inf * 0.
+TEST(SafeProbability, UpperTailConditionalIntervalHasFiniteGradient) {
+  const SafeRegion r = make_safe_region(make_set({{literal(0, Relation::kInside, -1.0f, 1.5f)},
+                                                  {literal(1, Relation::kInside, -0.5f, 2.0f)},
+                                                  {literal(3, Relation::kAtMost, 0, 0.7f)}}),
+                                        4);
+  Eigen::VectorXd m(4);
+  m << -0.34332091074591542, -0.0990556057538165, -0.37020955321854426, -0.39119119797423074;
+  Eigen::MatrixXd s(4, 4);
+  s << 0.73890358156041958, -0.59233131589915766, -0.082210113178980929, 0.11005448823065973,  //
+      -0.59233131589915766, 0.86682578582078895, 0.076566139414288595, -0.10576363995857008,   //
+      -0.082210113178980929, 0.076566139414288595, 0.67587933777497045, 0.35894364083100638,   //
+      0.11005448823065973, -0.10576363995857008, 0.35894364083100638, 0.76912572385217237;
+  const SafeMass q = safe_mass(r, m, s);
+  ASSERT_TRUE(std::isfinite(q.value));
+  EXPECT_NEAR(q.value, 0.402958, 2e-6);
+  EXPECT_TRUE(q.d_mean.allFinite()) << q.d_mean.transpose();
+  EXPECT_TRUE(q.d_cov.allFinite()) << q.d_cov;
+  expect_gradient_matches(r, m, s, 1e-6);
+}
+
 // Several clauses with several literals: inclusion-exclusion over clauses, repeated dims.
 TEST(SafeProbability, MixedClausesMatchMonteCarlo) {
   const SafeRegion r = make_safe_region(

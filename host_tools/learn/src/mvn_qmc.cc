@@ -3,6 +3,7 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -103,14 +104,33 @@ MvnBox mvn_box_qmc(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const E
         Dual t = zero;
         for (int c = 0; c < r; ++c) t += L(r, c) * y[static_cast<std::size_t>(c)];
         const std::size_t ur = static_cast<std::size_t>(r);
-        const Dual d = a_finite[ur] ? cdf((a[ur] - t) / L(r, r)) : zero;
-        const Dual e = b_finite[ur] ? cdf((b[ur] - t) / L(r, r)) : one;
-        f *= e - d;
-        if (r + 1 == k || !(e.value() > d.value())) break;
+        // The conditional bounds alpha = (a - t) / L_rr, beta = (b - t) / L_rr. An interval above
+        // the mode (alpha + beta > 0) is reflected, x -> -x with w -> 1 - w: the same factor and
+        // the same point mathematically, computed from the small tail masses Phi(-beta),
+        // Phi(-alpha) instead of Phi(alpha), Phi(beta) near 1, whose difference cancels to a few
+        // ulps and whose point rounds to 1 (Phi^-1 = inf, then inf * 0 = NaN in the derivatives).
+        const bool reflect = a_finite[ur] && (!b_finite[ur] || a[ur].value() + b[ur].value() > 2.0 * t.value());
+        Dual lower = zero, upper = one;
+        if (reflect) {
+          if (b_finite[ur]) lower = cdf((t - b[ur]) / L(r, r));
+          upper = cdf((t - a[ur]) / L(r, r));
+        } else {
+          if (a_finite[ur]) lower = cdf((a[ur] - t) / L(r, r));
+          if (b_finite[ur]) upper = cdf((b[ur] - t) / L(r, r));
+        }
+        const Dual mass = upper - lower;
+        f *= mass;
+        if (r + 1 == k) break;
+        // Below the smallest normal double the factor is 0 to working precision, and its point
+        // is not representable (Phi^-1 of an underflowed mass is -inf): the point counts 0.
+        if (!(mass.value() >= std::numeric_limits<double>::min())) {
+          f = zero;
+          break;
+        }
         // Periodised (tent-transformed) lattice coordinate in (0, 1).
         const double frac = std::fmod(n * kLatticeGenerators[r] + shift_offset[r], 1.0);
         const double w = std::clamp(std::abs(2.0 * frac - 1.0), 1e-12, 1.0 - 1e-12);
-        y[ur] = quantile(d + w * (e - d));
+        y[ur] = reflect ? -quantile(lower + (1.0 - w) * mass) : quantile(lower + w * mass);
       }
       shift_sum += f;
     }
