@@ -8,8 +8,8 @@
 
 #include <cmath>
 #include <numeric>
-#include <random>
 
+#include "safepilco/envs/random.h"
 #include "safepilco/learn/gaussian.h"
 #include "safepilco/learn/initial_risk.h"
 #include "safepilco/learn/objective.h"
@@ -121,16 +121,15 @@ TEST_F(HorizonRisk, RiskIsOneMinusTheProductOverSteps0ToH) {
 TEST_F(HorizonRisk, ProductOverStatesTheRiskOfCorrelatedSteps) {
   PlanningObjective o = objective();
   const Prediction p = predict(o);
-  std::mt19937_64 rng(2024);
-  std::normal_distribution<double> n(0.0, 1.0);
+  envs::Rng rng(2024);
   const int samples = 200000;
   int unsafe = 0;
   std::vector<int> unsafe_at(kHorizon + 1, 0);
   for (int i = 0; i < samples; ++i) {
-    double x = kM0 + std::sqrt(kS0) * n(rng);
+    double x = kM0 + std::sqrt(kS0) * rng.normal();
     bool violated = false;
     for (int t = 0; t <= kHorizon; ++t) {
-      if (t > 0) x += kDrift + std::sqrt(kStepVariance) * n(rng);
+      if (t > 0) x += kDrift + std::sqrt(kStepVariance) * rng.normal();
       const bool out = x > kBound;
       unsafe_at[static_cast<std::size_t>(t)] += out;
       violated = violated || out;

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
+#include "safepilco/envs/random.h"
 #include "safepilco/learn/gaussian.h"
 #include "trainer_support.h"
 
@@ -56,13 +56,14 @@ TEST(InitialRisk, TwoLiteralClauseMatchesMonteCarlo) {
   const InitialState x0{Eigen::Vector2d(0.4, -1.2), cov};
   const InitialRisk r = initial_risk(region, x0);
 
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> n(0.0, 1.0);
+  envs::Rng rng(7);
   const Eigen::Matrix2d l = cov.llt().matrixL();
   const int samples = 400000;
   int both_in_box = 0;
   for (int i = 0; i < samples; ++i) {
-    const Eigen::Vector2d x = x0.mean + l * Eigen::Vector2d(n(rng), n(rng));
+    const double z0 = rng.normal();  // two statements: the order of the draws is fixed
+    const double z1 = rng.normal();
+    const Eigen::Vector2d x = x0.mean + l * Eigen::Vector2d(z0, z1);
     both_in_box += std::abs(x(0)) <= 1.0 && std::abs(x(1)) <= 1.0;
   }
   const double mc = static_cast<double>(both_in_box) / samples;

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "safepilco/core/gp_factorisation.h"
+#include "safepilco/envs/random.h"
 #include "trainer_support.h"
 
 namespace safepilco::learn {
@@ -13,12 +13,11 @@ namespace {
 
 // A small GP dynamics model on random data: D = 2 states, U = 1 action.
 core::GpPosterior small_model(std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
+  envs::Rng rng(seed);
   const int points = 30;
   Eigen::MatrixXd X(points, 3), Y(points, 2);
   for (int i = 0; i < points; ++i) {
-    for (int c = 0; c < 3; ++c) X(i, c) = n(rng);
+    for (int c = 0; c < 3; ++c) X(i, c) = rng.normal();
     Y(i, 0) = 0.3 * X(i, 1) + 0.1 * std::sin(X(i, 0));
     Y(i, 1) = 0.5 * X(i, 2) - 0.05 * X(i, 0);
   }

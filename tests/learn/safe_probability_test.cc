@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
+#include "safepilco/envs/random.h"
 #include "safepilco/learn/gaussian.h"
 #include "trainer_support.h"
 
@@ -22,21 +22,22 @@ SafeSet make_set(std::initializer_list<std::initializer_list<Literal>> clauses) 
   return set;
 }
 
-Eigen::MatrixXd random_covariance(int d, std::mt19937_64& rng, double scale) {
-  std::normal_distribution<double> n(0.0, 1.0);
+// The tests' random inputs come from seeded envs::Rng streams (its own distributions, the same
+// draws with every standard library), never from std::rand (Eigen's Random): with a global
+// generator a test's inputs would depend on which tests ran before it in the process.
+Eigen::MatrixXd random_covariance(int d, envs::Rng& rng, double scale) {
   Eigen::MatrixXd a(d, d);
-  for (int i = 0; i < a.size(); ++i) a.data()[i] = n(rng);
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = rng.normal();
   return scale * (a * a.transpose() / d + 0.2 * Eigen::MatrixXd::Identity(d, d));
 }
 
 double monte_carlo(const SafeRegion& region, const Eigen::VectorXd& m, const Eigen::MatrixXd& s, int samples) {
-  std::mt19937_64 rng(12345);
-  std::normal_distribution<double> n(0.0, 1.0);
+  envs::Rng rng(12345);
   const Eigen::MatrixXd l = s.llt().matrixL();
   int inside = 0;
   Eigen::VectorXd z(m.size());
   for (int i = 0; i < samples; ++i) {
-    for (Eigen::Index j = 0; j < z.size(); ++j) z(j) = n(rng);
+    for (Eigen::Index j = 0; j < z.size(); ++j) z(j) = rng.normal();
     inside += contains(region, m + l * z);
   }
   return static_cast<double>(inside) / samples;
@@ -102,9 +103,9 @@ TEST(SafeProbability, EmptySetIsEverything) {
 TEST(SafeProbability, CarsDisjunctionMatchesMonteCarlo) {
   const SafeRegion r = make_safe_region(
       make_set({{literal(0, Relation::kOutside, -1.0f, 1.0f), literal(2, Relation::kOutside, -1.0f, 1.0f)}}), 4);
-  std::mt19937_64 rng(7);
+  envs::Rng rng(7);
   for (int trial = 0; trial < 4; ++trial) {
-    Eigen::VectorXd m = Eigen::VectorXd::Random(4) * 0.8;
+    const Eigen::VectorXd m = 0.8 * rng.uniform_vector(-Eigen::VectorXd::Ones(4), Eigen::VectorXd::Ones(4));
     const Eigen::MatrixXd s = random_covariance(4, rng, 0.6);
     const double q = safe_mass(r, m, s).value;
     const int n = 400000;
@@ -120,9 +121,9 @@ TEST(SafeProbability, ThreeDimensionalBoxMatchesMonteCarlo) {
                                                   {literal(1, Relation::kInside, -0.5f, 2.0f)},
                                                   {literal(3, Relation::kAtMost, 0, 0.7f)}}),
                                         4);
-  std::mt19937_64 rng(3);
+  envs::Rng rng(3);
   for (int trial = 0; trial < 3; ++trial) {
-    Eigen::VectorXd m = Eigen::VectorXd::Random(4) * 0.5;
+    const Eigen::VectorXd m = 0.5 * rng.uniform_vector(-Eigen::VectorXd::Ones(4), Eigen::VectorXd::Ones(4));
     const Eigen::MatrixXd s = random_covariance(4, rng, 0.8);
     const SafeMass q = safe_mass(r, m, s);
     EXPECT_LT(q.error, 2e-3);
@@ -164,7 +165,7 @@ TEST(SafeProbability, MixedClausesMatchMonteCarlo) {
       make_set({{literal(0, Relation::kOutside, -1.0f, 0.5f), literal(1, Relation::kAtLeast, 0.2f, 0)},
                 {literal(0, Relation::kAtMost, 0, 2.0f), literal(2, Relation::kInside, -1.0f, 1.0f)}}),
       3);
-  std::mt19937_64 rng(11);
+  envs::Rng rng(11);
   Eigen::VectorXd m(3);
   m << 0.2, -0.1, 0.4;
   const Eigen::MatrixXd s = random_covariance(3, rng, 1.0);
