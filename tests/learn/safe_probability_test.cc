@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "safepilco/envs/random.h"
 #include "safepilco/learn/gaussian.h"
@@ -157,6 +160,109 @@ TEST(SafeProbability, UpperTailConditionalIntervalHasFiniteGradient) {
   EXPECT_TRUE(q.d_mean.allFinite()) << q.d_mean.transpose();
   EXPECT_TRUE(q.d_cov.allFinite()) << q.d_cov;
   expect_gradient_matches(r, m, s, 1e-6);
+}
+
+// Independent coordinates make every conditional factor a constant: the estimate is the exact
+// product of 1-D masses, to relative round-off even 8-9 standard deviations up, where
+// Phi(9) - Phi(8) as a difference of numbers near 1 has no correct digit.
+TEST(SafeProbability, UpperTailBoxOfIndependentCoordinatesIsExact) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const std::vector<int> dims{0, 1, 2};
+  const std::vector<Interval> box{{8.0, 9.0}, {8.5, kInf}, {-kInf, 0.3}};
+  const Eigen::VectorXd m = Eigen::VectorXd::Zero(3);
+  const Eigen::MatrixXd s = Eigen::MatrixXd::Identity(3, 3);
+  Eigen::VectorXd d_mean = Eigen::VectorXd::Zero(3);
+  Eigen::MatrixXd d_cov = Eigen::MatrixXd::Zero(3, 3);
+  double error = 0.0;
+  const double p = box_probability(dims, box, m, s, 1.0, &d_mean, &d_cov, &error, QmcOptions{});
+  const double f0 = normal_cdf(-8.0) - normal_cdf(-9.0), f1 = normal_cdf(-8.5), f2 = normal_cdf(0.3);
+  const Eigen::Vector3d expected_d_mean((normal_pdf(8.0) - normal_pdf(9.0)) * f1 * f2, normal_pdf(8.5) * f0 * f2,
+                                        -normal_pdf(0.3) * f0 * f1);
+  EXPECT_NEAR(p, f0 * f1 * f2, 1e-12 * f0 * f1 * f2);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(d_mean(i), expected_d_mean(i), 1e-12 * std::abs(expected_d_mean(i))) << i;
+  EXPECT_NEAR(error, 0.0, 1e-12 * p);
+}
+
+// A seeded sweep of the quasi-Monte-Carlo path (3 to 5 dimensions): well-conditioned and
+// near-degenerate covariances (correlations near +-1, rank deficient, variances at the floor,
+// scales 1e-6..1e2), bounds half-infinite, narrow, or 5 to 40 standard deviations out in either
+// tail. Every value must be a probability and every derivative finite; with and without the
+// gradient the value is the same number.
+TEST(SafeProbability, QuasiMonteCarloIsFiniteOnRandomBoxes) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  envs::Rng rng(20240611);
+  const QmcOptions qmc;  // the lattice the trainer uses
+  for (int trial = 0; trial < 300; ++trial) {
+    const int k = 3 + trial % 3;
+    Eigen::MatrixXd s;
+    switch ((trial / 3) % 6) {
+      case 0:  // well conditioned, log-uniform scale
+        s = random_covariance(k, rng, std::pow(10.0, rng.uniform(-6.0, 2.0)));
+        break;
+      case 1: {  // nearly rank one: correlations within 1e-9 of +-1
+        const Eigen::VectorXd v = rng.normal_vector(k);
+        s = v * v.transpose() + 1e-9 * Eigen::MatrixXd::Identity(k, k);
+        break;
+      }
+      case 2: {  // exactly rank two (singular; the Cholesky pivots reach 0 or round-off)
+        const Eigen::VectorXd u = rng.normal_vector(k), v = rng.normal_vector(k);
+        s = u * u.transpose() + v * v.transpose();
+        break;
+      }
+      case 3: {  // variances at the floor on some dimensions
+        s = random_covariance(k, rng, 1.0);
+        for (int i = 0; i < k; ++i) {
+          if (rng.uniform() < 0.5) continue;
+          s.row(i).setZero();
+          s.col(i).setZero();
+          s(i, i) = kMinRiskVariance;
+        }
+        break;
+      }
+      case 4: {  // equicorrelated, rho = +-(1 - 1e-7) (the negative one is kept positive definite)
+        const double rho = rng.uniform() < 0.5 ? 1.0 - 1e-7 : -1.0 / (k - 1) + 1e-7;
+        s = (1.0 - rho) * Eigen::MatrixXd::Identity(k, k) + rho * Eigen::MatrixXd::Ones(k, k);
+        break;
+      }
+      default:  // strongly correlated, unit-ish scale
+        s = random_covariance(k, rng, 1.0) * 0.01 + 0.99 * Eigen::MatrixXd::Ones(k, k);
+        break;
+    }
+    const Eigen::VectorXd m = rng.normal_vector(k);
+    std::vector<int> dims(static_cast<std::size_t>(k));
+    std::vector<Interval> box(static_cast<std::size_t>(k));
+    for (int i = 0; i < k; ++i) {
+      dims[static_cast<std::size_t>(i)] = i;
+      const double sd = std::sqrt(std::max(s(i, i), kMinRiskVariance));
+      const double tail = rng.uniform(5.0, 40.0) * sd * (rng.uniform() < 0.5 ? -1.0 : 1.0);
+      Interval& b = box[static_cast<std::size_t>(i)];
+      switch (static_cast<int>(rng.uniform() * 7.0)) {
+        case 0: b = {-kInf, m(i) + tail}; break;                       // half-line, ends in a tail
+        case 1: b = {m(i) + tail, kInf}; break;                        // half-line from a tail
+        case 2: b = {m(i) + tail, m(i) + tail + 2.0 * sd}; break;      // an interval in a tail
+        case 3: b = {m(i) + tail, m(i) + tail + 1e-3 * sd}; break;     // a narrow one in a tail
+        case 4: b = {m(i) - 1e-3 * sd, m(i) + 1e-3 * sd}; break;       // narrow, at the mean
+        case 5: b = {-kInf, kInf}; break;                              // unconstrained
+        default: {
+          const double lo = m(i) + rng.uniform(-3.0, 3.0) * sd;
+          b = {lo, lo + rng.uniform(0.0, 3.0) * sd};
+          break;
+        }
+      }
+    }
+    Eigen::VectorXd d_mean = Eigen::VectorXd::Zero(k);
+    Eigen::MatrixXd d_cov = Eigen::MatrixXd::Zero(k, k);
+    double error = 0.0, error_no_gradient = 0.0;
+    const double p = box_probability(dims, box, m, s, 1.0, &d_mean, &d_cov, &error, qmc);
+    const double p_no_gradient = box_probability(dims, box, m, s, 1.0, nullptr, nullptr, &error_no_gradient, qmc);
+    const std::string where = "trial " + std::to_string(trial);
+    EXPECT_TRUE(p >= 0.0 && p <= 1.0) << where << ": " << p;
+    EXPECT_EQ(p, p_no_gradient) << where;
+    EXPECT_TRUE(std::isfinite(error)) << where;
+    EXPECT_TRUE(d_mean.allFinite()) << where << ": " << d_mean.transpose();
+    EXPECT_TRUE(d_cov.allFinite()) << where << ":\n" << d_cov;
+  }
 }
 
 // Several clauses with several literals: inclusion-exclusion over clauses, repeated dims.
