@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <random>
 
 #include "safepilco/config.h"
+#include "safepilco/envs/random.h"
 #include "safepilco/learn/gaussian.h"
 
 namespace safepilco::learn::detail {
@@ -87,8 +87,9 @@ MvnBox mvn_box_qmc(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const E
     }
   }
 
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // The shifts from envs::Rng: std::uniform_real_distribution is not specified bit for bit, and
+  // the estimate should be the same number with every standard library.
+  envs::Rng rng(options.seed);
   const Dual zero(0.0, Derivatives::Zero(directions));
   const Dual one(1.0, Derivatives::Zero(directions));
   double sum_of_means = 0.0, sum_of_squares = 0.0;
@@ -96,7 +97,7 @@ MvnBox mvn_box_qmc(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const E
   std::vector<Dual> y(static_cast<std::size_t>(k));
   for (int shift = 0; shift < options.shifts; ++shift) {
     double shift_offset[kMaxStateDim] = {};
-    for (int j = 0; j + 1 < k; ++j) shift_offset[j] = unit(rng);
+    for (int j = 0; j + 1 < k; ++j) shift_offset[j] = rng.uniform();
     Dual shift_sum = zero;
     for (int n = 1; n <= options.points_per_shift; ++n) {
       Dual f = one;
