@@ -1,6 +1,6 @@
 // Loop mechanics: block/relax branches end to end, resume, determinism, bad input. Small
-// settings (linear controller, short horizon) keep these fast; learning itself is tested in
-// learning_test.cc.
+// settings (linear controller, short horizon) keep these fast; learning itself is tested on the
+// shipped task files (tests/cli/shipped_tasks_test.cpp).
 #include "safepilco/learn/trainer.h"
 
 #include <gtest/gtest.h>
@@ -143,6 +143,26 @@ TEST(Trainer, RecordsThePlannedRolloutOfTheLastExecutedPolicy) {
   ASSERT_TRUE(back.planned_rollout.has_value());
   EXPECT_EQ(back.planned_rollout->executed, p.executed);
   EXPECT_EQ(back.planned_rollout->variance, p.variance);
+}
+
+// With a negligible safety weight the optimum drives through the junction (risk near 1); the
+// search also evaluated certified policies (its start brakes early enough), and the best of
+// those runs instead of a blocked episode.
+TEST(Trainer, UncertifiedOptimumFallsBackToTheBestCertifiedPolicyEvaluated) {
+  TaskConfig task = small_cars_task();
+  task.xi0 = 1e-6;
+  task.xi_decrease = 1.0;
+  CountingEnv env = cars();
+  const RunResult r = train(task, env, {});
+  int fallbacks = 0;
+  for (const IterationLog& log : r.state.log) {
+    if (!log.policy.certified_fallback) continue;
+    ++fallbacks;
+    EXPECT_NE(log.verdict, "blocked") << "iteration " << log.iteration;
+    EXPECT_LT(log.predicted_risk, task.epsilon) << "iteration " << log.iteration;
+  }
+  EXPECT_GT(fallbacks, 0) << "no optimum was uncertified: the test exercises nothing";
+  EXPECT_EQ(r.state.violation_steps, 0);
 }
 
 TEST(Trainer, PlainPilcoAlwaysExecutes) {

@@ -107,6 +107,8 @@ PolicyOptimisationLog policy_from(const json& j) {
   p.failed_evaluations = get<int>(j, "failed_evaluations");
   p.best_run = get<int>(j, "best_run");
   p.budget_exhausted = get<bool>(j, "budget_exhausted");
+  // Absent in checkpoints written before the certified fallback existed.
+  p.certified_fallback = j.contains("certified_fallback") && get<bool>(j, "certified_fallback");
   p.best_objective = get<double>(j, "best_objective");
   p.failures = get<std::vector<std::string>>(j, "failures");
   p.seconds = get<double>(j, "seconds");
@@ -161,6 +163,7 @@ json to_json(const PolicyOptimisationLog& p) {
           {"failed_evaluations", p.failed_evaluations},
           {"best_run", p.best_run},
           {"budget_exhausted", p.budget_exhausted},
+          {"certified_fallback", p.certified_fallback},
           {"best_objective", number(p.best_objective)},
           {"failures", p.failures},
           {"seconds", p.seconds}};

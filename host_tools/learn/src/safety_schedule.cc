@@ -18,7 +18,7 @@ SafetyDecision safety_check(double predicted_risk, double xi, const SafetySchedu
   // A NaN risk fails every comparison below and blocks: unknown risk is treated as too high.
   if (predicted_risk < schedule.relax_fraction * schedule.epsilon)
     return {SafetyVerdict::kAcceptAndRelax, schedule.decrease * xi};
-  if (predicted_risk < schedule.epsilon) return {SafetyVerdict::kAccept, xi};
+  if (certified(predicted_risk, schedule.epsilon)) return {SafetyVerdict::kAccept, xi};
   return {SafetyVerdict::kBlock, schedule.increase * xi};
 }
 

@@ -344,8 +344,17 @@ class Trainer {
   Prediction optimise_policy(IterationLog& log, PlanningObjective& objective) {
     const auto start = Clock::now();
     const int it = log.iteration;
+    const bool safe = task_.mode == Mode::kSafePilco;
+    // The best policy (by J) among those evaluated that the model certifies: when the optimum
+    // trades safety for return (a relaxed xi), this one runs instead of blocking the episode.
+    Eigen::VectorXd certified_params;
+    double certified_objective = -HUGE_VAL;
     const LossFunction loss = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
       const Prediction p = objective.evaluate(theta, true);
+      if (safe && certified(p.risk, task_.epsilon) && p.objective > certified_objective) {
+        certified_params = theta;
+        certified_objective = p.objective;
+      }
       grad = -p.gradient;
       return -p.objective;
     };
@@ -380,6 +389,11 @@ class Trainer {
       // The model cannot predict this policy: its risk is unknown, which the check treats as too high.
       pl.failures.push_back(std::string("final prediction: ") + e.what());
       p.predicted_return = p.risk = std::nan("");
+    }
+    if (safe && !certified(p.risk, task_.epsilon) && certified_params.size() > 0) {
+      state_.policy_params = certified_params;
+      p = objective.evaluate(certified_params, false);
+      pl.certified_fallback = true;
     }
     pl.seconds = seconds_since(start);
     return p;

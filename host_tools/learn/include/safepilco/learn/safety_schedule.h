@@ -26,6 +26,10 @@ struct SafetyDecision {
   bool allows_interaction() const { return verdict != SafetyVerdict::kBlock; }
 };
 
+// The certification rule: a policy may touch the system only when its predicted risk is below
+// epsilon. An unknown (NaN) risk is not certified.
+inline bool certified(double predicted_risk, double epsilon) { return predicted_risk < epsilon; }
+
 // Throws std::invalid_argument for a schedule outside its domain (epsilon not in (0, 1],
 // increase <= 1, decrease not in (0, 1], relax_fraction not in [0, 1]) or xi <= 0.
 SafetyDecision safety_check(double predicted_risk, double xi, const SafetySchedule& schedule);

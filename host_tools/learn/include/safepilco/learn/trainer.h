@@ -52,6 +52,9 @@ struct PolicyOptimisationLog {
   int failed_evaluations = 0;
   int best_run = 0;
   bool budget_exhausted = false;
+  // The optimum was not certified (risk >= epsilon) and the best certified policy the search
+  // evaluated was taken instead (docs/algorithm.md section 3).
+  bool certified_fallback = false;
   double best_objective = 0.0;  // J at the optimum
   std::vector<std::string> failures;
   double seconds = 0.0;
