@@ -41,3 +41,14 @@ target_link_libraries(cli_robustness_test PRIVATE GTest::gtest_main nlohmann_jso
 add_dependencies(cli_robustness_test safepilco)
 add_test(NAME cli_robustness COMMAND cli_robustness_test)
 set_tests_properties(cli_robustness PROPERTIES TIMEOUT 600 LABELS cli)
+
+# Every built-in task trained from its shipped task file through the binary (minutes each): one
+# CTest entry per task and seed, started first (COST) so they overlap the short tests.
+if(SAFEPILCO_BUILD_TRAINING_TESTS)
+  add_executable(cli_shipped_tasks_test shipped_tasks_test.cpp cli_process.cpp)
+  target_compile_definitions(cli_shipped_tasks_test PRIVATE SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>")
+  target_link_libraries(cli_shipped_tasks_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
+  add_dependencies(cli_shipped_tasks_test safepilco)
+  gtest_discover_tests(cli_shipped_tasks_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS training TIMEOUT 1800
+                       COST 1000 ENVIRONMENT OMP_NUM_THREADS=1)
+endif()
