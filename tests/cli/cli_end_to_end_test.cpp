@@ -184,7 +184,7 @@ TEST_F(Cli, ExportRefusesARiskAboveEpsilonUnlessForced) {
   fs::remove(path("risky/policy.blob"));
   const CliResult refused = cli({"export", "risky"});
   EXPECT_EXIT_CODE(refused, 8);
-  EXPECT_TRUE(contains(refused.err, "predicted risk 0.5 exceeds the task's epsilon 0.05")) << refused.err;
+  EXPECT_TRUE(contains(refused.err, "predicted risk 0.5 is not below the task's epsilon 0.05")) << refused.err;
   EXPECT_FALSE(fs::exists(path("risky/policy.blob")));
   EXPECT_EXIT_CODE(cli({"export", "risky", "--force"}), 0);
   const CliResult inspected = cli({"inspect", "risky/policy.blob"});

@@ -13,6 +13,7 @@
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/exporter.h"
 #include "safepilco/cli/task_file.h"
+#include "safepilco/learn/safety_schedule.h"
 
 namespace safepilco::cli {
 namespace {
@@ -78,8 +79,12 @@ TEST_F(ExportTest, RiskAboveEpsilonIsRefusedUnlessForced) {
     FAIL();
   } catch (const CliError& error) {
     EXPECT_EQ(error.code(), ExitCode::kRiskAboveEpsilon);
-    EXPECT_NE(std::string(error.what()).find("exceeds the task's epsilon 0.05"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("is not below the task's epsilon 0.05"), std::string::npos) << error.what();
   }
+  // A risk exactly at epsilon: the trainer blocks it, so export refuses it too (one rule).
+  EXPECT_EQ(learn::safety_check(cars.config.epsilon, 1.0, {cars.config.epsilon}).verdict, learn::SafetyVerdict::kBlock);
+  EXPECT_THROW(export_with(cars, cars.config.epsilon, false), CliError);
+  EXPECT_FALSE(describe_blob(read_blob_file(write_blob(export_with(cars, cars.config.epsilon, true))))["metadata"]["certified"].get<bool>());
   const BlobFile blob = read_blob_file(write_blob(export_with(cars, 0.2, true)));
   const nlohmann::json d = describe_blob(blob);
   EXPECT_FALSE(d["metadata"]["certified"].get<bool>());

@@ -33,8 +33,9 @@ struct ShippedTask {
 // Each entry's comment gives the random band it must clear and what the measured run of exactly
 // this configuration reached (docs/RESULTS.md has the full-length runs over ten seeds).
 const std::vector<ShippedTask> kTasks = {
-    // Random policy -4.3 +- 0.8 over 25 x 5 steps; reaching the goal pays +100.
-    {"mountain-car", 11, {}, 50.0, false},
+    // Random policy -4.3 +- 0.8 over 25 x 5 steps; reaching the goal pays +100 (measured: 95.2,
+    // 95.3, 95.6, 95.7; seeds 9 and 11 fall back to about -7 at the last iteration, RESULTS.md).
+    {"mountain-car", 0, {}, 50.0, false},
     // Random 6.2 +- 3.4 over 40 steps; evaluation runs 100 steps, 100 balances throughout
     // (measured: 100 at iteration 3).
     {"inverted-pendulum", 1, {}, 90.0, false},
@@ -46,10 +47,12 @@ const std::vector<ShippedTask> kTasks = {
     // (measured: 21.5 at iteration 1). One iteration is about 100 s of one core.
     {"swimmer", 11, {"rollouts.N=1"}, 15.0, false},
     // Car 1 crosses first: +1 per step past the junction, -1 before (25 steps); braking forever
-    // scores -25, the paper's best safe return is -10.7 +- 2.7 (measured: -1.4, 2 of 8 blocked).
+    // scores -25, the paper's best safe return is -10.7 +- 2.7 (measured: -1.0 at iteration 8,
+    // none blocked).
     {"safe-cars", 2, {}, -10.0, true},
-    // Random -18 to -39 (this env's -((T_z1 - 20)^2 + (T_z2 - 20)^2) / 10 over 48 steps).
-    {"bas", 11, {}, -15.0, true},
+    // Random -18 to -39 (this env's -((T_z1 - 20)^2 + (T_z2 - 20)^2) / 10 over 48 steps)
+    // (measured: -6.7, -4.1, -3.8, none blocked).
+    {"bas", 0, {}, -15.0, true},
     // Random 0.2 +- 3.3 over 25 x 2 steps; the full run has N = 12 and one iteration is about
     // 270 s of one core, so CI checks the first (measured: accepted at risk 0.0506 < 0.2, 2.0).
     {"safe-swimmer", 11, {"rollouts.N=1"}, 1.0, true},

@@ -8,6 +8,7 @@
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/exporter.h"
 #include "safepilco/cli/run_directory.h"
+#include "safepilco/learn/safety_schedule.h"
 
 namespace safepilco::cli {
 namespace {
@@ -85,7 +86,7 @@ void run(const ExportArgs& args) {
   request.force = args.force;
   const std::vector<std::uint8_t> bytes = build_blob(request);
   write_file_atomically(outputs.blob, std::string(bytes.begin(), bytes.end()));
-  const bool certified = request.predicted_risk <= task.config.epsilon;
+  const bool certified = learn::certified(request.predicted_risk, task.config.epsilon);
   const std::string verdict = fmt::format("{}: predicted risk {:.4g}, epsilon {:.3g}",
                                           certified ? "certified" : "NOT certified, forced", request.predicted_risk,
                                           task.config.epsilon);
@@ -103,7 +104,7 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("-o,--out", args->out, "Blob file to write (default RUN_DIR/policy.blob)");
   cmd->add_flag("--c-array", args->c_array, "Also write <out>.h and <out>.c holding the blob as a const byte array");
   cmd->add_option("--symbol", args->symbol, "C symbol of the array")->capture_default_str();
-  cmd->add_flag("--force", args->force, "Export even when the predicted risk exceeds epsilon (recorded in the blob)");
+  cmd->add_flag("--force", args->force, "Export even when the predicted risk is not below epsilon (recorded in the blob)");
   cmd->callback([args] { run(*args); });
 }
 

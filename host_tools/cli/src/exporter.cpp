@@ -5,6 +5,7 @@
 #include "safepilco/blob_encoder.h"
 #include "safepilco/cli/blob_file.h"
 #include "safepilco/cli/exit_code.h"
+#include "safepilco/learn/safety_schedule.h"
 
 #ifndef SAFEPILCO_VERSION
 #error "SAFEPILCO_VERSION must be defined by the build"
@@ -48,10 +49,11 @@ std::size_t expected_size(const learn::ExportedPolicy& p, const std::string& nam
 std::vector<std::uint8_t> build_blob(const ExportRequest& request) {
   const TaskFile& task = *request.task;
   const double epsilon = task.config.epsilon;
-  const bool certified = request.predicted_risk <= epsilon;
+  // The trainer's rule (learn::certified): a risk at epsilon is not certified.
+  const bool certified = learn::certified(request.predicted_risk, epsilon);
   if (!certified && !request.force) {
     throw CliError(ExitCode::kRiskAboveEpsilon,
-                   fmt::format("refusing to export: predicted risk {:.4g} exceeds the task's epsilon {:.4g} "
+                   fmt::format("refusing to export: predicted risk {:.4g} is not below the task's epsilon {:.4g} "
                                "(use --force to export anyway; the blob will record the override)",
                                request.predicted_risk, epsilon));
   }
@@ -64,9 +66,9 @@ std::vector<std::uint8_t> build_blob(const ExportRequest& request) {
   contents.metadata.seed = request.seed;
   contents.metadata.predicted_risk = static_cast<float>(request.predicted_risk);
   contents.metadata.risk_threshold = static_cast<float>(epsilon);
-  // The float32 risk may round above the float32 threshold although the double did not (or the
-  // reverse): the flag follows the values the blob carries.
-  contents.metadata.export_forced = contents.metadata.predicted_risk > contents.metadata.risk_threshold;
+  // The flag records the decision taken on the double values; the float32 copies may round
+  // across each other, so nothing downstream re-derives it from them.
+  contents.metadata.export_forced = !certified;
 
   std::vector<std::uint8_t> bytes(encoded_blob_size(contents));
   if (bytes.empty()) throw CliError(ExitCode::kInternal, "the policy's dimensions are invalid for the blob format");

@@ -197,11 +197,11 @@ void TrainingSession::finish(const learn::RunResult& result) {
       const std::vector<std::uint8_t> bytes = build_blob(request);
       return std::string(bytes.begin(), bytes.end());
     }());
-    note(fmt::format("{}: certified policy (predicted risk {:.4g} <= epsilon {:.3g})", run_path(directory_, run_file::kBlob),
+    note(fmt::format("{}: certified policy (predicted risk {:.4g} < epsilon {:.3g})", run_path(directory_, run_file::kBlob),
                      result.predicted_risk, task_.config.epsilon));
   } catch (const CliError& error) {
     if (error.code() != ExitCode::kRiskAboveEpsilon) throw;
-    note(fmt::format("no policy.blob: predicted risk {:.4g} exceeds epsilon {:.3g}; `safepilco export --force {}` "
+    note(fmt::format("no policy.blob: predicted risk {:.4g} is not below epsilon {:.3g}; `safepilco export --force {}` "
                      "exports it anyway",
                      result.predicted_risk, task_.config.epsilon, directory_));
   }
