@@ -21,22 +21,14 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::CliResult;
+using testing::contains;
 using testing::run_cli;
+using testing::slurp;
+using testing::write;
 
 const std::string kData = SAFEPILCO_CLI_TEST_DATA;
 const std::string kTinySweep = kData + "/tiny-sweep.toml";
 const std::string kFixtures = kData + "/report";
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -46,9 +38,6 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 json run_json(const fs::path& directory) { return json::parse(slurp(directory / "run.json")); }
-
-#define EXPECT_EXIT_CODE(result, code) \
-  EXPECT_EQ((result).exit_code, code) << "stdout:\n" << (result).out << "\nstderr:\n" << (result).err
 
 // Mean and population std, as the report computes them.
 std::pair<double, double> mean_std(const std::vector<double>& values) {

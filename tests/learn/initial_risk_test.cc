@@ -12,15 +12,7 @@ namespace safepilco::learn {
 namespace {
 
 using testing::literal;
-
-SafeSet make_set(std::initializer_list<std::initializer_list<Literal>> clauses) {
-  SafeSet set;
-  for (const auto& clause : clauses) {
-    Clause& c = set.clauses[set.count++];
-    for (const Literal& l : clause) c.literals[c.count++] = l;
-  }
-  return set;
-}
+using testing::make_set;
 
 // The shipped BAS task's start (issue 11): T_z2 ~ N(20, 0.2) against T_z2 <= 20.5.
 TEST(InitialRisk, OneLiteralIsTheNormalTail) {

@@ -15,15 +15,7 @@ namespace safepilco::learn {
 namespace {
 
 using testing::literal;
-
-SafeSet make_set(std::initializer_list<std::initializer_list<Literal>> clauses) {
-  SafeSet set;
-  for (const auto& clause : clauses) {
-    Clause& c = set.clauses[set.count++];
-    for (const Literal& l : clause) c.literals[c.count++] = l;
-  }
-  return set;
-}
+using testing::make_set;
 
 // The tests' random inputs come from seeded envs::Rng streams (its own distributions, the same
 // draws with every standard library), never from std::rand (Eigen's Random): with a global

@@ -3,6 +3,7 @@
 #ifndef SAFEPILCO_TESTS_LEARN_TRAINER_SUPPORT_H_
 #define SAFEPILCO_TESTS_LEARN_TRAINER_SUPPORT_H_
 
+#include <initializer_list>
 #include <memory>
 
 #include "safepilco/envs/registry.h"
@@ -39,6 +40,16 @@ inline Literal literal(int dim, Relation relation, float lo, float hi) {
   l.lo = lo;
   l.hi = hi;
   return l;
+}
+
+// A safe set from clauses of literals, e.g. make_set({{literal(0, ...), literal(2, ...)}}).
+inline SafeSet make_set(std::initializer_list<std::initializer_list<Literal>> clauses) {
+  SafeSet set;
+  for (const auto& clause : clauses) {
+    Clause& c = set.clauses[set.count++];
+    for (const Literal& l : clause) c.literals[c.count++] = l;
+  }
+  return set;
 }
 
 // The paper's SafeCars settings (environments.md §9.1, §10.2; raw coordinates): J = 5 random
