@@ -95,7 +95,7 @@ TEST(TaskFile, EveryBuiltinParsesWithTheScriptValues) {
   EXPECT_EQ(bas.config.constraints.clauses[0].literals[0].relation, Relation::kAtMost);
   EXPECT_FLOAT_EQ(bas.config.constraints.clauses[0].literals[0].hi, 20.5f);
   ASSERT_TRUE(bas.config.fixed_noise.has_value());
-  EXPECT_DOUBLE_EQ(*bas.config.fixed_noise, 0.001);
+  EXPECT_DOUBLE_EQ(*bas.config.fixed_noise, 0.2);
 
   // §10.3: where Table 3 and the scripts disagree, the scripts' values.
   const TaskFile swimmer = load_task("swimmer");
