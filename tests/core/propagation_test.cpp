@@ -60,8 +60,8 @@ System cartpole_like_system(std::mt19937& rng) {
   return s;
 }
 
-void check_step(System& sys, std::mt19937& rng) {
-  const Propagator prop(sys.dynamics, *sys.policy, sys.plant);
+void check_step(System& sys, std::mt19937& rng, PredictionNoise noise = PredictionNoise::kLatent) {
+  const Propagator prop(sys.dynamics, *sys.policy, sys.plant, noise);
   const Index D = prop.state_dim();
   const Point x{random_matrix(D, 1, rng, 0.3), random_spd(D, rng, 0.05), sys.policy->params()};
   const Forward f = [&](const Point& p) {
@@ -94,6 +94,32 @@ TEST(Propagation, AnglesSubsetsAndNonDeltaDimsReverseMatchesFiniteDifferences) {
   std::mt19937 rng(52);
   System sys = cartpole_like_system(rng);
   check_step(sys, rng);
+}
+
+TEST(Propagation, NoisyPredictionReverseMatchesFiniteDifferences) {
+  std::mt19937 rng(54);
+  System sys = cartpole_like_system(rng);
+  check_step(sys, rng, PredictionNoise::kWithNoise);
+}
+
+// The noisy prediction is the latent one plus each output's sigma_n^2 on the diagonal, the mean
+// unchanged, for delta and non-delta dimensions alike.
+TEST(Propagation, NoisyPredictionAddsTheNoiseVarianceOfEachOutput) {
+  std::mt19937 rng(55);
+  System sys = cartpole_like_system(rng);
+  const Propagator latent(sys.dynamics, *sys.policy, sys.plant, PredictionNoise::kLatent);
+  const Propagator noisy(sys.dynamics, *sys.policy, sys.plant, PredictionNoise::kWithNoise);
+  const Index D = latent.state_dim();
+  const VectorXd m = random_matrix(D, 1, rng, 0.3);
+  const MatrixXd s = random_spd(D, rng, 0.05);
+  VectorXd ml, mn;
+  MatrixXd sl, sn;
+  latent.forward(m, s, nullptr, &ml, &sl);
+  noisy.forward(m, s, nullptr, &mn, &sn);
+  const VectorXd sn2 = (2.0 * sys.dynamics.hyp.row(sys.dynamics.input_dim() + 1).transpose().array()).exp();
+  ASSERT_GT(sn2.minCoeff(), 0.0);
+  EXPECT_EQ((mn - ml).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT((sn - sl - MatrixXd(sn2.asDiagonal())).cwiseAbs().maxCoeff(), 1e-14);
 }
 
 TEST(Propagation, RejectsInconsistentStructure) {

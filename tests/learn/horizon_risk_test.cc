@@ -22,11 +22,12 @@ namespace {
 constexpr double kM0 = 0.0, kS0 = 0.04, kDrift = 0.02, kStepVariance = 0.004, kBound = 0.375;
 constexpr int kHorizon = 8;
 
-core::GpPosterior random_walk_model() {
+// latent_variance is sigma_f^2, noise_variance sigma_n^2 of the one output.
+core::GpPosterior random_walk_model(double latent_variance = kStepVariance, double noise_variance = 1e-6) {
   core::GpPosterior gp;
   gp.inputs = Eigen::MatrixXd::Zero(1, 2);  // one (state, action) point; its weight is zero
   gp.hyp = Eigen::MatrixXd(4, 1);
-  gp.hyp << 0.0, 0.0, 0.5 * std::log(kStepVariance), std::log(1e-3);
+  gp.hyp << 0.0, 0.0, 0.5 * std::log(latent_variance), 0.5 * std::log(noise_variance);
   gp.beta = Eigen::MatrixXd::Zero(1, 1);
   gp.iK = {Eigen::MatrixXd::Zero(1, 1)};
   gp.target_offset = Eigen::VectorXd::Constant(1, kDrift);
@@ -61,9 +62,10 @@ class HorizonRisk : public ::testing::Test {
     return set;
   }
   Prediction predict(PlanningObjective& objective) { return objective.evaluate(controller_.params(), false); }
-  PlanningObjective objective() {
-    return PlanningObjective(model_, controller_, *reward_, make_safe_region(at_most_bound(), 1), {initial_state()},
-                             kHorizon, /*safe=*/true);
+  PlanningObjective objective() { return objective_for(model_, core::PredictionNoise::kLatent); }
+  PlanningObjective objective_for(const core::GpPosterior& model, core::PredictionNoise noise) {
+    return PlanningObjective(model, controller_, *reward_, make_safe_region(at_most_bound(), 1), {initial_state()},
+                             kHorizon, /*safe=*/true, noise);
   }
   static InitialState initial_state() { return {Eigen::VectorXd::Constant(1, kM0), Eigen::MatrixXd::Constant(1, 1, kS0)}; }
 
@@ -146,6 +148,29 @@ TEST_F(HorizonRisk, ProductOverStatesTheRiskOfCorrelatedSteps) {
   const double sampled = static_cast<double>(unsafe) / samples;
   EXPECT_LT(sampled + 0.2, p.risk) << "sampled " << sampled << " +- " << se(sampled);  // margin >> 5 standard errors
   EXPECT_GT(sampled, max_step_risk - 5.0 * se(sampled));
+}
+
+// The same plant seen by a model that is sure of the drift (sigma_f^2 ~ 0) and has measured the
+// step noise as its noise variance (sigma_n^2 = v), as a GP fitted to this plant's data would.
+// PILCO's latent propagation plans S_t = S_0: the noise never enters, so every step's risk is
+// under-stated against the plant (the step marginals checked against samples above), the
+// over-confidence that let BAS policies sit at the bound. With the noise in the prediction the
+// planned marginals are the plant's again, S_t = S_0 + t v.
+TEST_F(HorizonRisk, PredictionWithNoiseCoversTheProcessNoiseTheModelMeasured) {
+  const core::GpPosterior sure_of_the_drift = random_walk_model(1e-12, kStepVariance);
+  PlanningObjective latent = objective_for(sure_of_the_drift, core::PredictionNoise::kLatent);
+  PlanningObjective noisy = objective_for(sure_of_the_drift, core::PredictionNoise::kWithNoise);
+  const Prediction pl = predict(latent), pn = predict(noisy);
+  for (int t = 0; t <= kHorizon; ++t) {
+    const auto ut = static_cast<std::size_t>(t);
+    EXPECT_NEAR(noisy.rollout().covariance(t)(0, 0), kS0 + t * kStepVariance, 1e-10) << "t = " << t;
+    EXPECT_NEAR(pn.step_safe_probability[ut], step_safe_probability(t), 1e-9) << "t = " << t;
+    EXPECT_NEAR(latent.rollout().covariance(t)(0, 0), kS0, 1e-10) << "t = " << t;
+  }
+  EXPECT_LT(1.0 - pl.step_safe_probability.back(), 1.0 - step_safe_probability(kHorizon) - 0.05);
+  EXPECT_LT(pl.risk, pn.risk - 0.1);
+  PlanningObjective exact = objective();
+  EXPECT_NEAR(pn.risk, predict(exact).risk, 1e-9);  // same marginals, same risk
 }
 
 }  // namespace

@@ -60,16 +60,19 @@ TEST(PlanningObjective, SafeObjectiveGradientMatchesFiniteDifferences) {
   set.clauses[0].literals[1] = literal(1, Relation::kAtMost, 0, 0.8f);
   InitialState x0{Eigen::Vector2d(-0.5, 0.2), 0.05 * Eigen::Matrix2d::Identity()};
   InitialState x1{Eigen::Vector2d(0.5, -0.1), 0.02 * Eigen::Matrix2d::Identity()};
-  PlanningObjective objective(model, controller, *reward, make_safe_region(set, 2), {x0, x1}, 6, /*safe=*/true);
-  objective.set_xi(3.0);
   envs::Rng restart(5);
   controller.randomise(restart);
   const Eigen::VectorXd theta = controller.params();
-  const Prediction p = objective.evaluate(theta, true);
-  EXPECT_GT(p.risk, 1e-3);  // the constraint is active, its gradient matters
-  EXPECT_LT(p.risk, 0.999);
-  EXPECT_EQ(p.step_safe_probability.size(), 7u);
-  expect_gradient(objective, theta, 1e-5);
+  // The noise term is constant in theta: the same reverse pass must stay exact with it.
+  for (const core::PredictionNoise noise : {core::PredictionNoise::kLatent, core::PredictionNoise::kWithNoise}) {
+    PlanningObjective objective(model, controller, *reward, make_safe_region(set, 2), {x0, x1}, 6, /*safe=*/true, noise);
+    objective.set_xi(3.0);
+    const Prediction p = objective.evaluate(theta, true);
+    EXPECT_GT(p.risk, 1e-3);  // the constraint is active, its gradient matters
+    EXPECT_LT(p.risk, 0.999);
+    EXPECT_EQ(p.step_safe_probability.size(), 7u);
+    expect_gradient(objective, theta, 1e-5);
+  }
 }
 
 TEST(PlanningObjective, PlainObjectiveIsTheReturnAndIgnoresXi) {
@@ -82,7 +85,8 @@ TEST(PlanningObjective, PlainObjectiveIsTheReturnAndIgnoresXi) {
   set.clauses[0].count = 1;
   set.clauses[0].literals[0] = literal(0, Relation::kAtMost, 0, 0.5f);
   PlanningObjective objective(model, controller, *reward, make_safe_region(set, 2),
-                              {{Eigen::Vector2d(0.0, 0.1), 0.1 * Eigen::Matrix2d::Identity()}}, 5, /*safe=*/false);
+                              {{Eigen::Vector2d(0.0, 0.1), 0.1 * Eigen::Matrix2d::Identity()}}, 5, /*safe=*/false,
+                              core::PredictionNoise::kLatent);
   objective.set_xi(100.0);
   const Prediction p = objective.evaluate(controller.params(), true);
   EXPECT_DOUBLE_EQ(p.objective, p.predicted_return);

@@ -273,6 +273,7 @@ json task_config_json(const TaskFile& task) {
             {"fixed_noise", c.fixed_noise ? json(*c.fixed_noise) : json(nullptr)},
             {"inducing_points", c.inducing_points},
             {"normalise_states", c.normalise_states},
+            {"predict_with_noise", c.predict_with_noise},
             {"eval_runs", c.eval_runs},
             {"eval_length", c.eval_length},
             {"toml", task.text}};

@@ -205,6 +205,7 @@ void parse_model(const std::optional<TomlReader>& r, learn::TaskConfig& task) {
   task.fixed_noise = r->optional_number("fixed_noise", 1e-12, kInf);
   task.inducing_points = static_cast<int>(r->integer_or("inducing_points", 0, 0, kMaxCount));
   task.normalise_states = r->boolean_or("normalise_states", false);
+  task.predict_with_noise = r->boolean_or("predict_with_noise", false);
   task.model_maxiter = static_cast<int>(r->integer_or("maxiter", task.model_maxiter, 1, kMaxCount));
   task.model_restarts = static_cast<int>(r->integer_or("restarts", task.model_restarts, 0, 1000));
   r->finish();

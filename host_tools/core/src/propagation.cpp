@@ -37,9 +37,14 @@ PlantStructure PlantStructure::all_delta(Index state_dim) {
   return p;
 }
 
-Propagator::Propagator(const GpPosterior& dynamics, const Controller& controller, PlantStructure plant)
+Propagator::Propagator(const GpPosterior& dynamics, const Controller& controller, PlantStructure plant,
+                       PredictionNoise noise)
     : dynamics_(dynamics, GpMomentKind::kFull), controller_(&controller), plant_(std::move(plant)) {
   state_dim_ = dynamics.output_dim();
+  noise_variance_ = Eigen::VectorXd::Zero(state_dim_);
+  if (noise == PredictionNoise::kWithNoise) {
+    noise_variance_ = (2.0 * dynamics.hyp.row(dynamics.input_dim() + 1).transpose().array()).exp();
+  }
   const Index D1 = state_dim_ + 2 * static_cast<Index>(plant_.angi.size());
   check_indices(plant_.angi, state_dim_, "angi");
   check_indices(plant_.difi, state_dim_, "difi");
@@ -100,6 +105,7 @@ void Propagator::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, Ste
     S.col(i) += t.joint_S.block(D2, i, D0, 1);
   }
   *s_next = 0.5 * (S + S.transpose());
+  s_next->diagonal() += noise_variance_;
 }
 
 void Propagator::backward(const StepTape& t, const Eigen::VectorXd& dm_next,

@@ -62,14 +62,15 @@ double reward_offset(const RewardSpec& spec, const Eigen::VectorXd& mean, const 
 
 PlanningObjective::PlanningObjective(const core::GpPosterior& model, TrainableController& controller,
                                      const core::StateCost& reward, SafeRegion region,
-                                     std::vector<InitialState> initial_states, int horizon, bool safe)
+                                     std::vector<InitialState> initial_states, int horizon, bool safe,
+                                     core::PredictionNoise noise)
     : controller_(&controller),
       reward_(&reward),
       region_(std::move(region)),
       initial_states_(std::move(initial_states)),
       horizon_(horizon),
       safe_(safe),
-      propagator_(model, controller.block(), core::PlantStructure::all_delta(controller.state_dim())) {
+      propagator_(model, controller.block(), core::PlantStructure::all_delta(controller.state_dim()), noise) {
   if (horizon < 1) throw std::invalid_argument("objective: the horizon must be at least 1");
   if (initial_states_.empty()) throw std::invalid_argument("objective: no initial state distribution");
   const Eigen::Index D = controller.state_dim();

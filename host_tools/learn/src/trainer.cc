@@ -427,7 +427,10 @@ class Trainer {
     fit_model(log);
     log.model.data_points = static_cast<int>(state_.data.size());
     const bool safe = task_.mode == Mode::kSafePilco;
-    PlanningObjective objective(*model_, *controller_, *reward_, planning_region_, initial_states_, task_.horizon, safe);
+    const core::PredictionNoise noise =
+        task_.predict_with_noise ? core::PredictionNoise::kWithNoise : core::PredictionNoise::kLatent;
+    PlanningObjective objective(*model_, *controller_, *reward_, planning_region_, initial_states_, task_.horizon, safe,
+                                noise);
     objective.set_xi(state_.xi);
     const Prediction p = optimise_policy(log, objective);
     prediction_.reset();

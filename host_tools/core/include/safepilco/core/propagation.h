@@ -5,6 +5,9 @@
 //   3. Delta = GP(aug[dyni], u) (gp0, full predictive covariance);
 //   4. x_next[difi] = x[difi] + Delta[difi], x_next[other] = Delta[other].
 // With angi empty and poli = dyni = difi = all, this is the reference's PILCO.propagate.
+// PredictionNoise::kWithNoise adds the GP's noise variance sigma_n^2 to each output's variance
+// (x_{t+1} = f + eps): the distribution of the plant's next state rather than of the latent
+// mean dynamics, so a risk computed from it covers the process noise the model has measured.
 #ifndef SAFEPILCO_CORE_PROPAGATION_H_
 #define SAFEPILCO_CORE_PROPAGATION_H_
 
@@ -44,12 +47,16 @@ struct StepTape {
   GpMomentTape gp_tape;
 };
 
+// kLatent is PILCO's propagation (the GP's latent predictive, no noise term).
+enum class PredictionNoise { kLatent, kWithNoise };
+
 class Propagator {
  public:
   // Keeps references: dynamics and controller must outlive the propagator. The controller's
   // parameters may change between forward passes. Throws std::invalid_argument on inconsistent
   // dimensions or indices.
-  Propagator(const GpPosterior& dynamics, const Controller& controller, PlantStructure plant);
+  Propagator(const GpPosterior& dynamics, const Controller& controller, PlantStructure plant,
+             PredictionNoise noise = PredictionNoise::kLatent);
 
   Eigen::Index state_dim() const { return state_dim_; }
   const PlantStructure& plant() const { return plant_; }
@@ -60,7 +67,8 @@ class Propagator {
   void forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, StepTape* tape,
                Eigen::VectorXd* m_next, Eigen::MatrixXd* s_next) const;
 
-  // Adds the contribution of (dm_next, ds_next) to dm, ds (symmetric part) and dparams.
+  // Adds the contribution of (dm_next, ds_next) to dm, ds (symmetric part) and dparams. The
+  // noise term is a constant, so the reverse pass is the same for both PredictionNoise kinds.
   void backward(const StepTape& tape, const Eigen::VectorXd& dm_next,
                 const Eigen::MatrixXd& ds_next, Eigen::Ref<Eigen::VectorXd> dm,
                 Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const;
@@ -71,6 +79,7 @@ class Propagator {
   PlantStructure plant_;
   Eigen::Index state_dim_;
   std::vector<Eigen::Index> gp_input_index_;  // into [x; trig; u]
+  Eigen::VectorXd noise_variance_;            // added to diag(s_next); zeros for kLatent
 };
 
 }  // namespace safepilco::core

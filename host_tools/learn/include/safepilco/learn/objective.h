@@ -50,9 +50,11 @@ class PlanningObjective {
  public:
   // Keeps references to model, controller and reward. initial_states are in planning
   // coordinates; `safe` selects J = R + xi Q (the risk is computed in either mode when the
-  // region is not empty).
+  // region is not empty); `noise` selects PILCO's latent propagation or the noisy state
+  // prediction (TaskConfig::predict_with_noise).
   PlanningObjective(const core::GpPosterior& model, TrainableController& controller, const core::StateCost& reward,
-                    SafeRegion region, std::vector<InitialState> initial_states, int horizon, bool safe);
+                    SafeRegion region, std::vector<InitialState> initial_states, int horizon, bool safe,
+                    core::PredictionNoise noise);
   PlanningObjective(const PlanningObjective&) = delete;
   PlanningObjective& operator=(const PlanningObjective&) = delete;
 

@@ -76,6 +76,9 @@ struct TaskConfig {
   int model_restarts = 1;    // extra randomised runs per GP output (1 + restarts runs, as the reference)
   std::optional<double> fixed_noise;  // fixed GP noise variance for every output (planning coordinates)
   int inducing_points = 0;   // > 0 selects the sparse (FITC) GP
+  // Plan with x_{t+1} = f(x_t, u_t) + eps: the model's noise variance joins every predicted
+  // state's variance, so the risk accounts for process noise. false: PILCO's latent propagation.
+  bool predict_with_noise = false;
   bool normalise_states = false;
   int eval_runs = 5;
   int eval_length = 0;       // 0 = rollout_length
