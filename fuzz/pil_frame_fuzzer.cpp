@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "pil_protocol.h"
+#include "safepilco/pil_protocol.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace safepilco::pil;

@@ -1,4 +1,5 @@
-# The device runtime: policies, blob loader and encoder, safety gate, Controller facade.
+# The device runtime: policies, blob loader and encoder, safety gate, Controller facade; and the
+# PIL link protocol (safepilco::pil_protocol).
 # Freestanding C++17: float32, fixed-capacity Eigen, no heap, no exceptions, no RTTI, libm-free.
 # Works as part of this repository, as `add_subdirectory(lib)` from a firmware project, or as a
 # top-level project; installs a CMake package so that firmware can `find_package(safepilco)`.
@@ -86,11 +87,27 @@ if(TARGET safepilco_device_warnings)
   target_link_libraries(safepilco_runtime PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
 endif()
 
+# The processor-in-the-loop link protocol (include/safepilco/pil_protocol.h): one codec for the
+# PIL firmware (ports/pil) and the host driver (host_tools/pil). Same freestanding rules as the
+# runtime; a separate archive so that firmware without a PIL link does not carry it.
+add_library(safepilco_pil_protocol STATIC src/pil_protocol.cpp src/pil_plant_config.cpp)
+add_library(safepilco::pil_protocol ALIAS safepilco_pil_protocol)
+set_target_properties(safepilco_pil_protocol PROPERTIES
+  EXPORT_NAME pil_protocol OUTPUT_NAME safepilco_pil_protocol)
+target_link_libraries(safepilco_pil_protocol PUBLIC safepilco_runtime)
+target_compile_options(safepilco_pil_protocol PRIVATE -fno-exceptions -fno-rtti -fno-threadsafe-statics)
+if(CMAKE_CROSSCOMPILING)
+  target_compile_options(safepilco_pil_protocol PRIVATE -fstack-usage -Wstack-usage=512)
+endif()
+if(TARGET safepilco_device_warnings)
+  target_link_libraries(safepilco_pil_protocol PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
+endif()
+
 # Installed package: include/, lib/libsafepilco_runtime.a, lib/cmake/safepilco/.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(SAFEPILCO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/safepilco)
-install(TARGETS safepilco_runtime EXPORT safepilcoTargets
+install(TARGETS safepilco_runtime safepilco_pil_protocol EXPORT safepilcoTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

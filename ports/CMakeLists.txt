@@ -51,14 +51,7 @@ target_include_directories(safepilco_board PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(safepilco_board PRIVATE safepilco_device_warnings)
 
-# The PIL link protocol: one codec for the firmware and the host driver.
-add_library(safepilco_pil_protocol STATIC common/pil_protocol.cpp common/plant_config.cpp)
-add_library(safepilco::pil_protocol ALIAS safepilco_pil_protocol)
-target_include_directories(safepilco_pil_protocol PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common>)
-target_link_libraries(safepilco_pil_protocol
-  PUBLIC safepilco::runtime
-  PRIVATE safepilco_device_warnings)
+# The PIL link protocol, safepilco::pil_protocol, lives in lib/ (both ends include it).
 
 # Synthetic blobs of any size (benchmarks, PIL demo firmware, PIL tests).
 add_library(safepilco_synthetic_blob STATIC common/synthetic_blob.cpp)

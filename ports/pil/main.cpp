@@ -1,12 +1,12 @@
-// Processor-in-the-loop firmware: serves the PIL link protocol (ports/common/pil_protocol.h) on
-// the board's serial link. Each kStep frame runs the safety gate and the policy once and answers
-// with the action, the gate's verdict and the step's instruction count.
+// Processor-in-the-loop firmware: serves the PIL link protocol (safepilco/pil_protocol.h, in lib/)
+// on the board's serial link. Each kStep frame runs the safety gate and the policy once and
+// answers with the action, the gate's verdict and the step's instruction count.
 #include <cstdint>
 
 #include "builtin_blob.h"
-#include "pil_protocol.h"
 #include "pil_server.h"
 #include "safepilco/board.h"
+#include "safepilco/pil_protocol.h"
 
 namespace {
 // A frame whose bytes stop arriving for this long (virtual time under -icount) is dropped with a

@@ -3,9 +3,9 @@
 #include <cstring>
 #include <new>
 
-#include "plant_config.h"
 #include "safepilco/blob_loader.h"
 #include "safepilco/board.h"
+#include "safepilco/pil_plant_config.h"
 
 namespace safepilco::pil {
 namespace {

@@ -7,10 +7,10 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "pil_protocol.h"
 #include "safepilco/blob_layout.h"
 #include "safepilco/config.h"
 #include "safepilco/controller.h"
+#include "safepilco/pil_protocol.h"
 
 namespace safepilco::pil {
 

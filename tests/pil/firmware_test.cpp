@@ -16,11 +16,11 @@
 #include <fstream>
 #include <string>
 
-#include "plant_config.h"
 #include "safepilco/blob_error.h"
 #include "safepilco/envs/registry.h"
 #include "safepilco/pil/pil.h"
 #include "safepilco/pil/session.h"
+#include "safepilco/pil_plant_config.h"
 #include "test_blobs.h"
 
 namespace pil = safepilco::pil;

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <vector>
 
-#include "pil_protocol.h"
+#include "safepilco/pil_protocol.h"
 
 namespace pil = safepilco::pil;
 using Status = pil::FrameDecoder::Status;

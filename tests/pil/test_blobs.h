@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "pil_protocol.h"
+#include "safepilco/pil_protocol.h"
 #include "synthetic_blob.h"
 
 namespace pil_test {

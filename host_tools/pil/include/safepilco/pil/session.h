@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "pil_protocol.h"
+#include "safepilco/pil_protocol.h"
 
 namespace safepilco::pil {
 

@@ -1,43 +1,21 @@
-#include "pil_protocol.h"
+#include "safepilco/pil_protocol.h"
 
 #include <cstring>
 
+#include "byte_io.h"
 #include "safepilco/crc32.h"
 
 namespace safepilco::pil {
 
-void put_u16(std::uint8_t* out, std::uint16_t value) {
-  out[0] = static_cast<std::uint8_t>(value);
-  out[1] = static_cast<std::uint8_t>(value >> 8);
-}
-void put_u32(std::uint8_t* out, std::uint32_t value) {
-  put_u16(out, static_cast<std::uint16_t>(value));
-  put_u16(out + 2, static_cast<std::uint16_t>(value >> 16));
-}
-void put_u64(std::uint8_t* out, std::uint64_t value) {
-  put_u32(out, static_cast<std::uint32_t>(value));
-  put_u32(out + 4, static_cast<std::uint32_t>(value >> 32));
-}
-void put_f32(std::uint8_t* out, float value) {
-  std::uint32_t bits = 0;
-  std::memcpy(&bits, &value, sizeof bits);
-  put_u32(out, bits);
-}
-std::uint16_t get_u16(const std::uint8_t* in) {
-  return static_cast<std::uint16_t>(in[0] | (in[1] << 8));
-}
-std::uint32_t get_u32(const std::uint8_t* in) {
-  return get_u16(in) | (std::uint32_t{get_u16(in + 2)} << 16);
-}
-std::uint64_t get_u64(const std::uint8_t* in) {
-  return get_u32(in) | (std::uint64_t{get_u32(in + 4)} << 32);
-}
-float get_f32(const std::uint8_t* in) {
-  const std::uint32_t bits = get_u32(in);
-  float value = 0.0f;
-  std::memcpy(&value, &bits, sizeof value);
-  return value;
-}
+// The blob format's little-endian helpers (byte_io.h): one definition for both formats.
+void put_u16(std::uint8_t* out, std::uint16_t value) { byte_io::store_u16(out, value); }
+void put_u32(std::uint8_t* out, std::uint32_t value) { byte_io::store_u32(out, value); }
+void put_u64(std::uint8_t* out, std::uint64_t value) { byte_io::store_u64(out, value); }
+void put_f32(std::uint8_t* out, float value) { byte_io::store_u32(out, byte_io::bits_from_float(value)); }
+std::uint16_t get_u16(const std::uint8_t* in) { return byte_io::load_u16(in); }
+std::uint32_t get_u32(const std::uint8_t* in) { return byte_io::load_u32(in); }
+std::uint64_t get_u64(const std::uint8_t* in) { return byte_io::load_u64(in); }
+float get_f32(const std::uint8_t* in) { return byte_io::float_from_bits(get_u32(in)); }
 
 namespace {
 

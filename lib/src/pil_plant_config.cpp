@@ -1,4 +1,4 @@
-#include "plant_config.h"
+#include "safepilco/pil_plant_config.h"
 
 namespace safepilco::pil {
 

@@ -1,6 +1,8 @@
 // Processor-in-the-loop link protocol between the host driver (host_tools/pil) and the PIL
-// firmware (ports/pil), over a byte stream (the board's UART). Freestanding: no heap, no
-// exceptions, no I/O; the same code runs on both ends. docs/pil.md specifies every byte.
+// firmware (ports/pil), over a byte stream (the board's UART). It lives in lib/ so that both ends
+// may include it (host_tools/ includes nothing from ports/) and follows lib's rules: no heap, no
+// exceptions, no RTTI, no I/O, float32 only; the same code runs on both ends. Target
+// safepilco::pil_protocol (lib/CMakeLists.txt). docs/pil.md specifies every byte.
 //
 // Frame, all integers little-endian:
 //   0      u8   sync 'S' (0x53)
@@ -11,8 +13,8 @@
 //   6      L    payload
 //   6+L    u32  CRC-32 (zlib polynomial) of bytes 2 .. 6+L-1
 // Every request gets exactly one reply: its type | kReplyBit, or kError naming what was wrong.
-#ifndef SAFEPILCO_PORTS_PIL_PROTOCOL_H_
-#define SAFEPILCO_PORTS_PIL_PROTOCOL_H_
+#ifndef SAFEPILCO_PIL_PROTOCOL_H_
+#define SAFEPILCO_PIL_PROTOCOL_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -207,4 +209,4 @@ float get_f32(const std::uint8_t* in);
 
 }  // namespace safepilco::pil
 
-#endif  // SAFEPILCO_PORTS_PIL_PROTOCOL_H_
+#endif  // SAFEPILCO_PIL_PROTOCOL_H_
