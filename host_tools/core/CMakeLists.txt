@@ -1,5 +1,6 @@
 # Trainer numerical core: moment matching (gp0/gp2), controllers, costs, propagation, objective
-# and their reverse-mode gradients; reference-file checking (library + safepilco-refcheck).
+# and their reverse-mode gradients. Uses Eigen only (no other host_tools module); the parity tool
+# against MATLAB PILCO is host_tools/refcheck.
 add_library(safepilco_core
   src/gp_factorisation.cpp
   src/jacobian.cpp
@@ -34,22 +35,4 @@ if(SAFEPILCO_CORE_AVX2)
 endif()
 set_target_properties(safepilco_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS safepilco_core ARCHIVE DESTINATION lib)
-install(DIRECTORY include/ DESTINATION include)
-
-# CI has ../shared beside the clone; a worktree elsewhere points at it with
-# -DSAFEPILCO_CORE_REFERENCE_DIR=/path/to/shared/reference/octave (parity tests, benchmarks).
-set(SAFEPILCO_CORE_REFERENCE_DIR ${PROJECT_SOURCE_DIR}/../shared/reference/octave
-    CACHE PATH "Octave reference vectors (MATLAB PILCO) for the core parity tests and benchmarks")
-
-# Reference-vector checking: shared by the parity tests and the safepilco-refcheck tool.
-find_package(nlohmann_json 3 REQUIRED)
-add_library(safepilco_refcheck refcheck/src/reference_file.cpp refcheck/src/refcheck.cpp)
-add_library(safepilco::refcheck ALIAS safepilco_refcheck)
-target_include_directories(safepilco_refcheck PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/refcheck/include)
-target_link_libraries(safepilco_refcheck PUBLIC safepilco::core nlohmann_json::nlohmann_json
-                                         PRIVATE safepilco::gp safepilco::warnings)
-
-add_executable(safepilco-refcheck tools/refcheck_main.cpp)
-target_link_libraries(safepilco-refcheck PRIVATE safepilco::refcheck safepilco::warnings)
-set_target_properties(safepilco-refcheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-install(TARGETS safepilco-refcheck RUNTIME DESTINATION bin)
+install(DIRECTORY include/ DESTINATION include FILES_MATCHING PATTERN "*.h")
