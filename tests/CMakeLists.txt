@@ -2,6 +2,11 @@
 # sets need the host tools.
 add_subdirectory(runtime)
 if(SAFEPILCO_BUILD_HOST_TOOLS)
+  # The include rules of README.md's Architecture section (also run first by .ci/test).
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME layout.includes COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/check-includes)
+  add_test(NAME layout.includes_self_test
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/.ci/check-includes --self-test)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(core)
