@@ -1,5 +1,6 @@
 # Host benchmarks of the trainer's numerical core (Google Benchmark). Run all of them and write
 # the JSON report with:  cmake --build --preset host --target bench-trainer
+# Module bench (README.md, Architecture): may use envs, core, gp, refcheck, learn and lib.
 find_package(benchmark REQUIRED)
 set(SAFEPILCO_BENCH_PROBLEM ${SAFEPILCO_CORE_REFERENCE_DIR}/bench_D10_E8_n300_H15.json)
 
