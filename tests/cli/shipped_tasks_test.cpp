@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -29,6 +30,9 @@ struct ShippedTask {
   double min_final_return;
   bool safe;  // SafePILCO: no violating step in training or evaluation, and not all blocked
 };
+
+// What the test log shows for a parameter (instead of its bytes).
+void PrintTo(const ShippedTask& task, std::ostream* os) { *os << task.name << " seed " << task.seed; }
 
 // Each entry's comment gives the random band it must clear and what the measured run of exactly
 // this configuration reached (docs/RESULTS.md has the full-length runs over ten seeds).
