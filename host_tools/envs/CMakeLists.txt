@@ -18,6 +18,7 @@ add_library(safepilco_envs
   src/double_pendulum.cc
   src/env.cc
   src/external_env.cc
+  src/input_file.cc
   src/inverted_pendulum.cc
   src/linear_cars.cc
   src/mountain_car.cc

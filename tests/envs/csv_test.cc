@@ -117,7 +117,7 @@ TEST(Csv, FileErrors) {
     read_transitions_csv("/nonexistent/data.csv");
     FAIL();
   } catch (const DataError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/data.csv: cannot open the file for reading");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/data.csv: cannot read CSV log: No such file or directory");
   }
 }
 

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <vector>
 
+#include "safepilco/envs/input_file.h"
+
 namespace safepilco::envs {
 namespace {
 
@@ -242,8 +244,13 @@ TransitionDataset parse_transitions_csv(std::istream& in, const std::string& sou
 }
 
 TransitionDataset read_transitions_csv(const std::string& path, const CsvReadOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw DataError(path, 0, "", "cannot open the file for reading");
+  std::string bytes;
+  try {
+    bytes = read_regular_file(path, "CSV log", kMaxCsvLogBytes);
+  } catch (const InputFileError& error) {
+    throw DataError(path, 0, "", "cannot read CSV log: " + error.problem());
+  }
+  std::istringstream in(std::move(bytes));
   return parse_transitions_csv(in, path, options);
 }
 

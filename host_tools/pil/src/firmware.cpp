@@ -1,6 +1,5 @@
-#include <fstream>
-#include <iterator>
-
+#include "safepilco/blob_layout.h"
+#include "safepilco/envs/input_file.h"
 #include "safepilco/pil/pil.h"
 
 #ifndef SAFEPILCO_PIL_FIRMWARE_DIR
@@ -39,12 +38,14 @@ std::filesystem::path default_firmware(const std::string& board) {
 }
 
 std::vector<std::uint8_t> read_blob_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw PilError("pil: cannot read blob file " + path.string());
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw PilError("pil: error reading blob file " + path.string());
+  std::string bytes;
+  try {
+    bytes = envs::read_regular_file(path.string(), "blob", blob::kMaxTotalSize);
+  } catch (const envs::InputFileError& error) {
+    throw PilError(std::string("pil: ") + error.what());
+  }
   if (bytes.empty()) throw PilError("pil: blob file " + path.string() + " is empty");
-  return bytes;
+  return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
 }
 
 }  // namespace safepilco::pil

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "safepilco/blob_layout.h"
+#include "safepilco/envs/input_file.h"
 
 namespace safepilco::cli {
 
@@ -29,13 +30,13 @@ void ensure_writable_directory(const std::string& path);
 namespace input_limit {
 inline constexpr std::size_t kBlob = blob::kMaxTotalSize;        // the blob format's maximum, 1 MiB
 inline constexpr std::size_t kTaskFile = std::size_t{1} << 20;   // task files (TOML)
-inline constexpr std::size_t kCsvLog = std::size_t{256} << 20;   // --from-log CSV plant logs
+inline constexpr std::size_t kCsvLog = envs::kMaxCsvLogBytes;   // --from-log CSV plant logs (256 MiB)
 inline constexpr std::size_t kRunFile = std::size_t{256} << 20;  // run.json, checkpoint.json, policy.json
 }  // namespace input_limit
 
-// The whole file as bytes. Only a regular file is read (a FIFO or device is refused without
-// blocking), and at most max_bytes of it; throws CliError(kInputFile) naming the path, what the
-// file should be and the problem otherwise.
+// The whole file as bytes: envs::read_regular_file (only a regular file, refused without
+// blocking otherwise, and at most max_bytes of it), its InputFileError as CliError(kInputFile)
+// naming the path, what the file should be and the problem.
 std::string read_file_bytes(const std::string& path, const std::string& what, std::size_t max_bytes);
 
 }  // namespace safepilco::cli

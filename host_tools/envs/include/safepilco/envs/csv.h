@@ -43,7 +43,10 @@ class DataError : public std::runtime_error {
   std::string column_;
 };
 
-// Throws DataError for a missing/unreadable file, bad header (missing, duplicate or unknown
+// read_transitions_csv reads the file like every input file (envs/input_file.h): a regular file of
+// at most kMaxCsvLogBytes (256 MiB), never blocking on a FIFO or a device.
+// Throws DataError for a missing/unreadable file (also a directory, FIFO, device or a file above
+// the cap: "<path>: cannot read CSV log: <problem>"), bad header (missing, duplicate or unknown
 // columns, gaps in the indices, D or U not as required), wrong field counts, non-numeric or
 // non-finite values, non-integer or decreasing episode ids, and files without data rows.
 TransitionDataset read_transitions_csv(const std::string& path, const CsvReadOptions& options = {});

@@ -101,7 +101,9 @@ struct PilReport {
 // and swapped in), runs the episodes and stops QEMU.
 PilReport run_pil(envs::Env& plant, const std::vector<std::uint8_t>& blob, const PilOptions& options);
 
-// Reads a blob file; throws PilError naming the file when it cannot be read or is empty.
+// Reads a blob file like every input file (envs/input_file.h): a regular file of at most the blob
+// format's 1 MiB, never blocking on a FIFO or a device; throws PilError naming the file and the
+// problem ("pil: <path>: cannot read blob: is a FIFO, not a regular file") or that it is empty.
 std::vector<std::uint8_t> read_blob_file(const std::filesystem::path& path);
 
 }  // namespace safepilco::pil
