@@ -30,6 +30,7 @@ add_library(safepilco_cli_lib STATIC
   src/exporter.cpp
   src/feasibility.cpp
   src/learning_curve.cpp
+  src/pil_comparison.cpp
   src/progress.cpp
   src/report.cpp
   src/rollout_plot.cpp

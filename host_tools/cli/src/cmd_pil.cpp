@@ -1,5 +1,6 @@
 // safepilco pil --task T --blob B: the firmware on the emulated board controls the simulated
-// plant; the result is compared with the host evaluation of the same blob, episode by episode.
+// plant; the result is compared with the host evaluation of the same blob, episode by episode and
+// step by step (returns, lengths and gate interventions: pil_comparison.h).
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
@@ -9,66 +10,65 @@
 #include "safepilco/cli/blob_file.h"
 #include "safepilco/cli/evaluation.h"
 #include "safepilco/cli/exit_code.h"
+#include "safepilco/cli/pil_comparison.h"
 #include "safepilco/cli/task_file.h"
 #include "safepilco/pil/pil.h"
 
 namespace safepilco::cli {
 namespace {
 
-// Host and device both run the policy and gate in float32, but with different libm (sin, exp)
-// and FMA contraction, so actions differ by a few ulp; the plant integrates those differences.
-constexpr double kReturnTolerance = 1e-3;  // relative to max(1, |host return|)
-constexpr double kActionTolerance = 1e-4;  // relative to max(1, |host action|)
-
-struct Divergence {
-  int step = -1;
-  double action_difference = 0.0;
-};
-
-// The first step whose device action differs from the host's beyond the float32 tolerance.
-Divergence first_divergence(const EvalEpisode& host, const pil::EpisodeReport& device) {
-  const std::size_t steps = std::min(host.trace.size(), device.trace.size());
-  for (std::size_t t = 0; t < steps; ++t) {
-    const std::vector<float>& h = host.trace[t].action;
-    const std::vector<float>& d = device.trace[t].action;
-    for (std::size_t a = 0; a < std::min(h.size(), d.size()); ++a) {
-      const double difference = std::fabs(static_cast<double>(h[a]) - static_cast<double>(d[a]));
-      if (difference > kActionTolerance * std::max(1.0, std::fabs(static_cast<double>(h[a])))) {
-        return {static_cast<int>(t), difference};
-      }
+// The device run as an EvalReport, step by step as the host evaluation records it.
+EvalReport as_eval_report(const pil::PilReport& device) {
+  EvalReport report;
+  report.mean_return = device.mean_return;
+  report.violations = device.violations;
+  report.interventions = device.interventions;
+  for (const pil::EpisodeReport& e : device.episodes) {
+    EvalEpisode episode;
+    episode.episode_return = e.episode_return;
+    episode.steps = e.steps;
+    episode.violations = e.violations;
+    episode.interventions = e.interventions;  // the firmware's own count
+    episode.terminated = e.terminated;
+    for (const pil::StepRecord& r : e.trace) {
+      EvalStep step;
+      step.state = r.state;
+      step.action = r.action;
+      step.intervened = r.fallback_reason != 0 || r.adjustments != 0;
+      episode.trace.push_back(std::move(step));
     }
+    report.steps += episode.steps;
+    report.violating_episodes += episode.violations > 0 ? 1 : 0;
+    report.episodes.push_back(std::move(episode));
   }
-  return {};
+  return report;
 }
 
-bool returns_agree(double host, double device) {
-  return std::fabs(host - device) <= kReturnTolerance * std::max(1.0, std::fabs(host));
-}
-
-// Prints the comparison; returns whether every episode agrees.
-bool print_comparison(const EvalReport& host, const pil::PilReport& device) {
+// Prints the comparison, episode by episode.
+void print_comparison(const EvalReport& host, const EvalReport& device, const PilComparison& comparison) {
   std::printf("%s\n", fmt::format("{:>8} {:>13} {:>13} {:>10} {:>12} {:>14} {:>7}", "episode", "host return",
                                   "device return", "|diff|", "violations", "interventions", "agree")
                           .c_str());
-  bool all_agree = device.episodes.size() == host.episodes.size();
-  for (std::size_t e = 0; e < std::min(host.episodes.size(), device.episodes.size()); ++e) {
+  for (std::size_t e = 0; e < comparison.episodes.size(); ++e) {
     const EvalEpisode& h = host.episodes[e];
-    const pil::EpisodeReport& d = device.episodes[e];
-    const bool agree = returns_agree(h.episode_return, d.episode_return) && h.steps == d.steps;
-    all_agree = all_agree && agree;
+    const EvalEpisode& d = device.episodes[e];
+    const PilEpisodeComparison& c = comparison.episodes[e];
     std::printf("%s\n", fmt::format("{:>8} {:>13.5f} {:>13.5f} {:>10.2e} {:>5}/{:<6} {:>6}/{:<7} {:>7}", e,
                                     h.episode_return, d.episode_return, std::fabs(h.episode_return - d.episode_return),
-                                    h.violations, d.violations, h.interventions, d.interventions, agree ? "yes" : "NO")
+                                    h.violations, d.violations, h.interventions, d.interventions, c.agree() ? "yes" : "NO")
                             .c_str());
-    const Divergence divergence = first_divergence(h, d);
-    if (divergence.step >= 0) {
-      std::printf("         first action difference above %.0e at step %d (%.3e); %s\n", kActionTolerance,
-                  divergence.step, divergence.action_difference,
-                  agree ? "the plant damped it" : "the closed loop amplified it from there");
+    if (c.first_action_difference >= 0) {
+      std::printf("         first action difference above %.0e at step %d (%.3e); %s\n", kPilActionTolerance,
+                  c.first_action_difference, c.action_difference,
+                  c.returns_agree ? "the plant damped it" : "the closed loop amplified it from there");
     }
-    if (h.steps != d.steps) std::printf("         episode lengths differ: host %d, device %d steps\n", h.steps, d.steps);
+    if (c.first_intervention_difference >= 0) {
+      std::printf("         gate interventions differ first at step %d: the %s's gate intervened, the %s's did not\n",
+                  c.first_intervention_difference, c.device_intervened_there ? "device" : "host",
+                  c.device_intervened_there ? "host" : "device");
+    }
+    if (!c.lengths_agree) std::printf("         episode lengths differ: host %d, device %d steps\n", h.steps, d.steps);
   }
-  return all_agree;
 }
 
 }  // namespace
@@ -113,17 +113,21 @@ void add_pil_command(CLI::App& app) {
     std::printf("%s: %d episodes x %d steps on %s (%s), firmware %s\n", task.config.name.c_str(), options.episodes,
                 options.steps, device.board.c_str(), device.board == "mps2-an385" ? "Cortex-M3" : "Cortex-M4F",
                 device.firmware.string().c_str());
-    const bool agree = print_comparison(host, device);
+    const EvalReport device_report = as_eval_report(device);
+    const PilComparison comparison = compare_device_with_host(host, device_report);
+    print_comparison(host, device_report, comparison);
     std::printf("%s\n", fmt::format("mean return: host {:.5f}, device {:.5f}; gate interventions: host {}, device {}",
                                     host.mean_return, device.mean_return, host.interventions, device.interventions)
                             .c_str());
     std::printf("instructions per control step (gate + policy, -icount): min %u, median %u, max %u\n",
                 device.instructions.min, device.instructions.median, device.instructions.max);
-    if (!agree) {
-      throw CliError(ExitCode::kPilDisagrees, fmt::format("device and host returns differ beyond the float32 tolerance "
-                                                          "({:.0e} relative)", kReturnTolerance));
+    if (!comparison.agree()) {
+      throw CliError(ExitCode::kPilDisagrees,
+                     "device and host disagree: " + comparison.disagreement(host, device_report));
     }
-    std::printf("device and host agree within the float32 tolerance (%.0e relative)\n", kReturnTolerance);
+    std::printf("device and host agree within the float32 tolerance (%.0e relative), with the same gate interventions "
+                "at the same steps\n",
+                kPilReturnTolerance);
   });
 }
 

@@ -1,0 +1,115 @@
+// The verdict of `safepilco pil` (exit 0 or 10): device against host, episode by episode and
+// step by step, on synthetic reports. Gate interventions must agree in count and in the steps
+// where they happen, not only in the returns.
+#include "safepilco/cli/pil_comparison.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace safepilco::cli {
+namespace {
+
+// An episode of `steps` steps with action 0.5 and the gate intervening at `intervened`.
+EvalEpisode episode(int steps, double episode_return, const std::vector<int>& intervened = {}) {
+  EvalEpisode e;
+  e.episode_return = episode_return;
+  e.steps = steps;
+  for (int t = 0; t < steps; ++t) {
+    EvalStep step;
+    step.state = {0.0f};
+    step.action = {0.5f};
+    for (const int i : intervened) step.intervened = step.intervened || i == t;
+    e.interventions += step.intervened ? 1 : 0;
+    e.trace.push_back(step);
+  }
+  return e;
+}
+
+EvalReport report(std::vector<EvalEpisode> episodes) {
+  EvalReport r;
+  for (EvalEpisode& e : episodes) {
+    r.interventions += e.interventions;
+    r.episodes.push_back(std::move(e));
+  }
+  return r;
+}
+
+TEST(PilComparison, SameRunsAgreeAndFloat32NoiseIsTolerated) {
+  const EvalReport host = report({episode(10, -5.0, {3, 4}), episode(10, -6.0)});
+  EvalReport device = host;
+  device.episodes[0].episode_return = -5.0 * (1 + 1e-4);   // within 1e-3 relative
+  device.episodes[1].trace[7].action[0] += 1e-5f;            // within 1e-4
+  const PilComparison c = compare_device_with_host(host, device);
+  EXPECT_TRUE(c.agree());
+  EXPECT_EQ(c.disagreement(host, device), "");
+  EXPECT_EQ(c.episodes[1].first_action_difference, -1);
+  EXPECT_EQ(c.episodes[0].first_difference, -1);
+}
+
+TEST(PilComparison, InterventionsAtOtherStepsDisagreeEvenWithTheSameReturnsAndCount) {
+  const EvalReport host = report({episode(10, -5.0), episode(10, -5.0, {2, 6})});
+  const EvalReport device = report({episode(10, -5.0), episode(10, -5.0, {2, 7})});  // same count, other step
+  const PilComparison c = compare_device_with_host(host, device);
+  EXPECT_FALSE(c.agree());
+  EXPECT_TRUE(c.episodes[0].agree());
+  EXPECT_TRUE(c.episodes[1].returns_agree);
+  EXPECT_FALSE(c.episodes[1].interventions_agree);
+  EXPECT_EQ(c.episodes[1].first_intervention_difference, 6);
+  EXPECT_FALSE(c.episodes[1].device_intervened_there);
+  EXPECT_EQ(c.episodes[1].first_difference, 6);
+  EXPECT_EQ(c.disagreement(host, device),
+            "episode 1: gate interventions differ (host 2, device 2), first at step 6, where the host's gate "
+            "intervened and the device's did not; first differing step 6");
+}
+
+TEST(PilComparison, AnInterventionOnlyTheDeviceMadeNamesItsStep) {
+  const EvalReport host = report({episode(10, -5.0)});
+  const EvalReport device = report({episode(10, -5.0, {4})});
+  const PilComparison c = compare_device_with_host(host, device);
+  EXPECT_FALSE(c.agree());
+  EXPECT_EQ(c.disagreement(host, device),
+            "episode 0: gate interventions differ (host 0, device 1), first at step 4, where the device's gate "
+            "intervened and the host's did not; first differing step 4");
+}
+
+TEST(PilComparison, CountsFromTheFirmwareMustMatchTheSteps) {
+  const EvalReport host = report({episode(10, -5.0, {1})});
+  EvalReport device = host;
+  device.episodes[0].interventions = 2;  // the firmware counted one more than the steps show
+  const PilComparison c = compare_device_with_host(host, device);
+  EXPECT_FALSE(c.agree());
+  EXPECT_EQ(c.episodes[0].first_intervention_difference, -1);
+  EXPECT_EQ(c.disagreement(host, device), "episode 0: gate interventions differ (host 1, device 2)");
+}
+
+TEST(PilComparison, ReturnsActionsAndLengths) {
+  const EvalReport host = report({episode(10, -5.0)});
+  EvalReport device = host;
+  device.episodes[0].episode_return = -5.1;
+  device.episodes[0].trace[3].action[0] = 0.6f;
+  PilComparison c = compare_device_with_host(host, device);
+  EXPECT_FALSE(c.agree());
+  EXPECT_TRUE(c.episodes[0].interventions_agree);
+  EXPECT_EQ(c.episodes[0].first_action_difference, 3);
+  const std::string message = c.disagreement(host, device);
+  EXPECT_EQ(message.rfind("episode 0: returns differ beyond the float32 tolerance (1e-03 relative): host -5, device -5.1; "
+                          "first differing step 3 (actions differ by 1.000e-01",
+                          0),
+            0u)
+      << message;
+
+  const EvalReport shorter = report({episode(7, -5.0)});
+  c = compare_device_with_host(host, shorter);
+  EXPECT_FALSE(c.agree());
+  EXPECT_EQ(c.episodes[0].first_difference, 7);
+  EXPECT_EQ(c.disagreement(host, shorter), "episode 0: lengths differ: host 10 steps, device 7; first differing step 7");
+
+  const EvalReport one_more = report({episode(10, -5.0), episode(10, -5.0)});
+  EXPECT_FALSE(compare_device_with_host(host, one_more).agree());
+  EXPECT_EQ(compare_device_with_host(host, one_more).disagreement(host, one_more), "the host ran 1 episodes, the device 2");
+}
+
+}  // namespace
+}  // namespace safepilco::cli
