@@ -13,6 +13,10 @@ import time
 
 MODE = "ok"
 INF = float("inf")
+# Mode "drift-after-first": the first instance started in a directory behaves as "ok", every later
+# one (counted in ./fake_env.instances) adds DRIFT to x each step: a plant that does not reproduce
+# between two runs, as `safepilco pil` sees when its host and device plants differ.
+DRIFT = 0.0
 
 
 class Box:
@@ -48,7 +52,7 @@ class DoubleIntegrator:
             sys.__stdout__.flush()
         u = max(-1.0, min(1.0, action[0]))
         self.v += 0.1 * u
-        self.x += 0.1 * self.v
+        self.x += 0.1 * self.v + DRIFT
         self.t += 1
         observation = [self.x, self.v]
         if MODE == "wrong-dim":
@@ -73,6 +77,15 @@ if __name__ == "__main__":
     MODE = sys.argv[2]
     if MODE == "crash-on-start":
         sys.exit(2)
+    if MODE == "drift-after-first":
+        try:
+            with open("fake_env.instances") as f:
+                started = int(f.read())
+        except FileNotFoundError:
+            started = 0
+        with open("fake_env.instances", "w") as f:
+            f.write(str(started + 1))
+        DRIFT = 0.5 if started > 0 else 0.0
     if MODE == "bad-version":
         safepilco_env_adapter.PROTOCOL = 2
     safepilco_env_adapter.serve(make_env(), "double-integrator")

@@ -37,6 +37,7 @@ struct Resumed {
   learn::TrainingState state;
   double wall_time_s = 0.0;
   bool complete = false;
+  std::uint64_t seed = 0;  // the run's seed: run.json's for a complete run, else the checkpoint's
 };
 
 Resumed load_resumable(const std::string& directory) {
@@ -46,6 +47,7 @@ Resumed load_resumable(const std::string& directory) {
   if (std::filesystem::exists(run_json)) {
     const nlohmann::json run = load_run_json(directory, run_file::kRun);
     resumed.complete = string_field(run, "status", run_json) == "complete";
+    resumed.seed = seed_field(run, "seed", run_json);
     resumed.wall_time_s = number_field(run.value("summary", nlohmann::json::object()), "wall_time_s",
                                        run_json + ": summary", 0.0, std::numeric_limits<double>::max());
     if (resumed.complete) return resumed;
@@ -62,6 +64,7 @@ Resumed load_resumable(const std::string& directory) {
   } catch (const nlohmann::json::exception& error) {
     throw CliError(ExitCode::kInputFile, checkpoint + ": " + error.what());
   }
+  resumed.seed = resumed.state.seed;
   return resumed;
 }
 
@@ -156,17 +159,28 @@ void run(const TrainArgs& args) {
       throw CliError(ExitCode::kUsage, "--resume continues the run's own task (its task.toml); --set cannot change it");
     }
     task = load_run_task(directory);
-    if (!args.task.empty() && load_task(args.task).config.name != task.config.name) {
-      throw CliError(ExitCode::kMismatch, directory + " holds a run of task '" + task.config.name + "', not '" + args.task + "'");
+    if (!args.task.empty()) {
+      const std::string given = load_task(args.task).config.name;
+      if (given != task.config.name) {
+        throw CliError(ExitCode::kMismatch, directory + " holds a run of task '" + task.config.name + "', not '" + given + "'" +
+                                                (given == args.task ? "" : " (" + args.task + ")"));
+      }
     }
     lock = std::make_unique<RunDirectoryLock>(directory);
     resumed = std::make_unique<Resumed>(load_resumable(directory));
+    // A mismatching seed is refused for a complete run too: the command asked for another run.
+    if (args.seed && *args.seed != resumed->seed) {
+      throw CliError(ExitCode::kMismatch, fmt::format("{} was started with seed {}, not {}", directory, resumed->seed, *args.seed));
+    }
     if (resumed->complete) {
       std::printf("%s: the run is already complete\n", directory.c_str());
       return;
     }
-    if (args.seed && *args.seed != resumed->state.seed) {
-      throw CliError(ExitCode::kMismatch, fmt::format("{} was started with seed {}, not {}", directory, resumed->state.seed, *args.seed));
+    // task.toml edited (or replaced) after the checkpoint was written.
+    if (resumed->state.task_name != task.config.name) {
+      throw CliError(ExitCode::kMismatch,
+                     fmt::format("{}: the checkpoint is of task '{}', but {} is task '{}'", run_path(directory, run_file::kCheckpoint),
+                                 resumed->state.task_name, run_path(directory, run_file::kTask), task.config.name));
     }
     seed = resumed->state.seed;
   } else {
