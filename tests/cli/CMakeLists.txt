@@ -42,6 +42,21 @@ add_dependencies(cli_robustness_test safepilco)
 add_test(NAME cli_robustness COMMAND cli_robustness_test)
 set_tests_properties(cli_robustness PROPERTIES TIMEOUT 600 LABELS cli)
 
+# The exit codes that need a situation to be reached (1, 9, 10, 11, --resume mismatches, SIGTERM,
+# pil on both boards, bad input under a memory limit); docs/robustness.md.
+add_executable(cli_exit_codes_test cli_exit_codes_test.cpp cli_process.cpp)
+target_compile_definitions(cli_exit_codes_test PRIVATE
+  SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
+  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SAFEPILCO_ENVS_TEST_DIR="${CMAKE_SOURCE_DIR}/tests/envs"
+  SAFEPILCO_PYTHON="${Python3_EXECUTABLE}"
+  SAFEPILCO_CLI_PIL_FIRMWARE="${SAFEPILCO_PIL_FIRMWARE_DIR}/cortex-m4f/ports/pil/safepilco-pil.elf"
+  SAFEPILCO_CLI_PIL_FIRMWARE_M3="${SAFEPILCO_PIL_FIRMWARE_DIR}/cortex-m3/ports/pil/safepilco-pil.elf")
+target_link_libraries(cli_exit_codes_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
+add_dependencies(cli_exit_codes_test safepilco)
+add_test(NAME cli_exit_codes COMMAND cli_exit_codes_test)
+set_tests_properties(cli_exit_codes PROPERTIES TIMEOUT 600 LABELS cli)
+
 # Every built-in task trained from its shipped task file through the binary (minutes each): one
 # CTest entry per task and seed, started first (COST) so they overlap the short tests.
 if(SAFEPILCO_BUILD_TRAINING_TESTS)

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -75,6 +76,39 @@ bool in_ci() { return std::getenv("CI") != nullptr; }
 
 CliResult run_cli(const std::vector<std::string>& args, const std::string& work_dir) {
   return CliProcess(args, work_dir).wait();
+}
+
+CliResult run_cli_with_memory_limit(const std::vector<std::string>& args, const std::string& work_dir,
+                                    std::size_t address_space_bytes) {
+  const std::string stem = work_dir + "/.cli-limited-" + std::to_string(g_counter++);
+  const std::string out_path = stem + ".out", err_path = stem + ".err";
+  std::vector<std::string> argv_storage = {SAFEPILCO_CLI_BINARY};
+  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const rlimit limit{address_space_bytes, address_space_bytes};
+
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {  // the child: async-signal-safe calls only, then exec
+    const int in = ::open("/dev/null", O_RDONLY);
+    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || out < 0 || err < 0 || ::dup2(in, STDIN_FILENO) < 0 || ::dup2(out, STDOUT_FILENO) < 0 ||
+        ::dup2(err, STDERR_FILENO) < 0 || ::chdir(work_dir.c_str()) != 0 || ::setrlimit(RLIMIT_AS, &limit) != 0) {
+      ::_exit(125);
+    }
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  CliResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = slurp(out_path);
+  result.err = slurp(err_path);
+  return result;
 }
 
 }  // namespace safepilco::cli::testing

@@ -5,6 +5,8 @@
 
 #include <sys/types.h>
 
+#include <cstddef>
+
 #include <string>
 #include <vector>
 
@@ -35,6 +37,12 @@ class CliProcess {
 
 // Runs to completion.
 CliResult run_cli(const std::vector<std::string>& args, const std::string& work_dir);
+
+// Runs to completion under a hard address-space limit (RLIMIT_AS, set in the child between fork
+// and exec, so the test process keeps its own): an allocation beyond it fails as it would on a
+// machine out of memory (std::bad_alloc), instead of growing until the OOM killer strikes.
+CliResult run_cli_with_memory_limit(const std::vector<std::string>& args, const std::string& work_dir,
+                                    std::size_t address_space_bytes);
 
 // A whole file as bytes ("" when it cannot be read); a file with exactly `text`.
 std::string slurp(const std::string& path);
