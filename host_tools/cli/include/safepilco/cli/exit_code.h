@@ -19,11 +19,11 @@ enum class ExitCode : int {
   kOutput = 7,            // an output file or directory cannot be written
   kRiskAboveEpsilon = 8,  // export refused: predicted risk above the task's epsilon
   kPilFailure = 9,        // processor-in-the-loop: QEMU or the firmware failed
-  kPilDisagrees = 10,     // processor-in-the-loop ran, but device and host returns disagree
+  kPilDisagrees = 10,     // processor-in-the-loop ran, but device and host disagree (returns, lengths, gate interventions)
   kTrainingFailed = 11,   // the learning loop failed (e.g. a non-finite model); sweep: a cell failed
   kEnvironment = 12,      // the external environment's child failed (exit, hang, bad reply)
   kToolMissing = 13,      // a program the command runs is missing (sweep: GNU parallel, flock)
-  kInterrupted = 130,     // SIGINT; the run directory is resumable with --resume
+  kInterrupted = 130,     // SIGINT or SIGTERM; the run directory is resumable with --resume
 };
 
 // Thrown anywhere in a command; main() prints the message and exits with the code.
