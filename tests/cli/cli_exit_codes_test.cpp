@@ -8,10 +8,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <thread>
 
 #include "cli_process.h"
@@ -39,6 +39,17 @@ using testing::write;
 const std::string kTinyPendulum = std::string(SAFEPILCO_CLI_TEST_DATA) + "/tiny-pendulum.toml";
 const std::string kFirmwareM4f = SAFEPILCO_CLI_PIL_FIRMWARE;
 const std::string kFirmwareM3 = SAFEPILCO_CLI_PIL_FIRMWARE_M3;
+
+// The non-negative integer right after the first `prefix` in `text` (at or after `from`), or -1.
+// (No std::regex: GCC 12 warns inside <regex> under the sanitizers, and warnings are errors.)
+long number_after(const std::string& text, const std::string& prefix, std::size_t from = 0) {
+  const std::size_t at = text.find(prefix, from);
+  if (at == std::string::npos) return -1;
+  std::size_t end = at + prefix.size();
+  long value = -1;
+  while (end < text.size() && text[end] >= '0' && text[end] <= '9') value = std::max(0L, value) * 10 + (text[end++] - '0');
+  return value;
+}
 
 #define EXPECT_FAILS_WITH(result, code, message)                                                \
   do {                                                                                          \
@@ -205,8 +216,11 @@ TEST_F(ExitCodes, ResumeRefusesAnotherTaskOrSeed) {
   write(path(run + "/run.json"), run_json.dump());
   EXPECT_FAILS_WITH(cli({"train", "--resume", "--out", run, "--seed", "2", "--quiet"}), 6,
                     "resumable was started with seed 1, not 2");
-  write(path("other.toml"), std::regex_replace(slurp(kTinyPendulum), std::regex("name = \"tiny-pendulum\""),
-                                               "name = \"other-pendulum\""));
+  std::string other = slurp(kTinyPendulum);
+  const std::string name_line = "name = \"tiny-pendulum\"";
+  ASSERT_NE(other.find(name_line), std::string::npos);
+  other.replace(other.find(name_line), name_line.size(), "name = \"other-pendulum\"");
+  write(path("other.toml"), other);
   EXPECT_FAILS_WITH(cli({"train", "other.toml", "--resume", "--out", run, "--quiet"}), 6,
                     "resumable holds a run of task 'tiny-pendulum', not 'other-pendulum' (other.toml)");
   // task.toml replaced after the checkpoint was written.
@@ -286,24 +300,29 @@ TEST_F(ExitCodes, PilDisagreementIsExit10AndNamesTheFirstDifferingStep) {
   const CliResult differ = cli({"pil", "--task", "drifting.toml", "--blob", "safe-integrator/policy.blob"});
   EXPECT_EXIT_CODE(differ, 10);
   EXPECT_EQ(slurp(path("fake_env.instances")), "2");
-  std::smatch match;
-  const std::regex message(
-      "safepilco: error: device and host disagree: episode 0: gate interventions differ \\(host 0, device ([1-9][0-9]*)\\), "
-      "first at step ([0-9]+), where the device's gate intervened and the host's did not; .*first differing step ([0-9]+)");
-  ASSERT_TRUE(std::regex_search(differ.err, match, message)) << differ.err;
-  const int first_intervention = std::stoi(match[2]);
-  EXPECT_GT(first_intervention, 0);  // x starts inside [-3, 3] and drifts out
-  EXPECT_LE(std::stoi(match[3]), first_intervention);
-  EXPECT_TRUE(contains(differ.out, "gate interventions differ first at step " + std::string(match[2]) +
+  const std::string start = "safepilco: error: device and host disagree: episode 0: gate interventions differ (host 0, device ";
+  ASSERT_TRUE(contains(differ.err, start)) << differ.err;
+  EXPECT_GT(number_after(differ.err, start), 0) << differ.err;
+  const long first_intervention = number_after(differ.err, "), first at step ");
+  EXPECT_GT(first_intervention, 0) << differ.err;  // x starts inside [-3, 3] and drifts out
+  EXPECT_TRUE(contains(differ.err, "first at step " + std::to_string(first_intervention) +
+                                       ", where the device's gate intervened and the host's did not; "))
+      << differ.err;
+  const long first_difference = number_after(differ.err, "; first differing step ");
+  EXPECT_GE(first_difference, 0) << differ.err;
+  EXPECT_LE(first_difference, first_intervention);
+  EXPECT_TRUE(contains(differ.out, "gate interventions differ first at step " + std::to_string(first_intervention) +
                                        ": the device's gate intervened, the host's did not"))
       << differ.out;
 
   write(path("fake_env.instances"), "1");  // both instances drift
   const CliResult same = cli({"pil", "--task", "drifting.toml", "--blob", "safe-integrator/policy.blob"});
   EXPECT_EXIT_CODE(same, 0);
-  const std::regex counts("gate interventions: host ([1-9][0-9]*), device ([0-9]+)");
-  ASSERT_TRUE(std::regex_search(same.out, match, counts)) << same.out;
-  EXPECT_EQ(match[1], match[2]);
+  const long host_interventions = number_after(same.out, "gate interventions: host ");
+  EXPECT_GT(host_interventions, 0) << same.out;
+  EXPECT_TRUE(contains(same.out, "gate interventions: host " + std::to_string(host_interventions) + ", device " +
+                                     std::to_string(host_interventions) + "\n"))
+      << same.out;
   EXPECT_TRUE(contains(same.out, "with the same gate interventions at the same steps")) << same.out;
 }
 
