@@ -94,8 +94,11 @@ TEST(TaskFile, EveryBuiltinParsesWithTheScriptValues) {
   EXPECT_EQ(bas.config.horizon, 48);
   EXPECT_EQ(bas.config.constraints.clauses[0].literals[0].relation, Relation::kAtMost);
   EXPECT_FLOAT_EQ(bas.config.constraints.clauses[0].literals[0].hi, 20.5f);
-  ASSERT_TRUE(bas.config.fixed_noise.has_value());
-  EXPECT_DOUBLE_EQ(*bas.config.fixed_noise, 0.2);
+  // Stated differences from the script (bas.toml): the noise trained, not fixed at 0.2, and
+  // carried by the prediction.
+  EXPECT_FALSE(bas.config.fixed_noise.has_value());
+  EXPECT_TRUE(bas.config.predict_with_noise);
+  EXPECT_FALSE(load_task("safe-cars").config.predict_with_noise);  // PILCO's propagation by default
 
   // §10.3: where Table 3 and the scripts disagree, the scripts' values.
   const TaskFile swimmer = load_task("swimmer");
