@@ -11,6 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SafepilcoWarnings)
+include(SafepilcoBoards)
 
 option(SAFEPILCO_BUILD_TESTS "Build the tests" ON)
 if(CMAKE_CROSSCOMPILING)

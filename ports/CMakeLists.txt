@@ -5,6 +5,18 @@
 # For a cross build, linking safepilco::board makes an executable a bootable image: start-up
 # code and vector table, the board's linker script, newlib-nano with rdimon semihosting (console
 # and exit status) and libm.
+#
+# A cross build may also build further boards with the same CPU (SAFEPILCO_EXTRA_BOARDS, set by
+# the toolchain file: the cortex-m4f preset adds the STM32F405 of QEMU's netduinoplus2), so that
+# they are tested without a preset of their own. Each has a library safepilco_board_<name> and an
+# emulator command; cmake/SafepilcoBoards.cmake lists them (safepilco_preset_boards) for the
+# test, benchmark and firmware directories, which build one image per board.
+
+# The board API's header alone: code that calls the board (test harnesses, the PIL application)
+# and is linked into images of several boards uses this; each image links its board's library.
+add_library(safepilco_board_api INTERFACE)
+target_include_directories(safepilco_board_api INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 
 if(CMAKE_CROSSCOMPILING)
   set(SAFEPILCO_BOARD "" CACHE STRING "Board to build for (set by the toolchain file)")
@@ -47,9 +59,37 @@ else()
   add_library(safepilco::board_printf_float ALIAS safepilco_board_printf_float)
 endif()
 add_library(safepilco::board ALIAS safepilco_board)
-target_include_directories(safepilco_board PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(safepilco_board PRIVATE safepilco_device_warnings)
+target_link_libraries(safepilco_board PUBLIC safepilco_board_api PRIVATE safepilco_device_warnings)
+# The preset's own board and its emulator (the toolchain's CMAKE_CROSSCOMPILING_EMULATOR).
+set_property(GLOBAL PROPERTY SAFEPILCO_BOARDS ${SAFEPILCO_BOARD})
+set_property(GLOBAL PROPERTY SAFEPILCO_BOARD_TARGET_${SAFEPILCO_BOARD} safepilco_board)
+set_property(GLOBAL PROPERTY SAFEPILCO_BOARD_EMULATOR_${SAFEPILCO_BOARD} "${CMAKE_CROSSCOMPILING_EMULATOR}")
+
+# STM32F405 (QEMU netduinoplus2, Cortex-M4F): ports/stm32f4, built in the cortex-m4f preset.
+if(CMAKE_CROSSCOMPILING AND "netduinoplus2" IN_LIST SAFEPILCO_EXTRA_BOARDS)
+  add_library(safepilco_board_netduinoplus2 STATIC
+    stm32f4/startup.c
+    mps2/semihosting.c
+    stm32f4/board_stm32f4.cpp
+    stm32f4/serial_stm32f4_usart.cpp)
+  target_include_directories(safepilco_board_netduinoplus2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mps2)
+  target_link_libraries(safepilco_board_netduinoplus2 PUBLIC safepilco_board_api PRIVATE safepilco_device_warnings)
+  target_link_options(safepilco_board_netduinoplus2 INTERFACE
+    -T${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f405.ld
+    -L${CMAKE_CURRENT_SOURCE_DIR}/stm32f4
+    -Wl,--undefined=safepilco_vector_table
+    --specs=nano.specs --specs=rdimon.specs)
+  target_link_libraries(safepilco_board_netduinoplus2 INTERFACE m)
+  set_property(TARGET safepilco_board_netduinoplus2 APPEND PROPERTY
+    INTERFACE_LINK_DEPENDS
+      ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f405.ld
+      ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f4-sections.ld)
+  set(netduino_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
+  list(TRANSFORM netduino_emulator REPLACE "^${SAFEPILCO_QEMU_MACHINE}$" netduinoplus2)
+  set_property(GLOBAL APPEND PROPERTY SAFEPILCO_BOARDS netduinoplus2)
+  set_property(GLOBAL PROPERTY SAFEPILCO_BOARD_TARGET_netduinoplus2 safepilco_board_netduinoplus2)
+  set_property(GLOBAL PROPERTY SAFEPILCO_BOARD_EMULATOR_netduinoplus2 "${netduino_emulator}")
+endif()
 
 # The PIL link protocol, safepilco::pil_protocol, lives in lib/ (both ends include it).
 

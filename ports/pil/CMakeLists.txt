@@ -6,11 +6,13 @@
 # The application, shared by every image.
 add_library(safepilco_pil_app OBJECT main.cpp pil_server.cpp)
 target_include_directories(safepilco_pil_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(safepilco_pil_app PUBLIC safepilco::pil_protocol safepilco::runtime safepilco::board
+target_link_libraries(safepilco_pil_app PUBLIC safepilco::pil_protocol safepilco::runtime safepilco_board_api
                                         PRIVATE safepilco_device_warnings)
 
-# One PIL firmware image; blob_c_array (may be empty) is linked in as its built-in blob.
-function(safepilco_pil_firmware target output_name blob_c_array blob_symbol)
+# One PIL firmware image for a board; blob_c_array (may be empty) is linked in as its built-in
+# blob. The preset's board's images are ports/pil/<name>.elf, an extra board's
+# ports/pil/<board>/<name>.elf.
+function(safepilco_pil_firmware target output_name blob_c_array blob_symbol board)
   if(blob_c_array)
     set(SAFEPILCO_PIL_HAS_BLOB ON)
   else()
@@ -25,7 +27,11 @@ function(safepilco_pil_firmware target output_name blob_c_array blob_symbol)
     set_source_files_properties(${builtin} PROPERTIES OBJECT_DEPENDS ${blob_c_array})
   endif()
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ${output_name} SUFFIX .elf)
+  if(NOT board STREQUAL SAFEPILCO_BOARD)
+    set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${board})
+  endif()
   target_link_libraries(${target} PRIVATE safepilco_pil_app safepilco_device_warnings)
+  safepilco_use_board(${target} ${board})
 endfunction()
 
 set(SAFEPILCO_PIL_BLOB_C_ARRAY "" CACHE FILEPATH
@@ -35,8 +41,12 @@ set(SAFEPILCO_PIL_BLOB_SYMBOL "safepilco_blob" CACHE STRING
 if(SAFEPILCO_PIL_BLOB_C_ARRAY AND NOT EXISTS "${SAFEPILCO_PIL_BLOB_C_ARRAY}")
   message(FATAL_ERROR "SAFEPILCO_PIL_BLOB_C_ARRAY: no such file: ${SAFEPILCO_PIL_BLOB_C_ARRAY}")
 endif()
-safepilco_pil_firmware(safepilco_pil_firmware safepilco-pil
-  "${SAFEPILCO_PIL_BLOB_C_ARRAY}" "${SAFEPILCO_PIL_BLOB_SYMBOL}")
+safepilco_preset_boards(boards)
+foreach(board ${boards})
+  safepilco_board_suffix(${board} suffix)
+  safepilco_pil_firmware(safepilco_pil_firmware${suffix} safepilco-pil
+    "${SAFEPILCO_PIL_BLOB_C_ARRAY}" "${SAFEPILCO_PIL_BLOB_SYMBOL}" ${board})
+endforeach()
 
 # The demo firmware: the same application with a built-in blob (written at build time by
 # demo_blob_writer under QEMU), so that the linked-in path is built and tested on every board.
@@ -51,4 +61,24 @@ add_custom_command(OUTPUT ${demo_blob}
   DEPENDS safepilco_pil_demo_blob_writer ${CMAKE_CURRENT_SOURCE_DIR}/run_to_file.cmake
   COMMENT "Writing the PIL demo blob (C array)"
   VERBATIM)
-safepilco_pil_firmware(safepilco_pil_demo_firmware safepilco-pil-demo ${demo_blob} safepilco_blob)
+foreach(board ${boards})
+  safepilco_board_suffix(${board} suffix)
+  safepilco_pil_firmware(safepilco_pil_demo_firmware${suffix} safepilco-pil-demo ${demo_blob} safepilco_blob ${board})
+endforeach()
+
+# Smoke test of each board's images under QEMU, speaking the link protocol from Python (the
+# cross presets have no host tools; tests/pil in the host preset is the full test).
+if(SAFEPILCO_BUILD_TESTS)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  foreach(board ${boards})
+    safepilco_board_suffix(${board} suffix)
+    safepilco_board_emulator(${board} board_emulator)
+    string(REPLACE ";" "|" board_emulator "${board_emulator}")
+    add_test(NAME pil.smoke.${board}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pil_smoke.py
+        --emulator "${board_emulator}" --board ${board}
+        --firmware $<TARGET_FILE:safepilco_pil_firmware${suffix}>
+        --demo $<TARGET_FILE:safepilco_pil_demo_firmware${suffix}>)
+    set_tests_properties(pil.smoke.${board} PROPERTIES TIMEOUT 120 LABELS pil)
+  endforeach()
+endif()

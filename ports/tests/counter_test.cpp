@@ -8,6 +8,17 @@
 
 #include "safepilco/board.h"
 
+#if !defined(SAFEPILCO_EXPECTED_RESOLUTION)
+#error "SAFEPILCO_EXPECTED_RESOLUTION: the board's counter resolution (ports/tests/CMakeLists.txt)"
+#endif
+// Allowed drift of the counter against the instruction count, in parts per billion: 0 where a
+// tick is a whole number of instructions (MPS2: 40). On netduinoplus2 a tick is 125/21
+// instructions and QEMU holds the 168 MHz clock period in units of 2^-32 ns, rounded, and
+// re-arms SysTick at every wrap: measured 31 instructions in 680 million (46 ppb).
+#if !defined(SAFEPILCO_COUNTER_DRIFT_PPB)
+#define SAFEPILCO_COUNTER_DRIFT_PPB 0
+#endif
+
 namespace {
 
 __attribute__((noinline)) void spin(std::uint32_t iterations) {
@@ -45,7 +56,7 @@ int main() {
   namespace board = safepilco::board;
   board::counter_start();
   const std::uint64_t tick = board::counter_resolution();
-  check(tick == 40, "instructions per SysTick tick", tick, 40);
+  check(tick == SAFEPILCO_EXPECTED_RESOLUTION, "instructions per SysTick tick", tick, SAFEPILCO_EXPECTED_RESOLUTION);
 
   const std::uint64_t base = measure(1);
   check(base < 200, "overhead of one measurement", base, 0);
@@ -65,7 +76,8 @@ int main() {
   constexpr std::uint32_t kPastWrap = 340'000'000u;
   const std::uint64_t long_run = measure(kPastWrap) - base;
   const std::uint64_t long_want = 2ull * (kPastWrap - 1);
-  check(distance(long_run, long_want) <= tick, "loop longer than a SysTick wrap", long_run, long_want);
+  const std::uint64_t drift = long_want * SAFEPILCO_COUNTER_DRIFT_PPB / 1'000'000'000u;
+  check(distance(long_run, long_want) <= tick + drift, "loop longer than a SysTick wrap", long_run, long_want);
 
   std::printf("%d passed, %d failed\n", g_passes, g_failures);
   return g_failures;

@@ -410,8 +410,8 @@ int main(int argc, char** argv) {
   if (!std::filesystem::is_regular_file(g_firmware)) {
     std::printf("SKIP: no PIL firmware for %s at %s. Build the cross preset first "
                 "(cmake --preset %s && cmake --build --preset %s), see docs/pil.md.\n",
-                g_board.c_str(), g_firmware.c_str(), g_board == "mps2-an386" ? "cortex-m4f" : "cortex-m3",
-                g_board == "mps2-an386" ? "cortex-m4f" : "cortex-m3");
+                g_board.c_str(), g_firmware.c_str(), g_board == "mps2-an385" ? "cortex-m3" : "cortex-m4f",
+                g_board == "mps2-an385" ? "cortex-m3" : "cortex-m4f");
     // In CI (CI set, as CI services do) a missing firmware is a broken pipeline, not a skip.
     if (std::getenv("CI") != nullptr) {
       std::printf("FAIL: CI is set, so the firmware must have been built\n");

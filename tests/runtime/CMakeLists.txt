@@ -13,19 +13,45 @@ if(CMAKE_CROSSCOMPILING)
     message(WARNING "runtime tests: no safepilco::board target (ports/); cross-built tests are skipped")
     return()
   endif()
-  # Start-up code, linker script, semihosting console and exit status; %e/%f in check lines.
-  target_link_libraries(safepilco_runtime_test_support PUBLIC safepilco::board safepilco::board_printf_float)
+  # The board's header here; each image links its board (start-up code, linker script,
+  # semihosting console and exit status); %e/%f in check lines.
+  target_link_libraries(safepilco_runtime_test_support PUBLIC safepilco_board_api safepilco::board_printf_float)
 endif()
 
+# On a cross build, one image per board of the preset (cmake/SafepilcoBoards.cmake) from the same
+# objects: runtime.<test> on the preset's board, runtime.<test>.<board> on the others.
 function(safepilco_runtime_test name timeout)
-  add_executable(${name} ${name}.cpp)
-  if(CMAKE_CROSSCOMPILING)
-    # Emulated soft-float double references are slow: sample less densely on the boards.
-    target_compile_definitions(${name} PRIVATE SAFEPILCO_FAST_MATH_SAMPLES=20000)
+  if(NOT CMAKE_CROSSCOMPILING)
+    add_executable(${name} ${name}.cpp)
+    target_link_libraries(${name} PRIVATE safepilco_runtime_test_support safepilco::warnings)
+    add_test(NAME runtime.${name} COMMAND ${name})
+    set_tests_properties(runtime.${name} PROPERTIES TIMEOUT ${timeout} LABELS runtime)
+    return()
   endif()
-  target_link_libraries(${name} PRIVATE safepilco_runtime_test_support safepilco::warnings)
-  add_test(NAME runtime.${name} COMMAND ${name})
-  set_tests_properties(runtime.${name} PROPERTIES TIMEOUT ${timeout} LABELS runtime)
+  add_library(${name}_objects OBJECT ${name}.cpp)
+  # Emulated soft-float double references are slow: sample less densely on the boards.
+  target_compile_definitions(${name}_objects PRIVATE SAFEPILCO_FAST_MATH_SAMPLES=20000)
+  target_link_libraries(${name}_objects PRIVATE safepilco_runtime_test_support safepilco::warnings)
+  safepilco_preset_boards(boards)
+  foreach(board ${boards})
+    safepilco_board_suffix(${board} suffix)
+    add_executable(${name}${suffix} $<TARGET_OBJECTS:${name}_objects>)
+    target_link_libraries(${name}${suffix} PRIVATE safepilco_runtime_test_support)
+    safepilco_use_board(${name}${suffix} ${board})
+    if(board STREQUAL "netduinoplus2" AND name STREQUAL "test_gate")
+      # test_gate keeps ten Controllers (11.8 KB each) statically, 134 KB of .bss: more than the
+      # chip's 128 KiB at 0x20000000, within the 192 KiB QEMU's model maps there
+      # (ports/stm32f4/stm32f405.ld). The other tests and the PIL firmware fit the real 128 KiB.
+      target_link_options(${name}${suffix} PRIVATE -Wl,--defsym=__ram_size__=192K)
+    endif()
+    if(suffix)
+      set(test runtime.${name}.${board})
+    else()
+      set(test runtime.${name})
+    endif()
+    add_test(NAME ${test} COMMAND ${name}${suffix})
+    set_tests_properties(${test} PROPERTIES TIMEOUT ${timeout} LABELS runtime)
+  endforeach()
 endfunction()
 
 safepilco_runtime_test(test_policy 60)

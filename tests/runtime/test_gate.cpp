@@ -103,7 +103,9 @@ void test_no_policy_and_ab_slots() {
 }
 
 void test_install_checks() {
-  Controller c(config_4x1());
+  // static, like every Controller here: two of 11.8 KB each overflowed the 16 KiB stack (silently
+  // into the heap on MPS2, into .bss on the 128 KiB STM32F405).
+  static Controller c(config_4x1());
   Spec s = simple_spec();
   s.D = 3;
   std::size_t n = write(s, blob_a);
@@ -115,7 +117,7 @@ void test_install_checks() {
                  "forced export refused by default");
   ControllerConfig accepting = config_4x1();
   accepting.accept_forced_export = true;
-  Controller c2(accepting);
+  static Controller c2(accepting);
   harness::check(c2.load(blob_a, n).ok(), "forced export accepted when the firmware allows it");
   s = simple_spec();
   s.has_bounds = true, s.action_lo[0] = 1.6f, s.action_hi[0] = 2.0f;

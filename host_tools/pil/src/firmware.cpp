@@ -13,8 +13,11 @@ namespace {
 struct BoardBuild {
   const char* board;
   const char* preset;  // the CMake preset that cross-builds the firmware for this board
+  const char* subdir;  // "" for the preset's own board, the board's name for an extra board
 };
-constexpr BoardBuild kBoards[] = {{"mps2-an386", "cortex-m4f"}, {"mps2-an385", "cortex-m3"}};
+// netduinoplus2 (STM32F405, ports/stm32f4) is built by the cortex-m4f preset beside mps2-an386.
+constexpr BoardBuild kBoards[] = {
+    {"mps2-an386", "cortex-m4f", ""}, {"mps2-an385", "cortex-m3", ""}, {"netduinoplus2", "cortex-m4f", "netduinoplus2"}};
 
 }  // namespace
 
@@ -30,7 +33,8 @@ const std::vector<std::string>& supported_boards() {
 std::filesystem::path default_firmware(const std::string& board) {
   for (const BoardBuild& build : kBoards) {
     if (board == build.board) {
-      return std::filesystem::path(SAFEPILCO_PIL_FIRMWARE_DIR) / build.preset / "ports" / "pil" / "safepilco-pil.elf";
+      return std::filesystem::path(SAFEPILCO_PIL_FIRMWARE_DIR) / build.preset / "ports" / "pil" / build.subdir /
+             "safepilco-pil.elf";
     }
   }
   std::string known;

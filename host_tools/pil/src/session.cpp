@@ -29,6 +29,8 @@ const char* name_of(MessageType type) {
 
 constexpr auto kShutdownWait = std::chrono::milliseconds(2000);
 constexpr auto kExitGrace = std::chrono::milliseconds(200);
+// How long the boot hello waits for its reply before it is sent again (see PilSession()).
+constexpr auto kBootHelloRetry = std::chrono::milliseconds(250);
 
 }  // namespace
 
@@ -46,7 +48,33 @@ PilSession::PilSession(const SessionOptions& options) : options_(options) {
                    " (build the " + options_.board + " preset first, see docs/pil.md)");
   }
   qemu_ = std::make_unique<QemuProcess>(options_.qemu, options_.board, options_.firmware);
-  const Reply reply = exchange(MessageType::kHello, {}, options_.boot_timeout, "hello at boot");
+  // Hello at boot, repeated every kBootHelloRetry until boot_timeout: a UART may drop what
+  // arrives before the firmware enables it (QEMU's STM32 USART model does, as a real one does
+  // before reset ends), and the host writes as soon as QEMU starts. A late reply to an earlier
+  // hello is skipped by its sequence number.
+  const auto boot_deadline = std::chrono::steady_clock::now() + options_.boot_timeout;
+  std::optional<Reply> boot_reply;
+  while (!boot_reply) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= boot_deadline) {
+      fail("no reply to hello at boot within " + std::to_string(options_.boot_timeout.count()) +
+           " ms: the firmware stalled");
+    }
+    const std::uint8_t sequence = ++sequence_;
+    const std::vector<std::uint8_t> bytes = frame(MessageType::kHello, {});
+    if (!qemu_->write_all(bytes.data(), bytes.size())) fail("cannot write to QEMU's serial link");
+    const auto retry_at = std::min(boot_deadline, now + kBootHelloRetry);
+    std::uint8_t buffer[256];
+    while (!(boot_reply = take_frame(sequence)) && std::chrono::steady_clock::now() < retry_at) {
+      const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(retry_at - std::chrono::steady_clock::now());
+      const std::optional<std::size_t> got =
+          qemu_->read_some(buffer, sizeof buffer, std::max(wait, std::chrono::milliseconds(1)));
+      if (!got) fail("the serial link closed while waiting for the reply to hello at boot");
+      if (*got == 0 && qemu_->exit_status()) fail("QEMU ended while waiting for the reply to hello at boot");
+      pending_.insert(pending_.end(), buffer, buffer + *got);
+    }
+  }
+  const Reply reply = *boot_reply;
   if (reply.type != (type_of(MessageType::kHello) | kReplyBit) ||
       !decode_hello_reply(reply.payload.data(), reply.payload.size(), boot_hello_)) {
     fail("the firmware's boot reply is not a hello reply: is " + options_.firmware.string() +

@@ -1,0 +1,128 @@
+// Start-up code for the STM32F405 (QEMU netduinoplus2; Cortex-M4F). As ports/mps2/startup.c:
+// reset copies .data from flash to RAM, zeroes .bss, enables the FPU, opens the semihosting
+// console and runs main(), whose return value is the exit status; every fault and every
+// unexpected interrupt ends the program with status 101 after naming the exception. The vector
+// table has the STM32F405's 82 interrupt lines (RM0090, table 61), none of which this port
+// enables.
+//
+// Clock: the port assumes SYSCLK = HCLK = 168 MHz, APB2 = 84 MHz, the configuration QEMU's model
+// has from reset (it does not emulate the RCC). On a real chip the reset clock is the 16 MHz HSI;
+// a firmware for real hardware defines safepilco_stm32f4_clock_init() (weak, empty here) to start
+// the HSE and PLL (board-specific crystal) before main(). See docs/flashing.md.
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "semihosting.h"
+
+extern uint32_t __data_load__[], __data_start__[], __data_end__[];
+extern uint32_t __bss_start__[], __bss_end__[];
+extern uint32_t __stack_top__[];
+
+extern int main(void);
+extern void initialise_monitor_handles(void);
+extern void __libc_init_array(void);
+
+void Reset_Handler(void);
+void Fault_Handler(void);
+void safepilco_stm32f4_clock_init(void);
+void safepilco_stm32f4_serial_early_init(void);
+
+void _init(void) {}
+void _fini(void) {}
+
+__attribute__((weak)) void safepilco_stm32f4_clock_init(void) {}
+
+enum { kFaultExitStatus = 101 };  // safepilco::board::kFaultExitStatus
+
+void Reset_Handler(void) {
+  // First, before .data exists (it uses only constants and registers): QEMU drops bytes that
+  // reach a disabled USART (serial_stm32f4_usart.cpp).
+  safepilco_stm32f4_serial_early_init();
+  for (uint32_t *src = __data_load__, *dst = __data_start__; dst < __data_end__;) {
+    *dst++ = *src++;
+  }
+  for (uint32_t* dst = __bss_start__; dst < __bss_end__;) {
+    *dst++ = 0u;
+  }
+  // CPACR: full access to CP10 and CP11 (the FPU) before the first floating-point instruction.
+  volatile uint32_t* const cpacr = (volatile uint32_t*)0xE000ED88u;
+  *cpacr |= 0xFu << 20;
+  __asm volatile("dsb\n\tisb" ::: "memory");
+  safepilco_stm32f4_clock_init();
+  initialise_monitor_handles();
+  __libc_init_array();
+  exit(main());
+}
+
+static const char* exception_name(uint32_t number) {
+  switch (number) {
+    case 2: return "NMI";
+    case 3: return "HardFault";
+    case 4: return "MemManage";
+    case 5: return "BusFault";
+    case 6: return "UsageFault";
+    case 11: return "SVCall";
+    case 12: return "DebugMonitor";
+    case 14: return "PendSV";
+    case 15: return "SysTick";
+    default: return number >= 16 ? "interrupt" : "reserved";
+  }
+}
+
+void Fault_Handler(void) {
+  uint32_t ipsr;
+  __asm volatile("mrs %0, ipsr" : "=r"(ipsr));
+  const uint32_t number = ipsr & 0x1FFu;
+  char digits[4] = {(char)('0' + number / 100 % 10), (char)('0' + number / 10 % 10),
+                    (char)('0' + number % 10), '\0'};
+  semihosting_write0("safepilco: fault, exception ");
+  semihosting_write0(digits);
+  semihosting_write0(" (");
+  semihosting_write0(exception_name(number));
+  semihosting_write0(")\n");
+  semihosting_exit(kFaultExitStatus);
+}
+
+#define WEAK_FAULT __attribute__((weak, alias("Fault_Handler")))
+void NMI_Handler(void) WEAK_FAULT;
+void HardFault_Handler(void) WEAK_FAULT;
+void MemManage_Handler(void) WEAK_FAULT;
+void BusFault_Handler(void) WEAK_FAULT;
+void UsageFault_Handler(void) WEAK_FAULT;
+void SVC_Handler(void) WEAK_FAULT;
+void DebugMon_Handler(void) WEAK_FAULT;
+void PendSV_Handler(void) WEAK_FAULT;
+void SysTick_Handler(void) WEAK_FAULT;  // the board's instruction counter defines it
+
+typedef union {
+  uint32_t* stack_top;
+  void (*handler)(void);
+} VectorEntry;
+#define H(function) {.handler = (function)}
+#define RESERVED {.handler = 0}
+#define FAULT_X2 H(Fault_Handler), H(Fault_Handler)
+#define FAULT_X8 FAULT_X2, FAULT_X2, FAULT_X2, FAULT_X2
+enum { kSystemVectors = 16, kStm32f405Interrupts = 82 };
+
+// Kept by the linker script (KEEP) and forced into the link with -u safepilco_vector_table. At
+// 0x08000000 (aliased at 0, where the core fetches it after reset with BOOT0 low).
+__attribute__((section(".isr_vector"), used))
+const VectorEntry safepilco_vector_table[kSystemVectors + kStm32f405Interrupts] = {
+    {.stack_top = __stack_top__},
+    H(Reset_Handler),
+    H(NMI_Handler),
+    H(HardFault_Handler),
+    H(MemManage_Handler),
+    H(BusFault_Handler),
+    H(UsageFault_Handler),
+    RESERVED, RESERVED, RESERVED, RESERVED,
+    H(SVC_Handler),
+    H(DebugMon_Handler),
+    RESERVED,
+    H(PendSV_Handler),
+    H(SysTick_Handler),
+    // WWDG ... FPU (IRQ 0 .. 81): none is enabled by this port, so any is a fault.
+    FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X8,
+    FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X2,
+};
+_Static_assert(sizeof(safepilco_vector_table) == 98 * 4, "16 system vectors + 82 interrupts");
