@@ -103,11 +103,27 @@ if(TARGET safepilco_device_warnings)
   target_link_libraries(safepilco_pil_protocol PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
 endif()
 
+# Power-loss-safe policy storage in flash (include/safepilco/policy_store.h): two slots with a
+# commit marker, behind the FlashDevice interface. Same rules; its own archive, linked only by
+# firmware that stores policies in flash.
+add_library(safepilco_policy_store STATIC src/policy_store.cpp)
+add_library(safepilco::policy_store ALIAS safepilco_policy_store)
+set_target_properties(safepilco_policy_store PROPERTIES
+  EXPORT_NAME policy_store OUTPUT_NAME safepilco_policy_store)
+target_link_libraries(safepilco_policy_store PUBLIC safepilco_runtime)
+target_compile_options(safepilco_policy_store PRIVATE -fno-exceptions -fno-rtti -fno-threadsafe-statics -Os)
+if(CMAKE_CROSSCOMPILING)
+  target_compile_options(safepilco_policy_store PRIVATE -fstack-usage -Wstack-usage=512)
+endif()
+if(TARGET safepilco_device_warnings)
+  target_link_libraries(safepilco_policy_store PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
+endif()
+
 # Installed package: include/, lib/libsafepilco_runtime.a, lib/cmake/safepilco/.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(SAFEPILCO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/safepilco)
-install(TARGETS safepilco_runtime safepilco_pil_protocol EXPORT safepilcoTargets
+install(TARGETS safepilco_runtime safepilco_pil_protocol safepilco_policy_store EXPORT safepilcoTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -84,6 +84,11 @@ if(CMAKE_CROSSCOMPILING AND "netduinoplus2" IN_LIST SAFEPILCO_EXTRA_BOARDS)
     INTERFACE_LINK_DEPENDS
       ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f405.ld
       ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f4-sections.ld)
+  # The flash controller driver behind lib's FlashDevice, for the policy store (docs/flashing.md).
+  add_library(safepilco_stm32f4_flash STATIC stm32f4/flash_stm32f4.cpp)
+  target_include_directories(safepilco_stm32f4_flash PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4)
+  target_link_libraries(safepilco_stm32f4_flash PUBLIC safepilco::policy_store PRIVATE safepilco_device_warnings)
+  target_compile_options(safepilco_stm32f4_flash PRIVATE -Os)
   set(netduino_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
   list(TRANSFORM netduino_emulator REPLACE "^${SAFEPILCO_QEMU_MACHINE}$" netduinoplus2)
   set_property(GLOBAL APPEND PROPERTY SAFEPILCO_BOARDS netduinoplus2)

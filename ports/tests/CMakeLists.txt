@@ -47,3 +47,27 @@ foreach(board ${boards})
   add_test(NAME ${prefix}.counter_calibration COMMAND ${firmware})
   set_tests_properties(${prefix}.counter_calibration PROPERTIES TIMEOUT 60 LABELS board)
 endforeach()
+
+# The policy store through the STM32F4 flash driver under QEMU (flash_store_test.cpp): what QEMU
+# can show (boot choice, reads from memory-mapped flash, the driver reporting that the
+# unemulated controller did not erase) in three builds; the power-cut tests run on the host
+# (runtime.test_policy_store).
+if("netduinoplus2" IN_LIST boards)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  foreach(mode 0 1 2)
+    add_executable(flash_store_test_${mode} flash_store_test.cpp)
+    target_compile_definitions(flash_store_test_${mode} PRIVATE FLASH_STORE_MODE=${mode})
+    target_link_libraries(flash_store_test_${mode} PRIVATE safepilco_runtime_test_support safepilco_stm32f4_flash
+                          safepilco_synthetic_blob safepilco_device_warnings)
+    safepilco_use_board(flash_store_test_${mode} netduinoplus2)
+  endforeach()
+  add_test(NAME board.netduinoplus2.flash_store COMMAND flash_store_test_0)
+  set_tests_properties(board.netduinoplus2.flash_store PROPERTIES TIMEOUT 60 LABELS board)
+  safepilco_board_emulator(netduinoplus2 emulator)
+  string(REPLACE ";" "|" emulator_arg "${emulator}")
+  add_test(NAME board.netduinoplus2.flash_store_preloaded
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/flash_store_test.py --emulator "${emulator_arg}"
+            --writer $<TARGET_FILE:flash_store_test_1> --preloaded $<TARGET_FILE:flash_store_test_2>
+            --image ${CMAKE_CURRENT_BINARY_DIR}/slot_a.bin)
+  set_tests_properties(board.netduinoplus2.flash_store_preloaded PROPERTIES TIMEOUT 120 LABELS board)
+endif()

@@ -60,6 +60,15 @@ safepilco_runtime_test(test_gate 60)
 safepilco_runtime_test(test_step_paths 120)
 safepilco_runtime_test(test_fast_math 120)
 
+# The policy store on a simulated NOR flash, power cut at every step (host: the nested cut loops
+# are many thousands of reboots; the store's code is the same freestanding code on the boards).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(test_policy_store test_policy_store.cpp)
+  target_link_libraries(test_policy_store PRIVATE safepilco_runtime_test_support safepilco::policy_store safepilco::warnings)
+  add_test(NAME runtime.test_policy_store COMMAND test_policy_store)
+  set_tests_properties(runtime.test_policy_store PROPERTIES TIMEOUT 120 LABELS runtime)
+endif()
+
 # Install + find_package and add_subdirectory(lib) from a separate consumer project: host only,
 # and not again in the sanitizer build (it tests packaging, and costs two extra builds of lib).
 if(NOT CMAKE_CROSSCOMPILING AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
