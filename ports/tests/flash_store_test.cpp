@@ -14,6 +14,7 @@
 
 #include "flash_stm32f4.h"
 #include "harness.h"
+#include "safepilco/board.h"
 #include "safepilco/policy_store.h"
 #include "synthetic_blob.h"
 
@@ -97,8 +98,14 @@ int main() {
   safepilco::StoreConfig config = safepilco::stm32f4::policy_store_config();
   safepilco::PolicyStore store(flash, config, g_scratch, sizeof g_scratch);
   store.boot(g_builtin, builtin_size);
+  safepilco::board::counter_start();
+  const std::uint64_t begin = safepilco::board::counter_read();
   const safepilco::UpdateResult r = store.update(g_new, new_size);
+  const std::uint64_t spent = safepilco::board::counter_read() - begin;
   harness::check(r.ok() && r.slot == StoreSource::kSlotA, "slot image written (%s)", to_string(r.error));
+  // docs/BENCHMARKS.md: the store's own work for a 308-byte blob (the RAM flash's 16 KiB erase
+  // memset included; a real erase is milliseconds of flash time instead).
+  std::printf("BENCH update %lu instructions\n", static_cast<unsigned long>(spent));
   const std::size_t image = safepilco::store::kHeaderSize + (new_size + 3) / 4 * 4;
   std::printf("SLOT ");
   for (std::size_t i = 0; i < image; ++i) std::printf("%02x", flash.slot_a()[i]);
@@ -106,7 +113,11 @@ int main() {
 #else
   safepilco::stm32f4::Stm32f4Flash flash;
   safepilco::PolicyStore store(flash, safepilco::stm32f4::policy_store_config(), g_scratch, sizeof g_scratch);
+  safepilco::board::counter_start();
+  const std::uint64_t begin = safepilco::board::counter_read();
   const safepilco::BootChoice c = store.boot(g_builtin, builtin_size);
+  const std::uint64_t spent = safepilco::board::counter_read() - begin;
+  std::printf("BENCH boot %lu instructions\n", static_cast<unsigned long>(spent));
   harness::check(c.source == StoreSource::kSlotA && c.sequence == 1 && c.size == new_size &&
                      std::memcmp(c.data, g_new, new_size) == 0,
                  "preloaded slot A booted from flash (%s, sequence %u, %u bytes; slot B %s)", to_string(c.source),
