@@ -81,6 +81,13 @@ class Link:
             raise RuntimeError("reply CRC mismatch")
         return header[2], header[3], rest[:length]
 
+    def close(self):
+        """Never leave QEMU running: a failed check or an exception ends the emulator too."""
+        if self.qemu.poll() is None:
+            self.qemu.kill()
+            self.qemu.wait()
+        self.host.close()
+
     def finish(self):
         try:
             status = self.qemu.wait(timeout=20)
@@ -108,7 +115,17 @@ def hello_fields(payload):
 
 
 def run(emulator, board, firmware, demo):
+    links = []
+    try:
+        run_links(emulator, board, firmware, demo, links)
+    finally:
+        for link in links:
+            link.close()
+
+
+def run_links(emulator, board, firmware, demo, links):
     link = Link(emulator, firmware)
+    links.append(link)
     kind, _, payload = link.boot_hello()
     version, name, source = hello_fields(payload)
     check(kind == HELLO | 0x80 and version == 1 and name == board,
@@ -125,6 +142,7 @@ def run(emulator, board, firmware, demo):
         print(log)
 
     link = Link(emulator, demo)
+    links.append(link)
     kind, _, payload = link.boot_hello()
     version, name, source = hello_fields(payload)
     check(kind == HELLO | 0x80 and name == board and source == 1,
