@@ -279,7 +279,7 @@ TEST_F(ExitCodes, PilOnTheCortexM3Board) {
   if (!fs::exists(kFirmwareM3)) SKIP_UNLESS_CI() << "no Cortex-M3 PIL firmware at " << kFirmwareM3 << " (preset cortex-m3)";
   const CliResult result = cli({"pil", "--task", kTinyPendulum, "--blob", "run/policy.blob", "--board", "mps2-an385"});
   EXPECT_EXIT_CODE(result, 0);
-  EXPECT_TRUE(contains(result.out, "on mps2-an385 (Cortex-M3), firmware " + kFirmwareM3)) << result.out;
+  EXPECT_TRUE(contains(result.out, "on mps2-an385 (Arm MPS2 AN385, Cortex-M3), firmware " + kFirmwareM3)) << result.out;
   EXPECT_TRUE(contains(result.out, "device and host agree within the float32 tolerance")) << result.out;
   EXPECT_TRUE(contains(result.out, "instructions per control step")) << result.out;
 }

@@ -83,7 +83,10 @@ void add_pil_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   cmd->add_option("--task", args->task, "Task file or built-in name (default: the built-in task named in the blob)");
   cmd->add_option("--blob", args->blob, "The blob file")->required();
-  cmd->add_option("--board", args->board, "mps2-an386 (Cortex-M4F) or mps2-an385 (Cortex-M3)")
+  std::string boards;
+  for (const std::string& name : pil::supported_boards())
+    boards += (boards.empty() ? "" : ", ") + name + " (" + pil::board_description(name) + ")";
+  cmd->add_option("--board", args->board, "Emulated board: " + boards)
       ->check(CLI::IsMember(pil::supported_boards()))
       ->capture_default_str();
   cmd->add_option("--firmware", args->firmware, "Firmware image (default: the one this build made for the board)");
@@ -111,7 +114,7 @@ void add_pil_command(CLI::App& app) {
       throw CliError(ExitCode::kPilFailure, std::string("processor-in-the-loop failed: ") + error.what());
     }
     std::printf("%s: %d episodes x %d steps on %s (%s), firmware %s\n", task.config.name.c_str(), options.episodes,
-                options.steps, device.board.c_str(), device.board == "mps2-an385" ? "Cortex-M3" : "Cortex-M4F",
+                options.steps, device.board.c_str(), pil::board_description(device.board).c_str(),
                 device.firmware.string().c_str());
     const EvalReport device_report = as_eval_report(device);
     const PilComparison comparison = compare_device_with_host(host, device_report);

@@ -13,10 +13,13 @@ struct BoardBuild {
   const char* board;
   const char* preset;  // the CMake preset that cross-builds the firmware for this board
   const char* subdir;  // "" for the preset's own board, the board's name for an extra board
+  const char* description;
 };
 // netduinoplus2 (STM32F405, ports/stm32f4) is built by the cortex-m4f preset beside mps2-an386.
 constexpr BoardBuild kBoards[] = {
-    {"mps2-an386", "cortex-m4f", ""}, {"mps2-an385", "cortex-m3", ""}, {"netduinoplus2", "cortex-m4f", "netduinoplus2"}};
+    {"mps2-an386", "cortex-m4f", "", "Arm MPS2 AN386, Cortex-M4F"},
+    {"mps2-an385", "cortex-m3", "", "Arm MPS2 AN385, Cortex-M3"},
+    {"netduinoplus2", "cortex-m4f", "netduinoplus2", "STM32F405, Cortex-M4F"}};
 
 }  // namespace
 
@@ -27,6 +30,12 @@ const std::vector<std::string>& supported_boards() {
     return names;
   }();
   return boards;
+}
+
+std::string board_description(const std::string& board) {
+  for (const BoardBuild& build : kBoards)
+    if (board == build.board) return build.description;
+  return {};
 }
 
 std::filesystem::path default_firmware(const std::string& board) {

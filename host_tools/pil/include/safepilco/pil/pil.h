@@ -35,6 +35,8 @@ class PilError : public std::runtime_error {
 
 // Boards the PIL firmware is built for.
 const std::vector<std::string>& supported_boards();
+// What a board is, e.g. "STM32F405, Cortex-M4F" (empty for an unknown board).
+std::string board_description(const std::string& board);
 // The firmware image the build configured for a board (SAFEPILCO_PIL_FIRMWARE_DIR, see
 // docs/pil.md); throws PilError for an unknown board.
 std::filesystem::path default_firmware(const std::string& board);
