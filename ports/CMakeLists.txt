@@ -28,6 +28,7 @@ if(CMAKE_CROSSCOMPILING)
 
   add_library(safepilco_board STATIC
     mps2/startup.c
+    mps2/cortex_m_faults.c
     mps2/semihosting.c
     mps2/board_mps2.cpp
     mps2/serial_cmsdk_uart.cpp)
@@ -69,6 +70,7 @@ set_property(GLOBAL PROPERTY SAFEPILCO_BOARD_EMULATOR_${SAFEPILCO_BOARD} "${CMAK
 if(CMAKE_CROSSCOMPILING AND "netduinoplus2" IN_LIST SAFEPILCO_EXTRA_BOARDS)
   add_library(safepilco_board_netduinoplus2 STATIC
     stm32f4/startup.c
+    mps2/cortex_m_faults.c
     mps2/semihosting.c
     stm32f4/board_stm32f4.cpp
     stm32f4/serial_stm32f4_usart.cpp)
