@@ -17,11 +17,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     StepReply step;
     HelloReply hello;
     CommitReply commit;
+    StoreReply store;
     ErrorReply error;
     (void)decode_plant_config(frame.payload, frame.length, config);
     (void)decode_step_reply(frame.payload, frame.length, step);
     (void)decode_hello_reply(frame.payload, frame.length, hello);
     (void)decode_commit_reply(frame.payload, frame.length, commit);
+    (void)decode_store_reply(frame.payload, frame.length, store);
     (void)decode_error_reply(frame.payload, frame.length, error);
   }
   return 0;

@@ -106,6 +106,13 @@ target_include_directories(safepilco_synthetic_blob PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common>)
 target_link_libraries(safepilco_synthetic_blob PUBLIC safepilco::runtime PRIVATE safepilco_device_warnings)
 
+# NOR flash simulated in RAM behind lib's FlashDevice (the PIL firmware's policy store under QEMU,
+# the flash-store tests).
+add_library(safepilco_ram_flash STATIC common/ram_flash.cpp)
+target_include_directories(safepilco_ram_flash PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common>)
+target_link_libraries(safepilco_ram_flash PUBLIC safepilco::policy_store PRIVATE safepilco_device_warnings)
+
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(bench)
   add_subdirectory(pil)

@@ -144,6 +144,7 @@ namespace {
 constexpr std::size_t kHelloSize = 2 + 16 + 1 + 1 + 2 + 4 + 8 + 8;
 constexpr std::size_t kStepHeadSize = 12;
 constexpr std::size_t kCommitSize = 20;
+constexpr std::size_t kStoreSize = 32;
 constexpr std::size_t kErrorSize = 2;
 }  // namespace
 
@@ -165,7 +166,7 @@ std::size_t encode_hello_reply(const HelloReply& reply, std::uint8_t* out) {
 }
 
 bool decode_hello_reply(const std::uint8_t* payload, std::size_t length, HelloReply& reply) {
-  if (length != kHelloSize || payload[26] > 1 || payload[29] > 2) return false;
+  if (length != kHelloSize || payload[26] > 1 || payload[29] > kLastPolicySource) return false;
   reply.protocol_version = get_u16(payload);
   std::memcpy(reply.board, payload + 2, sizeof reply.board);
   reply.board[sizeof reply.board - 1] = '\0';
@@ -224,7 +225,7 @@ std::size_t encode_commit_reply(const CommitReply& reply, std::uint8_t* out) {
 }
 
 bool decode_commit_reply(const std::uint8_t* payload, std::size_t length, CommitReply& reply) {
-  if (length != kCommitSize || payload[8] > 2) return false;
+  if (length != kCommitSize || payload[8] > kLastPolicySource) return false;
   reply.blob_error = payload[0];
   reply.blob_field = payload[1];
   reply.index = get_u16(payload + 2);
@@ -233,6 +234,41 @@ bool decode_commit_reply(const std::uint8_t* payload, std::size_t length, Commit
   reply.state_dim = payload[9];
   reply.action_dim = payload[10];
   reply.content_id = get_u64(payload + 12);
+  return true;
+}
+
+std::size_t encode_store_reply(const StoreReply& reply, std::uint8_t* out) {
+  out[0] = reply.store_error;
+  out[1] = reply.blob_error;
+  out[2] = reply.blob_field;
+  out[3] = reply.slot;
+  put_u16(out + 4, reply.index);
+  put_u16(out + 6, 0);
+  put_u32(out + 8, reply.offset);
+  put_u32(out + 12, reply.sequence);
+  put_u32(out + 16, reply.instructions);
+  out[20] = static_cast<std::uint8_t>(reply.policy_source);
+  out[21] = reply.state_dim;
+  out[22] = reply.action_dim;
+  out[23] = 0;
+  put_u64(out + 24, reply.content_id);
+  return kStoreSize;
+}
+
+bool decode_store_reply(const std::uint8_t* payload, std::size_t length, StoreReply& reply) {
+  if (length != kStoreSize || payload[20] > kLastPolicySource) return false;
+  reply.store_error = payload[0];
+  reply.blob_error = payload[1];
+  reply.blob_field = payload[2];
+  reply.slot = payload[3];
+  reply.index = get_u16(payload + 4);
+  reply.offset = get_u32(payload + 8);
+  reply.sequence = get_u32(payload + 12);
+  reply.instructions = get_u32(payload + 16);
+  reply.policy_source = static_cast<PolicySource>(payload[20]);
+  reply.state_dim = payload[21];
+  reply.action_dim = payload[22];
+  reply.content_id = get_u64(payload + 24);
   return true;
 }
 

@@ -1,18 +1,24 @@
 # The processor-in-the-loop firmware (docs/pil.md): safepilco-pil.elf for the board of this
-# cross build. Optionally with a blob linked in:
+# cross build, with the update service on a policy store in RAM-simulated flash (QEMU has no
+# flash controller; docs/flashing.md); on netduinoplus2 also safepilco-pil-flash.elf, the same on
+# the STM32F4's flash sectors 1-2 (for hardware). Optionally with a blob linked in:
 #   -DSAFEPILCO_PIL_BLOB_C_ARRAY=/path/policy.c   (from `safepilco export --c-array`)
 #   -DSAFEPILCO_PIL_BLOB_SYMBOL=<array name>       (default safepilco_blob)
 
 # The application, shared by every image.
 add_library(safepilco_pil_app OBJECT main.cpp pil_server.cpp)
 target_include_directories(safepilco_pil_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(safepilco_pil_app PUBLIC safepilco::pil_protocol safepilco::runtime safepilco_board_api
+target_link_libraries(safepilco_pil_app PUBLIC safepilco::pil_protocol safepilco::runtime safepilco::policy_store
+                                               safepilco_board_api
                                         PRIVATE safepilco_device_warnings)
 
 # One PIL firmware image for a board; blob_c_array (may be empty) is linked in as its built-in
 # blob. The preset's board's images are ports/pil/<name>.elf, an extra board's
-# ports/pil/<board>/<name>.elf.
-function(safepilco_pil_firmware target output_name blob_c_array blob_symbol board)
+# ports/pil/<board>/<name>.elf. flash: the policy store's flash (policy_flash.h), `ram` (RAM that
+# the board's linker script leaves alone and QEMU maps: on netduinoplus2 the 64 KiB QEMU has above
+# the chip's 128 KiB of SRAM, on MPS2 the 16 MiB PSRAM QEMU maps at 0x21000000) or `stm32f4` (the chip's
+# flash controller).
+function(safepilco_pil_firmware target output_name blob_c_array blob_symbol board flash)
   if(blob_c_array)
     set(SAFEPILCO_PIL_HAS_BLOB ON)
   else()
@@ -22,7 +28,14 @@ function(safepilco_pil_firmware target output_name blob_c_array blob_symbol boar
   set(SAFEPILCO_PIL_BLOB_SYMBOL ${blob_symbol})
   set(builtin ${CMAKE_CURRENT_BINARY_DIR}/${target}_builtin_blob.cpp)
   configure_file(builtin_blob.cpp.in ${builtin} @ONLY)
-  add_executable(${target} ${builtin})
+  add_executable(${target} ${builtin} policy_flash_${flash}.cpp)
+  if(flash STREQUAL "stm32f4")
+    target_link_libraries(${target} PRIVATE safepilco_stm32f4_flash)
+  elseif(board STREQUAL "netduinoplus2")
+    target_compile_definitions(${target} PRIVATE SAFEPILCO_PIL_RAM_FLASH=0x20020000u)
+  else()
+    target_compile_definitions(${target} PRIVATE SAFEPILCO_PIL_RAM_FLASH=0x21000000u)
+  endif()
   if(blob_c_array)
     set_source_files_properties(${builtin} PROPERTIES OBJECT_DEPENDS ${blob_c_array})
   endif()
@@ -30,7 +43,7 @@ function(safepilco_pil_firmware target output_name blob_c_array blob_symbol boar
   if(NOT board STREQUAL SAFEPILCO_BOARD)
     set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${board})
   endif()
-  target_link_libraries(${target} PRIVATE safepilco_pil_app safepilco_device_warnings)
+  target_link_libraries(${target} PRIVATE safepilco_pil_app safepilco_ram_flash safepilco_device_warnings)
   safepilco_use_board(${target} ${board})
 endfunction()
 
@@ -45,8 +58,12 @@ safepilco_preset_boards(boards)
 foreach(board ${boards})
   safepilco_board_suffix(${board} suffix)
   safepilco_pil_firmware(safepilco_pil_firmware${suffix} safepilco-pil
-    "${SAFEPILCO_PIL_BLOB_C_ARRAY}" "${SAFEPILCO_PIL_BLOB_SYMBOL}" ${board})
+    "${SAFEPILCO_PIL_BLOB_C_ARRAY}" "${SAFEPILCO_PIL_BLOB_SYMBOL}" ${board} ram)
 endforeach()
+if("netduinoplus2" IN_LIST boards)
+  safepilco_pil_firmware(safepilco_pil_flash_firmware_netduinoplus2 safepilco-pil-flash
+    "${SAFEPILCO_PIL_BLOB_C_ARRAY}" "${SAFEPILCO_PIL_BLOB_SYMBOL}" netduinoplus2 stm32f4)
+endif()
 
 # The demo firmware: the same application with a built-in blob (written at build time by
 # demo_blob_writer under QEMU), so that the linked-in path is built and tested on every board.
@@ -63,7 +80,7 @@ add_custom_command(OUTPUT ${demo_blob}
   VERBATIM)
 foreach(board ${boards})
   safepilco_board_suffix(${board} suffix)
-  safepilco_pil_firmware(safepilco_pil_demo_firmware${suffix} safepilco-pil-demo ${demo_blob} safepilco_blob ${board})
+  safepilco_pil_firmware(safepilco_pil_demo_firmware${suffix} safepilco-pil-demo ${demo_blob} safepilco_blob ${board} ram)
 endforeach()
 
 # Smoke test of each board's images under QEMU, speaking the link protocol from Python (the

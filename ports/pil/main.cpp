@@ -1,10 +1,12 @@
 // Processor-in-the-loop firmware: serves the PIL link protocol (safepilco/pil_protocol.h, in lib/)
 // on the board's serial link. Each kStep frame runs the safety gate and the policy once and
-// answers with the action, the gate's verdict and the step's instruction count.
+// answers with the action, the gate's verdict and the step's instruction count; kBlobStore is the
+// update service behind `safepilco upload` (the policy store in the board's flash).
 #include <cstdint>
 
 #include "builtin_blob.h"
 #include "pil_server.h"
+#include "policy_flash.h"
 #include "safepilco/board.h"
 #include "safepilco/pil_protocol.h"
 
@@ -27,7 +29,7 @@ int main() {
   namespace pil = safepilco::pil;
   board::counter_start();
   board::serial_init();
-  static pil::PilServer server(board::name(), pil::builtin_blob());
+  static pil::PilServer server(board::name(), pil::builtin_blob(), pil::policy_flash(), pil::policy_flash_slots());
 
   for (;;) {
     const int byte = board::serial_read(g_decoder.mid_frame() ? kInterByteTimeoutUs : kIdlePollUs);

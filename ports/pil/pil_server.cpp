@@ -40,17 +40,20 @@ std::uint64_t measure_empty() {
   return end - begin;
 }
 
+StoreConfig cut_to_slot_size(StoreConfig slots) {
+  if (slots.slot_size > kStoreSlotSize) slots.slot_size = kStoreSlotSize;
+  return slots;
+}
+
 }  // namespace
 
-PilServer::PilServer(const char* board_name, BlobView builtin)
-    : board_name_(board_name), builtin_(builtin), measurement_overhead_(measure_empty()) {
-  if (builtin_.data == nullptr) return;
-  const LoadResult validation = load_blob(builtin_.data, builtin_.size, nullptr);
-  builtin_error_ = validation.error;
-  if (validation.ok()) {
-    install_config(config_from_blob(builtin_));
-    install_builtin();
-  }
+PilServer::PilServer(const char* board_name, BlobView builtin, FlashDevice& flash, StoreConfig slots)
+    : board_name_(board_name),
+      builtin_(builtin),
+      measurement_overhead_(measure_empty()),
+      store_(flash, cut_to_slot_size(slots), store_scratch_, sizeof store_scratch_) {
+  if (builtin_.data != nullptr) builtin_error_ = load_blob(builtin_.data, builtin_.size, nullptr).error;
+  start_from_boot_blob();
 }
 
 void PilServer::install_config(const ControllerConfig& config) {
@@ -61,10 +64,18 @@ void PilServer::install_config(const ControllerConfig& config) {
   uploading_ = false;
 }
 
-void PilServer::install_builtin() {
-  if (builtin_.data == nullptr) return;
-  builtin_error_ = controller_->load(builtin_.data, builtin_.size).error;
-  if (builtin_error_ == BlobError::kOk) source_ = PolicySource::kBuiltIn;
+void PilServer::install_boot_blob(const BootChoice& choice) {
+  if (choice.data == nullptr) return;
+  const BlobError error = controller_->load(choice.data, choice.size).error;
+  if (choice.source == StoreSource::kBuiltin) builtin_error_ = error;
+  if (error == BlobError::kOk) source_ = choice.source == StoreSource::kBuiltin ? PolicySource::kBuiltIn : PolicySource::kStored;
+}
+
+void PilServer::start_from_boot_blob() {
+  const BootChoice choice = store_.boot(builtin_.data, builtin_.size);
+  if (choice.data == nullptr) return;
+  install_config(config_from_blob(BlobView{choice.data, choice.size}));
+  install_boot_blob(choice);
 }
 
 std::uint64_t PilServer::active_content_id() const {
@@ -88,7 +99,8 @@ std::size_t PilServer::refuse(LinkError error, std::uint8_t type, std::uint8_t s
 std::size_t PilServer::refuse(const Frame& request, LinkError error, std::uint8_t* out) {
   const bool upload_request = request.type == type_of(MessageType::kBlobBegin) ||
                               request.type == type_of(MessageType::kBlobChunk) ||
-                              request.type == type_of(MessageType::kBlobCommit);
+                              request.type == type_of(MessageType::kBlobCommit) ||
+                              request.type == type_of(MessageType::kBlobStore);
   if (upload_request) uploading_ = false;
   return refuse(error, request.type, request.sequence, out);
 }
@@ -102,6 +114,7 @@ std::size_t PilServer::handle(const Frame& frame, std::uint8_t* out) {
     case MessageType::kBlobBegin: return blob_begin(frame, out);
     case MessageType::kBlobChunk: return blob_chunk(frame, out);
     case MessageType::kBlobCommit: return blob_commit(frame, out);
+    case MessageType::kBlobStore: return blob_store(frame, out);
     case MessageType::kShutdown:
       shutdown_ = true;
       return reply(frame, nullptr, 0, out);
@@ -144,7 +157,7 @@ std::size_t PilServer::configure(const Frame& request, std::uint8_t* out) {
     return refuse(request, LinkError::kBadConfig, out);
   }
   install_config(config);
-  install_builtin();
+  install_boot_blob(store_.boot(builtin_.data, builtin_.size));
   return describe(request, out);
 }
 
@@ -183,7 +196,6 @@ std::size_t PilServer::reset_gate(const Frame& request, std::uint8_t* out) {
 }
 
 std::size_t PilServer::blob_begin(const Frame& request, std::uint8_t* out) {
-  if (controller_ == nullptr) return refuse(request, LinkError::kNotConfigured, out);
   if (request.length != 4) return refuse(request, LinkError::kBadPayloadSize, out);
   const std::uint32_t size = get_u32(request.payload);
   if (size == 0 || size > kMaxBlobSize) return refuse(request, LinkError::kBlobTooLarge, out);
@@ -206,11 +218,17 @@ std::size_t PilServer::blob_chunk(const Frame& request, std::uint8_t* out) {
   return reply(request, nullptr, 0, out);
 }
 
-std::size_t PilServer::blob_commit(const Frame& request, std::uint8_t* out) {
-  if (!uploading_) return refuse(request, LinkError::kNoUpload, out);
-  if (request.length != 0) return refuse(request, LinkError::kBadPayloadSize, out);
-  if (received_ != expected_) return refuse(request, LinkError::kUploadIncomplete, out);
+LinkError PilServer::finish_upload(const Frame& request) {
+  if (!uploading_) return LinkError::kNoUpload;
+  if (request.length != 0) return LinkError::kBadPayloadSize;
+  if (received_ != expected_) return LinkError::kUploadIncomplete;
   uploading_ = false;
+  return LinkError::kNone;
+}
+
+std::size_t PilServer::blob_commit(const Frame& request, std::uint8_t* out) {
+  if (controller_ == nullptr) return refuse(request, LinkError::kNotConfigured, out);
+  if (const LinkError error = finish_upload(request); error != LinkError::kNone) return refuse(request, error, out);
   // The controller validates into its inactive slot and swaps only a valid, fitting blob.
   const LoadResult result = controller_->load(staging_, received_);
   if (result.ok()) {
@@ -228,6 +246,36 @@ std::size_t PilServer::blob_commit(const Frame& request, std::uint8_t* out) {
   commit.content_id = active_content_id();
   std::uint8_t payload[kMaxPayload];
   return reply(request, payload, encode_commit_reply(commit, payload), out);
+}
+
+std::size_t PilServer::blob_store(const Frame& request, std::uint8_t* out) {
+  if (const LinkError error = finish_upload(request); error != LinkError::kNone) return refuse(request, error, out);
+  // PolicyStore::update: the loader first (a refused blob never touches flash), then the slot
+  // that is not running, read back and checked, committed last.
+  const std::uint64_t begin = board::counter_read();
+  __asm volatile("" ::: "memory");
+  const UpdateResult result = store_.update(staging_, received_);
+  __asm volatile("" ::: "memory");
+  const std::uint64_t elapsed = board::counter_read() - begin;
+  // Run what a restart would run now (the new slot), configured from it.
+  if (result.ok()) start_from_boot_blob();
+  StoreReply verdict;
+  verdict.store_error = static_cast<std::uint8_t>(result.error);
+  verdict.blob_error = static_cast<std::uint8_t>(result.load.error);
+  verdict.blob_field = static_cast<std::uint8_t>(result.load.field);
+  verdict.slot = static_cast<std::uint8_t>(result.slot);
+  verdict.index = result.load.index;
+  verdict.offset = result.load.offset;
+  verdict.sequence = result.sequence;
+  verdict.instructions = static_cast<std::uint32_t>(elapsed);
+  verdict.policy_source = source_;
+  if (controller_ != nullptr) {
+    verdict.state_dim = controller_->config().state_dim;
+    verdict.action_dim = controller_->config().action_dim;
+  }
+  verdict.content_id = active_content_id();
+  std::uint8_t payload[kMaxPayload];
+  return reply(request, payload, encode_store_reply(verdict, payload), out);
 }
 
 }  // namespace safepilco::pil

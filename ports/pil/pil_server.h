@@ -1,6 +1,7 @@
 // The request handler of the PIL firmware, independent of the board: it owns the controller
-// (policy + safety gate, A/B slots), the upload staging buffer and the protocol state, and turns
-// one received frame into one reply frame.
+// (policy + safety gate, A/B slots), the upload staging buffer, the policy store in the board's
+// flash (the update service: kBlobStore) and the protocol state, and turns one received frame
+// into one reply frame.
 #ifndef SAFEPILCO_PORTS_PIL_SERVER_H_
 #define SAFEPILCO_PORTS_PIL_SERVER_H_
 
@@ -11,6 +12,7 @@
 #include "safepilco/config.h"
 #include "safepilco/controller.h"
 #include "safepilco/pil_protocol.h"
+#include "safepilco/policy_store.h"
 
 namespace safepilco::pil {
 
@@ -24,6 +26,11 @@ static_assert(blob::policy_section_size(blob::PolicyKind::kRbf, kMaxStateDim, kM
                   blob::policy_section_size(blob::PolicyKind::kLinear, kMaxStateDim, kMaxActionDim, 0),
               "the RBF policy bounds the blob size");
 
+// Bytes per policy store slot: the header and the largest blob, in whole program units (a slot
+// may be smaller than its erase sector; the store's scratch buffer is this size).
+inline constexpr std::size_t kStoreSlotSize = (store::kHeaderSize + kMaxBlobSize + store::kMaxProgramUnit - 1) /
+                                              store::kMaxProgramUnit * store::kMaxProgramUnit;
+
 struct BlobView {
   const std::uint8_t* data = nullptr;
   std::size_t size = 0;
@@ -31,10 +38,13 @@ struct BlobView {
 
 class PilServer {
  public:
-  // builtin: the blob linked into the image (data null: none). When there is one, the
-  // controller starts configured from it (its dims, its squash bounds as hardware bounds, a zero
-  // fallback), so that the firmware controls a plant right after boot.
-  PilServer(const char* board_name, BlobView builtin);
+  // builtin: the blob linked into the image (data null: none). flash, slots: the policy store's
+  // (slot sizes above kStoreSlotSize are cut to it). At construction the store picks the boot
+  // blob: the newest committed slot the loader accepts, else the other one, else the built-in
+  // blob. When there is one, the controller starts configured from it (its dims, its squash
+  // bounds as hardware bounds, a zero fallback), so that the firmware controls a plant right
+  // after boot.
+  PilServer(const char* board_name, BlobView builtin, FlashDevice& flash, StoreConfig slots);
 
   // Handles one frame; writes the reply frame to out (kMaxFrameSize bytes) and returns its size.
   std::size_t handle(const Frame& frame, std::uint8_t* out);
@@ -57,9 +67,15 @@ class PilServer {
   std::size_t blob_begin(const Frame& request, std::uint8_t* out);
   std::size_t blob_chunk(const Frame& request, std::uint8_t* out);
   std::size_t blob_commit(const Frame& request, std::uint8_t* out);
+  std::size_t blob_store(const Frame& request, std::uint8_t* out);
+  // The upload is complete and no longer in progress; else the reason to refuse `request`.
+  LinkError finish_upload(const Frame& request);
 
   void install_config(const ControllerConfig& config);
-  void install_builtin();
+  // Loads the store's boot choice into the configured controller (when it fits).
+  void install_boot_blob(const BootChoice& choice);
+  // Re-creates the controller from the boot choice's configuration and loads it (as at boot).
+  void start_from_boot_blob();
   std::uint64_t active_content_id() const;
 
   const char* board_name_;
@@ -75,6 +91,8 @@ class PilServer {
   std::size_t expected_ = 0;
   std::size_t received_ = 0;
   std::uint8_t staging_[kMaxBlobSize] = {};
+  std::uint8_t store_scratch_[kStoreSlotSize] = {};
+  PolicyStore store_;
   bool shutdown_ = false;
 };
 

@@ -58,7 +58,7 @@ if("netduinoplus2" IN_LIST boards)
     add_executable(flash_store_test_${mode} flash_store_test.cpp)
     target_compile_definitions(flash_store_test_${mode} PRIVATE FLASH_STORE_MODE=${mode})
     target_link_libraries(flash_store_test_${mode} PRIVATE safepilco_runtime_test_support safepilco_stm32f4_flash
-                          safepilco_synthetic_blob safepilco_device_warnings)
+                          safepilco_synthetic_blob safepilco_ram_flash safepilco_device_warnings)
     safepilco_use_board(flash_store_test_${mode} netduinoplus2)
   endforeach()
   add_test(NAME board.netduinoplus2.flash_store COMMAND flash_store_test_0)

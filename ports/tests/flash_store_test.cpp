@@ -14,6 +14,7 @@
 
 #include "flash_stm32f4.h"
 #include "harness.h"
+#include "ram_flash.h"
 #include "safepilco/board.h"
 #include "safepilco/policy_store.h"
 #include "synthetic_blob.h"
@@ -37,35 +38,6 @@ std::size_t make(std::uint8_t* out, std::uint32_t seed, const char* task) {
   p.seed = seed;
   return safepilco::make_synthetic_blob(p, out, 4096);
 }
-
-// RAM with sectors 1 and 2 of the STM32F405 (erased 0xFF, program clears bits), for the writer.
-class RamFlash final : public safepilco::FlashDevice {
- public:
-  RamFlash() { std::memset(bytes_, 0xFF, sizeof bytes_); }
-  bool erase_sector(std::uint32_t address) override {
-    if (address != kBase && address != kBase + kSector) return false;
-    std::memset(bytes_ + (address - kBase), 0xFF, kSector);
-    return true;
-  }
-  bool program(std::uint32_t address, const std::uint8_t* data, std::size_t size) override {
-    if (address < kBase || address + size > kBase + sizeof bytes_ || address % 4 || size % 4) return false;
-    for (std::size_t i = 0; i < size; ++i) bytes_[address - kBase + i] &= data[i];
-    return true;
-  }
-  bool read(std::uint32_t address, std::uint8_t* out, std::size_t size) override {
-    if (address < kBase || address + size > kBase + sizeof bytes_) return false;
-    std::memcpy(out, bytes_ + (address - kBase), size);
-    return true;
-  }
-  std::size_t program_unit() const override { return 4; }
-  const std::uint8_t* slot_a() const { return bytes_; }
-
-  static constexpr std::uint32_t kBase = 0x08004000u;
-  static constexpr std::uint32_t kSector = 16u << 10;
-
- private:
-  std::uint8_t bytes_[2 * kSector];
-};
 
 }  // namespace
 
@@ -94,7 +66,11 @@ int main() {
                      !flash.program(0x08000000u, word, 4),
                  "unaligned, partial-word and sector-0 programs refused");
 #elif FLASH_STORE_MODE == 1
-  static RamFlash flash;
+  // RAM with sectors 1 and 2 of the STM32F405 (erased 0xFF, program clears bits).
+  constexpr std::uint32_t kSector = 16u << 10;
+  static std::uint8_t memory[2 * kSector];
+  safepilco::RamFlash flash(memory, 0x08004000u, kSector, 2);
+  flash.erase();
   safepilco::StoreConfig config = safepilco::stm32f4::policy_store_config();
   safepilco::PolicyStore store(flash, config, g_scratch, sizeof g_scratch);
   store.boot(g_builtin, builtin_size);
@@ -108,7 +84,7 @@ int main() {
   std::printf("BENCH update %lu instructions\n", static_cast<unsigned long>(spent));
   const std::size_t image = safepilco::store::kHeaderSize + (new_size + 3) / 4 * 4;
   std::printf("SLOT ");
-  for (std::size_t i = 0; i < image; ++i) std::printf("%02x", flash.slot_a()[i]);
+  for (std::size_t i = 0; i < image; ++i) std::printf("%02x", flash.memory()[i]);
   std::printf("\n");
 #else
   safepilco::stm32f4::Stm32f4Flash flash;

@@ -178,6 +178,34 @@ TEST(PilProtocol, PayloadCodecsRoundTrip) {
   EXPECT_EQ(commit_back.offset, 77u);
   EXPECT_EQ(commit_back.content_id, 99u);
 
+  pil::StoreReply store;
+  store.store_error = 1;
+  store.blob_error = 8;
+  store.blob_field = 3;
+  store.slot = 2;
+  store.index = 513;
+  store.offset = 1234;
+  store.sequence = 7;
+  store.instructions = 42773;
+  store.policy_source = pil::PolicySource::kStored;
+  store.content_id = 0xfedcba9876543210ull;
+  pil::StoreReply store_back;
+  const std::size_t store_size = pil::encode_store_reply(store, buffer);
+  ASSERT_TRUE(pil::decode_store_reply(buffer, store_size, store_back));
+  EXPECT_EQ(store_back.store_error, 1);
+  EXPECT_EQ(store_back.blob_error, 8);
+  EXPECT_EQ(store_back.blob_field, 3);
+  EXPECT_EQ(store_back.slot, 2);
+  EXPECT_EQ(store_back.index, 513);
+  EXPECT_EQ(store_back.offset, 1234u);
+  EXPECT_EQ(store_back.sequence, 7u);
+  EXPECT_EQ(store_back.instructions, 42773u);
+  EXPECT_EQ(store_back.policy_source, pil::PolicySource::kStored);
+  EXPECT_EQ(store_back.content_id, 0xfedcba9876543210ull);
+  EXPECT_FALSE(pil::decode_store_reply(buffer, store_size - 1, store_back));
+  buffer[20] = 4;  // no such PolicySource
+  EXPECT_FALSE(pil::decode_store_reply(buffer, store_size, store_back));
+
   pil::ErrorReply error_back;
   ASSERT_TRUE(pil::decode_error_reply(buffer, pil::encode_error_reply({pil::LinkError::kBadCrc, 3}, buffer), error_back));
   EXPECT_EQ(error_back.error, pil::LinkError::kBadCrc);

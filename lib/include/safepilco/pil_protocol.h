@@ -44,6 +44,9 @@ enum class MessageType : std::uint8_t {
   kBlobChunk = 0x06,   // u32 offset, u8 data[] (offsets consecutive from 0) -> empty reply
   kBlobCommit = 0x07,  // -> CommitReply; validates the upload into the inactive slot, swaps
   kShutdown = 0x08,    // -> empty reply, then the firmware exits with status 0
+  // The update service (`safepilco upload`, docs/flashing.md): kBlobBegin and kBlobChunk as for
+  // kBlobCommit (allowed before any kConfigure), then kBlobStore instead of kBlobCommit.
+  kBlobStore = 0x09,  // -> StoreReply; PolicyStore::update of the upload, then boots from the store
   // Replies (device -> host) are the request type | kReplyBit, or:
   kError = 0xFF,  // ErrorReply
 };
@@ -62,7 +65,7 @@ enum class LinkError : std::uint8_t {
   kChunkOutOfOrder = 8,   // chunk offset is not the next expected byte, or runs past the size
   kUploadIncomplete = 9,  // commit before all announced bytes arrived
   kBadConfig = 10,        // kConfigure: dims above capacity, unordered bounds, bad fallback
-  kNotConfigured = 11,    // kStep or an upload before any configuration
+  kNotConfigured = 11,    // kStep, kResetGate or kBlobCommit before any configuration
 };
 const char* to_string(LinkError error);
 inline constexpr std::uint8_t kLastLinkError = 11;  // highest LinkError value
@@ -86,8 +89,10 @@ struct PlantConfig {
 enum class PolicySource : std::uint8_t {
   kFallback = 0,  // no valid blob: the compiled-in fallback runs
   kBuiltIn = 1,   // the blob linked into the firmware image
-  kUploaded = 2,  // a blob received over the link
+  kUploaded = 2,  // a blob received over the link (kBlobCommit: in RAM until reset)
+  kStored = 3,    // a blob from a committed slot of the policy store (kBlobStore, or at boot)
 };
+inline constexpr std::uint8_t kLastPolicySource = 3;  // highest PolicySource value
 
 // Payload: u16 version, char board[16], u8 max D, u8 max U, u16 max N, u32 max blob size,
 //          u8 configured (0/1), u8 D, u8 U, u8 PolicySource, u8 boot BlobError, u8[3] 0,
@@ -126,6 +131,26 @@ struct CommitReply {
   std::uint8_t blob_field = 0;  // safepilco::BlobField
   std::uint16_t index = 0;
   std::uint32_t offset = 0;
+  PolicySource policy_source = PolicySource::kFallback;
+  std::uint8_t state_dim = 0;
+  std::uint8_t action_dim = 0;
+  std::uint64_t content_id = 0;
+};
+
+// The update service's verdict on kBlobStore. Payload: u8 StoreError, u8 BlobError, u8 BlobField,
+//   u8 StoreSource (the slot written), u16 index, u16 0, u32 offset, u32 sequence number,
+//   u32 instructions (PolicyStore::update, counter units), u8 PolicySource, u8 D, u8 U, u8 0,
+//   u64 content id (of the active blob afterwards). store_error 0: written, verified, committed
+//   and running; blob_error/field/index/offset: the loader's verdict when it refused the blob.
+struct StoreReply {
+  std::uint8_t store_error = 0;  // safepilco::StoreError
+  std::uint8_t blob_error = 0;   // safepilco::BlobError
+  std::uint8_t blob_field = 0;   // safepilco::BlobField
+  std::uint8_t slot = 0;         // safepilco::StoreSource of the slot written (0: none)
+  std::uint16_t index = 0;
+  std::uint32_t offset = 0;
+  std::uint32_t sequence = 0;
+  std::uint32_t instructions = 0;
   PolicySource policy_source = PolicySource::kFallback;
   std::uint8_t state_dim = 0;
   std::uint8_t action_dim = 0;
@@ -194,6 +219,8 @@ std::size_t encode_hello_reply(const HelloReply& reply, std::uint8_t* out);
 bool decode_hello_reply(const std::uint8_t* payload, std::size_t length, HelloReply& reply);
 std::size_t encode_commit_reply(const CommitReply& reply, std::uint8_t* out);
 bool decode_commit_reply(const std::uint8_t* payload, std::size_t length, CommitReply& reply);
+std::size_t encode_store_reply(const StoreReply& reply, std::uint8_t* out);
+bool decode_store_reply(const std::uint8_t* payload, std::size_t length, StoreReply& reply);
 std::size_t encode_error_reply(const ErrorReply& reply, std::uint8_t* out);
 bool decode_error_reply(const std::uint8_t* payload, std::size_t length, ErrorReply& reply);
 
