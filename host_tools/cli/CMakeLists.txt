@@ -58,11 +58,12 @@ add_executable(safepilco
   src/cmd_sweep.cpp
   src/cmd_tasks.cpp
   src/cmd_train.cpp
+  src/cmd_upload.cpp
   src/eval_output.cpp
   src/interrupt.cpp
   src/main.cpp
   src/training_session.cpp)
 target_compile_definitions(safepilco PRIVATE SAFEPILCO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(safepilco PRIVATE safepilco_cli_lib safepilco::pil CLI11::CLI11 safepilco::warnings)
+target_link_libraries(safepilco PRIVATE safepilco_cli_lib safepilco::pil safepilco::policy_store CLI11::CLI11 safepilco::warnings)
 set_target_properties(safepilco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 install(TARGETS safepilco RUNTIME DESTINATION bin)

@@ -12,6 +12,7 @@ void add_eval_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_pil_command(CLI::App& app);
+void add_upload_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 

@@ -16,7 +16,7 @@ using safepilco::cli::ExitCode;
 constexpr const char* kExitCodes =
     "Exit codes: 0 ok, 1 internal error, 2 usage, 3 input file missing or unreadable, 4 invalid or infeasible task,\n"
     "5 invalid blob, 6 task/blob/data mismatch, 7 output not writable, 8 export refused (risk not below epsilon),\n"
-    "9 processor-in-the-loop failed, 10 device and host disagree, 11 training failed (sweep: a cell failed),\n"
+    "9 processor-in-the-loop or device upload failed, 10 device and host disagree, 11 training failed (sweep: a cell failed),\n"
     "12 external environment failed, 13 a required program is missing (GNU parallel), 130 interrupted.";
 
 int code(ExitCode c) { return static_cast<int>(c); }
@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   safepilco::cli::add_inspect_command(app);
   safepilco::cli::add_tasks_command(app);
   safepilco::cli::add_pil_command(app);
+  safepilco::cli::add_upload_command(app);
   safepilco::cli::add_sweep_command(app);
   safepilco::cli::add_report_command(app);
   const auto named = [&](CLI::App* command) { return command->check_name(argv[1]); };

@@ -34,13 +34,19 @@ constexpr int kChildLinkFd = 3;
 }  // namespace
 
 QemuProcess::QemuProcess(const std::string& qemu, const std::string& machine,
-                         const std::filesystem::path& firmware) {
-  argv_ = {qemu, "-M", machine, "-nographic", "-monitor", "none",
-           "-chardev", "socket,id=link,fd=" + std::to_string(kChildLinkFd),
-           "-serial", "chardev:link",
-           "-semihosting-config", "enable=on,target=native",
-           "-icount", "shift=0",
-           "-kernel", firmware.string()};
+                         const std::filesystem::path& firmware, QemuLink link)
+    : link_(link) {
+  const std::string socket = "socket,id=link,fd=" + std::to_string(kChildLinkFd);
+  argv_ = {qemu, "-M", machine, "-nographic", "-monitor", "none"};
+  if (link_ == QemuLink::kSocketPair) {
+    argv_.insert(argv_.end(), {"-chardev", socket, "-serial", "chardev:link"});
+  } else {
+    argv_.insert(argv_.end(), {"-chardev", "pty,id=link", "-serial", "chardev:link",
+                               "-chardev", "socket,id=mon,fd=" + std::to_string(kChildLinkFd),
+                               "-mon", "chardev=mon,mode=readline"});
+  }
+  argv_.insert(argv_.end(), {"-semihosting-config", "enable=on,target=native", "-icount", "shift=0",
+                             "-kernel", firmware.string()});
 
   int sockets[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sockets) != 0) {
@@ -159,6 +165,26 @@ std::string QemuProcess::log() const {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::string QemuProcess::pty_path(std::chrono::milliseconds timeout) {
+  const std::string marker = "char device redirected to ";
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const std::string text = log();
+    const std::size_t at = text.find(marker);
+    const std::size_t end = at == std::string::npos ? at : text.find(' ', at + marker.size());
+    if (end != std::string::npos) return text.substr(at + marker.size(), end - at - marker.size());
+    if (exit_status() || std::chrono::steady_clock::now() >= deadline) {
+      throw PilError("pil: QEMU did not open a pseudo-terminal for the link (" + command_line() + ")\n" + text);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+bool QemuProcess::monitor(const std::string& command) {
+  const std::string line = command + "\n";
+  return write_all(reinterpret_cast<const std::uint8_t*>(line.data()), line.size());
 }
 
 std::string QemuProcess::command_line() const {

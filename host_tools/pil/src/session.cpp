@@ -12,35 +12,12 @@ namespace {
 
 constexpr std::uint8_t type_of(MessageType type) { return static_cast<std::uint8_t>(type); }
 
-const char* name_of(MessageType type) {
-  switch (type) {
-    case MessageType::kHello: return "hello";
-    case MessageType::kConfigure: return "configure";
-    case MessageType::kStep: return "step";
-    case MessageType::kResetGate: return "reset-gate";
-    case MessageType::kBlobBegin: return "blob-begin";
-    case MessageType::kBlobChunk: return "blob-chunk";
-    case MessageType::kBlobCommit: return "blob-commit";
-    case MessageType::kShutdown: return "shutdown";
-    case MessageType::kError: return "error";
-  }
-  return "unknown";
-}
-
 constexpr auto kShutdownWait = std::chrono::milliseconds(2000);
 constexpr auto kExitGrace = std::chrono::milliseconds(200);
 // How long the boot hello waits for its reply before it is sent again (see PilSession()).
 constexpr auto kBootHelloRetry = std::chrono::milliseconds(250);
 
 }  // namespace
-
-ErrorReply Reply::error() const {
-  ErrorReply reply;
-  if (!decode_error_reply(payload.data(), payload.size(), reply)) {
-    throw PilError("pil: malformed error reply from the firmware");
-  }
-  return reply;
-}
 
 PilSession::PilSession(const SessionOptions& options) : options_(options) {
   if (!std::filesystem::is_regular_file(options_.firmware)) {
@@ -71,7 +48,7 @@ PilSession::PilSession(const SessionOptions& options) : options_(options) {
           qemu_->read_some(buffer, sizeof buffer, std::max(wait, std::chrono::milliseconds(1)));
       if (!got) fail("the serial link closed while waiting for the reply to hello at boot");
       if (*got == 0 && qemu_->exit_status()) fail("QEMU ended while waiting for the reply to hello at boot");
-      pending_.insert(pending_.end(), buffer, buffer + *got);
+      reader_.append(buffer, *got);
     }
   }
   const Reply reply = *boot_reply;
@@ -97,12 +74,7 @@ PilSession::~PilSession() {
 }
 
 std::vector<std::uint8_t> PilSession::frame(MessageType type, const std::vector<std::uint8_t>& payload) {
-  std::vector<std::uint8_t> bytes(kMaxFrameSize);
-  const std::size_t size =
-      encode_frame(type_of(type), sequence_, payload.data(), payload.size(), bytes.data(), bytes.size());
-  if (size == 0) throw PilError("pil: request payload of " + std::to_string(payload.size()) + " bytes too large");
-  bytes.resize(size);
-  return bytes;
+  return request_frame(type, sequence_, payload);
 }
 
 void PilSession::fail(const std::string& message) {
@@ -117,19 +89,13 @@ void PilSession::fail(const std::string& message) {
 }
 
 std::optional<Reply> PilSession::take_frame(const std::optional<std::uint8_t>& sequence) {
-  while (!pending_.empty()) {
-    const std::uint8_t byte = pending_.front();
-    pending_.pop_front();
-    const FrameDecoder::Status status = decoder_.push(byte);
-    if (status == FrameDecoder::Status::kError) {
-      fail(std::string("corrupt reply frame from the firmware (") + to_string(decoder_.error()) + ")");
-    }
-    if (status != FrameDecoder::Status::kFrame) continue;
-    const Frame& frame = decoder_.frame();
-    if (sequence && frame.sequence != *sequence) continue;  // a late reply to an abandoned request
-    return Reply{frame.type, std::vector<std::uint8_t>(frame.payload, frame.payload + frame.length)};
+  Reply reply;
+  const FrameReader::Status status = reader_.take(sequence, reply);
+  if (status == FrameReader::Status::kCorrupt) {
+    fail(std::string("corrupt reply frame from the firmware (") + to_string(reader_.error()) + ")");
   }
-  return std::nullopt;
+  if (status == FrameReader::Status::kNone) return std::nullopt;
+  return reply;
 }
 
 Reply PilSession::await_reply(const std::optional<std::uint8_t>& sequence, std::chrono::milliseconds timeout,
@@ -148,7 +114,7 @@ Reply PilSession::await_reply(const std::optional<std::uint8_t>& sequence, std::
     const std::optional<std::size_t> got = qemu_->read_some(buffer, sizeof buffer, wait);
     if (!got) fail(std::string("the serial link closed while waiting for the reply to ") + what);
     if (*got == 0 && qemu_->exit_status()) fail(std::string("QEMU ended while waiting for the reply to ") + what);
-    pending_.insert(pending_.end(), buffer, buffer + *got);
+    reader_.append(buffer, *got);
   }
 }
 
@@ -216,20 +182,14 @@ StepReply PilSession::step(const std::vector<float>& state) {
 void PilSession::reset_gate() { expect_empty_reply(request(MessageType::kResetGate), MessageType::kResetGate); }
 
 CommitReply PilSession::upload(const std::vector<std::uint8_t>& blob) {
-  std::vector<std::uint8_t> begin(4);
-  put_u32(begin.data(), static_cast<std::uint32_t>(blob.size()));
-  const Reply begun = request(MessageType::kBlobBegin, begin);
+  const Reply begun = request(MessageType::kBlobBegin, blob_begin_payload(blob));
   if (begun.is_error() && begun.error().error == LinkError::kBlobTooLarge) {
     fail("the blob (" + std::to_string(blob.size()) + " bytes) does not fit the firmware's staging buffer (" +
          std::to_string(boot_hello_.max_blob_size) + " bytes)");
   }
   expect_empty_reply(begun, MessageType::kBlobBegin);
   for (std::size_t offset = 0; offset < blob.size(); offset += kMaxChunkData) {
-    const std::size_t size = std::min(kMaxChunkData, blob.size() - offset);
-    std::vector<std::uint8_t> chunk(4 + size);
-    put_u32(chunk.data(), static_cast<std::uint32_t>(offset));
-    std::copy_n(blob.begin() + static_cast<std::ptrdiff_t>(offset), size, chunk.begin() + 4);
-    expect_empty_reply(request(MessageType::kBlobChunk, chunk), MessageType::kBlobChunk);
+    expect_empty_reply(request(MessageType::kBlobChunk, blob_chunk_payload(blob, offset)), MessageType::kBlobChunk);
   }
   return decode(request(MessageType::kBlobCommit), MessageType::kBlobCommit, decode_commit_reply);
 }

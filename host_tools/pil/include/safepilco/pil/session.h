@@ -5,13 +5,13 @@
 
 #include <chrono>
 #include <cstdint>
-#include <deque>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "safepilco/pil/link.h"
 #include "safepilco/pil_protocol.h"
 
 namespace safepilco::pil {
@@ -22,14 +22,6 @@ struct SessionOptions {
   std::string qemu = "qemu-system-arm";
   std::chrono::milliseconds boot_timeout{10000};
   std::chrono::milliseconds reply_timeout{5000};
-};
-
-// A reply: its frame type and payload. Error replies are returned, not thrown, by request().
-struct Reply {
-  std::uint8_t type = 0;
-  std::vector<std::uint8_t> payload;
-  bool is_error() const { return type == static_cast<std::uint8_t>(MessageType::kError); }
-  ErrorReply error() const;  // requires is_error()
 };
 
 class QemuProcess;
@@ -81,8 +73,7 @@ class PilSession {
 
   SessionOptions options_;
   std::unique_ptr<QemuProcess> qemu_;
-  FrameDecoder decoder_;
-  std::deque<std::uint8_t> pending_;  // received bytes not yet decoded
+  FrameReader reader_;
   std::uint8_t sequence_ = 0;
   HelloReply boot_hello_;
 };
