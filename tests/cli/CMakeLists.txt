@@ -57,6 +57,25 @@ add_dependencies(cli_exit_codes_test safepilco)
 add_test(NAME cli_exit_codes COMMAND cli_exit_codes_test)
 set_tests_properties(cli_exit_codes PROPERTIES TIMEOUT 600 LABELS cli)
 
+# safepilco upload against the firmware's update service under QEMU on a pseudo-terminal, per
+# board (docs/flashing.md); skipped (77) when the cross presets have not been built.
+add_executable(cli_upload_test upload_test.cpp cli_process.cpp)
+target_compile_definitions(cli_upload_test PRIVATE SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>")
+target_link_libraries(cli_upload_test PRIVATE safepilco::pil safepilco_pil_test_blobs GTest::gtest util safepilco::warnings)
+add_dependencies(cli_upload_test safepilco)
+foreach(board_dir mps2-an386:cortex-m4f/ports/pil mps2-an385:cortex-m3/ports/pil
+                  netduinoplus2:cortex-m4f/ports/pil/netduinoplus2)
+  string(REPLACE ":" ";" pair ${board_dir})
+  list(GET pair 0 board)
+  list(GET pair 1 dir)
+  set(images ${SAFEPILCO_PIL_FIRMWARE_DIR}/${dir}/safepilco-pil.elf)
+  if(board STREQUAL "netduinoplus2")
+    list(APPEND images ${SAFEPILCO_PIL_FIRMWARE_DIR}/${dir}/safepilco-pil-flash.elf)
+  endif()
+  add_test(NAME cli.upload.${board} COMMAND cli_upload_test ${board} ${images})
+  set_tests_properties(cli.upload.${board} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "cli;pil")
+endforeach()
+
 # Every built-in task trained from its shipped task file through the binary (minutes each): one
 # CTest entry per task and seed, started first (COST) so they overlap the short tests.
 if(SAFEPILCO_BUILD_TRAINING_TESTS)

@@ -5,6 +5,7 @@
 add_library(safepilco_pil_test_blobs STATIC test_blobs.cpp)
 target_link_libraries(safepilco_pil_test_blobs PUBLIC safepilco::pil_protocol safepilco_synthetic_blob
                                                PRIVATE safepilco::warnings)
+target_include_directories(safepilco_pil_test_blobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(safepilco_pil_protocol_test protocol_test.cpp)
 target_link_libraries(safepilco_pil_protocol_test PRIVATE safepilco::pil_protocol GTest::gtest_main safepilco::warnings)
