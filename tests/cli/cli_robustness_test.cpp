@@ -302,7 +302,7 @@ TEST_F(Robustness, SeedsAndCommandsOnTheCommandLine) {
       cli({"eval", "run/policy.blob", "--task", kTinyPendulum, "--seed", "18446744073709551615", "--episodes", "1", "--json"});
   EXPECT_EXIT_CODE(largest, 0);
   EXPECT_EQ(nlohmann::json::parse(largest.out)["seed"], 18446744073709551615ull);
-  EXPECT_FAILS_WITH(cli({"bogus"}), 2, "unknown command 'bogus' (train, eval, export, inspect, tasks, pil, sweep, report; see --help)");
+  EXPECT_FAILS_WITH(cli({"bogus"}), 2, "unknown command 'bogus' (train, eval, export, inspect, tasks, pil, upload, sweep, report; see --help)");
 }
 
 // Every write failure exits 7 and leaves a run that resumes (or restarts) to the uninterrupted
