@@ -89,7 +89,7 @@ void run_upload(const Args& args) {
                                "committed, the device still runs {}",
                                slot_name(verdict.slot), to_string(store_error), running));
   }
-  std::printf("stored %s (%zu bytes) in %s, sequence %u: verified and committed; running %s (%u states, %u actions); "
+  std::printf("stored %s (%zu bytes) in %s, sequence %u: verified and committed; running %s (%u state and %u action dimensions); "
               "the store's update took %u instructions\n",
               args.blob.c_str(), blob.size(), slot_name(verdict.slot), static_cast<unsigned>(verdict.sequence),
               running.c_str(), static_cast<unsigned>(verdict.state_dim), static_cast<unsigned>(verdict.action_dim),
