@@ -1,8 +1,13 @@
 #include "safepilco/pil/link.h"
 
+#include <poll.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <string>
 
+#include "fd_read.h"
 #include "safepilco/pil/pil.h"
 
 namespace safepilco::pil {
@@ -13,6 +18,17 @@ ErrorReply Reply::error() const {
     throw PilError("pil: malformed error reply from the firmware");
   }
   return reply;
+}
+
+std::optional<std::size_t> read_fd(int fd, std::uint8_t* out, std::size_t capacity, std::chrono::milliseconds timeout) {
+  pollfd ready_fd{fd, POLLIN, 0};
+  const int ready = ::poll(&ready_fd, 1, static_cast<int>(timeout.count()));
+  if (ready == 0) return std::size_t{0};
+  if (ready < 0) return errno == EINTR ? std::optional<std::size_t>{0} : std::nullopt;
+  const ssize_t got = ::read(fd, out, capacity);
+  if (got > 0) return static_cast<std::size_t>(got);
+  if (got < 0 && (errno == EINTR || errno == EAGAIN)) return std::size_t{0};
+  return std::nullopt;  // 0: the other end closed; EIO: a serial adapter went away
 }
 
 void FrameReader::append(const std::uint8_t* data, std::size_t size) { pending_.insert(pending_.end(), data, data + size); }

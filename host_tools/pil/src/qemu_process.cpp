@@ -1,7 +1,6 @@
 #include "qemu_process.h"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
@@ -15,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "fd_read.h"
 #include "safepilco/pil/pil.h"
 
 namespace safepilco::pil {
@@ -128,14 +128,7 @@ bool QemuProcess::write_all(const std::uint8_t* data, std::size_t size) {
 
 std::optional<std::size_t> QemuProcess::read_some(std::uint8_t* out, std::size_t capacity,
                                                   std::chrono::milliseconds timeout) {
-  pollfd fd{link_fd_, POLLIN, 0};
-  const int ready = ::poll(&fd, 1, static_cast<int>(timeout.count()));
-  if (ready == 0) return std::size_t{0};
-  if (ready < 0) return errno == EINTR ? std::optional<std::size_t>{0} : std::nullopt;
-  const ssize_t got = ::recv(link_fd_, out, capacity, 0);
-  if (got > 0) return static_cast<std::size_t>(got);
-  if (got < 0 && (errno == EINTR || errno == EAGAIN)) return std::size_t{0};
-  return std::nullopt;  // 0: QEMU closed the link
+  return read_fd(link_fd_, out, capacity, timeout);
 }
 
 std::optional<int> QemuProcess::exit_status() {

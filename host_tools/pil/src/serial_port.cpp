@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "fd_read.h"
 #include "safepilco/pil/pil.h"
 
 namespace safepilco::pil {
@@ -84,14 +85,7 @@ bool SerialPort::write_all(const std::uint8_t* data, std::size_t size) {
 
 std::optional<std::size_t> SerialPort::read_some(std::uint8_t* out, std::size_t capacity,
                                                  std::chrono::milliseconds timeout) {
-  pollfd fd{fd_, POLLIN, 0};
-  const int ready = ::poll(&fd, 1, static_cast<int>(timeout.count()));
-  if (ready == 0) return std::size_t{0};
-  if (ready < 0) return errno == EINTR ? std::optional<std::size_t>{0} : std::nullopt;
-  const ssize_t got = ::read(fd_, out, capacity);
-  if (got > 0) return static_cast<std::size_t>(got);
-  if (got < 0 && (errno == EINTR || errno == EAGAIN)) return std::size_t{0};
-  return std::nullopt;  // the adapter went away (EIO), or end of file
+  return read_fd(fd_, out, capacity, timeout);  // EIO: the adapter went away
 }
 
 }  // namespace safepilco::pil
