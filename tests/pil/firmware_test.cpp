@@ -17,6 +17,7 @@
 #include <string>
 
 #include "safepilco/blob_error.h"
+#include "safepilco/policy_store.h"
 #include "safepilco/envs/registry.h"
 #include "safepilco/pil/pil.h"
 #include "safepilco/pil/session.h"
@@ -282,6 +283,62 @@ TEST(PilFirmware, BlobUpdatesSwapOnlyValidatedBlobs) {
   ASSERT_EQ(swapped.blob_error, 0);
   EXPECT_NE(swapped.content_id, installed.content_id);
   EXPECT_NE(step_actions(session, kProbeStates), running);
+  EXPECT_EQ(session.shutdown(), 0);
+}
+
+// The update service's requests (safepilco upload drives them through a serial port: tests/cli
+// upload_test.cpp): blob-store needs no configuration, writes the policy store and runs the blob
+// as boot would; blob-commit still needs a configuration.
+TEST(PilFirmware, BlobStoreWritesTheStoreAndRunsTheBlob) {
+  pil::PilSession session(session_options());
+  ASSERT_FALSE(session.boot_hello().configured);
+  const std::vector<std::uint8_t> blob = pil_test::make_blob(mountain_car_policy(21));
+  const auto send = [&](const std::vector<std::uint8_t>& bytes) {
+    ASSERT_FALSE(session.request(pil::MessageType::kBlobBegin, pil::blob_begin_payload(bytes)).is_error());
+    for (std::size_t offset = 0; offset < bytes.size(); offset += pil::kMaxChunkData) {
+      ASSERT_FALSE(session.request(pil::MessageType::kBlobChunk, pil::blob_chunk_payload(bytes, offset)).is_error());
+    }
+  };
+  pil::Reply reply = session.request(pil::MessageType::kBlobStore);
+  ASSERT_TRUE(reply.is_error());
+  EXPECT_EQ(reply.error().error, pil::LinkError::kNoUpload);
+  send(blob);
+  reply = session.request(pil::MessageType::kBlobCommit);  // RAM-only commit: needs a plant
+  ASSERT_TRUE(reply.is_error());
+  EXPECT_EQ(reply.error().error, pil::LinkError::kNotConfigured);
+
+  send(blob);
+  reply = session.request(pil::MessageType::kBlobStore);
+  pil::StoreReply stored;
+  ASSERT_FALSE(reply.is_error());
+  ASSERT_TRUE(pil::decode_store_reply(reply.payload.data(), reply.payload.size(), stored));
+  EXPECT_EQ(stored.store_error, 0);
+  EXPECT_EQ(stored.slot, static_cast<std::uint8_t>(safepilco::StoreSource::kSlotA));
+  EXPECT_EQ(stored.sequence, 1u);
+  EXPECT_GT(stored.instructions, 0u);
+  EXPECT_EQ(stored.policy_source, pil::PolicySource::kStored);
+  EXPECT_EQ(stored.state_dim, 2);
+  EXPECT_EQ(stored.action_dim, 1);
+  const pil::HelloReply hello = session.hello();
+  EXPECT_TRUE(hello.configured);
+  EXPECT_EQ(hello.policy_source, pil::PolicySource::kStored);
+  EXPECT_EQ(hello.content_id, stored.content_id);
+  EXPECT_EQ(session.step({0.0f, 0.0f}).fallback_reason, 0);
+
+  // A corrupt blob: the loader's verdict, flash and the running policy untouched.
+  std::vector<std::uint8_t> corrupt = pil_test::make_blob(mountain_car_policy(22));
+  corrupt[corrupt.size() / 2] ^= 0x04;
+  send(corrupt);
+  reply = session.request(pil::MessageType::kBlobStore);
+  pil::StoreReply refused;
+  ASSERT_TRUE(pil::decode_store_reply(reply.payload.data(), reply.payload.size(), refused));
+  EXPECT_EQ(refused.store_error, static_cast<std::uint8_t>(safepilco::StoreError::kBlobRefused));
+  EXPECT_EQ(refused.blob_error, static_cast<std::uint8_t>(safepilco::BlobError::kCrcMismatch));
+  EXPECT_EQ(refused.content_id, stored.content_id);
+
+  // A configuration re-installs the stored blob where it fits the plant, and not where not.
+  EXPECT_EQ(session.configure(pil_test::plant_config(2, 1, 1.0f)).policy_source, pil::PolicySource::kStored);
+  EXPECT_EQ(session.configure(pil_test::plant_config(3, 1, 1.0f)).policy_source, pil::PolicySource::kFallback);
   EXPECT_EQ(session.shutdown(), 0);
 }
 
