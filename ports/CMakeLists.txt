@@ -30,6 +30,7 @@ if(CMAKE_CROSSCOMPILING)
     mps2/startup.c
     mps2/cortex_m_faults.c
     mps2/semihosting.c
+    mps2/cortex_m_board.cpp
     mps2/board_mps2.cpp
     mps2/serial_cmsdk_uart.cpp)
   string(TOUPPER "${SAFEPILCO_BOARD}" board_macro)
@@ -72,6 +73,7 @@ if(CMAKE_CROSSCOMPILING AND "netduinoplus2" IN_LIST SAFEPILCO_EXTRA_BOARDS)
     stm32f4/startup.c
     mps2/cortex_m_faults.c
     mps2/semihosting.c
+    mps2/cortex_m_board.cpp
     stm32f4/board_stm32f4.cpp
     stm32f4/serial_stm32f4_usart.cpp)
   target_include_directories(safepilco_board_netduinoplus2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mps2)
