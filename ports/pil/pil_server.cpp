@@ -78,6 +78,10 @@ void PilServer::start_from_boot_blob() {
   install_boot_blob(choice);
 }
 
+std::uint32_t PilServer::net_of_measurement(std::uint64_t elapsed) const {
+  return static_cast<std::uint32_t>(elapsed > measurement_overhead_ ? elapsed - measurement_overhead_ : 0);
+}
+
 std::uint64_t PilServer::active_content_id() const {
   const BlobMetadata* metadata = controller_ == nullptr ? nullptr : controller_->active_metadata();
   return metadata == nullptr ? 0 : metadata->content_id;
@@ -180,8 +184,7 @@ std::size_t PilServer::step(const Frame& request, std::uint8_t* out) {
   result.adjustments = status.adjustments;
   result.latched = status.latched;
   result.action_dim = controller_->config().action_dim;
-  result.instructions = static_cast<std::uint32_t>(
-      elapsed > measurement_overhead_ ? elapsed - measurement_overhead_ : 0);
+  result.instructions = net_of_measurement(elapsed);
   result.interventions = interventions_;
   std::uint8_t payload[kMaxPayload];
   return reply(request, payload, encode_step_reply(result, payload), out);
@@ -267,7 +270,7 @@ std::size_t PilServer::blob_store(const Frame& request, std::uint8_t* out) {
   verdict.index = result.load.index;
   verdict.offset = result.load.offset;
   verdict.sequence = result.sequence;
-  verdict.instructions = static_cast<std::uint32_t>(elapsed);
+  verdict.instructions = net_of_measurement(elapsed);
   verdict.policy_source = source_;
   if (controller_ != nullptr) {
     verdict.state_dim = controller_->config().state_dim;

@@ -77,6 +77,8 @@ class PilServer {
   // Re-creates the controller from the boot choice's configuration and loads it (as at boot).
   void start_from_boot_blob();
   std::uint64_t active_content_id() const;
+  // A counter difference less the cost of an empty measurement.
+  std::uint32_t net_of_measurement(std::uint64_t elapsed) const;
 
   const char* board_name_;
   BlobView builtin_;

@@ -5,6 +5,7 @@
 #include <pty.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <deque>
 #include <functional>
 #include <string>
@@ -229,6 +230,36 @@ TEST(UploadClient, ALinkRefusalNamesTheRequestAndTheError) {
   client.hello();
   const std::string message = failure_of([&] { client.store(blob_of(100)); });
   EXPECT_NE(message.find("the device refused blob-begin: blob_too_large"), std::string::npos) << message;
+}
+
+// A device that refuses the first `damaged` blob-chunks with `error`, as for bytes garbled on the way.
+Answer damaging(int damaged, pil::LinkError error) {
+  return [damaged, error, count = 0](const pil::Frame& request) mutable {
+    if (request.type != static_cast<std::uint8_t>(pil::MessageType::kBlobChunk) || count++ >= damaged) {
+      return service({})(request);
+    }
+    std::uint8_t payload[8];
+    const std::size_t n = pil::encode_error_reply({error, request.type}, payload);
+    return frame_bytes(0xFF, request.sequence, std::vector<std::uint8_t>(payload, payload + n));
+  };
+}
+
+TEST(UploadClient, ATransferDamagedOnTheLineStartsAgain) {
+  FakeDevice device(damaging(1, pil::LinkError::kBadCrc));
+  pil::UploadClient client(device, quick());
+  client.hello();
+  const std::vector<std::uint8_t> blob = blob_of(600);
+  EXPECT_EQ(client.store(blob).store_error, 0);
+  const auto begins = std::count(device.requests.begin(), device.requests.end(), pil::MessageType::kBlobBegin);
+  EXPECT_EQ(begins, 2);
+  // What arrived: the first chunk of the damaged attempt (refused), then the whole blob again.
+  EXPECT_EQ(std::vector<std::uint8_t>(device.received.end() - 600, device.received.end()), blob);
+
+  FakeDevice hopeless(damaging(100, pil::LinkError::kFrameTimeout));
+  pil::UploadClient other(hopeless, quick());
+  other.hello();
+  const std::string message = failure_of([&] { other.store(blob); });
+  EXPECT_NE(message.find("damaged frames (frame_timeout) in each of 3 attempts"), std::string::npos) << message;
 }
 
 TEST(UploadClient, AClosedLinkIsReported) {

@@ -89,14 +89,37 @@ HelloReply UploadClient::hello() {
   return hello;
 }
 
-StoreReply UploadClient::store(const std::vector<std::uint8_t>& blob) {
-  expect_empty(exchange(MessageType::kBlobBegin, blob_begin_payload(blob), options_.reply_timeout),
-               MessageType::kBlobBegin);
+std::optional<LinkError> UploadClient::transfer(const std::vector<std::uint8_t>& blob, Reply& stored) {
+  // The device refusing a request for bytes damaged on the way (the frame's CRC, its length, a
+  // frame cut short) is worth another try; any other refusal is final.
+  const auto damaged = [](const Reply& reply) -> std::optional<LinkError> {
+    if (!reply.is_error()) return std::nullopt;
+    const LinkError error = reply.error().error;
+    if (error == LinkError::kBadCrc || error == LinkError::kBadLength || error == LinkError::kFrameTimeout) return error;
+    return std::nullopt;
+  };
+  Reply reply = exchange(MessageType::kBlobBegin, blob_begin_payload(blob), options_.reply_timeout);
+  if (const auto error = damaged(reply)) return error;
+  expect_empty(reply, MessageType::kBlobBegin);
   for (std::size_t offset = 0; offset < blob.size(); offset += kMaxChunkData) {
-    expect_empty(exchange(MessageType::kBlobChunk, blob_chunk_payload(blob, offset), options_.reply_timeout),
-                 MessageType::kBlobChunk);
+    reply = exchange(MessageType::kBlobChunk, blob_chunk_payload(blob, offset), options_.reply_timeout);
+    if (const auto error = damaged(reply)) return error;
+    expect_empty(reply, MessageType::kBlobChunk);
   }
-  const Reply reply = exchange(MessageType::kBlobStore, {}, options_.store_timeout);
+  stored = exchange(MessageType::kBlobStore, {}, options_.store_timeout);
+  return damaged(stored);
+}
+
+StoreReply UploadClient::store(const std::vector<std::uint8_t>& blob) {
+  Reply reply;
+  for (int attempt = 1;; ++attempt) {
+    const std::optional<LinkError> damaged = transfer(blob, reply);
+    if (!damaged) break;
+    if (attempt == options_.transfer_attempts) {
+      fail(std::string("the device received damaged frames (") + to_string(*damaged) + ") in each of " +
+           std::to_string(attempt) + " attempts: line noise, a wrong baud rate, or a line that stalls mid-frame");
+    }
+  }
   check_not_refused(reply, MessageType::kBlobStore);
   StoreReply verdict;
   if (!decode_store_reply(reply.payload.data(), reply.payload.size(), verdict)) fail("malformed reply to blob-store");

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "safepilco/pil/link.h"
@@ -22,6 +23,9 @@ struct UploadOptions {
   std::chrono::milliseconds hello_retry{250};
   std::chrono::milliseconds reply_timeout{5000};   // blob-begin, each blob-chunk
   std::chrono::milliseconds store_timeout{20000};  // blob-store: erase and program a flash sector
+  // A transfer the device refuses for damaged frames (bad_crc, bad_length, frame_timeout: the
+  // upload is abandoned, nothing stored) starts again, up to this many times in all.
+  int transfer_attempts = 3;
 };
 
 // Every failure of the link or the device (no answer in time, the link closed, a reply that is
@@ -43,6 +47,10 @@ class UploadClient {
   // frame or a closed link.
   bool await(std::uint8_t sequence, std::chrono::steady_clock::time_point deadline, MessageType type, Reply& reply);
   void expect_empty(const Reply& reply, MessageType type);
+  // blob-begin, the chunks and blob-store once; the transmission error when the device refused a
+  // request for damaged bytes (the upload is then abandoned), else nullopt with blob-store's
+  // reply in `stored`.
+  std::optional<LinkError> transfer(const std::vector<std::uint8_t>& blob, Reply& stored);
 
   ByteLink& link_;
   UploadOptions options_;
