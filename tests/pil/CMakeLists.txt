@@ -5,13 +5,14 @@
 add_library(safepilco_pil_test_blobs STATIC test_blobs.cpp)
 target_link_libraries(safepilco_pil_test_blobs PUBLIC safepilco::pil_protocol safepilco_synthetic_blob
                                                PRIVATE safepilco::warnings)
+target_include_directories(safepilco_pil_test_blobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(safepilco_pil_protocol_test protocol_test.cpp)
 target_link_libraries(safepilco_pil_protocol_test PRIVATE safepilco::pil_protocol GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(safepilco_pil_protocol_test TEST_PREFIX pil.)
 
-add_executable(safepilco_pil_monitored_plant_test monitored_plant_test.cpp read_blob_file_test.cpp)
-target_link_libraries(safepilco_pil_monitored_plant_test PRIVATE safepilco::pil GTest::gtest_main safepilco::warnings)
+add_executable(safepilco_pil_monitored_plant_test monitored_plant_test.cpp read_blob_file_test.cpp upload_client_test.cpp)
+target_link_libraries(safepilco_pil_monitored_plant_test PRIVATE safepilco::pil GTest::gtest_main util safepilco::warnings)
 gtest_discover_tests(safepilco_pil_monitored_plant_test TEST_PREFIX pil.)
 
 add_executable(safepilco_pil_firmware_test firmware_test.cpp)

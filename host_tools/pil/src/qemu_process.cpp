@@ -1,7 +1,6 @@
 #include "qemu_process.h"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
@@ -15,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "fd_read.h"
 #include "safepilco/pil/pil.h"
 
 namespace safepilco::pil {
@@ -34,13 +34,19 @@ constexpr int kChildLinkFd = 3;
 }  // namespace
 
 QemuProcess::QemuProcess(const std::string& qemu, const std::string& machine,
-                         const std::filesystem::path& firmware) {
-  argv_ = {qemu, "-M", machine, "-nographic", "-monitor", "none",
-           "-chardev", "socket,id=link,fd=" + std::to_string(kChildLinkFd),
-           "-serial", "chardev:link",
-           "-semihosting-config", "enable=on,target=native",
-           "-icount", "shift=0",
-           "-kernel", firmware.string()};
+                         const std::filesystem::path& firmware, QemuLink link)
+    : link_(link) {
+  const std::string socket = "socket,id=link,fd=" + std::to_string(kChildLinkFd);
+  argv_ = {qemu, "-M", machine, "-nographic", "-monitor", "none"};
+  if (link_ == QemuLink::kSocketPair) {
+    argv_.insert(argv_.end(), {"-chardev", socket, "-serial", "chardev:link"});
+  } else {
+    argv_.insert(argv_.end(), {"-chardev", "pty,id=link", "-serial", "chardev:link",
+                               "-chardev", "socket,id=mon,fd=" + std::to_string(kChildLinkFd),
+                               "-mon", "chardev=mon,mode=readline"});
+  }
+  argv_.insert(argv_.end(), {"-semihosting-config", "enable=on,target=native", "-icount", "shift=0",
+                             "-kernel", firmware.string()});
 
   int sockets[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sockets) != 0) {
@@ -122,14 +128,7 @@ bool QemuProcess::write_all(const std::uint8_t* data, std::size_t size) {
 
 std::optional<std::size_t> QemuProcess::read_some(std::uint8_t* out, std::size_t capacity,
                                                   std::chrono::milliseconds timeout) {
-  pollfd fd{link_fd_, POLLIN, 0};
-  const int ready = ::poll(&fd, 1, static_cast<int>(timeout.count()));
-  if (ready == 0) return std::size_t{0};
-  if (ready < 0) return errno == EINTR ? std::optional<std::size_t>{0} : std::nullopt;
-  const ssize_t got = ::recv(link_fd_, out, capacity, 0);
-  if (got > 0) return static_cast<std::size_t>(got);
-  if (got < 0 && (errno == EINTR || errno == EAGAIN)) return std::size_t{0};
-  return std::nullopt;  // 0: QEMU closed the link
+  return read_fd(link_fd_, out, capacity, timeout);
 }
 
 std::optional<int> QemuProcess::exit_status() {
@@ -159,6 +158,26 @@ std::string QemuProcess::log() const {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::string QemuProcess::pty_path(std::chrono::milliseconds timeout) {
+  const std::string marker = "char device redirected to ";
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const std::string text = log();
+    const std::size_t at = text.find(marker);
+    const std::size_t end = at == std::string::npos ? at : text.find(' ', at + marker.size());
+    if (end != std::string::npos) return text.substr(at + marker.size(), end - at - marker.size());
+    if (exit_status() || std::chrono::steady_clock::now() >= deadline) {
+      throw PilError("pil: QEMU did not open a pseudo-terminal for the link (" + command_line() + ")\n" + text);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+bool QemuProcess::monitor(const std::string& command) {
+  const std::string line = command + "\n";
+  return write_all(reinterpret_cast<const std::uint8_t*>(line.data()), line.size());
 }
 
 std::string QemuProcess::command_line() const {
