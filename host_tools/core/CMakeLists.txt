@@ -1,6 +1,6 @@
 # Trainer numerical core: moment matching (gp0/gp2), controllers, costs, propagation, objective
-# and their reverse-mode gradients. Uses Eigen only (no other host_tools module); the parity tool
-# against MATLAB PILCO is host_tools/refcheck.
+# and their reverse-mode gradients. Uses Eigen and Highway (no other host_tools module); the
+# parity tool against MATLAB PILCO is host_tools/refcheck.
 add_library(safepilco_core
   src/gp_factorisation.cpp
   src/jacobian.cpp
@@ -9,6 +9,7 @@ add_library(safepilco_core
   src/moment_matching.cpp
   src/moment_matching_pair.cpp
   src/objective.cpp
+  src/pair_block_kernel.cpp
   src/propagation.cpp
   src/rbf_controller.cpp
   src/rollout.cpp
@@ -24,15 +25,13 @@ target_link_libraries(safepilco_core PUBLIC Eigen3::Eigen PRIVATE safepilco::war
 if(OpenMP_CXX_FOUND)
   target_link_libraries(safepilco_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
-# Opt-in: AVX2 + FMA vector units (about 5x faster exp and matrix products than baseline x86-64).
-# PUBLIC so that every target sharing Eigen code with the core is compiled the same way, and
-# Eigen's heap alignment pinned to 16 bytes so that objects may cross into targets built without
-# it. Binaries then need an AVX2/FMA CPU (x86-64-v3).
-option(SAFEPILCO_CORE_AVX2 "Compile the numerical core and its users for AVX2 + FMA" OFF)
-if(SAFEPILCO_CORE_AVX2)
-  target_compile_options(safepilco_core PUBLIC -mavx2 -mfma)
-  target_compile_definitions(safepilco_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
-endif()
+# The pair kernel is compiled for AVX-512, AVX2 + FMA, SSE4 and a portable fallback and picks one
+# at run time (Highway), so the default build is fast on every x86-64 CPU. SSSE3 adds nothing
+# over the fallback for this kernel.
+find_package(hwy REQUIRED CONFIG)
+target_link_libraries(safepilco_core PRIVATE hwy::hwy)
+target_include_directories(safepilco_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # HWY_TARGET_INCLUDE
+set_source_files_properties(src/pair_block_kernel.cpp PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
 set_target_properties(safepilco_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS safepilco_core ARCHIVE DESTINATION lib)
 install(DIRECTORY include/ DESTINATION include FILES_MATCHING PATTERN "*.h")

@@ -2,12 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include "pair_block_kernel.h"
 
 namespace safepilco::core {
 
 namespace {
 constexpr Eigen::Index kRowBlock = 32;  // rows of L per block: 32 x n doubles stay in L2
+static_assert(kRowBlock % static_cast<Eigen::Index>(kPairRowAlign) == 0, "blocks start on a vector");
+
+Eigen::Index padded_rows(Eigen::Index rows) {
+  const auto align = static_cast<Eigen::Index>(kPairRowAlign);
+  return (rows + align - 1) / align * align;
+}
 }  // namespace
 
 void setup_pair(const GpMomentTape& tape, Eigen::Index a, Eigen::Index b, GpMomentTape::Pair* pair) {
@@ -28,45 +37,80 @@ void setup_pair(const GpMomentTape& tape, Eigen::Index a, Eigen::Index b, GpMome
 void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
                   bool full, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pr) {
   const Eigen::Index n = gp.size();
+  const Eigen::Index n_pad = padded_rows(n);
   const Eigen::MatrixXd& ii = tape.scaled_nu[static_cast<size_t>(a)];  // nu Lambda_a^-1
   const Eigen::MatrixXd& ij = tape.scaled_nu[static_cast<size_t>(b)];
+  const Eigen::Index D = ii.cols();
   const Eigen::MatrixXd Q = 0.5 * pr->Xi;
+  const double inf = std::numeric_limits<double>::infinity();
   // exponent(i, j) = k_a(i) + k_b(j) + z' Q z, z = ii_i + ij_j, expanded.
-  ws->iiQ2.noalias() = 2.0 * ii * Q;
-  ws->ea = tape.log_k.col(a) + 0.5 * ws->iiQ2.cwiseProduct(ii).rowwise().sum();
+  ws->iiQ2.resize(n_pad, D);
+  ws->iiQ2.topRows(n).noalias() = 2.0 * ii * Q;
+  ws->iiQ2.bottomRows(n_pad - n).setZero();
+  ws->ea.resize(n_pad);
+  ws->ea.head(n) = tape.log_k.col(a) + 0.5 * ws->iiQ2.topRows(n).cwiseProduct(ii).rowwise().sum();
+  ws->ea.tail(n_pad - n).setConstant(-inf);
+  ws->ba.resize(n_pad);
+  ws->ba.head(n) = gp.beta.col(a);
+  ws->ba.tail(n_pad - n).setZero();
   ws->eb = tape.log_k.col(b) + (ij * Q).cwiseProduct(ij).rowwise().sum();
   const auto beta_a = gp.beta.col(a), beta_b = gp.beta.col(b);
   const bool trace = full && a == b;
+  ws->r.resize(n_pad);
   if (gradient) {
-    ws->r.resize(n);
     ws->c = Eigen::VectorXd::Zero(n);
-    ws->P1.resize(n, ij.cols());
+    ws->P1.resize(n_pad, D);
   }
   if (model) {
-    ws->P2 = Eigen::MatrixXd::Zero(n, ii.cols());
+    ws->P2 = Eigen::MatrixXd::Zero(n, D);
     ws->Lb.resize(n);
     ws->La = Eigen::VectorXd::Zero(n);
   }
+  PairBlockArgs k;
+  k.cols = static_cast<size_t>(n);
+  k.dims = static_cast<size_t>(D);
+  k.ldx = static_cast<size_t>(n_pad);
+  k.y = ij.data();
+  k.ldy = static_cast<size_t>(n);
+  k.eb = ws->eb.data();
+  k.bb = beta_b.data();
+  k.ldp = static_cast<size_t>(n_pad);
   double sum = 0.0;
   for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) {
-    const Eigen::Index B = std::min(kRowBlock, n - i0);
-    ws->L.resize(B, n);
-    ws->L.noalias() = ws->iiQ2.middleRows(i0, B) * ij.transpose();
-    ws->L.colwise() += ws->ea.segment(i0, B);
-    ws->L.rowwise() += ws->eb.transpose();
-    ws->L = ws->L.array().exp().matrix();
-    ws->G = (ws->L.array().colwise() * beta_a.segment(i0, B).array()).rowwise() * beta_b.transpose().array();
-    if (trace) ws->G -= gp.iK[static_cast<size_t>(a)].middleRows(i0, B).cwiseProduct(ws->L);
-    sum += ws->G.sum();
-    if (gradient) {
-      ws->r.segment(i0, B) = ws->G.rowwise().sum();
-      ws->c += ws->G.colwise().sum().transpose();
-      ws->P1.middleRows(i0, B).noalias() = ws->G * ij;
+    const Eigen::Index B = std::min(kRowBlock, n - i0), B_pad = padded_rows(B);
+    ws->G.resize(B_pad, n);
+    if (model) ws->L.resize(B_pad, n);
+    k.rows = static_cast<size_t>(B_pad);
+    k.x = ws->iiQ2.data() + i0;
+    k.ea = ws->ea.data() + i0;
+    k.ba = ws->ba.data() + i0;
+    k.t = nullptr;
+    if (trace) {
+      const Eigen::MatrixXd& iK = gp.iK[static_cast<size_t>(a)];
+      if (i0 + B_pad <= n) {
+        k.t = iK.data() + i0;
+        k.ldt = static_cast<size_t>(n);
+      } else {  // the padded rows would read past the matrix
+        ws->T.resize(B_pad, n);
+        ws->T.topRows(B) = iK.middleRows(i0, B);
+        ws->T.bottomRows(B_pad - B).setZero();
+        k.t = ws->T.data();
+        k.ldt = static_cast<size_t>(B_pad);
+      }
     }
+    k.g = ws->G.data();
+    k.l = model ? ws->L.data() : nullptr;
+    k.row_sum = ws->r.data() + i0;
+    k.p = gradient ? ws->P1.data() + i0 : nullptr;
+    pair_block(k);
+    sum += ws->r.segment(i0, B).sum();
+    const auto G = ws->G.topRows(B);
+    if (gradient) ws->c += G.colwise().sum().transpose();
     if (model) {
-      ws->P2.noalias() += ws->G.transpose() * ii.middleRows(i0, B);
-      ws->Lb.segment(i0, B).noalias() = ws->L * beta_b;
-      ws->La.noalias() += ws->L.transpose() * beta_a.segment(i0, B);
+      const auto L = ws->L.topRows(B);
+      ws->P2.noalias() += G.transpose() * ii.middleRows(i0, B);
+      ws->Lb.segment(i0, B).noalias() = L * beta_b;
+      ws->La.noalias() += L.transpose() * beta_a.segment(i0, B);
     }
   }
   pr->sum = sum;
@@ -75,8 +119,8 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   // Unit adjoint of t * sum: Gamma = t G is the adjoint of the exponent.
   const double t = pr->t;
   const auto& nu = tape.nu;
-  const Eigen::VectorXd r = t * ws->r, cc = t * ws->c;
-  const Eigen::MatrixXd P1 = t * ws->P1;
+  const Eigen::VectorXd r = t * ws->r.head(n), cc = t * ws->c;
+  const Eigen::MatrixXd P1 = t * ws->P1.topRows(n);
   const Eigen::MatrixXd cross = ii.transpose() * P1;
   const Eigen::MatrixXd dQ = ii.transpose() * r.asDiagonal() * ii + ij.transpose() * cc.asDiagonal() * ij +
                              cross + cross.transpose();

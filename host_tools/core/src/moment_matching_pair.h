@@ -12,13 +12,15 @@
 
 namespace safepilco::core {
 
-// Per-thread scratch, reused across pairs.
+// Per-thread scratch, reused across pairs. Rows padded to kPairRowAlign for the vector kernel.
 struct PairWorkspace {
-  Eigen::MatrixXd L, G;        // row block of L and of G = (beta_a beta_b' - delta iK_a) .* L
-  Eigen::MatrixXd iiQ2;        // 2 nu Lambda_a^-1 Q (n x D)
-  Eigen::VectorXd ea, eb;      // row and column parts of the exponent
-  Eigen::VectorXd r, c;        // row and column sums of G
-  Eigen::MatrixXd P1, P2;      // G nu Lambda_b^-1, G' nu Lambda_a^-1 (n x D)
+  Eigen::MatrixXd G, L;        // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
+  Eigen::MatrixXd T;           // the last row block of iK_a, padded
+  Eigen::MatrixXd iiQ2;        // 2 nu Lambda_a^-1 Q (n_pad x D)
+  Eigen::VectorXd ea, ba;      // row part of the exponent, beta_a (padding: -inf, 0)
+  Eigen::VectorXd eb;          // column part of the exponent
+  Eigen::VectorXd r, c;        // row (n_pad) and column sums of G
+  Eigen::MatrixXd P1, P2;      // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
   Eigen::VectorXd Lb, La;      // L beta_b, L' beta_a
 };
 

@@ -1,0 +1,140 @@
+// Highway compiles this file once per instruction set (foreach_target.h re-includes it) and
+// HWY_DYNAMIC_DISPATCH picks the best one the CPU supports at the first call.
+#include "pair_block_kernel.h"
+
+#include <cmath>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "src/pair_block_kernel.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace safepilco::core {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using D = hn::ScalableTag<double>;
+using V = hn::Vec<D>;
+
+// Highway's Exp with std::exp's behaviour outside its range (it maps NaN to 0: a NaN model must
+// reach the optimiser's failure containment, not vanish).
+HWY_INLINE V ExpLikeStd(D d, V e) {
+  const V y = hn::Exp(d, e);
+  const V inf = hn::Set(d, HUGE_VAL);
+  return hn::IfThenElse(hn::Gt(e, hn::Set(d, 706.0)), inf, hn::IfThenElse(hn::IsNaN(e), e, y));
+}
+
+// e(j) += sum over the K columns k0 .. k0 + K of X (rows of the chunk at x) times Y(j, k).
+template <int K>
+HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const double* HWY_RESTRICT y,
+                            size_t ldy, size_t cols, double* HWY_RESTRICT e, size_t lde) {
+  static_assert(K == 1 || K == 2 || K == 4, "groups of 4, 2 and 1 columns");
+  const V x0 = hn::LoadU(d, x);
+  const V x1 = K > 1 ? hn::LoadU(d, x + ldx) : hn::Zero(d);
+  const V x2 = K > 2 ? hn::LoadU(d, x + 2 * ldx) : hn::Zero(d);
+  const V x3 = K > 2 ? hn::LoadU(d, x + 3 * ldx) : hn::Zero(d);
+  for (size_t j = 0; j < cols; ++j) {
+    V v = hn::MulAdd(x0, hn::Set(d, y[j]), hn::LoadU(d, e + j * lde));
+    if (K > 1) v = hn::MulAdd(x1, hn::Set(d, y[j + ldy]), v);
+    if (K > 2) {
+      v = hn::MulAdd(x2, hn::Set(d, y[j + 2 * ldy]), v);
+      v = hn::MulAdd(x3, hn::Set(d, y[j + 3 * ldy]), v);
+    }
+    hn::StoreU(v, d, e + j * lde);
+  }
+}
+
+// P(chunk, k0 .. k0 + K) = sum_j G(chunk, j) Y(j, k).
+template <int K>
+HWY_INLINE void StoreProducts(D d, const double* HWY_RESTRICT g, size_t ldg, const double* HWY_RESTRICT y,
+                              size_t ldy, size_t cols, double* HWY_RESTRICT p, size_t ldp) {
+  static_assert(K == 1 || K == 2 || K == 4, "groups of 4, 2 and 1 columns");
+  V p0 = hn::Zero(d), p1 = hn::Zero(d), p2 = hn::Zero(d), p3 = hn::Zero(d);
+  for (size_t j = 0; j < cols; ++j) {
+    const V gj = hn::LoadU(d, g + j * ldg);
+    p0 = hn::MulAdd(gj, hn::Set(d, y[j]), p0);
+    if (K > 1) p1 = hn::MulAdd(gj, hn::Set(d, y[j + ldy]), p1);
+    if (K > 2) {
+      p2 = hn::MulAdd(gj, hn::Set(d, y[j + 2 * ldy]), p2);
+      p3 = hn::MulAdd(gj, hn::Set(d, y[j + 3 * ldy]), p3);
+    }
+  }
+  hn::StoreU(p0, d, p);
+  if (K > 1) hn::StoreU(p1, d, p + ldp);
+  if (K > 2) {
+    hn::StoreU(p2, d, p + 2 * ldp);
+    hn::StoreU(p3, d, p + 3 * ldp);
+  }
+}
+
+// The exponent, chunk by chunk (rows r0 .. r0 + N; the k in groups, so one load and store of the
+// chunk serves up to four products), then exp and G column by column over all chunks (the
+// column's T values are contiguous: T streams from memory), then P chunk by chunk. A block's
+// values stay in L2 between passes.
+void PairBlockKernel(const PairBlockArgs& args) {
+  const PairBlockArgs a = args;  // locals: the stores below cannot alias them
+  const D d;
+  const size_t N = hn::Lanes(d);
+  const size_t ld = a.rows;
+  for (size_t r0 = 0; r0 < a.rows; r0 += N) {
+    double* HWY_RESTRICT g = a.g + r0;  // column j of the chunk at g + j * ld
+    const V ea = hn::LoadU(d, a.ea + r0);
+    for (size_t j = 0; j < a.cols; ++j) hn::StoreU(hn::Add(ea, hn::Set(d, a.eb[j])), d, g + j * ld);
+    size_t k = 0;
+    for (; k + 4 <= a.dims; k += 4) AddProducts<4>(d, a.x + r0 + k * a.ldx, a.ldx, a.y + k * a.ldy, a.ldy, a.cols, g, ld);
+    if (k + 2 <= a.dims) {
+      AddProducts<2>(d, a.x + r0 + k * a.ldx, a.ldx, a.y + k * a.ldy, a.ldy, a.cols, g, ld);
+      k += 2;
+    }
+    if (k < a.dims) AddProducts<1>(d, a.x + r0 + k * a.ldx, a.ldx, a.y + k * a.ldy, a.ldy, a.cols, g, ld);
+    hn::StoreU(hn::Zero(d), d, a.row_sum + r0);
+  }
+
+  for (size_t j = 0; j < a.cols; ++j) {
+    const V bb = hn::Set(d, a.bb[j]);
+    for (size_t r0 = 0; r0 < a.rows; r0 += N) {
+      double* HWY_RESTRICT g = a.g + r0 + j * ld;
+      const V l = ExpLikeStd(d, hn::LoadU(d, g));
+      if (a.l) hn::StoreU(l, d, a.l + r0 + j * ld);
+      V w = hn::Mul(hn::LoadU(d, a.ba + r0), bb);
+      if (a.t) w = hn::Sub(w, hn::LoadU(d, a.t + r0 + j * a.ldt));
+      const V gj = hn::Mul(l, w);
+      hn::StoreU(gj, d, g);
+      hn::StoreU(hn::Add(hn::LoadU(d, a.row_sum + r0), gj), d, a.row_sum + r0);
+    }
+  }
+
+  if (!a.p) return;
+  for (size_t r0 = 0; r0 < a.rows; r0 += N) {
+    const double* HWY_RESTRICT g = a.g + r0;
+    size_t k = 0;
+    for (; k + 4 <= a.dims; k += 4) StoreProducts<4>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
+    if (k + 2 <= a.dims) {
+      StoreProducts<2>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
+      k += 2;
+    }
+    if (k < a.dims) StoreProducts<1>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
+  }
+}
+
+const char* KernelTargetName() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace safepilco::core
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace safepilco::core {
+
+HWY_EXPORT(PairBlockKernel);
+HWY_EXPORT(KernelTargetName);
+
+void pair_block(const PairBlockArgs& args) { HWY_DYNAMIC_DISPATCH(PairBlockKernel)(args); }
+
+const char* pair_block_target() { return HWY_DYNAMIC_DISPATCH(KernelTargetName)(); }
+
+}  // namespace safepilco::core
+#endif  // HWY_ONCE

@@ -1,0 +1,54 @@
+// The inner loop of gp0/gp2 moment matching (algorithm.md 3.4): one row block of the n x n pair
+// matrices L and G, with the sums the gradient needs, in one pass over vector registers. Compiled
+// for several instruction sets (Highway: AVX-512, AVX2 + FMA, SSE4, and a portable fallback) and
+// chosen at run time, so one binary is fast on every x86-64. Internal to moment_matching_pair.cpp.
+//
+// Every lane holds one row i and sums over j in order, so a row's result does not depend on the
+// vector width: the targets with FMA (AVX2, AVX-512) give the same bytes; SSE4 and the fallback
+// (no FMA) round differently, within the parity tolerances.
+#ifndef SAFEPILCO_CORE_SRC_PAIR_BLOCK_KERNEL_H_
+#define SAFEPILCO_CORE_SRC_PAIR_BLOCK_KERNEL_H_
+
+#include <cstddef>
+
+namespace safepilco::core {
+
+// Rows of a block are padded to a multiple of this (the widest vector, AVX-512: 8 doubles).
+// Padding rows must have exponent -infinity (ea) and weight 0 (ba, T) so they add nothing.
+constexpr std::size_t kPairRowAlign = 8;
+
+// For i < rows (a multiple of kPairRowAlign), j < cols:
+//   L(i, j) = exp(ea[i] + eb[j] + sum_k X(i, k) Y(j, k))
+//   G(i, j) = L(i, j) (ba[i] bb[j] - T(i, j))      (T = 0 when t is null)
+// Column-major, element (i, j) of M at m[i + j * ldm]. Writes G (ld = rows), L when l is not
+// null (ld = rows), row_sum[i] = sum_j G(i, j), and when p is not null P(i, k) = sum_j G(i, j)
+// Y(j, k) (ld = ldp). std::exp semantics at the edges: NaN stays NaN, exponents above 706 give
+// +infinity, below -1000 give 0; within, Highway's Exp (at most 1 ulp from the exact value).
+struct PairBlockArgs {
+  std::size_t rows = 0, cols = 0, dims = 0;
+  const double* x = nullptr;  // rows x dims, ld = ldx
+  std::size_t ldx = 0;
+  const double* y = nullptr;  // cols x dims, ld = ldy
+  std::size_t ldy = 0;
+  const double* ea = nullptr;  // rows
+  const double* eb = nullptr;  // cols
+  const double* ba = nullptr;  // rows
+  const double* bb = nullptr;  // cols
+  const double* t = nullptr;   // rows x cols, ld = ldt, or null
+  std::size_t ldt = 0;
+  double* g = nullptr;         // rows x cols
+  double* l = nullptr;         // rows x cols, or null
+  double* row_sum = nullptr;   // rows
+  double* p = nullptr;         // rows x dims, ld = ldp, or null
+  std::size_t ldp = 0;
+};
+
+void pair_block(const PairBlockArgs& args);
+
+// The instruction set the kernel runs with on this machine (e.g. "AVX3" = AVX-512, "AVX2"), for
+// run records: results can differ in the last bits between machines with and without FMA.
+const char* pair_block_target();
+
+}  // namespace safepilco::core
+
+#endif  // SAFEPILCO_CORE_SRC_PAIR_BLOCK_KERNEL_H_
