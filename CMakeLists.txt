@@ -41,6 +41,7 @@ if(SAFEPILCO_BUILD_HOST_TOOLS)
   find_package(tomlplusplus REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(mujoco REQUIRED)
+  find_package(hwy REQUIRED CONFIG)  # Highway: the pair kernel's runtime-dispatched vector code
 endif()
 
 add_subdirectory(lib)

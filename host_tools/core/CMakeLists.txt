@@ -28,7 +28,6 @@ endif()
 # The pair kernel is compiled for AVX-512, AVX2 + FMA, SSE4 and a portable fallback and picks one
 # at run time (Highway), so the default build is fast on every x86-64 CPU. SSSE3 adds nothing
 # over the fallback for this kernel.
-find_package(hwy REQUIRED CONFIG)
 target_link_libraries(safepilco_core PRIVATE hwy::hwy)
 target_include_directories(safepilco_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # HWY_TARGET_INCLUDE
 set_source_files_properties(src/pair_block_kernel.cpp PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")

@@ -1,12 +1,15 @@
-# Numerical-core tests: finite-difference checks of every block. Parity with MATLAB PILCO is
-# tests/refcheck.
+# Numerical-core tests: finite-difference checks of every block, and the vector pair kernel (an
+# internal unit of core, hence its source directory) on every instruction set. Parity with
+# MATLAB PILCO is tests/refcheck.
 
 add_executable(core_tests
   controller_test.cpp
   moment_matching_test.cpp
+  pair_block_kernel_test.cpp
   propagation_test.cpp
   state_cost_test.cpp
   trig_moments_test.cpp
 )
-target_link_libraries(core_tests PRIVATE safepilco::core GTest::gtest_main safepilco::warnings)
+target_link_libraries(core_tests PRIVATE safepilco::core hwy::hwy GTest::gtest_main safepilco::warnings)
+target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/host_tools/core/src)
 gtest_discover_tests(core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)

@@ -40,6 +40,10 @@ GpMomentMatcher::GpMomentMatcher(const GpPosterior& gp, GpMomentKind kind) : gp_
   if (gp.target_offset.size() != 0 && gp.target_offset.size() != E) {
     throw std::invalid_argument("GpMomentMatcher: target_offset must be empty or have E entries");
   }
+  if (kind == GpMomentKind::kFull) {
+    ik_blocks_.reserve(static_cast<size_t>(E));
+    for (const Eigen::MatrixXd& iK : gp.iK) ik_blocks_.push_back(pack_row_blocks(iK));
+  }
 }
 
 GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
@@ -106,7 +110,8 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
       GpMomentTape::Pair& pr = tp.pairs[static_cast<size_t>(p)];
       try {
         setup_pair(tp, a, b, &pr);
-        pair_forward(gp, tp, a, b, full, gradient, model, &ws, &pr);
+        const double* ik_blocks = full && a == b ? ik_blocks_[static_cast<size_t>(a)].data() : nullptr;
+        pair_forward(gp, tp, a, b, ik_blocks, gradient, model, &ws, &pr);
       } catch (...) {
         failures[static_cast<size_t>(p)] = std::current_exception();
       }

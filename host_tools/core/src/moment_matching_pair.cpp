@@ -34,8 +34,19 @@ void setup_pair(const GpMomentTape& tape, Eigen::Index a, Eigen::Index b, GpMome
   pair->t = 1.0 / std::sqrt(det);
 }
 
+Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m) {
+  const Eigen::Index n = m.rows();
+  Eigen::VectorXd packed = Eigen::VectorXd::Zero(padded_rows(n) * m.cols());
+  for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) {
+    const Eigen::Index B = std::min(kRowBlock, n - i0), B_pad = padded_rows(B);
+    Eigen::Map<Eigen::MatrixXd>(packed.data() + i0 * m.cols(), B_pad, m.cols()).topRows(B) = m.middleRows(i0, B);
+  }
+  return packed;
+}
+
 void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                  bool full, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pr) {
+                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws,
+                  GpMomentTape::Pair* pr) {
   const Eigen::Index n = gp.size();
   const Eigen::Index n_pad = padded_rows(n);
   const Eigen::MatrixXd& ii = tape.scaled_nu[static_cast<size_t>(a)];  // nu Lambda_a^-1
@@ -55,7 +66,6 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   ws->ba.tail(n_pad - n).setZero();
   ws->eb = tape.log_k.col(b) + (ij * Q).cwiseProduct(ij).rowwise().sum();
   const auto beta_a = gp.beta.col(a), beta_b = gp.beta.col(b);
-  const bool trace = full && a == b;
   ws->r.resize(n_pad);
   if (gradient) {
     ws->c = Eigen::VectorXd::Zero(n);
@@ -84,20 +94,8 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     k.x = ws->iiQ2.data() + i0;
     k.ea = ws->ea.data() + i0;
     k.ba = ws->ba.data() + i0;
-    k.t = nullptr;
-    if (trace) {
-      const Eigen::MatrixXd& iK = gp.iK[static_cast<size_t>(a)];
-      if (i0 + B_pad <= n) {
-        k.t = iK.data() + i0;
-        k.ldt = static_cast<size_t>(n);
-      } else {  // the padded rows would read past the matrix
-        ws->T.resize(B_pad, n);
-        ws->T.topRows(B) = iK.middleRows(i0, B);
-        ws->T.bottomRows(B_pad - B).setZero();
-        k.t = ws->T.data();
-        k.ldt = static_cast<size_t>(B_pad);
-      }
-    }
+    k.t = ik_blocks ? ik_blocks + i0 * n : nullptr;
+    k.ldt = static_cast<size_t>(B_pad);
     k.g = ws->G.data();
     k.l = model ? ws->L.data() : nullptr;
     k.row_sum = ws->r.data() + i0;

@@ -15,7 +15,6 @@ namespace safepilco::core {
 // Per-thread scratch, reused across pairs. Rows padded to kPairRowAlign for the vector kernel.
 struct PairWorkspace {
   Eigen::MatrixXd G, L;        // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
-  Eigen::MatrixXd T;           // the last row block of iK_a, padded
   Eigen::MatrixXd iiQ2;        // 2 nu Lambda_a^-1 Q (n_pad x D)
   Eigen::VectorXd ea, ba;      // row part of the exponent, beta_a (padding: -inf, 0)
   Eigen::VectorXd eb;          // column part of the exponent
@@ -27,10 +26,16 @@ struct PairWorkspace {
 // R, R^-1, Xi = R^-1 s (symmetrised), t = det(R)^-1/2.
 void setup_pair(const GpMomentTape& tape, Eigen::Index a, Eigen::Index b, GpMomentTape::Pair* pair);
 
+// An n x n matrix in the row blocks pair_forward works on: block i0 (rows i0 .. i0 + B, padded
+// with zero rows to a multiple of kPairRowAlign) column-major and contiguous from offset i0 * n.
+Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m);
+
 // pair->sum = sum(G); with a tape (gradient) also pair->unit = the gradient of t * sum for a unit
-// adjoint; with model, its model part too (beta, inputs, hyperparameters).
+// adjoint; with model, its model part too (beta, inputs, hyperparameters). ik_blocks: iK_a
+// packed by pack_row_blocks for gp0's trace term (a == b), else null.
 void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                  bool full, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pair);
+                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws,
+                  GpMomentTape::Pair* pair);
 
 }  // namespace safepilco::core
 

@@ -86,6 +86,9 @@ class GpMomentMatcher {
  private:
   const GpPosterior* gp_;
   GpMomentKind kind_;
+  // kFull: each iK_a re-laid out in the row blocks the pair kernel reads (contiguous per block),
+  // made once here because the posterior does not change while the matcher is used.
+  std::vector<Eigen::VectorXd> ik_blocks_;
 };
 
 }  // namespace safepilco::core

@@ -1,0 +1,204 @@
+// The vector pair kernel against a scalar reference, on every instruction set this CPU runs
+// (Highway's test hook forces each in turn), and std::exp's behaviour at the edges.
+#include "pair_block_kernel.h"
+
+#include <gtest/gtest.h>
+#include <hwy/targets.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace safepilco::core {
+namespace {
+
+// Deterministic values in [-1, 1) (a fixed LCG: the same on every standard library).
+std::vector<double> values(size_t count, uint64_t seed) {
+  std::vector<double> v(count);
+  for (double& x : v) {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    x = static_cast<double>(seed >> 11) * 0x1.0p-52 - 1.0;
+  }
+  return v;
+}
+
+struct Problem {
+  size_t rows, cols, dims;
+  std::vector<double> x, y, ea, eb, ba, bb, t;
+};
+
+Problem make_problem(size_t rows, size_t cols, size_t dims, uint64_t seed) {
+  Problem p{rows, cols, dims, values(rows * dims, seed), values(cols * dims, seed + 1),
+            values(rows, seed + 2), values(cols, seed + 3), values(rows, seed + 4),
+            values(cols, seed + 5), values(rows * cols, seed + 6)};
+  return p;
+}
+
+struct Result {
+  std::vector<double> g, l, row_sum, p;
+};
+
+Result run(const Problem& pr, bool with_t) {
+  Result r{std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows * pr.cols),
+           std::vector<double>(pr.rows), std::vector<double>(pr.rows * pr.dims)};
+  PairBlockArgs a;
+  a.rows = pr.rows;
+  a.cols = pr.cols;
+  a.dims = pr.dims;
+  a.x = pr.x.data();
+  a.ldx = pr.rows;
+  a.y = pr.y.data();
+  a.ldy = pr.cols;
+  a.ea = pr.ea.data();
+  a.eb = pr.eb.data();
+  a.ba = pr.ba.data();
+  a.bb = pr.bb.data();
+  a.t = with_t ? pr.t.data() : nullptr;
+  a.ldt = pr.rows;
+  a.g = r.g.data();
+  a.l = r.l.data();
+  a.row_sum = r.row_sum.data();
+  a.p = r.p.data();
+  a.ldp = pr.rows;
+  pair_block(a);
+  return r;
+}
+
+// The definition, in long double, one element at a time.
+Result reference(const Problem& pr, bool with_t) {
+  Result r{std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows * pr.cols),
+           std::vector<double>(pr.rows), std::vector<double>(pr.rows * pr.dims)};
+  for (size_t i = 0; i < pr.rows; ++i) {
+    long double row = 0;
+    std::vector<long double> p(pr.dims, 0);
+    for (size_t j = 0; j < pr.cols; ++j) {
+      long double e = static_cast<long double>(pr.ea[i]) + pr.eb[j];
+      for (size_t k = 0; k < pr.dims; ++k) e += static_cast<long double>(pr.x[i + k * pr.rows]) * pr.y[j + k * pr.cols];
+      const long double l = std::exp(e);
+      long double w = static_cast<long double>(pr.ba[i]) * pr.bb[j];
+      if (with_t) w -= pr.t[i + j * pr.rows];
+      const long double g = l * w;
+      r.l[i + j * pr.rows] = static_cast<double>(l);
+      r.g[i + j * pr.rows] = static_cast<double>(g);
+      row += g;
+      for (size_t k = 0; k < pr.dims; ++k) p[k] += g * pr.y[j + k * pr.cols];
+    }
+    r.row_sum[i] = static_cast<double>(row);
+    for (size_t k = 0; k < pr.dims; ++k) r.p[i + k * pr.rows] = static_cast<double>(p[k]);
+  }
+  return r;
+}
+
+// Sums are compared relative to the sum of magnitudes that formed them (cancellation).
+void expect_close(const Result& got, const Result& want, const Problem& pr, const std::string& what) {
+  for (size_t e = 0; e < got.g.size(); ++e) {
+    ASSERT_NEAR(got.l[e], want.l[e], 2e-15 * std::abs(want.l[e]) * static_cast<double>(1 + pr.dims)) << what << " L " << e;
+    ASSERT_NEAR(got.g[e], want.g[e], 5e-15 * std::abs(want.l[e]) * static_cast<double>(1 + pr.dims)) << what << " G " << e;
+  }
+  double scale = 0;
+  for (double l : want.l) scale = std::max(scale, std::abs(l));
+  for (size_t i = 0; i < pr.rows; ++i) {
+    ASSERT_NEAR(got.row_sum[i], want.row_sum[i], 1e-14 * scale * static_cast<double>(pr.cols)) << what << " row " << i;
+    for (size_t k = 0; k < pr.dims; ++k) {
+      ASSERT_NEAR(got.p[i + k * pr.rows], want.p[i + k * pr.rows], 1e-14 * scale * static_cast<double>(pr.cols))
+          << what << " P " << i << "," << k;
+    }
+  }
+}
+
+bool same_bytes(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// Each instruction set the CPU supports, forced in turn, with the kernel's own name for it.
+std::map<std::string, Result> run_on_every_target(const Problem& pr, bool with_t) {
+  std::map<std::string, Result> by_target;
+  const int64_t supported = hwy::SupportedTargets();
+  for (int64_t bit = 1; bit != 0 && bit <= supported; bit <<= 1) {
+    if (!(supported & bit)) continue;
+    hwy::SetSupportedTargetsForTest(bit);
+    by_target[pair_block_target()] = run(pr, with_t);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  return by_target;
+}
+
+TEST(PairBlockKernel, AgreesWithTheDefinitionOnEveryInstructionSet) {
+  for (size_t dims : {1u, 2u, 3u, 4u, 5u, 7u, 10u}) {
+    const Problem pr = make_problem(16, 37, dims, 40 + dims);
+    for (bool with_t : {false, true}) {
+      const Result want = reference(pr, with_t);
+      const auto by_target = run_on_every_target(pr, with_t);
+      ASSERT_TRUE(by_target.count("SCALAR")) << "the portable fallback runs everywhere";
+      ASSERT_TRUE(by_target.count(pair_block_target())) << "and so does the one dispatch picks";
+      for (const auto& [name, got] : by_target) {
+        expect_close(got, want, pr, name + " dims " + std::to_string(dims) + (with_t ? " with T" : ""));
+      }
+    }
+  }
+}
+
+TEST(PairBlockKernel, InstructionSetsWithFmaGiveTheSameBytes) {
+  const Problem pr = make_problem(24, 50, 10, 7);
+  const auto by_target = run_on_every_target(pr, true);
+  std::vector<const Result*> fma;
+  for (const char* name : {"AVX2", "AVX3", "AVX3_DL"}) {
+    if (by_target.count(name)) fma.push_back(&by_target.at(name));
+  }
+  if (fma.size() < 2) GTEST_SKIP() << "fewer than two FMA instruction sets on this CPU";
+  for (const Result* r : fma) {
+    EXPECT_TRUE(same_bytes(r->g, fma[0]->g));
+    EXPECT_TRUE(same_bytes(r->l, fma[0]->l));
+    EXPECT_TRUE(same_bytes(r->row_sum, fma[0]->row_sum));
+    EXPECT_TRUE(same_bytes(r->p, fma[0]->p));
+  }
+}
+
+TEST(PairBlockKernel, ExpBehavesAsStdExpAtTheEdges) {
+  // One column; the exponent of row i is ea[i] (x = 0, eb = 0), weights 1.
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> ea = {nan, 710.0, 706.5, -1000.5, -inf, 0.0, 1.0, -745.0};
+  Problem pr{8, 1, 1, std::vector<double>(8, 0.0), {0.0}, ea, {0.0}, std::vector<double>(8, 1.0), {1.0}, {}};
+  const auto by_target = run_on_every_target(pr, false);
+  for (const auto& [name, r] : by_target) {
+    EXPECT_TRUE(std::isnan(r.l[0])) << name;
+    EXPECT_EQ(r.l[1], inf) << name;
+    EXPECT_EQ(r.l[2], inf) << name << ": beyond Highway's range, stated as +inf";
+    EXPECT_EQ(r.l[3], 0.0) << name;
+    EXPECT_EQ(r.l[4], 0.0) << name << ": padding rows (exponent -inf) add nothing";
+    EXPECT_EQ(r.l[5], 1.0) << name;
+    EXPECT_NEAR(r.l[6], std::exp(1.0), 2.3e-16 * std::exp(1.0)) << name;
+    EXPECT_GE(r.l[7], 0.0) << name;
+    EXPECT_LT(r.l[7], 1e-320) << name;
+    EXPECT_TRUE(std::isnan(r.row_sum[0])) << name << ": a NaN reaches the sums";
+  }
+}
+
+TEST(PairBlockKernel, PaddingRowsAddNothing) {
+  Problem pr = make_problem(16, 20, 3, 11);
+  for (size_t i = 11; i < 16; ++i) {  // rows 11..15 are padding: exponent -inf, weight 0, T 0
+    pr.ea[i] = -std::numeric_limits<double>::infinity();
+    pr.ba[i] = 0.0;
+    for (size_t k = 0; k < 3; ++k) pr.x[i + k * 16] = 0.0;
+    for (size_t j = 0; j < 20; ++j) pr.t[i + j * 16] = 0.0;
+  }
+  const Result r = run(pr, true);
+  for (size_t i = 11; i < 16; ++i) {
+    EXPECT_EQ(r.row_sum[i], 0.0);
+    for (size_t j = 0; j < 20; ++j) EXPECT_EQ(r.g[i + j * 16], 0.0);
+    for (size_t k = 0; k < 3; ++k) EXPECT_EQ(r.p[i + k * 16], 0.0);
+  }
+}
+
+TEST(PairBlockKernel, NamesTheInstructionSetItRunsWith) {
+  const std::string name = pair_block_target();
+  EXPECT_FALSE(name.empty());
+  EXPECT_NE(name, "Unknown");
+}
+
+}  // namespace
+}  // namespace safepilco::core
