@@ -194,4 +194,12 @@ BENCHMARK(BM_ObjectiveRbfSparse)->Args({5000, 200, 2})->Unit(benchmark::kMillise
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  // Which of the kernel's compiled instruction sets this CPU ran (docs/BENCHMARKS.md).
+  benchmark::AddCustomContext("vector_instruction_set", safepilco::core::moment_matching_instruction_set());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

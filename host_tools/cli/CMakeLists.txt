@@ -29,6 +29,7 @@ add_library(safepilco_cli_lib STATIC
   src/evaluation.cpp
   src/exporter.cpp
   src/feasibility.cpp
+  src/inducing_points_hint.cpp
   src/learning_curve.cpp
   src/pil_comparison.cpp
   src/progress.cpp

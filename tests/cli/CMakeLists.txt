@@ -3,7 +3,7 @@
 # sweep (GNU parallel, Slurm script) and report on tiny runs and crafted run.json fixtures.
 find_package(nlohmann_json 3 REQUIRED)
 
-add_executable(cli_unit_test task_file_test.cpp export_inspect_test.cpp pil_comparison_test.cpp)
+add_executable(cli_unit_test task_file_test.cpp export_inspect_test.cpp pil_comparison_test.cpp inducing_points_hint_test.cpp)
 target_link_libraries(cli_unit_test PRIVATE safepilco::cli_lib GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(cli_unit_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 

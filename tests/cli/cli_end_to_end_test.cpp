@@ -97,8 +97,18 @@ TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["episodes"], 2 + 4);
+  // Where the time went: the iterations' parts, summed.
+  for (const char* part : {"model_fit", "policy_optimisation", "rollouts", "evaluation"}) {
+    EXPECT_GE(summary["seconds"][part].get<double>(), 0.0) << part;
+  }
+  double optimise_s = 0;
+  for (const nlohmann::json& it : run["iterations"]) optimise_s += it["policy"]["seconds"].get<double>();
+  EXPECT_DOUBLE_EQ(summary["seconds"]["policy_optimisation"].get<double>(), optimise_s);
+  EXPECT_LE(summary["seconds"]["policy_optimisation"].get<double>(), summary["wall_time_s"].get<double>());
+  EXPECT_NE(slurp(path("run/train.log")).find("policy optimisation"), std::string::npos);
   EXPECT_EQ(run["config"]["name"], "tiny-pendulum");
   EXPECT_TRUE(run["versions"].contains("safepilco"));
+  EXPECT_TRUE(run["versions"].contains("vector_instruction_set"));
   const std::string csv = slurp(path("run/data.csv"));
   EXPECT_EQ(csv.rfind("episode,x0,x1,x2,x3,u0,xn0,xn1,xn2,xn3\n", 0), 0u) << csv.substr(0, 80);
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 30);

@@ -17,6 +17,7 @@
 #include "safepilco/cli/atomic_file.h"
 #include "safepilco/cli/blob_description.h"
 #include "safepilco/cli/exit_code.h"
+#include "safepilco/core/moment_matching.h"
 #include "safepilco/envs/csv.h"
 
 namespace safepilco::cli {
@@ -180,8 +181,13 @@ std::uint64_t seed_field(const json& object, const std::string& key, const std::
 json run_summary(const learn::TrainingState& state, double predicted_risk, double wall_time_s) {
   std::optional<double> final_return, best_return, best_safe_return;
   int executed = 0;
+  double fit_s = 0, optimise_s = 0, rollouts_s = 0, evaluation_s = 0;
   for (const learn::IterationLog& log : state.log) {
     if (log.rollout) ++executed;
+    fit_s += log.model.seconds;
+    optimise_s += log.policy.seconds;
+    rollouts_s += log.rollout_seconds;
+    evaluation_s += log.evaluation_seconds;
     const auto result = iteration_return(log);
     if (blocked(log) || !result) continue;
     final_return = result->first;
@@ -197,7 +203,9 @@ json run_summary(const learn::TrainingState& state, double predicted_risk, doubl
           {"episodes", static_cast<int>(state.random_rollouts.size()) + executed},
           {"iterations", state.iterations_done},
           {"predicted_risk", predicted_risk},
-          {"wall_time_s", wall_time_s}};
+          {"wall_time_s", wall_time_s},
+          {"seconds", {{"model_fit", fit_s}, {"policy_optimisation", optimise_s}, {"rollouts", rollouts_s},
+                       {"evaluation", evaluation_s}}}};
 }
 
 LearningCurve learning_curve(const learn::TrainingState& state, const std::string& title) {
@@ -284,7 +292,8 @@ json build_versions() {
   return {{"safepilco", SAFEPILCO_VERSION},
           {"blob_format", fmt::format("{}.{}", blob::kFormatMajor, blob::kFormatMinor)},
           {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
-          {"compiler", __VERSION__}};
+          {"compiler", __VERSION__},
+          {"vector_instruction_set", core::moment_matching_instruction_set()}};
 }
 
 }  // namespace safepilco::cli

@@ -9,6 +9,7 @@
 #include "safepilco/cli/atomic_file.h"
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/exporter.h"
+#include "safepilco/cli/inducing_points_hint.h"
 #include "safepilco/cli/learning_curve.h"
 #include "safepilco/cli/rollout_plot.h"
 #include "safepilco/cli/run_directory.h"
@@ -124,7 +125,15 @@ void TrainingSession::on_checkpoint(const learn::TrainingState& state) {
     note(fmt::format("random rollouts: {} episodes, return {}", state.random_rollouts.size(), mean_std(state.random_rollouts)));
   }
   for (; iterations_reported_ < state.log.size(); ++iterations_reported_) {
-    note(iteration_line(state.log[iterations_reported_], task_.config));
+    const learn::IterationLog& log = state.log[iterations_reported_];
+    note(iteration_line(log, task_.config));
+    const double per_evaluation =
+        log.policy.evaluations > 0 ? log.policy.seconds / log.policy.evaluations : 0.0;
+    if (const auto hint = inducing_points_hint(log.model.data_points, task_.config.inducing_points, per_evaluation);
+        hint && !hinted_inducing_points_) {
+      note(*hint);
+      hinted_inducing_points_ = true;
+    }
   }
   write_file_atomically(run_path(directory_, run_file::kCheckpoint), learn::to_json(state).dump() + "\n");
   write_run_files(state, "running", state.log.empty() ? 1.0 : state.log.back().predicted_risk);
@@ -209,9 +218,13 @@ void TrainingSession::finish(const learn::RunResult& result) {
   const int steps = result.state.iterations_done;
   const std::string done = logged_data_file_.empty() ? fmt::format("{} iterations", steps)
                                                       : fmt::format("{} attempt{} on logged data", steps, steps == 1 ? "" : "s");
-  note(fmt::format("done: {}, final return {}, best safe return {}, {} violating and {} blocked episodes, {:.1f} s", done,
-                   summary["final_return"].dump(), summary["best_safe_return"].dump(),
-                   summary["violations"].get<int>(), summary["blocked_episodes"].get<int>(), summary["wall_time_s"].get<double>()));
+  const json& seconds = summary["seconds"];
+  note(fmt::format("done: {}, final return {}, best safe return {}, {} violating and {} blocked episodes, {:.1f} s "
+                   "(model fit {:.1f} s, policy optimisation {:.1f} s, rollouts {:.1f} s, evaluation {:.1f} s)",
+                   done, summary["final_return"].dump(), summary["best_safe_return"].dump(),
+                   summary["violations"].get<int>(), summary["blocked_episodes"].get<int>(), summary["wall_time_s"].get<double>(),
+                   seconds["model_fit"].get<double>(), seconds["policy_optimisation"].get<double>(),
+                   seconds["rollouts"].get<double>(), seconds["evaluation"].get<double>()));
 }
 
 }  // namespace safepilco::cli

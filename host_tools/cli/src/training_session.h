@@ -49,6 +49,7 @@ class TrainingSession {
   std::chrono::steady_clock::time_point start_;
   double previous_wall_s_;
   std::size_t iterations_reported_ = 0;
+  bool hinted_inducing_points_ = false;  // the hint is said once per run
   std::unique_ptr<learn::TrainingState> last_state_;
   std::string logged_data_file_;  // empty: the simulator
   int logged_episodes_ = 0;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "moment_matching_pair.h"
+#include "pair_block_kernel.h"
 
 namespace safepilco::core {
 
@@ -26,6 +27,8 @@ bool worth_threads(Eigen::Index n, Eigen::Index D, Eigen::Index pairs) {
 Eigen::Index pair_index(Eigen::Index a, Eigen::Index b) { return a * (a + 1) / 2 + b; }
 
 }  // namespace
+
+const char* moment_matching_instruction_set() { return pair_block_target(); }
 
 GpMomentMatcher::GpMomentMatcher(const GpPosterior& gp, GpMomentKind kind) : gp_(&gp), kind_(kind) {
   const Eigen::Index n = gp.size(), D = gp.input_dim(), E = gp.output_dim();

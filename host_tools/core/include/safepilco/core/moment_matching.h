@@ -91,6 +91,11 @@ class GpMomentMatcher {
   std::vector<Eigen::VectorXd> ik_blocks_;
 };
 
+// The instruction set the moment-matching kernel runs with on this CPU, chosen at run time:
+// "AVX3" (AVX-512), "AVX2" (with FMA), "SSE4" or "SCALAR". Results agree within the parity
+// tolerances on all of them and are the same bytes on those with FMA (AVX2, AVX3).
+const char* moment_matching_instruction_set();
+
 }  // namespace safepilco::core
 
 #endif  // SAFEPILCO_CORE_MOMENT_MATCHING_H_
