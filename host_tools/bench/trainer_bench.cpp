@@ -171,7 +171,7 @@ void BM_ObjectiveRbfScalingN(benchmark::State& state) {
   run_objective(state, gp, *policy, true);
 }
 
-// FITC with M = 200 inducing inputs (a random subset of the data) on n = 5000 points; the
+// FITC with M inducing inputs (a random subset of the data) on n points; the
 // factorisation is done once per policy optimisation and is not timed.
 void BM_ObjectiveRbfSparse(benchmark::State& state) {
   set_threads(state.range(2));
@@ -189,8 +189,8 @@ BENCHMARK(BM_Gp0Reverse)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseReal
 BENCHMARK(BM_Gp0dFullJacobians)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ObjectiveRbf)->Args({1, 1})->Args({1, 2})->Args({0, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ObjectiveLinear)->Args({1, 2})->Args({0, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ObjectiveRbfScalingN)->Args({100, 2})->Args({300, 2})->Args({1000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ObjectiveRbfSparse)->Args({5000, 200, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ObjectiveRbfScalingN)->Args({100, 2})->Args({300, 2})->Args({1000, 2})->Args({3000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ObjectiveRbfSparse)->Args({5000, 50, 2})->Args({5000, 200, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
