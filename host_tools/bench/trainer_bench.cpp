@@ -1,15 +1,18 @@
 // Trainer numerical core on the Octave timing problem (bench_D10_E8_n300_H15.json: dynamics GP
 // D = 10, E = 8, n = 300; H = 15; RBF policy with 30 centres, 320 parameters), plus scaling in n
-// and a FITC sparse GP. Octave (MATLAB PILCO) medians on a 2-core machine: gp0 0.031 s, gp0d
-// 0.062 s, value.m with dJdp (RBF) 1.26 s. The last argument of every benchmark is the number
-// of OpenMP threads.
+// and a FITC sparse GP. host_tools/bench/compare-octave times MATLAB PILCO's value.m under
+// Octave beside BM_ObjectiveRbf on the same machine. The last argument of every benchmark is the
+// number of OpenMP threads.
 #include <benchmark/benchmark.h>
+#include <hwy/targets.h>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+#include <cstdio>
 #include <random>
+#include <string_view>
 
 #include "safepilco/core/core.h"
 #include "safepilco/gp/matlab_gp.h"
@@ -192,9 +195,32 @@ BENCHMARK(BM_ObjectiveLinear)->Args({1, 2})->Args({0, 2})->Unit(benchmark::kMill
 BENCHMARK(BM_ObjectiveRbfScalingN)->Args({100, 2})->Args({300, 2})->Args({1000, 2})->Args({3000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ObjectiveRbfSparse)->Args({5000, 50, 2})->Args({5000, 200, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// --instruction_set=NAME (AVX3, AVX2, SSE4, SCALAR): the kernel runs with at most that
+// instruction set, to measure on one CPU what the run-time choice gains. Removed from argv.
+bool cap_instruction_set(int* argc, char** argv) {
+  constexpr std::string_view kFlag = "--instruction_set=";
+  for (int i = 1; i < *argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg.substr(0, kFlag.size()) != kFlag) continue;
+    const std::string_view name = arg.substr(kFlag.size());
+    int64_t bit = 1;
+    while (bit != 0 && name != hwy::TargetName(bit)) bit = static_cast<int64_t>(static_cast<uint64_t>(bit) << 1);
+    if (bit == 0) {
+      std::fprintf(stderr, "unknown instruction set '%.*s'\n", static_cast<int>(name.size()), name.data());
+      return false;
+    }
+    hwy::DisableTargets(bit - 1);  // on x86 a lower bit is a better target
+    for (int j = i; j + 1 < *argc; ++j) argv[j] = argv[j + 1];
+    --*argc;
+    return true;
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!cap_instruction_set(&argc, argv)) return 1;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   // Which of the kernel's compiled instruction sets this CPU ran (docs/BENCHMARKS.md).

@@ -27,10 +27,11 @@ HWY_INLINE V ExpLikeStd(D d, V e) {
   return hn::IfThenElse(hn::Gt(e, hn::Set(d, 706.0)), inf, hn::IfThenElse(hn::IsNaN(e), e, y));
 }
 
-// e(j) += sum over the K columns k0 .. k0 + K of X (rows of the chunk at x) times Y(j, k).
-template <int K>
+// For each column j: v = e(j) + sum over the K columns k0 .. k0 + K of X (the chunk's rows at x)
+// times Y(j, k), handed to sink(j, v).
+template <int K, class Sink>
 HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const double* HWY_RESTRICT y,
-                            size_t ldy, size_t cols, double* HWY_RESTRICT e, size_t lde) {
+                            size_t ldy, size_t cols, const double* e, size_t lde, const Sink& sink) {
   static_assert(K == 1 || K == 2 || K == 4, "groups of 4, 2 and 1 columns");
   const V x0 = hn::LoadU(d, x);
   const V x1 = K > 1 ? hn::LoadU(d, x + ldx) : hn::Zero(d);
@@ -43,7 +44,7 @@ HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const
       v = hn::MulAdd(x2, hn::Set(d, y[j + 2 * ldy]), v);
       v = hn::MulAdd(x3, hn::Set(d, y[j + 3 * ldy]), v);
     }
-    hn::StoreU(v, d, e + j * lde);
+    sink(j, v);
   }
 }
 
@@ -70,47 +71,55 @@ HWY_INLINE void StoreProducts(D d, const double* HWY_RESTRICT g, size_t ldg, con
   }
 }
 
-// The exponent, chunk by chunk (rows r0 .. r0 + N; the k in groups, so one load and store of the
-// chunk serves up to four products), then exp and G column by column over all chunks (the
-// column's T values are contiguous: T streams from memory), then P chunk by chunk. A block's
-// values stay in L2 between passes.
+// Chunk by chunk (rows r0 .. r0 + N): the exponent, the k in groups so that one load and store
+// of the chunk serves up to four products, the last group going straight on to exp and G; then
+// P. The chunk's values stay in L1 between passes.
 void PairBlockKernel(const PairBlockArgs& args) {
   const PairBlockArgs a = args;  // locals: the stores below cannot alias them
   const D d;
   const size_t N = hn::Lanes(d);
   const size_t ld = a.rows;
+  // Group sizes of the exponent's k: fours, then a two and a one as needed.
+  size_t groups[8], num_groups = 0;
+  for (size_t k = 0; k + 4 <= a.dims; k += 4) groups[num_groups++] = 4;
+  if (a.dims % 4 >= 2) groups[num_groups++] = 2;
+  if (a.dims % 2 == 1) groups[num_groups++] = 1;
   for (size_t r0 = 0; r0 < a.rows; r0 += N) {
     double* HWY_RESTRICT g = a.g + r0;  // column j of the chunk at g + j * ld
     const V ea = hn::LoadU(d, a.ea + r0);
     for (size_t j = 0; j < a.cols; ++j) hn::StoreU(hn::Add(ea, hn::Set(d, a.eb[j])), d, g + j * ld);
-    size_t k = 0;
-    for (; k + 4 <= a.dims; k += 4) AddProducts<4>(d, a.x + r0 + k * a.ldx, a.ldx, a.y + k * a.ldy, a.ldy, a.cols, g, ld);
-    if (k + 2 <= a.dims) {
-      AddProducts<2>(d, a.x + r0 + k * a.ldx, a.ldx, a.y + k * a.ldy, a.ldy, a.cols, g, ld);
-      k += 2;
-    }
-    if (k < a.dims) AddProducts<1>(d, a.x + r0 + k * a.ldx, a.ldx, a.y + k * a.ldy, a.ldy, a.cols, g, ld);
-    hn::StoreU(hn::Zero(d), d, a.row_sum + r0);
-  }
-
-  for (size_t j = 0; j < a.cols; ++j) {
-    const V bb = hn::Set(d, a.bb[j]);
-    for (size_t r0 = 0; r0 < a.rows; r0 += N) {
-      double* HWY_RESTRICT g = a.g + r0 + j * ld;
-      const V l = ExpLikeStd(d, hn::LoadU(d, g));
+    const V ba = hn::LoadU(d, a.ba + r0);
+    V row_sum = hn::Zero(d);
+    const auto store = [&](size_t j, V v) { hn::StoreU(v, d, g + j * ld); };
+    const auto finish = [&](size_t j, V e) {
+      const V l = ExpLikeStd(d, e);
       if (a.l) hn::StoreU(l, d, a.l + r0 + j * ld);
-      V w = hn::Mul(hn::LoadU(d, a.ba + r0), bb);
+      V w = hn::Mul(ba, hn::Set(d, a.bb[j]));
       if (a.t) w = hn::Sub(w, hn::LoadU(d, a.t + r0 + j * a.ldt));
       const V gj = hn::Mul(l, w);
-      hn::StoreU(gj, d, g);
-      hn::StoreU(hn::Add(hn::LoadU(d, a.row_sum + r0), gj), d, a.row_sum + r0);
-    }
-  }
-
-  if (!a.p) return;
-  for (size_t r0 = 0; r0 < a.rows; r0 += N) {
-    const double* HWY_RESTRICT g = a.g + r0;
+      hn::StoreU(gj, d, g + j * ld);
+      row_sum = hn::Add(row_sum, gj);
+    };
     size_t k = 0;
+    for (size_t q = 0; q < num_groups; ++q) {
+      const double* x = a.x + r0 + k * a.ldx;
+      const double* y = a.y + k * a.ldy;
+      const bool last = q + 1 == num_groups;
+      if (groups[q] == 4) {
+        last ? AddProducts<4>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, finish)
+             : AddProducts<4>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, store);
+      } else if (groups[q] == 2) {
+        last ? AddProducts<2>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, finish)
+             : AddProducts<2>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, store);
+      } else {
+        AddProducts<1>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, finish);
+      }
+      k += groups[q];
+    }
+    hn::StoreU(row_sum, d, a.row_sum + r0);
+
+    if (!a.p) continue;
+    k = 0;
     for (; k + 4 <= a.dims; k += 4) StoreProducts<4>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
     if (k + 2 <= a.dims) {
       StoreProducts<2>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
