@@ -13,7 +13,8 @@ set_target_properties(safepilco_bench_trainer PROPERTIES RUNTIME_OUTPUT_DIRECTOR
 
 add_custom_target(bench-trainer
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/bench
-  COMMAND $<TARGET_FILE:safepilco_bench_trainer> --benchmark_out=${CMAKE_BINARY_DIR}/bench/trainer.json
+  # Passive OpenMP waiting, as the safepilco binary runs (host_tools/cli/src/openmp_wait_policy.h).
+  COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=PASSIVE $<TARGET_FILE:safepilco_bench_trainer> --benchmark_out=${CMAKE_BINARY_DIR}/bench/trainer.json
           --benchmark_out_format=json --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
   DEPENDS safepilco_bench_trainer
   USES_TERMINAL

@@ -62,6 +62,7 @@ add_executable(safepilco
   src/eval_output.cpp
   src/interrupt.cpp
   src/main.cpp
+  src/openmp_wait_policy.cpp
   src/training_session.cpp)
 target_compile_definitions(safepilco PRIVATE SAFEPILCO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(safepilco PRIVATE safepilco_cli_lib safepilco::pil CLI11::CLI11 safepilco::warnings)

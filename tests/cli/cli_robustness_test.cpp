@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -430,6 +431,33 @@ std::string external_task(const std::string& mode, const std::string& timeout_s 
          "[model]\nfixed_noise = 0.001\nmaxiter = 20\nrestarts = 0\n"
          "[policy_optimiser]\nmaxiter = 5\n"
          "[evaluation]\nruns = 1\nlength = 10\n";
+}
+
+// OpenMP threads wait passively unless the user chose otherwise (docs/reproduction.md): the
+// environment's child reports the OMP_WAIT_POLICY that train ran with.
+TEST_F(Robustness, OpenMpThreadsWaitPassivelyUnlessTheUserChose) {
+  const auto policy_seen = [&](const std::string& name) {
+    const std::string report = path(name + ".policy");
+    std::string task = external_task("ok");
+    const std::string shell = "command = [\"/bin/sh\", \"-c\", \"printf %s \\\"${OMP_WAIT_POLICY-unset}\\\" > '" +
+                              report + "'; exec \\\"$0\\\" \\\"$@\\\"\", ";
+    task.replace(task.find("command = ["), std::string("command = [").size(), shell);
+    write(path(name + ".toml"), task);
+    const CliResult trained = cli({"train", name + ".toml", "--out", name, "--quiet", "--set", "rollouts.N=1"});
+    EXPECT_EQ(trained.exit_code, 0) << trained.err;
+    return slurp(report);
+  };
+  const char* before = std::getenv("OMP_WAIT_POLICY");
+  const std::string saved = before ? before : "";
+  ::unsetenv("OMP_WAIT_POLICY");
+  EXPECT_EQ(policy_seen("default"), "PASSIVE");
+  ::setenv("OMP_WAIT_POLICY", "ACTIVE", 1);
+  EXPECT_EQ(policy_seen("chosen"), "ACTIVE");
+  if (before) {
+    ::setenv("OMP_WAIT_POLICY", saved.c_str(), 1);
+  } else {
+    ::unsetenv("OMP_WAIT_POLICY");
+  }
 }
 
 TEST_F(Robustness, ExternalEnvironmentFromATaskFile) {

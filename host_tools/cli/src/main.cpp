@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "commands.h"
+#include "openmp_wait_policy.h"
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/envs/external_env.h"
 
@@ -24,6 +25,7 @@ int code(ExitCode c) { return static_cast<int>(c); }
 }  // namespace
 
 int main(int argc, char** argv) {
+  safepilco::cli::ensure_passive_openmp_wait(argv);
   // A file-size limit (ulimit -f) then fails the write with EFBIG, reported as exit 7, instead
   // of killing the process.
   std::signal(SIGXFSZ, SIG_IGN);
