@@ -10,7 +10,7 @@
 namespace safepilco::core {
 
 namespace {
-constexpr Eigen::Index kRowBlock = 32;  // rows of L per block: 32 x n doubles stay in L2
+constexpr Eigen::Index kRowBlock = 8;  // rows of L per block: one AVX-512 vector, 8 x n contiguous doubles
 static_assert(kRowBlock % static_cast<Eigen::Index>(kPairRowAlign) == 0, "blocks start on a vector");
 
 Eigen::Index padded_rows(Eigen::Index rows) {
