@@ -89,7 +89,9 @@ void PairBlockKernel(const PairBlockArgs& args) {
     const V ea = hn::LoadU(d, a.ea + r0);
     for (size_t j = 0; j < a.cols; ++j) hn::StoreU(hn::Add(ea, hn::Set(d, a.eb[j])), d, g + j * ld);
     const V ba = hn::LoadU(d, a.ba + r0);
-    V row_sum = hn::Zero(d);
+    // Even and odd columns summed apart: half the rounding error of one running sum (gp0's trace
+    // term cancels large terms) and half the dependency chain.
+    V row_sum_even = hn::Zero(d), row_sum_odd = hn::Zero(d);
     const auto store = [&](size_t j, V v) { hn::StoreU(v, d, g + j * ld); };
     const auto finish = [&](size_t j, V e) {
       const V l = ExpLikeStd(d, e);
@@ -98,7 +100,11 @@ void PairBlockKernel(const PairBlockArgs& args) {
       if (a.t) w = hn::Sub(w, hn::LoadU(d, a.t + r0 + j * a.ldt));
       const V gj = hn::Mul(l, w);
       hn::StoreU(gj, d, g + j * ld);
-      row_sum = hn::Add(row_sum, gj);
+      if (j % 2 == 0) {
+        row_sum_even = hn::Add(row_sum_even, gj);
+      } else {
+        row_sum_odd = hn::Add(row_sum_odd, gj);
+      }
     };
     size_t k = 0;
     for (size_t q = 0; q < num_groups; ++q) {
@@ -116,7 +122,7 @@ void PairBlockKernel(const PairBlockArgs& args) {
       }
       k += groups[q];
     }
-    hn::StoreU(row_sum, d, a.row_sum + r0);
+    hn::StoreU(hn::Add(row_sum_even, row_sum_odd), d, a.row_sum + r0);
 
     if (!a.p) continue;
     k = 0;
