@@ -117,10 +117,10 @@ bool same_bytes(const std::vector<double>& a, const std::vector<double>& b) {
 // Each instruction set the CPU supports, forced in turn, with the kernel's own name for it.
 std::map<std::string, Result> run_on_every_target(const Problem& pr, bool with_t) {
   std::map<std::string, Result> by_target;
-  const int64_t supported = hwy::SupportedTargets();
-  for (int64_t bit = 1; bit != 0 && bit <= supported; bit <<= 1) {
+  const auto supported = static_cast<uint64_t>(hwy::SupportedTargets());
+  for (uint64_t bit = 1; bit != 0; bit <<= 1) {
     if (!(supported & bit)) continue;
-    hwy::SetSupportedTargetsForTest(bit);
+    hwy::SetSupportedTargetsForTest(static_cast<int64_t>(bit));
     by_target[pair_block_target()] = run(pr, with_t);
   }
   hwy::SetSupportedTargetsForTest(0);
