@@ -29,6 +29,7 @@ add_library(safepilco_cli_lib STATIC
   src/evaluation.cpp
   src/exporter.cpp
   src/feasibility.cpp
+  src/inducing_points_hint.cpp
   src/learning_curve.cpp
   src/pil_comparison.cpp
   src/progress.cpp
@@ -62,6 +63,7 @@ add_executable(safepilco
   src/eval_output.cpp
   src/interrupt.cpp
   src/main.cpp
+  src/openmp_wait_policy.cpp
   src/training_session.cpp)
 target_compile_definitions(safepilco PRIVATE SAFEPILCO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(safepilco PRIVATE safepilco_cli_lib safepilco::pil safepilco::policy_store CLI11::CLI11 safepilco::warnings)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "moment_matching_pair.h"
+#include "pair_block_kernel.h"
 
 namespace safepilco::core {
 
@@ -27,6 +28,8 @@ Eigen::Index pair_index(Eigen::Index a, Eigen::Index b) { return a * (a + 1) / 2
 
 }  // namespace
 
+const char* moment_matching_instruction_set() { return pair_block_target(); }
+
 GpMomentMatcher::GpMomentMatcher(const GpPosterior& gp, GpMomentKind kind) : gp_(&gp), kind_(kind) {
   const Eigen::Index n = gp.size(), D = gp.input_dim(), E = gp.output_dim();
   if (gp.hyp.rows() != D + 2 || gp.beta.rows() != n || gp.beta.cols() != E) {
@@ -39,6 +42,10 @@ GpMomentMatcher::GpMomentMatcher(const GpPosterior& gp, GpMomentKind kind) : gp_
   }
   if (gp.target_offset.size() != 0 && gp.target_offset.size() != E) {
     throw std::invalid_argument("GpMomentMatcher: target_offset must be empty or have E entries");
+  }
+  if (kind == GpMomentKind::kFull) {
+    ik_blocks_.reserve(static_cast<size_t>(E));
+    for (const Eigen::MatrixXd& iK : gp.iK) ik_blocks_.push_back(pack_row_blocks(iK));
   }
 }
 
@@ -106,7 +113,8 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
       GpMomentTape::Pair& pr = tp.pairs[static_cast<size_t>(p)];
       try {
         setup_pair(tp, a, b, &pr);
-        pair_forward(gp, tp, a, b, full, gradient, model, &ws, &pr);
+        const double* ik_blocks = full && a == b ? ik_blocks_[static_cast<size_t>(a)].data() : nullptr;
+        pair_forward(gp, tp, a, b, ik_blocks, gradient, model, &ws, &pr);
       } catch (...) {
         failures[static_cast<size_t>(p)] = std::current_exception();
       }

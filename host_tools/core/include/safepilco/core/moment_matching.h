@@ -86,7 +86,15 @@ class GpMomentMatcher {
  private:
   const GpPosterior* gp_;
   GpMomentKind kind_;
+  // kFull: each iK_a re-laid out in the row blocks the pair kernel reads (contiguous per block),
+  // made once here because the posterior does not change while the matcher is used.
+  std::vector<Eigen::VectorXd> ik_blocks_;
 };
+
+// The instruction set the moment-matching kernel runs with on this CPU, chosen at run time:
+// "AVX3" (AVX-512), "AVX2" (with FMA), "SSE4" or "SCALAR". Results agree within the parity
+// tolerances on all of them and are the same bytes on those with FMA (AVX2, AVX3).
+const char* moment_matching_instruction_set();
 
 }  // namespace safepilco::core
 
