@@ -15,8 +15,9 @@ namespace {
 // kFrameTimeout reply, so a truncated frame never wedges the link. The host writes a frame at
 // once, so its bytes arrive microseconds apart; and under QEMU, polling the UART and SysTick
 // (MMIO, which ends every translation block under -icount) runs about 100 times slower than real
-// time, so 1 ms of virtual time is roughly 0.1 s of wall time.
-constexpr std::uint32_t kInterByteTimeoutUs = 1'000;
+// time, so 10 ms of virtual time is roughly 1 s of wall time: enough for QEMU's I/O thread to
+// deliver a frame's bytes on a loaded host (1 ms dropped chunk frames there now and then).
+constexpr std::uint32_t kInterByteTimeoutUs = 10'000;
 // The idle poll; any value works, it only bounds how often the loop re-checks.
 constexpr std::uint32_t kIdlePollUs = 100'000;
 
