@@ -4,9 +4,9 @@
 # after the ones it uses.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP)
+add_subdirectory(envs)
 add_subdirectory(core)
 add_subdirectory(gp)
-add_subdirectory(envs)
 add_subdirectory(refcheck)
 add_subdirectory(learn)
 add_subdirectory(pil)

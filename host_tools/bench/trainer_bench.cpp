@@ -9,9 +9,8 @@
 #include <omp.h>
 #endif
 
-#include <random>
-
 #include "safepilco/core/core.h"
+#include "safepilco/envs/random.h"
 #include "safepilco/gp/matlab_gp.h"
 #include "safepilco/refcheck/reference_file.h"
 
@@ -149,17 +148,16 @@ void BM_ObjectiveLinear(benchmark::State& state) {
 // hyperparameters; inputs drawn around the bench inputs' mean and spread, smooth targets).
 std::pair<MatrixXd, MatrixXd> synthetic_data(Index n) {
   const Problem& p = problem();
-  std::mt19937 rng(2027);
-  std::normal_distribution<double> nd;
+  envs::Rng rng(2027);
   const VectorXd mean = p.inputs.colwise().mean();
   const VectorXd sd = ((p.inputs.rowwise() - mean.transpose()).cwiseAbs2().colwise().mean()).cwiseSqrt();
   MatrixXd X(n, p.inputs.cols());
-  for (Index i = 0; i < X.size(); ++i) X(i) = nd(rng);
+  for (Index i = 0; i < X.size(); ++i) X(i) = rng.normal();
   X = (X * sd.asDiagonal()).rowwise() + mean.transpose();
   MatrixXd A(p.inputs.cols(), p.targets.cols());
-  for (Index i = 0; i < A.size(); ++i) A(i) = 0.3 * nd(rng);
+  for (Index i = 0; i < A.size(); ++i) A(i) = 0.3 * rng.normal();
   MatrixXd Y = 0.1 * ((X.rowwise() - mean.transpose()) * A).array().sin().matrix();
-  for (Index i = 0; i < Y.size(); ++i) Y(i) += 0.01 * nd(rng);
+  for (Index i = 0; i < Y.size(); ++i) Y(i) += 0.01 * rng.normal();
   return {X, Y};
 }
 

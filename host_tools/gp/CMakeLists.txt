@@ -19,7 +19,7 @@ add_library(safepilco_gp
 add_library(safepilco::gp ALIAS safepilco_gp)
 target_include_directories(safepilco_gp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(safepilco_gp PUBLIC Eigen3::Eigen PRIVATE safepilco::warnings)
+target_link_libraries(safepilco_gp PUBLIC Eigen3::Eigen PRIVATE safepilco::envs safepilco::warnings)
 # GpPosterior lives in host_tools/core; link its target once it exists, else use the header only.
 if(TARGET safepilco::core)
   target_link_libraries(safepilco_gp PUBLIC safepilco::core)
@@ -36,5 +36,5 @@ if(SAFEPILCO_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(safepilco_gp_bench bench/fit_benchmark.cc)
   target_include_directories(safepilco_gp_bench PRIVATE src)
-  target_link_libraries(safepilco_gp_bench PRIVATE safepilco::gp benchmark::benchmark safepilco::warnings)
+  target_link_libraries(safepilco_gp_bench PRIVATE safepilco::gp safepilco::envs benchmark::benchmark safepilco::warnings)
 endif()

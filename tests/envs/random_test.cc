@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <set>
 
 namespace safepilco::envs {
 namespace {
@@ -49,6 +51,22 @@ TEST(Rng, UniformAndNormalMoments) {
   EXPECT_NEAR(su2 / n - 0.25, 1.0 / 12.0 - 0.0, 0.003);
   EXPECT_NEAR(sn / n, 0.0, 0.01);
   EXPECT_NEAR(sn2 / n, 1.0, 0.01);
+}
+
+// The one seed derivation of the trainer: pinned, because the run directories, checkpoints and
+// the committed results were all drawn from it (a changed mixer would change every run).
+TEST(DeriveSeed, IsSplitMix64OfSeedStreamAndCounter) {
+  EXPECT_EQ(derive_seed(0, 0, 0), 2558736989570252433ull);
+  EXPECT_EQ(derive_seed(42, 5, 3), 15345549219051650866ull);
+  EXPECT_EQ(derive_seed(42, 3, 5), 12302067199568664095ull);  // stream and counter do not commute
+}
+
+TEST(DeriveSeed, NeighbouringStreamsAndCountersGetDistinctSeeds) {
+  std::set<std::uint64_t> seeds;
+  for (std::uint64_t stream = 0; stream < 16; ++stream)
+    for (std::uint64_t counter = 0; counter < 64; ++counter) seeds.insert(derive_seed(7, stream, counter));
+  EXPECT_EQ(seeds.size(), 16u * 64u);
+  EXPECT_NE(derive_seed(7, 1, 0), derive_seed(8, 1, 0));
 }
 
 TEST(Rng, SampleBox) {

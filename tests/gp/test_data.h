@@ -4,18 +4,17 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <random>
+
+#include "safepilco/envs/random.h"
 
 namespace safepilco::gp::testing {
 
 // Uniform entries in [lo, hi) from a fixed stream.
 inline Eigen::MatrixXd uniform_matrix(Eigen::Index rows, Eigen::Index cols, unsigned seed,
                                       double lo = 0.0, double hi = 1.0) {
-  std::mt19937_64 rng(seed);
+  envs::Rng rng(seed);
   Eigen::MatrixXd m(rows, cols);
-  for (Eigen::Index i = 0; i < m.size(); ++i) {
-    m(i) = lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  }
+  for (Eigen::Index i = 0; i < m.size(); ++i) m(i) = rng.uniform(lo, hi);
   return m;
 }
 

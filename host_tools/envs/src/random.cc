@@ -5,6 +5,16 @@
 
 namespace safepilco::envs {
 
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
+  auto mix = [](std::uint64_t z) {
+    z += 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
+  return mix(mix(mix(seed) ^ stream) ^ counter);
+}
+
 double Rng::uniform() {
   // The top 53 bits of one 64-bit draw, scaled to [0, 1): exact and platform independent.
   return static_cast<double>(engine_() >> 11) * 0x1.0p-53;

@@ -3,10 +3,10 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Dense>
-#include <random>
 
 #include "fitc.h"
 #include "full_gp.h"
+#include "safepilco/envs/random.h"
 #include "safepilco/gp/fit.h"
 
 namespace safepilco::gp {
@@ -15,9 +15,9 @@ namespace {
 constexpr Eigen::Index kInputs = 10;
 
 Eigen::MatrixXd uniform(Eigen::Index rows, Eigen::Index cols, unsigned seed) {
-  std::mt19937_64 rng(seed);
+  envs::Rng rng(seed);
   Eigen::MatrixXd m(rows, cols);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m(i) = static_cast<double>(rng() >> 11) * 0x1.0p-53 * 4.0 - 2.0;
+  for (Eigen::Index i = 0; i < m.size(); ++i) m(i) = rng.uniform(-2.0, 2.0);
   return m;
 }
 

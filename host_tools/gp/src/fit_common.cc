@@ -9,7 +9,7 @@
 #include <omp.h>
 #endif
 
-#include "random.h"
+#include "safepilco/envs/random.h"
 #include "safepilco/gp/errors.h"
 
 namespace safepilco::gp::detail {
@@ -88,9 +88,8 @@ Eigen::VectorXd run_start_log_hyp(const FitOptions& options, int run, Eigen::Ind
   Eigen::VectorXd h = start_of(run);
   if (run > 0 && run >= static_cast<int>(options.start_hyp.size())) {
     h = start_of(0);
-    std::mt19937_64 rng =
-        make_rng(options.seed, static_cast<std::uint64_t>(a), static_cast<std::uint64_t>(run));
-    for (Eigen::Index i = 0; i < h.size(); ++i) h(i) += options.restart_spread * standard_normal(rng);
+    envs::Rng rng(envs::derive_seed(options.seed, static_cast<std::uint64_t>(a), static_cast<std::uint64_t>(run)));
+    for (Eigen::Index i = 0; i < h.size(); ++i) h(i) += options.restart_spread * rng.normal();
   }
   return h;
 }

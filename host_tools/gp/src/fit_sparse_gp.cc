@@ -7,7 +7,7 @@
 #include "fit_common.h"
 #include "fitc.h"
 #include "kmeans.h"
-#include "random.h"
+#include "safepilco/envs/random.h"
 #include "safepilco/gp/errors.h"
 #include "safepilco/gp/fit.h"
 #include "safepilco/gp/training_data.h"
@@ -44,7 +44,7 @@ Eigen::MatrixXd initial_inducing(const Eigen::MatrixXd& X, const SparseFitOption
   if (M >= X.rows()) return X;
   const detail::Standardiser cluster = detail::make_standardiser(X, true);
   const Eigen::MatrixXd Xc = cluster.to_fit(X);
-  std::mt19937_64 rng = detail::make_rng(o.base.seed, kInducingStream, 0);
+  envs::Rng rng(envs::derive_seed(o.base.seed, kInducingStream, 0));
   const Eigen::MatrixXd C = o.init == InducingInit::kKMeans
                                 ? detail::kmeans_centres(Xc, M, o.kmeans_iterations, rng)
                                 : detail::random_rows(Xc, M, rng);

@@ -1,9 +1,8 @@
 #include "kmeans.h"
 
+#include <algorithm>
 #include <numeric>
 #include <vector>
-
-#include "random.h"
 
 namespace safepilco::gp::detail {
 namespace {
@@ -17,14 +16,14 @@ Eigen::MatrixXd squared_distances(const Eigen::MatrixXd& X, const Eigen::MatrixX
   return d2.cwiseMax(0.0);
 }
 
-Eigen::Index draw_index(std::mt19937_64& rng, Eigen::Index n) {
-  return std::min<Eigen::Index>(static_cast<Eigen::Index>(uniform01(rng) * static_cast<double>(n)), n - 1);
+Eigen::Index draw_index(envs::Rng& rng, Eigen::Index n) {
+  return std::min<Eigen::Index>(static_cast<Eigen::Index>(rng.uniform() * static_cast<double>(n)), n - 1);
 }
 
 }  // namespace
 
 Eigen::MatrixXd kmeans_centres(const Eigen::MatrixXd& X, Eigen::Index M, int iterations,
-                               std::mt19937_64& rng) {
+                               envs::Rng& rng) {
   const Eigen::Index n = X.rows();
   Eigen::MatrixXd C(M, X.cols());
   // k-means++: each next centre is drawn with probability proportional to D^2.
@@ -34,7 +33,7 @@ Eigen::MatrixXd kmeans_centres(const Eigen::MatrixXd& X, Eigen::Index M, int ite
     const double total = nearest.sum();
     Eigen::Index pick = n - 1;
     if (total > 0) {
-      const double target = uniform01(rng) * total;
+      const double target = rng.uniform() * total;
       double acc = 0;
       for (Eigen::Index i = 0; i < n; ++i) {
         acc += nearest(i);
@@ -74,7 +73,7 @@ Eigen::MatrixXd kmeans_centres(const Eigen::MatrixXd& X, Eigen::Index M, int ite
   return C;
 }
 
-Eigen::MatrixXd random_rows(const Eigen::MatrixXd& X, Eigen::Index M, std::mt19937_64& rng) {
+Eigen::MatrixXd random_rows(const Eigen::MatrixXd& X, Eigen::Index M, envs::Rng& rng) {
   std::vector<Eigen::Index> index(static_cast<std::size_t>(X.rows()));
   std::iota(index.begin(), index.end(), Eigen::Index{0});
   Eigen::MatrixXd out(M, X.cols());

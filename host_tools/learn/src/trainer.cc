@@ -21,7 +21,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// Independent random streams (derive_seed's `stream`).
+// Independent random streams (envs::derive_seed's `stream`).
 enum Stream : std::uint64_t {
   kEnvReset = 1,
   kRandomActions = 2,
@@ -74,16 +74,6 @@ void normalisation_from(const std::vector<detail::EpisodeTransitions>& episodes,
 }
 
 }  // namespace
-
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
-  auto mix = [](std::uint64_t z) {
-    z += 0x9E3779B97F4A7C15ull;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  };
-  return mix(mix(mix(seed) ^ stream) ^ counter);
-}
 
 const char* to_string(Phase phase) {
   switch (phase) {
@@ -234,7 +224,7 @@ class Trainer {
   void checkpoint() const {
     if (options_.hooks.on_checkpoint) options_.hooks.on_checkpoint(state_);
   }
-  std::uint64_t seed(Stream stream, std::uint64_t counter) const { return derive_seed(options_.seed, stream, counter); }
+  std::uint64_t seed(Stream stream, std::uint64_t counter) const { return envs::derive_seed(options_.seed, stream, counter); }
 
   void check_resume_state() const {
     if (state_.task_name != task_.name) throw std::invalid_argument("resume: the checkpoint is for task '" + state_.task_name + "'");

@@ -1,6 +1,7 @@
-// The environments' random numbers. std::mt19937_64 is specified bit for bit by the standard,
-// the std:: distributions are not, so the distributions here are our own: the same seed gives
-// the same draws with every compiler and standard library.
+// The trainer's random numbers, the one generator and the one seed derivation of every module
+// (environments, model fitting, controllers, the QMC risk). std::mt19937_64 is specified bit for
+// bit by the standard, the std:: distributions are not, so the distributions here are our own:
+// the same seed gives the same draws with every compiler and standard library.
 #ifndef SAFEPILCO_ENVS_RANDOM_H_
 #define SAFEPILCO_ENVS_RANDOM_H_
 
@@ -12,6 +13,11 @@
 #include "safepilco/envs/env.h"
 
 namespace safepilco::envs {
+
+// The seed of an independent stream: SplitMix64 of (seed, stream, counter). Seeds are derived,
+// never taken from a running engine, so any draw can be redone alone (a resumed run draws what
+// the uninterrupted run drew).
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter);
 
 class Rng {
  public:

@@ -10,7 +10,7 @@
 //       risk <  epsilon: the policy runs, its data is added, and xi *= 0.75 if risk < epsilon / 4;
 //     evaluation rollouts of the executed policy.
 //
-// Randomness is derived from (seed, stream, counter) (SplitMix64), never from a running engine:
+// Randomness is derived from (seed, stream, counter) (envs::derive_seed), never from a running engine:
 // a run resumed from a checkpoint draws exactly what the uninterrupted run would have drawn.
 #ifndef SAFEPILCO_LEARN_TRAINER_H_
 #define SAFEPILCO_LEARN_TRAINER_H_
@@ -164,9 +164,6 @@ RunResult train(const TaskConfig& task, envs::Env& env, const RunOptions& option
 
 // Checks a task against an env's dimensions; throws std::invalid_argument naming the field.
 void validate_task(const TaskConfig& task, Eigen::Index state_dim, Eigen::Index action_dim);
-
-// The derived seeds (SplitMix64 of seed, stream and counter).
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter);
 
 }  // namespace safepilco::learn
 
