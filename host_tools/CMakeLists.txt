@@ -5,6 +5,7 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP)
 add_subdirectory(envs)
+add_subdirectory(optimiser)
 add_subdirectory(core)
 add_subdirectory(gp)
 add_subdirectory(refcheck)

@@ -11,7 +11,6 @@ add_library(safepilco_gp
   src/kernel.cc
   src/kmeans.cc
   src/matlab_gp.cc
-  src/minimiser.cc
   src/normalisation.cc
   src/predict.cc
   src/training_data.cc
@@ -19,7 +18,7 @@ add_library(safepilco_gp
 add_library(safepilco::gp ALIAS safepilco_gp)
 target_include_directories(safepilco_gp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(safepilco_gp PUBLIC Eigen3::Eigen PRIVATE safepilco::envs safepilco::warnings)
+target_link_libraries(safepilco_gp PUBLIC Eigen3::Eigen PRIVATE safepilco::envs safepilco::optimiser safepilco::warnings)
 # GpPosterior lives in host_tools/core; link its target once it exists, else use the header only.
 if(TARGET safepilco::core)
   target_link_libraries(safepilco_gp PUBLIC safepilco::core)

@@ -10,7 +10,6 @@ add_library(safepilco_learn
   src/model_fit.cc
   src/mvn_qmc.cc
   src/objective.cc
-  src/policy_optimiser.cc
   src/safe_probability.cc
   src/safety_schedule.cc
   src/train_from_data.cc
@@ -22,4 +21,4 @@ target_include_directories(safepilco_learn
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(safepilco_learn
   PUBLIC Eigen3::Eigen safepilco::runtime safepilco::core safepilco::gp safepilco::envs nlohmann_json::nlohmann_json
-  PRIVATE safepilco::warnings)
+  PRIVATE safepilco::optimiser safepilco::warnings)

@@ -14,6 +14,6 @@ target_compile_definitions(safepilco_gp_tests PRIVATE
   SAFEPILCO_REFERENCE_DIR="${SAFEPILCO_GP_REFERENCE_DIR}")
 # White-box gradient tests reach the library's internal headers.
 target_include_directories(safepilco_gp_tests PRIVATE ${PROJECT_SOURCE_DIR}/host_tools/gp/src)
-target_link_libraries(safepilco_gp_tests PRIVATE safepilco::gp safepilco::envs nlohmann_json::nlohmann_json
+target_link_libraries(safepilco_gp_tests PRIVATE safepilco::gp safepilco::envs safepilco::optimiser nlohmann_json::nlohmann_json
                       GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(safepilco_gp_tests TEST_PREFIX "gp." DISCOVERY_TIMEOUT 60)

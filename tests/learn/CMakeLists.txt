@@ -6,7 +6,6 @@ add_executable(learn_unit_tests
   horizon_risk_test.cc
   initial_risk_test.cc
   objective_test.cc
-  policy_optimiser_test.cc
   safe_probability_test.cc
   safety_schedule_test.cc
   trainer_test.cc

@@ -94,12 +94,14 @@ Eigen::VectorXd run_start_log_hyp(const FitOptions& options, int run, Eigen::Ind
   return h;
 }
 
-MinimiserSettings minimiser_settings(const FitOptions& options) {
-  MinimiserSettings s;
-  s.max_iterations = options.max_iterations;
-  s.gradient_tolerance = options.gradient_tolerance;
-  s.relative_ftol = options.relative_ftol;
-  return s;
+optimiser::Options optimiser_options(const FitOptions& options) {
+  optimiser::Options o;
+  o.runs = 1 + options.restarts;
+  o.max_iterations = options.max_iterations;
+  o.gradient_tolerance = options.gradient_tolerance;
+  o.relative_ftol = options.relative_ftol;
+  o.max_line_search = kFitLineSearch;
+  return o;
 }
 
 int thread_count(const FitOptions& options) {
@@ -119,35 +121,12 @@ double penalised_objective(const HyperTransform& transform, const NlmlAtHyp& eva
   return eval.nlml + transform.negative_log_prior(u, grad_u);
 }
 
-BestOfRuns minimise_best_of(int runs, const std::function<Eigen::VectorXd(int)>& start,
-                            const Objective& f, const MinimiserSettings& settings) {
-  BestOfRuns best;
-  best.f = std::numeric_limits<double>::infinity();
-  for (int run = 0; run < runs; ++run) {
-    const Eigen::VectorXd x0 = start(run);
-    if (run == 0) best.x = x0;
-    MinimiserResult r = minimise(f, x0, settings);
-    best.run_objectives.push_back(r.f);
-    best.iterations += r.iterations;
-    best.evaluations += r.evaluations;
-    if (!r.stop_reason.empty()) {
-      best.warnings.push_back("run " + std::to_string(run) + ": " + r.stop_reason);
-    }
-    if (r.f < best.f) {
-      best.f = r.f;
-      best.x = r.x;
-      best.best_run = run;
-    }
-  }
-  return best;
-}
-
 OutputResult fit_output(const FitOptions& options, Eigen::Index a, const HyperTransform& transform,
                         const Eigen::VectorXd& default_h, const Standardiser& in,
                         const Standardiser& out,
                         const std::function<NlmlAtHyp(const Eigen::VectorXd&)>& nlml_at) {
   OutputResult result;
-  const Objective f = [&](const Eigen::VectorXd& u, Eigen::VectorXd& grad) {
+  const optimiser::LossFunction f = [&](const Eigen::VectorXd& u, Eigen::VectorXd& grad) {
     const Eigen::VectorXd h = transform.to_log_hyp(u);
     if (!h.allFinite()) {
       grad.setZero();
@@ -160,8 +139,8 @@ OutputResult fit_output(const FitOptions& options, Eigen::Index a, const HyperTr
   const auto start = [&](int run) {
     return transform.from_log_hyp(run_start_log_hyp(options, run, a, default_h, in, out));
   };
-  result.runs = minimise_best_of(1 + options.restarts, start, f, minimiser_settings(options));
-  if (!std::isfinite(result.runs.f)) {
+  result.runs = optimiser::minimise(f, start(0), start, optimiser_options(options));
+  if (!std::isfinite(result.runs.loss)) {
     throw FactorisationError("output " + std::to_string(a) +
                              ": the GP objective could not be evaluated at any start point");
   }
@@ -169,13 +148,18 @@ OutputResult fit_output(const FitOptions& options, Eigen::Index a, const HyperTr
   return result;
 }
 
-void report_runs(const BestOfRuns& runs, OutputFitReport* report) {
-  report->objective = runs.f;
+void report_runs(const optimiser::Result& runs, OutputFitReport* report) {
+  report->objective = runs.loss;
   report->iterations = runs.iterations;
   report->evaluations = runs.evaluations;
   report->best_run = runs.best_run;
-  report->run_objectives = runs.run_objectives;
-  report->warnings = runs.warnings;
+  report->run_objectives.clear();
+  report->warnings = runs.failures;
+  for (std::size_t run = 0; run < runs.runs.size(); ++run) {
+    report->run_objectives.push_back(runs.runs[run].best_loss);
+    if (!runs.runs[run].stopped_normally())
+      report->warnings.push_back("run " + std::to_string(run) + ": " + runs.runs[run].stop_reason);
+  }
 }
 
 void parallel_for_outputs(Eigen::Index count, int threads,

@@ -1,5 +1,5 @@
 // What the full and the sparse fits share: option checks, per-output parameter transforms, start
-// points, the penalised objective and the best-of-runs driver.
+// points, the penalised objective and the optimiser's settings and report for a fit.
 #ifndef SAFEPILCO_GP_SRC_FIT_COMMON_H_
 #define SAFEPILCO_GP_SRC_FIT_COMMON_H_
 
@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "hyper_transform.h"
-#include "minimiser.h"
 #include "normalisation.h"
 #include "safepilco/gp/fit.h"
+#include "safepilco/optimiser/minimise.h"
 
 namespace safepilco::gp::detail {
 
@@ -30,7 +30,12 @@ Eigen::VectorXd run_start_log_hyp(const FitOptions& options, int run, Eigen::Ind
                                   const Eigen::VectorXd& default_h, const Standardiser& in,
                                   const Standardiser& out);
 
-MinimiserSettings minimiser_settings(const FitOptions& options);
+// Evaluations per line search of a fit (matlab_train too): the hyperparameter objective is cheap
+// next to a policy's, so the search may look further before giving up.
+inline constexpr int kFitLineSearch = 40;
+
+// The optimiser's settings for a fit: 1 + restarts runs, the fit's limits and tolerances.
+optimiser::Options optimiser_options(const FitOptions& options);
 int thread_count(const FitOptions& options);
 
 // nlml and its gradient in MATLAB log hyperparameters at h.
@@ -45,26 +50,11 @@ struct NlmlAtHyp {
 double penalised_objective(const HyperTransform& transform, const NlmlAtHyp& eval,
                            const Eigen::VectorXd& u, Eigen::Ref<Eigen::VectorXd> grad_u);
 
-struct BestOfRuns {
-  Eigen::VectorXd x;
-  double f = 0;
-  int best_run = 0;
-  std::vector<double> run_objectives;
-  int iterations = 0;
-  int evaluations = 0;
-  std::vector<std::string> warnings;
-};
-
-// Runs the minimiser from start(0), ..., start(runs - 1) and keeps the run with the lowest
-// objective (the earliest on ties).
-BestOfRuns minimise_best_of(int runs, const std::function<Eigen::VectorXd(int)>& start,
-                            const Objective& f, const MinimiserSettings& settings);
-
 // One output fitted on its own: best of 1 + restarts runs of the penalised objective built from
 // `nlml_at` (nlml and gradient at MATLAB log hyperparameters h, fitting coordinates).
 struct OutputResult {
   Eigen::VectorXd h;  // best log hyperparameters, fitting coordinates
-  BestOfRuns runs;
+  optimiser::Result runs;
   int failures = 0;   // Cholesky failures over all evaluations
 };
 OutputResult fit_output(const FitOptions& options, Eigen::Index a, const HyperTransform& transform,
@@ -73,7 +63,7 @@ OutputResult fit_output(const FitOptions& options, Eigen::Index a, const HyperTr
                         const std::function<NlmlAtHyp(const Eigen::VectorXd&)>& nlml_at);
 
 // Fills the parts of an output's report that come from its runs.
-void report_runs(const BestOfRuns& runs, OutputFitReport* report);
+void report_runs(const optimiser::Result& runs, OutputFitReport* report);
 
 // Runs fn(a) for a = 0..count-1 on up to `threads` OpenMP threads; rethrows the first exception
 // (lowest a) after all have finished.

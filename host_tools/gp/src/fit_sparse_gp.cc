@@ -55,7 +55,7 @@ Eigen::MatrixXd initial_inducing(const Eigen::MatrixXd& X, const SparseFitOption
 struct JointResult {
   std::vector<Eigen::VectorXd> h;
   Eigen::MatrixXd Z;
-  detail::BestOfRuns runs;
+  optimiser::Result runs;
   std::vector<double> output_objective;
   std::vector<int> failures;
 };
@@ -88,7 +88,7 @@ JointResult fit_joint(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const 
   std::vector<Eigen::MatrixXd> grad_z(static_cast<std::size_t>(E));
   std::vector<detail::FitcWorkspace> workspaces(static_cast<std::size_t>(E));
 
-  const detail::Objective f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
+  const optimiser::LossFunction f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
     const Eigen::MatrixXd Z = inducing_of(theta);
     detail::parallel_for_outputs(E, detail::thread_count(options), [&](Eigen::Index a) {
       const auto [start, size] = block(a);
@@ -132,8 +132,8 @@ JointResult fit_joint(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const 
     Eigen::Map<Eigen::MatrixXd>(theta.data() + nz, M, F) = Z0;
     return theta;
   };
-  result.runs = detail::minimise_best_of(1 + options.restarts, start, f, detail::minimiser_settings(options));
-  if (!std::isfinite(result.runs.f)) {
+  result.runs = optimiser::minimise(f, start(0), start, detail::optimiser_options(options));
+  if (!std::isfinite(result.runs.loss)) {
     throw FactorisationError("sparse GP: the objective could not be evaluated at any start point");
   }
   result.Z = inducing_of(result.runs.x);

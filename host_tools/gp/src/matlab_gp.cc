@@ -6,10 +6,11 @@
 
 #include "fitc.h"
 #include "full_gp.h"
-#include "minimiser.h"
+#include "fit_common.h"
 #include "normalisation.h"
 #include "safepilco/gp/errors.h"
 #include "safepilco/gp/training_data.h"
+#include "safepilco/optimiser/minimise.h"
 
 namespace safepilco::gp {
 namespace {
@@ -108,27 +109,28 @@ MatlabTrainResult matlab_train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   const CurbSettings curb = train_curb_settings(inputs);
   MatlabTrainResult result{hyp_init, Eigen::RowVectorXd(targets.cols()),
                            Eigen::RowVectorXi(targets.cols())};
-  detail::MinimiserSettings settings;
+  optimiser::Options settings;
   settings.max_iterations = max_evaluations;
   settings.max_evaluations = max_evaluations;
   settings.gradient_tolerance = 1e-8;
   settings.relative_ftol = 1e-14;
+  settings.max_line_search = detail::kFitLineSearch;
   for (Eigen::Index a = 0; a < targets.cols(); ++a) {
     const Eigen::VectorXd y = targets.col(a);
     detail::FullGpWorkspace ws;
-    const detail::Objective f = [&](const Eigen::VectorXd& h, Eigen::VectorXd& grad) {
+    const optimiser::LossFunction f = [&](const Eigen::VectorXd& h, Eigen::VectorXd& grad) {
       const detail::FullGpEval e = detail::full_gp_nlml(inputs, y, h, nullptr, true, ws);
       if (!e.ok) return std::numeric_limits<double>::infinity();
       grad = e.dnlml;
       return e.nlml + curb_penalty(h, curb, grad);
     };
-    const detail::MinimiserResult r = detail::minimise(f, hyp_init.col(a), settings);
-    if (!std::isfinite(r.f)) {
+    const optimiser::Result r = optimiser::minimise(f, hyp_init.col(a), {}, settings);
+    if (!std::isfinite(r.loss)) {
       throw FactorisationError("matlab_train: hypCurb not finite at hyp_init of output " +
                                std::to_string(a));
     }
     result.hyp.col(a) = r.x;
-    result.nlml(a) = r.f;
+    result.nlml(a) = r.loss;
     result.evaluations(a) = r.evaluations;
   }
   return result;

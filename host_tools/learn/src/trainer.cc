@@ -12,8 +12,8 @@
 #include "safepilco/envs/random.h"
 #include "safepilco/learn/initial_risk.h"
 #include "safepilco/learn/objective.h"
-#include "safepilco/learn/policy_optimiser.h"
 #include "safepilco/learn/safety_schedule.h"
+#include "safepilco/optimiser/minimise.h"
 
 namespace safepilco::learn {
 namespace {
@@ -339,7 +339,7 @@ class Trainer {
     // trades safety for return (a relaxed xi), this one runs instead of blocking the episode.
     Eigen::VectorXd certified_params;
     double certified_objective = -HUGE_VAL;
-    const LossFunction loss = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
+    const optimiser::LossFunction loss = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
       const Prediction p = objective.evaluate(theta, true);
       if (safe && certified(p.risk, task_.epsilon) && p.objective > certified_objective) {
         certified_params = theta;
@@ -348,26 +348,24 @@ class Trainer {
       grad = -p.gradient;
       return -p.objective;
     };
-    const RestartFunction restart = [&](int run) {
+    const optimiser::RestartFunction restart = [&](int run) {
       envs::Rng rng(seed(kPolicyRestart, static_cast<std::uint64_t>(it) * 1024u + static_cast<std::uint64_t>(run)));
       controller_->set_params(state_.policy_params);
       controller_->randomise(rng);
       return controller_->params();
     };
-    OptimiserOptions options;
+    optimiser::Options options;
     options.max_iterations = task_.policy_maxiter;
     options.runs = task_.policy_restarts;
     options.time_budget_s = task_.policy_time_budget_s;
-    const OptimiserResult r = minimise(loss, state_.policy_params, restart, options, [&](const OptimiserProgress& p) {
+    const optimiser::Result r = optimiser::minimise(loss, state_.policy_params, restart, options, [&](const optimiser::Progress& p) {
       progress({Phase::kPolicyOptimisation, it, task_.N, p.run, p.evaluation, -p.best_loss, 0});
     });
     state_.policy_params = r.x;
     PolicyOptimisationLog& pl = log.policy;
     pl.runs = static_cast<int>(r.runs.size());
-    for (const RunReport& run : r.runs) {
-      pl.evaluations += run.evaluations;
-      pl.failed_evaluations += run.failed_evaluations;
-    }
+    pl.evaluations = r.evaluations;
+    for (const optimiser::RunReport& run : r.runs) pl.failed_evaluations += run.failed_evaluations;
     pl.best_run = r.best_run;
     pl.budget_exhausted = r.budget_exhausted;
     pl.best_objective = -r.loss;

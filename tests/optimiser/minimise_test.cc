@@ -1,0 +1,158 @@
+// The one optimiser layer: convergence, restarts, failure containment, limits and budget.
+#include "safepilco/optimiser/minimise.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+namespace safepilco::optimiser {
+namespace {
+
+double rosenbrock(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+  const double a = 1.0 - x(0), b = x(1) - x(0) * x(0);
+  g(0) = -2.0 * a - 400.0 * x(0) * b;
+  g(1) = 200.0 * b;
+  return a * a + 100.0 * b * b;
+}
+
+TEST(Minimise, ConvergesOnRosenbrock) {
+  Options options;
+  options.max_iterations = 200;
+  const Result r = minimise(rosenbrock, Eigen::Vector2d(-1.2, 1.0), {}, options);
+  EXPECT_NEAR(r.x(0), 1.0, 1e-4);
+  EXPECT_NEAR(r.x(1), 1.0, 1e-4);
+  ASSERT_EQ(r.runs.size(), 1u) << r.runs[0].stop_reason;
+  EXPECT_EQ(r.runs[0].stop_reason, "converged") << r.runs[0].iterations;
+  EXPECT_EQ(r.runs[0].failed_evaluations, 0);
+}
+
+// Two basins: x = -1 (loss 1) and x = +2 (loss 0). Run 0 starts in the worse one.
+double two_basins(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+  const double a = (x(0) + 1.0) * (x(0) + 1.0) + 1.0, b = (x(0) - 2.0) * (x(0) - 2.0);
+  if (a < b) {
+    g(0) = 2.0 * (x(0) + 1.0);
+    return a;
+  }
+  g(0) = 2.0 * (x(0) - 2.0);
+  return b;
+}
+
+TEST(Minimise, RestartsKeepTheBestRun) {
+  Options options;
+  options.runs = 3;
+  const auto restart = [](int run) { return Eigen::VectorXd::Constant(1, run == 1 ? 3.0 : -3.0); };
+  const Result r = minimise(two_basins, Eigen::VectorXd::Constant(1, -1.5), restart, options);
+  EXPECT_NEAR(r.x(0), 2.0, 1e-6);
+  EXPECT_EQ(r.best_run, 1);
+  EXPECT_EQ(r.runs.size(), 3u);
+  EXPECT_NEAR(r.runs[2].best_loss, 1.0, 1e-8);  // the last run ended worse; it was not kept
+}
+
+TEST(Minimise, FailedEvaluationsAreContained) {
+  // Throws (like a Cholesky failure) for x > 0.5 and returns NaN for x < -3: the minimum of
+  // (x - 1)^2 on the feasible side is at the boundary.
+  const LossFunction loss = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    if (x(0) > 0.5) throw std::runtime_error("cholesky failed");
+    if (x(0) < -3.0) return std::nan("");
+    g(0) = 2.0 * (x(0) - 1.0);
+    return (x(0) - 1.0) * (x(0) - 1.0);
+  };
+  Options options;
+  options.max_iterations = 100;
+  const Result r = minimise(loss, Eigen::VectorXd::Constant(1, -2.0), {}, options);
+  EXPECT_GT(r.runs[0].failed_evaluations, 0);
+  EXPECT_FALSE(r.failures.empty());
+  EXPECT_LE(r.x(0), 0.5);
+  EXPECT_GT(r.x(0), 0.0);
+  EXPECT_TRUE(std::isfinite(r.loss));
+}
+
+TEST(Minimise, AllFailingKeepsTheStart) {
+  const LossFunction loss = [](const Eigen::VectorXd&, Eigen::VectorXd&) -> double {
+    throw std::runtime_error("always");
+  };
+  const Result r = minimise(loss, Eigen::VectorXd::Constant(2, 0.25), {}, {});
+  EXPECT_TRUE(r.x.isApprox(Eigen::VectorXd::Constant(2, 0.25)));
+  EXPECT_FALSE(std::isfinite(r.loss));
+}
+
+TEST(Minimise, TimeBudgetStopsEarlyWithTheBestPoint) {
+  const LossFunction slow = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return rosenbrock(x, g);
+  };
+  Options options;
+  options.max_iterations = 10000;
+  options.runs = 5;
+  options.time_budget_s = 0.05;
+  const Result r = minimise(slow, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::Vector2d(0, 0); },
+                                     options);
+  EXPECT_TRUE(r.budget_exhausted);
+  EXPECT_LT(r.runs.size(), 5u);
+  EXPECT_EQ(r.runs.back().stop_reason, "time_budget");
+  EXPECT_LT(r.loss, 24.2);  // better than the start (loss 24.2)
+}
+
+TEST(Minimise, EvaluationLimitStopsTheRunWithTheBestPoint) {
+  int calls = 0;
+  const LossFunction counted = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    ++calls;
+    return rosenbrock(x, g);
+  };
+  Options options;
+  options.max_iterations = 1000;
+  options.max_evaluations = 7;
+  options.runs = 2;
+  const Result r = minimise(counted, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::Vector2d(0.5, 0.5); }, options);
+  ASSERT_EQ(r.runs.size(), 2u);
+  for (const RunReport& run : r.runs) {
+    EXPECT_EQ(run.evaluations, 7);
+    EXPECT_EQ(run.stop_reason, "max_evaluations");
+    EXPECT_FALSE(run.stopped_normally());
+  }
+  EXPECT_EQ(calls, 14);
+  EXPECT_EQ(r.evaluations, 14);
+  EXPECT_LT(r.loss, 24.2);
+}
+
+TEST(Minimise, ANonFiniteStartEndsOnlyItsRun) {
+  // Run 0 starts where the loss is NaN: nothing to follow, so it stops after that evaluation;
+  // run 1 starts at a finite point and converges.
+  const LossFunction loss = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    if (x(0) > 10.0) return std::nan("");
+    g(0) = 2.0 * (x(0) - 1.0);
+    return (x(0) - 1.0) * (x(0) - 1.0);
+  };
+  Options options;
+  options.runs = 2;
+  const Result r = minimise(loss, Eigen::VectorXd::Constant(1, 20.0), [](int) { return Eigen::VectorXd::Constant(1, 3.0); },
+                            options);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.runs[0].stop_reason, "start_not_finite");
+  EXPECT_EQ(r.runs[0].evaluations, 1);
+  EXPECT_FALSE(std::isfinite(r.runs[0].best_loss));
+  EXPECT_EQ(r.runs[1].stop_reason, "converged");
+  EXPECT_EQ(r.best_run, 1);
+  EXPECT_NEAR(r.x(0), 1.0, 1e-6);
+}
+
+TEST(Minimise, RejectsBadOptions) {
+  Options options;
+  options.runs = 0;
+  EXPECT_THROW(minimise(rosenbrock, Eigen::Vector2d(0, 0), {}, options), std::invalid_argument);
+  options.runs = 1;
+  options.time_budget_s = -1.0;
+  EXPECT_THROW(minimise(rosenbrock, Eigen::Vector2d(0, 0), {}, options), std::invalid_argument);
+  options.time_budget_s.reset();
+  options.max_iterations = 0;
+  EXPECT_THROW(minimise(rosenbrock, Eigen::Vector2d(0, 0), {}, options), std::invalid_argument);
+  options.max_iterations = 1;
+  options.max_evaluations = -1;
+  EXPECT_THROW(minimise(rosenbrock, Eigen::Vector2d(0, 0), {}, options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace safepilco::optimiser
