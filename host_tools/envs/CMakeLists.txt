@@ -1,5 +1,6 @@
 # Environments: the paper's tasks (native C++ and MuJoCo), wrappers, external environments over
-# JSON lines, and transition datasets with their CSV format.
+# JSON lines, the episode driver (action repeat and safe-set check of training, eval and PIL),
+# and transition datasets with their CSV format.
 # mujoco, nlohmann_json and fmt are found by the top-level CMakeLists.txt.
 
 # Embed the MJCF model files as strings, so that no file has to be found at run time.
@@ -17,6 +18,7 @@ add_library(safepilco_envs
   src/dataset.cc
   src/double_pendulum.cc
   src/env.cc
+  src/episode_driver.cc
   src/external_env.cc
   src/input_file.cc
   src/inverted_pendulum.cc
@@ -36,5 +38,5 @@ target_include_directories(safepilco_envs
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(safepilco_envs
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json safepilco::runtime
   PRIVATE mujoco::mujoco fmt::fmt safepilco::warnings)

@@ -8,7 +8,6 @@ set(SAFEPILCO_PIL_FIRMWARE_DIR "${PROJECT_SOURCE_DIR}/build" CACHE PATH
 add_library(safepilco_pil STATIC
   src/firmware.cpp
   src/qemu_process.cpp
-  src/monitored_plant.cpp
   src/run_pil.cpp
   src/session.cpp)
 add_library(safepilco::pil ALIAS safepilco_pil)

@@ -19,6 +19,6 @@ endfunction()
 
 safepilco_envs_test(envs_classic_test classic_test.cc random_test.cc)
 safepilco_envs_test(envs_mujoco_test mujoco_test.cc)
-safepilco_envs_test(envs_wrappers_test wrappers_test.cc registry_test.cc)
+safepilco_envs_test(envs_wrappers_test wrappers_test.cc episode_driver_test.cc registry_test.cc)
 safepilco_envs_test(envs_data_test dataset_test.cc csv_test.cc input_file_test.cc)
 safepilco_envs_test(envs_external_test external_env_test.cc)

@@ -50,34 +50,6 @@ TEST(NormalisedEnv, RejectsBadStatistics) {
                std::invalid_argument);
 }
 
-TEST(ActionRepeat, RepeatsAndSumsRewards) {
-  ActionRepeat env(std::make_unique<MountainCar>(), 5);
-  MountainCar raw;
-  env.reset(8);
-  raw.reset(8);
-  const StepResult r = env.step(scalar(0.5));
-  double total = 0.0;
-  StepResult last;
-  for (int i = 0; i < 5; ++i) {
-    last = raw.step(scalar(0.5));
-    total += last.reward;
-  }
-  EXPECT_EQ(r.observation, last.observation);
-  EXPECT_DOUBLE_EQ(r.reward, total);
-  EXPECT_THROW(ActionRepeat(std::make_unique<MountainCar>(), 0), std::invalid_argument);
-}
-
-TEST(ActionRepeat, StopsAtTheEndOfTheEpisode) {
-  auto car = std::make_unique<MountainCar>();
-  MountainCar* inner = car.get();
-  ActionRepeat env(std::move(car), 5);
-  env.reset(0);
-  inner->set_state({0.449, 0.02});  // reaches the goal on the first sub-step
-  const StepResult r = env.step(scalar(1.0));
-  EXPECT_TRUE(r.terminated);
-  EXPECT_DOUBLE_EQ(r.reward, 100.0 - 0.1);  // one sub-step only
-}
-
 TEST(TimeLimit, TruncatesAtTheLimitAndResets) {
   TimeLimit env(std::make_unique<LinearCars>(), 3);
   env.reset(0);

@@ -10,9 +10,9 @@ add_executable(safepilco_pil_protocol_test protocol_test.cpp)
 target_link_libraries(safepilco_pil_protocol_test PRIVATE safepilco::pil_protocol GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(safepilco_pil_protocol_test TEST_PREFIX pil.)
 
-add_executable(safepilco_pil_monitored_plant_test monitored_plant_test.cpp read_blob_file_test.cpp)
-target_link_libraries(safepilco_pil_monitored_plant_test PRIVATE safepilco::pil GTest::gtest_main safepilco::warnings)
-gtest_discover_tests(safepilco_pil_monitored_plant_test TEST_PREFIX pil.)
+add_executable(safepilco_pil_read_blob_file_test read_blob_file_test.cpp)
+target_link_libraries(safepilco_pil_read_blob_file_test PRIVATE safepilco::pil GTest::gtest_main safepilco::warnings)
+gtest_discover_tests(safepilco_pil_read_blob_file_test TEST_PREFIX pil.)
 
 add_executable(safepilco_pil_firmware_test firmware_test.cpp)
 target_link_libraries(safepilco_pil_firmware_test PRIVATE

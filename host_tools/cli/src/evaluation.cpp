@@ -5,8 +5,8 @@
 
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/controller.h"
+#include "safepilco/envs/episode_driver.h"
 #include "safepilco/envs/registry.h"
-#include "safepilco/pil/monitored_plant.h"
 
 namespace safepilco::cli {
 namespace {
@@ -35,8 +35,8 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
                         std::uint64_t seed) {
   EvalEpisode episode;
   controller.reset_latch();
-  pil::MonitoredPlant monitored(plant, task.config.subs, task.config.constraints);
-  Eigen::VectorXd x = monitored.reset(seed);
+  envs::EpisodeDriver driver(plant, task.config.subs, task.config.constraints);
+  Eigen::VectorXd x = driver.reset(seed);
   const auto D = static_cast<std::size_t>(x.size());
   const std::size_t U = static_cast<std::size_t>(plant.action_space().dim());
   std::vector<float> state(D), action(U);
@@ -49,7 +49,7 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
     record.intervened = intervened(status);
     episode.interventions += record.intervened ? 1 : 0;
     const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXf>(action.data(), static_cast<Eigen::Index>(U)).cast<double>();
-    const envs::StepResult result = monitored.apply(u);
+    const envs::StepResult result = driver.apply(u);
     episode.episode_return += result.reward;
     episode.trace.push_back(std::move(record));
     ++episode.steps;
@@ -59,7 +59,7 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
       break;
     }
   }
-  episode.violations = monitored.violations();
+  episode.violations = driver.violations();
   return episode;
 }
 

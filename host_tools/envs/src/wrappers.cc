@@ -50,22 +50,6 @@ Box NormalisedEnv::observation_space() const {
   return {normalise(raw.low), normalise(raw.high)};  // std > 0 keeps low <= high
 }
 
-ActionRepeat::ActionRepeat(std::unique_ptr<Env> inner, int subs)
-    : inner_(require(std::move(inner), "ActionRepeat")), subs_(subs) {
-  if (subs_ < 1) throw std::invalid_argument("ActionRepeat: subs must be at least 1");
-}
-
-StepResult ActionRepeat::step(const Eigen::VectorXd& action) {
-  StepResult result = inner_->step(action);
-  double total = result.reward;
-  for (int i = 1; i < subs_ && !result.done(); ++i) {
-    result = inner_->step(action);
-    total += result.reward;
-  }
-  result.reward = total;
-  return result;
-}
-
 TimeLimit::TimeLimit(std::unique_ptr<Env> inner, int max_steps)
     : inner_(require(std::move(inner), "TimeLimit")), max_steps_(max_steps) {
   if (max_steps_ < 1) throw std::invalid_argument("TimeLimit: max_steps must be at least 1");

@@ -1,7 +1,6 @@
 #include "episodes.h"
 
-#include <stdexcept>
-#include <string>
+#include "safepilco/envs/episode_driver.h"
 
 namespace safepilco::learn::detail {
 
@@ -18,33 +17,25 @@ Eigen::VectorXd Coordinates::to_raw(const Eigen::VectorXd& planning) const {
 EpisodeLog run_episode(envs::Env& env, const Coordinates& coordinates, const EpisodeSpec& spec,
                        const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& policy,
                        EpisodeTransitions* transitions) {
+  static const SafeSet kEverything{};
+  envs::EpisodeDriver driver(env, spec.subs, spec.raw_safe_set ? *spec.raw_safe_set : kEverything);
   EpisodeLog log;
-  const bool check = spec.raw_safe_set && !spec.raw_safe_set->empty();
-  auto observe = [&](const Eigen::VectorXd& raw) {
-    if (!raw.allFinite()) throw std::runtime_error("environment " + env.name() + " returned a non-finite state");
-    if (check && !contains(*spec.raw_safe_set, raw)) ++log.violation_steps;
-  };
-  Eigen::VectorXd raw = env.reset(spec.reset_seed);
-  observe(raw);
+  Eigen::VectorXd raw = driver.reset(spec.reset_seed);
   std::vector<Eigen::VectorXd> xs, us, next;
   for (int k = 0; k < spec.decisions; ++k) {
     const Eigen::VectorXd x = coordinates.to_planning(raw);
     const Eigen::VectorXd u = policy(x);
-    bool done = false;
-    for (int s = 0; s < spec.subs && !done; ++s) {
-      const envs::StepResult r = env.step(u);
-      raw = r.observation;
-      observe(raw);
-      log.return_full += r.reward;
-      ++log.steps;
-      done = r.done();
-      log.terminated = log.terminated || r.terminated;
-    }
+    const envs::StepResult r = driver.apply(u);
+    raw = r.observation;
+    log.return_full += r.reward;
+    log.terminated = r.terminated;
     xs.push_back(x);
     us.push_back(u);
     next.push_back(coordinates.to_planning(raw));
-    if (done) break;
+    if (r.done()) break;
   }
+  log.steps = driver.env_steps();
+  log.violation_steps = driver.violations();
   if (transitions) {
     const auto n = static_cast<Eigen::Index>(xs.size());
     transitions->x.resize(n, n ? xs[0].size() : 0);

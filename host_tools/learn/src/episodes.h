@@ -1,5 +1,6 @@
-// Running episodes on the environment: random exploration or the current policy, with the
-// action repeat (SUBS) done here so that the safe set is checked at every environment step.
+// Training's episodes on the environment: random exploration or the current policy, driven by
+// envs::EpisodeDriver (the action repeat and the safe-set check of every environment step, as
+// `eval` and `pil` do), recorded as transitions in planning coordinates.
 #ifndef SAFEPILCO_LEARN_SRC_EPISODES_H_
 #define SAFEPILCO_LEARN_SRC_EPISODES_H_
 
@@ -9,8 +10,8 @@
 #include <vector>
 
 #include "safepilco/envs/env.h"
-#include "safepilco/learn/safe_probability.h"
 #include "safepilco/learn/trainer.h"
+#include "safepilco/safe_set.h"
 
 namespace safepilco::learn::detail {
 
@@ -29,7 +30,7 @@ struct EpisodeSpec {
   int decisions = 0;
   int subs = 1;
   std::uint64_t reset_seed = 0;
-  const SafeRegion* raw_safe_set = nullptr;  // null or empty: no violation counting
+  const SafeSet* raw_safe_set = nullptr;  // raw coordinates; null or empty: no violation counting
 };
 
 // `policy` maps the planning-coordinate state to an action. Throws std::runtime_error naming the

@@ -163,7 +163,6 @@ class Trainer {
     D_ = env.observation_space().dim();
     U_ = env.action_space().dim();
     validate_task(task, D_, U_);
-    raw_region_ = make_safe_region(task.constraints, static_cast<int>(D_));
     const envs::Box actions = env.action_space();
     exploration_ = actions.bounded() ? actions : envs::Box{-task.max_action, task.max_action};
   }
@@ -172,7 +171,6 @@ class Trainer {
   Trainer(const TaskConfig& task, Eigen::Index state_dim, Eigen::Index action_dim, const RunOptions& options)
       : task_(task), env_(nullptr), options_(options), D_(state_dim), U_(action_dim) {
     validate_task(task, D_, U_);
-    raw_region_ = make_safe_region(task.constraints, static_cast<int>(D_));
   }
 
   // One learning iteration on logged raw data instead of the random rollouts: nothing runs on a
@@ -250,7 +248,7 @@ class Trainer {
       const std::int64_t id = next_episode();
       ids.push_back(id);
       envs::Rng rng(seed(kRandomActions, static_cast<std::uint64_t>(id)));
-      const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &raw_region_};
+      const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &task_.constraints};
       const EpisodeLog log = detail::run_episode(
           *env_, raw, spec, [&](const Eigen::VectorXd&) { return rng.sample(exploration_); },
           &episodes[static_cast<std::size_t>(j)]);
@@ -388,7 +386,7 @@ class Trainer {
   }
 
   EpisodeLog run_policy_episode(int length, std::int64_t id, detail::EpisodeTransitions* transitions) {
-    const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &raw_region_};
+    const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &task_.constraints};
     return detail::run_episode(*env_, coordinates_, spec,
                                [&](const Eigen::VectorXd& x) { return controller_->action(x); }, transitions);
   }
@@ -514,7 +512,7 @@ class Trainer {
   const RunOptions& options_;
   Eigen::Index D_ = 0, U_ = 0;
   envs::Box exploration_;
-  SafeRegion raw_region_, planning_region_;
+  SafeRegion planning_region_;
   TrainingState state_;
   detail::Coordinates coordinates_;
   std::vector<InitialState> initial_states_;

@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "safepilco/blob_error.h"
-#include "safepilco/pil/monitored_plant.h"
+#include "safepilco/envs/episode_driver.h"
 #include "safepilco/pil/pil.h"
 #include "safepilco/pil/session.h"
 #include "safepilco/safety_gate.h"
@@ -65,8 +65,8 @@ EpisodeReport run_episode(PilSession& session, envs::Env& plant, const PilOption
                           std::vector<std::uint32_t>& counts) {
   EpisodeReport episode;
   session.reset_gate();
-  MonitoredPlant monitored(plant, options.subs, options.constraints);
-  Eigen::VectorXd observation = monitored.reset(seed);
+  envs::EpisodeDriver driver(plant, options.subs, options.constraints);
+  Eigen::VectorXd observation = driver.reset(seed);
   for (int t = 0; t < options.steps_per_episode; ++t) {
     StepRecord record;
     record.state = to_floats(observation);
@@ -79,7 +79,7 @@ EpisodeReport run_episode(PilSession& session, envs::Env& plant, const PilOption
 
     Eigen::VectorXd action(reply.action_dim);
     for (std::size_t a = 0; a < reply.action_dim; ++a) action[static_cast<Eigen::Index>(a)] = reply.action[a];
-    const envs::StepResult result = monitored.apply(action);
+    const envs::StepResult result = driver.apply(action);
     record.reward = result.reward;
 
     episode.episode_return += result.reward;
@@ -94,7 +94,7 @@ EpisodeReport run_episode(PilSession& session, envs::Env& plant, const PilOption
     }
     if (result.truncated) break;
   }
-  episode.violations = monitored.violations();
+  episode.violations = driver.violations();
   return episode;
 }
 

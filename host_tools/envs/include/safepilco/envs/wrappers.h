@@ -1,4 +1,5 @@
-// Wrappers around an Env: state normalisation, action repeat (SUBS) and a time limit.
+// Wrappers around an Env: state normalisation and a time limit. The action repeat (SUBS) is the
+// episode driver's (episode_driver.h), which checks the states between two decisions too.
 #ifndef SAFEPILCO_ENVS_WRAPPERS_H_
 #define SAFEPILCO_ENVS_WRAPPERS_H_
 
@@ -27,25 +28,6 @@ class NormalisedEnv final : public Env {
   std::unique_ptr<Env> inner_;
   Eigen::VectorXd mean_;
   Eigen::VectorXd std_;
-};
-
-// Applies each action `subs` times, stopping early when the episode ends. The reward is the sum
-// over the sub-steps (the reference's ep_return_full).
-class ActionRepeat final : public Env {
- public:
-  ActionRepeat(std::unique_ptr<Env> inner, int subs);
-  Eigen::VectorXd reset(std::optional<std::uint64_t> seed = std::nullopt) override {
-    return inner_->reset(seed);
-  }
-  StepResult step(const Eigen::VectorXd& action) override;
-  Box observation_space() const override { return inner_->observation_space(); }
-  Box action_space() const override { return inner_->action_space(); }
-  std::string name() const override { return inner_->name(); }
-  int subs() const { return subs_; }
-
- private:
-  std::unique_ptr<Env> inner_;
-  int subs_;
 };
 
 // Ends an episode with truncated = true after `max_steps` steps (gymnasium's TimeLimit).

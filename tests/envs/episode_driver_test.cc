@@ -1,14 +1,17 @@
-// MonitoredPlant: the action repeat of eval and PIL, and violations counted on every state the
-// plant reports, including those between two decisions.
-#include "safepilco/pil/monitored_plant.h"
+// EpisodeDriver: the action repeat of training, eval and PIL, and violations counted on every
+// state the plant reports, including those between two decisions.
+#include "safepilco/envs/episode_driver.h"
+
+#include "safepilco/envs/mountain_car.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
-namespace safepilco::pil {
+namespace safepilco::envs {
 namespace {
 
 // A 1-D plant that reports a scripted sequence of states (reward = the step's index, done after
@@ -53,11 +56,11 @@ SafeSet unit_interval() {
 
 const Eigen::VectorXd kAction = Eigen::VectorXd::Zero(1);
 
-TEST(MonitoredPlant, CountsAViolationBetweenTwoDecisions) {
+TEST(EpisodeDriver, CountsAViolationBetweenTwoDecisions) {
   // Decisions see 0.0, 0.3, 0.2; the sub-step state 2.0 lies between the first two.
   ScriptedPlant plant({0.0, 2.0, 0.3, 0.5, 0.2, 0.1, 0.0});
   const SafeSet safe = unit_interval();
-  MonitoredPlant monitored(plant, 2, safe);
+  EpisodeDriver monitored(plant, 2, safe);
   EXPECT_EQ(monitored.reset(0)[0], 0.0);
   const envs::StepResult first = monitored.apply(kAction);
   EXPECT_EQ(first.observation[0], 0.3);
@@ -66,23 +69,25 @@ TEST(MonitoredPlant, CountsAViolationBetweenTwoDecisions) {
   EXPECT_EQ(monitored.apply(kAction).observation[0], 0.2);
   EXPECT_EQ(monitored.violations(), 1);
   EXPECT_EQ(plant.steps, 4);
+  EXPECT_EQ(monitored.env_steps(), 4);
 }
 
-TEST(MonitoredPlant, ChecksTheResetStateAndStartsEachEpisodeAtZero) {
+TEST(EpisodeDriver, ChecksTheResetStateAndStartsEachEpisodeAtZero) {
   ScriptedPlant plant({5.0, 0.0, 0.0});
   const SafeSet safe = unit_interval();
-  MonitoredPlant monitored(plant, 1, safe);
+  EpisodeDriver monitored(plant, 1, safe);
   monitored.reset(0);
   EXPECT_EQ(monitored.violations(), 1);
   monitored.apply(kAction);
   monitored.reset(1);
   EXPECT_EQ(monitored.violations(), 1);  // only the new reset state
+  EXPECT_EQ(monitored.env_steps(), 0);
 }
 
-TEST(MonitoredPlant, StopsRepeatingWhenTheEpisodeEnds) {
+TEST(EpisodeDriver, StopsRepeatingWhenTheEpisodeEnds) {
   ScriptedPlant plant({0.0, 0.1, 3.0});
   const SafeSet safe = unit_interval();
-  MonitoredPlant monitored(plant, 5, safe);
+  EpisodeDriver monitored(plant, 5, safe);
   monitored.reset(0);
   const envs::StepResult r = monitored.apply(kAction);
   EXPECT_TRUE(r.truncated);
@@ -91,20 +96,76 @@ TEST(MonitoredPlant, StopsRepeatingWhenTheEpisodeEnds) {
   EXPECT_EQ(monitored.violations(), 1);
 }
 
-TEST(MonitoredPlant, EmptySafeSetCountsNothingAndSubsMustBePositive) {
+TEST(EpisodeDriver, EmptySafeSetCountsNothingAndSubsMustBePositive) {
   ScriptedPlant plant({5.0, 6.0, 7.0});
   const SafeSet none;
-  MonitoredPlant monitored(plant, 1, none);
+  EpisodeDriver monitored(plant, 1, none);
   monitored.reset(0);
   monitored.apply(kAction);
   EXPECT_EQ(monitored.violations(), 0);
   try {
-    MonitoredPlant(plant, 0, none);
+    EpisodeDriver(plant, 0, none);
     ADD_FAILURE() << "subs = 0 accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "monitored plant: subs must be at least 1, got 0");
+    EXPECT_STREQ(e.what(), "episode driver: subs must be at least 1, got 0");
   }
 }
 
+TEST(EpisodeDriver, RepeatsAndSumsRewardsOnARealPlant) {
+  MountainCar car;
+  MountainCar raw;
+  const SafeSet none;
+  EpisodeDriver driver(car, 5, none);
+  driver.reset(8);
+  raw.reset(8);
+  const Eigen::VectorXd push = Eigen::VectorXd::Constant(1, 0.5);
+  const StepResult r = driver.apply(push);
+  double total = 0.0;
+  StepResult last;
+  for (int i = 0; i < 5; ++i) {
+    last = raw.step(push);
+    total += last.reward;
+  }
+  EXPECT_EQ(r.observation, last.observation);
+  EXPECT_DOUBLE_EQ(r.reward, total);
+}
+
+TEST(EpisodeDriver, StopsAtTheGoalOfARealPlant) {
+  MountainCar car;
+  const SafeSet none;
+  EpisodeDriver driver(car, 5, none);
+  driver.reset(0);
+  car.set_state({0.449, 0.02});  // reaches the goal on the first sub-step
+  const StepResult r = driver.apply(Eigen::VectorXd::Constant(1, 1.0));
+  EXPECT_TRUE(r.terminated);
+  EXPECT_DOUBLE_EQ(r.reward, 100.0 - 0.1);  // one sub-step only
+  EXPECT_EQ(driver.env_steps(), 1);
+}
+
+TEST(EpisodeDriver, ANonFiniteStateIsAnErrorNamingThePlant) {
+  ScriptedPlant plant({0.0, NAN, 0.0});
+  const SafeSet none;
+  EpisodeDriver driver(plant, 1, none);
+  driver.reset(0);
+  try {
+    driver.apply(kAction);
+    ADD_FAILURE() << "a NaN state was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "environment scripted returned a non-finite state");
+  }
+}
+
+// The safe set is checked in float32, as the device's gate sees the state: 1 + 1e-9 rounds to
+// 1.0f, inside |x| <= 1.
+TEST(EpisodeDriver, ChecksTheSafeSetAsTheGateSeesTheState) {
+  ScriptedPlant plant({1.0 + 1e-9, 1.0 + 1e-6, 0.0});
+  const SafeSet safe = unit_interval();
+  EpisodeDriver driver(plant, 1, safe);
+  driver.reset(0);
+  EXPECT_EQ(driver.violations(), 0);
+  driver.apply(kAction);
+  EXPECT_EQ(driver.violations(), 1);
+}
+
 }  // namespace
-}  // namespace safepilco::pil
+}  // namespace safepilco::envs
