@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "safepilco/core/gp_factorisation.h"
 #include "safepilco/gp/errors.h"
 #include "safepilco/gp/fit.h"
 #include "safepilco/gp/matlab_gp.h"
@@ -207,7 +208,7 @@ TEST(FullGpFit, NormalisationFoldsIntoRawCoordinates) {
 TEST(SparseGp, InducingAtTheTrainingInputsMatchesTheFullGp) {
   const Data d = smooth_data(40, 2, 2, 71);
   const Eigen::MatrixXd hyp = matlab_train_init(d.X, d.Y);
-  const core::GpPosterior full = matlab_full_posterior(d.X, d.Y, hyp);
+  const core::GpPosterior full = core::full_gp_posterior(d.X, d.Y, hyp);
   const core::GpPosterior fitc = matlab_fitc_posterior(d.X, d.Y, hyp, d.X, 1e-6);
   const Eigen::MatrixXd Xt = testing::uniform_matrix(25, 2, 72, -2.0, 2.0);
   const PointPrediction pf = predict_points(full, Xt);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "reference_data.h"
+#include "safepilco/core/gp_factorisation.h"
 #include "safepilco/core/jacobian.h"
 #include "safepilco/core/moment_matching.h"
 #include "safepilco/gp/matlab_gp.h"
@@ -64,7 +65,7 @@ TEST_P(GprParity, HypCurb) {
 TEST_P(GprParity, FullPosteriorReproducesGp0) {
   const ReferenceFile f(GetParam());
   const core::GpPosterior gp =
-      matlab_full_posterior(f.matrix("inputs"), f.matrix("targets"), f.matrix("hyp"));
+      core::full_gp_posterior(f.matrix("inputs"), f.matrix("targets"), f.matrix("hyp"));
   EXPECT_LT(max_relative_error(gp.beta, f.matrix("beta")), kTol);
   const core::GpMoments mm = gp0(gp, f.matrix("m"), f.matrix("s")).moments;
   EXPECT_LT(max_relative_error(mm.M, f.matrix("gp0/M")), kTol);

@@ -136,25 +136,6 @@ MatlabTrainResult matlab_train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   return result;
 }
 
-core::GpPosterior matlab_full_posterior(const Eigen::MatrixXd& inputs,
-                                        const Eigen::MatrixXd& targets,
-                                        const Eigen::MatrixXd& hyp) {
-  validate_hyp(inputs, targets, hyp);
-  const Eigen::Index E = targets.cols();
-  core::GpPosterior post{inputs, hyp, Eigen::MatrixXd(inputs.rows(), E), {},
-                         Eigen::VectorXd::Zero(E)};
-  for (Eigen::Index a = 0; a < E; ++a) {
-    detail::FullGpFactor f = detail::full_gp_factorise(inputs, targets.col(a), hyp.col(a), nullptr);
-    if (!f.ok) {
-      throw FactorisationError("gp0: K + sn^2 I of output " + std::to_string(a) +
-                               " is not positive definite");
-    }
-    post.beta.col(a) = f.beta;
-    post.iK.push_back(std::move(f.iK));
-  }
-  return post;
-}
-
 core::GpPosterior matlab_fitc_posterior(const Eigen::MatrixXd& inputs,
                                         const Eigen::MatrixXd& targets,
                                         const Eigen::MatrixXd& hyp, const Eigen::MatrixXd& induce,

@@ -46,11 +46,9 @@ struct MatlabTrainResult {
 MatlabTrainResult matlab_train(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
                                const Eigen::MatrixXd& hyp_init, int max_evaluations = 300);
 
-// gp0.m factorisation of a full GP: beta = (K + sn^2 I)^-1 y, iK = (K + sn^2 I)^-1 per output, no
-// jitter (throws FactorisationError if K + sn^2 I is not positive definite). target_offset = 0.
-core::GpPosterior matlab_full_posterior(const Eigen::MatrixXd& inputs,
-                                        const Eigen::MatrixXd& targets,
-                                        const Eigen::MatrixXd& hyp);
+// The gp0.m factorisation of a full GP (no jitter) is core's full_gp_posterior
+// (safepilco/core/gp_factorisation.h), which the parity tools, the trainer's rebuilt models and
+// the RBF controller share.
 
 // gp1.m FITC factorisation with inducing inputs `induce` (M x D) shared by all outputs and a ridge
 // on K_mm (MATLAB: 1e-6). Returns the posterior on the inducing inputs: beta (M x E) gives the
