@@ -37,24 +37,11 @@ std::size_t count(const std::string& text, const std::string& part) {
 
 std::string fmt_panel(int d) { return "<g class=\"panel\" id=\"x" + std::to_string(d) + "\">"; }
 
-class Cli : public ::testing::Test {
- protected:
-  // One trained run shared by the tests that only read it.
-  static void SetUpTestSuite() {
-    work_ = fs::temp_directory_path() / ("safepilco-cli-e2e-" + std::to_string(::getpid()));
-    fs::remove_all(work_);
-    fs::create_directories(work_);
-    const CliResult trained = run_cli({"train", kTinyPendulum, "--seed", "1", "--out", "run", "--quiet"}, work_.string());
-    ASSERT_EQ(trained.exit_code, 0) << trained.out << trained.err;
-  }
-  static void TearDownTestSuite() { fs::remove_all(work_); }
-
-  static CliResult cli(const std::vector<std::string>& args) { return run_cli(args, work_.string()); }
-  static fs::path path(const std::string& name) { return work_ / name; }
-
-  static fs::path work_;
+// The tests that only read the shared run.
+class Cli : public testing::TrainedRunTest<Cli> {
+ public:
+  static constexpr const char* kWorkName = "cli-e2e";
 };
-fs::path Cli::work_;
 
 TEST_F(Cli, EveryCommandHasHelp) {
   for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
@@ -86,7 +73,7 @@ TEST_F(Cli, TasksListsTheEightPaperTasks) {
 TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
   for (const char* file : {"policy.blob", "policy.json", "run.json", "data.csv", "learning-curve.svg", "rollout.svg",
                            "train.log", "task.toml", "checkpoint.json"}) {
-    EXPECT_TRUE(fs::exists(path("run") / file)) << file;
+    EXPECT_TRUE(fs::exists(fs::path(path("run")) / file)) << file;
   }
   const nlohmann::json run = nlohmann::json::parse(slurp(path("run/run.json")));
   EXPECT_EQ(run["status"], "complete");

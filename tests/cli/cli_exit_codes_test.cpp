@@ -77,30 +77,11 @@ std::string safe_integrator_task(const std::string& mode) {
          "[evaluation]\nruns = 1\nlength = 10\n";
 }
 
-class ExitCodes : public ::testing::Test {
- protected:
-  // One trained run (tiny-pendulum, seed 1) that the tests copy, damage or run on the boards.
-  static void SetUpTestSuite() {
-    work_ = fs::temp_directory_path() / ("safepilco-cli-exit-codes-" + std::to_string(::getpid()));
-    fs::remove_all(work_);
-    fs::create_directories(work_);
-    const CliResult trained = run_cli({"train", kTinyPendulum, "--seed", "1", "--out", "run", "--quiet"}, work_.string());
-    ASSERT_EQ(trained.exit_code, 0) << trained.out << trained.err;
-  }
-  static void TearDownTestSuite() { fs::remove_all(work_); }
-
-  static CliResult cli(const std::vector<std::string>& args) { return run_cli(args, work_.string()); }
-  static std::string path(const std::string& name) { return (work_ / name).string(); }
-  static nlohmann::json json_of(const std::string& name) { return nlohmann::json::parse(slurp(path(name))); }
-  static std::string copy_of_run(const std::string& name) {
-    fs::remove_all(path(name));
-    fs::copy(path("run"), path(name), fs::copy_options::recursive);
-    return name;
-  }
-
-  static fs::path work_;
+// The tests copy, damage or run the shared run on the boards.
+class ExitCodes : public testing::TrainedRunTest<ExitCodes> {
+ public:
+  static constexpr const char* kWorkName = "cli-exit-codes";
 };
-fs::path ExitCodes::work_;
 
 // ---------------------------------------------------------------------------------------------
 // Exit 1 is reserved for bugs and unexpected failures; no bad input reaches it (every input

@@ -1,12 +1,16 @@
 // Runs the safepilco binary as a child process for the end-to-end tests: exit code, stdout and
-// stderr, or a running child that a test can signal.
+// stderr, or a running child that a test can signal; and the fixture of the suites that share
+// one trained run.
 #ifndef SAFEPILCO_TESTS_CLI_CLI_PROCESS_H_
 #define SAFEPILCO_TESTS_CLI_CLI_PROCESS_H_
 
+#include <gtest/gtest.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include <cstddef>
-
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -65,6 +69,36 @@ bool in_ci();
                                                            : ::testing::TestPartResult::kSkip)
 
 namespace safepilco::cli::testing {
+
+// The fixture of a suite whose tests share one trained run (tests/cli/data/tiny-pendulum.toml,
+// seed 1, in run/), trained once in a fresh work directory safepilco-<Suite::kWorkName>-<pid>;
+// the tests read the run or copy it to damage. Suite derives from TrainedRunTest<Suite>.
+template <class Suite>
+class TrainedRunTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    work_ = std::filesystem::temp_directory_path() /
+            (std::string("safepilco-") + Suite::kWorkName + "-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(work_);
+    std::filesystem::create_directories(work_);
+    const std::string task = std::string(SAFEPILCO_CLI_TEST_DATA) + "/tiny-pendulum.toml";
+    const CliResult trained = run_cli({"train", task, "--seed", "1", "--out", "run", "--quiet"}, work_.string());
+    ASSERT_EQ(trained.exit_code, 0) << trained.out << trained.err;
+  }
+  static void TearDownTestSuite() { std::filesystem::remove_all(work_); }
+
+  static CliResult cli(const std::vector<std::string>& args) { return run_cli(args, work_.string()); }
+  static std::string path(const std::string& name) { return (work_ / name).string(); }
+  static nlohmann::json json_of(const std::string& name) { return nlohmann::json::parse(slurp(path(name))); }
+  // A copy of the trained run, to damage.
+  static std::string copy_of_run(const std::string& name) {
+    std::filesystem::remove_all(path(name));
+    std::filesystem::copy(path("run"), path(name), std::filesystem::copy_options::recursive);
+    return name;
+  }
+
+  static inline std::filesystem::path work_;
+};
 
 }  // namespace safepilco::cli::testing
 

@@ -36,31 +36,11 @@ const std::string kTinyPendulum = std::string(SAFEPILCO_CLI_TEST_DATA) + "/tiny-
     EXPECT_TRUE(contains(r_.err, message)) << "expected '" << (message) << "' in:\n" << r_.err;             \
   } while (0)
 
-class Robustness : public ::testing::Test {
- protected:
-  // One trained run (seed 1) that the tests copy and damage.
-  static void SetUpTestSuite() {
-    work_ = fs::temp_directory_path() / ("safepilco-cli-robustness-" + std::to_string(::getpid()));
-    fs::remove_all(work_);
-    fs::create_directories(work_);
-    const CliResult trained = run_cli({"train", kTinyPendulum, "--seed", "1", "--out", "run", "--quiet"}, work_.string());
-    ASSERT_EQ(trained.exit_code, 0) << trained.out << trained.err;
-  }
-  static void TearDownTestSuite() { fs::remove_all(work_); }
-
-  static CliResult cli(const std::vector<std::string>& args) { return run_cli(args, work_.string()); }
-  static std::string path(const std::string& name) { return (work_ / name).string(); }
-  // A copy of the trained run, to damage.
-  static std::string copy_of_run(const std::string& name) {
-    fs::remove_all(path(name));
-    fs::copy(path("run"), path(name), fs::copy_options::recursive);
-    return name;
-  }
-  static nlohmann::json json_of(const std::string& name) { return nlohmann::json::parse(slurp(path(name))); }
-
-  static fs::path work_;
+// The tests copy the shared run and damage it.
+class Robustness : public testing::TrainedRunTest<Robustness> {
+ public:
+  static constexpr const char* kWorkName = "cli-robustness";
 };
-fs::path Robustness::work_;
 
 // Replaces `file` by a symlink to /dev/zero, a FIFO, or a sparse file one byte above `cap`.
 enum class Bad { kDevice, kFifo, kOversized };
