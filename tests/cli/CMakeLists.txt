@@ -61,7 +61,8 @@ set_tests_properties(cli_exit_codes PROPERTIES TIMEOUT 600 LABELS cli)
 # CTest entry per task and seed, started first (COST) so they overlap the short tests.
 if(SAFEPILCO_BUILD_TRAINING_TESTS)
   add_executable(cli_shipped_tasks_test shipped_tasks_test.cpp cli_process.cpp)
-  target_compile_definitions(cli_shipped_tasks_test PRIVATE SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>")
+  target_compile_definitions(cli_shipped_tasks_test PRIVATE SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
+    SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   target_link_libraries(cli_shipped_tasks_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
   add_dependencies(cli_shipped_tasks_test safepilco)
   gtest_discover_tests(cli_shipped_tasks_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS training TIMEOUT 1800

@@ -72,7 +72,8 @@ namespace safepilco::cli::testing {
 
 // The fixture of a suite whose tests share one trained run (tests/cli/data/tiny-pendulum.toml,
 // seed 1, in run/), trained once in a fresh work directory safepilco-<Suite::kWorkName>-<pid>;
-// the tests read the run or copy it to damage. Suite derives from TrainedRunTest<Suite>.
+// the tests read the run or copy it to damage. Suite derives from TrainedRunTest<Suite>. Every
+// target that includes this header defines SAFEPILCO_CLI_TEST_DATA (tests/cli/CMakeLists.txt).
 template <class Suite>
 class TrainedRunTest : public ::testing::Test {
  protected:
