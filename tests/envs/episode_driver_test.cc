@@ -70,6 +70,7 @@ TEST(EpisodeDriver, CountsAViolationBetweenTwoDecisions) {
   EXPECT_EQ(monitored.violations(), 1);
   EXPECT_EQ(plant.steps, 4);
   EXPECT_EQ(monitored.env_steps(), 4);
+  EXPECT_EQ(monitored.episode_return(), 1.0 + 2.0 + 3.0 + 4.0);
 }
 
 TEST(EpisodeDriver, ChecksTheResetStateAndStartsEachEpisodeAtZero) {
@@ -82,6 +83,7 @@ TEST(EpisodeDriver, ChecksTheResetStateAndStartsEachEpisodeAtZero) {
   monitored.reset(1);
   EXPECT_EQ(monitored.violations(), 1);  // only the new reset state
   EXPECT_EQ(monitored.env_steps(), 0);
+  EXPECT_EQ(monitored.episode_return(), 0.0);
 }
 
 TEST(EpisodeDriver, StopsRepeatingWhenTheEpisodeEnds) {

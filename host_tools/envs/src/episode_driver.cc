@@ -16,6 +16,7 @@ EpisodeDriver::EpisodeDriver(Env& plant, int subs, const SafeSet& safe_set)
 Eigen::VectorXd EpisodeDriver::reset(std::uint64_t seed) {
   violations_ = 0;
   env_steps_ = 0;
+  episode_return_ = 0.0;
   Eigen::VectorXd state = plant_->reset(seed);
   observe(state);
   return state;
@@ -29,6 +30,7 @@ StepResult EpisodeDriver::apply(const Eigen::VectorXd& action) {
     ++env_steps_;
     observe(result.observation);
     reward += result.reward;
+    episode_return_ += result.reward;
     if (result.done()) break;
   }
   result.reward = reward;

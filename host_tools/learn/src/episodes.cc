@@ -27,13 +27,13 @@ EpisodeLog run_episode(envs::Env& env, const Coordinates& coordinates, const Epi
     const Eigen::VectorXd u = policy(x);
     const envs::StepResult r = driver.apply(u);
     raw = r.observation;
-    log.return_full += r.reward;
     log.terminated = r.terminated;
     xs.push_back(x);
     us.push_back(u);
     next.push_back(coordinates.to_planning(raw));
     if (r.done()) break;
   }
+  log.return_full = driver.episode_return();
   log.steps = driver.env_steps();
   log.violation_steps = driver.violations();
   if (transitions) {

@@ -31,6 +31,9 @@ class EpisodeDriver {
   int violations() const { return violations_; }
   // Env steps (sub-steps) since the last reset.
   int env_steps() const { return env_steps_; }
+  // The sum of every env step's reward since the last reset, in step order (the reference's
+  // ep_return_full; summing the decisions' rewards instead can differ in the last bits).
+  double episode_return() const { return episode_return_; }
 
  private:
   void observe(const Eigen::VectorXd& state);
@@ -40,6 +43,7 @@ class EpisodeDriver {
   const SafeSet* safe_set_;
   int violations_ = 0;
   int env_steps_ = 0;
+  double episode_return_ = 0.0;
 };
 
 }  // namespace safepilco::envs
