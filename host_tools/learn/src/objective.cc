@@ -94,15 +94,17 @@ Prediction PlanningObjective::evaluate(const Eigen::VectorXd& theta, bool with_g
     const Eigen::Index D = initial_states_[i].mean.size();
     std::vector<Eigen::VectorXd> dm(static_cast<std::size_t>(H + 1));
     std::vector<Eigen::MatrixXd> dS(static_cast<std::size_t>(H + 1));
-    double R = 0.0;
-    for (int t = 0; t < H; ++t) {
-      const auto ut = static_cast<std::size_t>(t);
-      R += reward_->moments(rollout.mean(t), rollout.covariance(t)).mean;
-      if (!with_gradient) continue;
-      dm[ut] = Eigen::VectorXd::Zero(D);
-      dS[ut] = Eigen::MatrixXd::Zero(D, D);
-      reward_->backward(rollout.mean(t), rollout.covariance(t), weight, 0.0, {}, dm[ut], dS[ut]);
+    if (with_gradient) {
+      for (int t = 0; t < H; ++t) {
+        dm[static_cast<std::size_t>(t)] = Eigen::VectorXd::Zero(D);
+        dS[static_cast<std::size_t>(t)] = Eigen::MatrixXd::Zero(D, D);
+      }
     }
+    // R is core's objective over t = 0..H-1, undiscounted; its adjoints carry this distribution's weight.
+    const core::ObjectiveOptions return_sum{H, 1.0, core::ScoredSteps::kReference};
+    const double R = core::score_rollout(rollout, *reward_, return_sum, weight, with_gradient ? &dm : nullptr,
+                                         with_gradient ? &dS : nullptr)
+                         .value;
     double Q = 1.0, error = 0.0;
     std::vector<double> q;
     if (risk_terms) {

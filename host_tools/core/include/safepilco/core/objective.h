@@ -3,6 +3,8 @@
 //   ScoredSteps::kReference: t = 0..H-1 (the Python reference's predict(), algorithm.md 3.10);
 //   ScoredSteps::kMatlab:    t = 1..H   (MATLAB value.m, reference-vectors.md 4.9).
 // c is any StateCost (a cost to minimise, or a reward to maximise: J is the plain sum either way).
+// score_rollout is the one place this sum and its adjoints are formed: learn's planning
+// objective adds its risk term to it.
 #ifndef SAFEPILCO_CORE_OBJECTIVE_H_
 #define SAFEPILCO_CORE_OBJECTIVE_H_
 
@@ -29,6 +31,16 @@ struct ObjectiveValue {
   std::vector<double> step_variance;
 };
 
+// J over the marginals of a rollout that has run at least scored time H-1 steps, with
+// E[c(x_t)] and Var[c(x_t)] per scored step. With dm and dS (one entry per rollout time, each
+// already sized D or D x D), adds scale * dJ/dm_t and scale * dJ/dS_t into them.
+ObjectiveValue score_rollout(const Rollout& rollout, const StateCost& cost, const ObjectiveOptions& options,
+                             double scale = 1.0, std::vector<Eigen::VectorXd>* dm = nullptr,
+                             std::vector<Eigen::MatrixXd>* dS = nullptr);
+
+// Time index of the k-th scored term.
+int scored_time(const ObjectiveOptions& options, int k);
+
 class Objective {
  public:
   // Keeps references to propagator and cost.
@@ -38,10 +50,6 @@ class Objective {
                           bool with_gradient);
   const Rollout& rollout() const { return rollout_; }
   const ObjectiveOptions& options() const { return options_; }
-
-  // Time index of the k-th scored term and its weight gamma^t.
-  int scored_time(int k) const;
-  double weight(int k) const;
 
  private:
   const StateCost* cost_;

@@ -10,6 +10,8 @@
 // Q includes x_H, the last state an H-step episode visits (the reference stops at x_{H-1}).
 // With several initial distributions J is their mean and the risk 1 - Q is the worst one.
 // The gradient dJ/dtheta is exact: per-step adjoints of R and Q back-propagated by core::Rollout.
+// R and its adjoints are core's objective (core::score_rollout, ScoredSteps::kReference); this
+// class adds the safety term, the initial distributions and the controller's parameters.
 #ifndef SAFEPILCO_LEARN_OBJECTIVE_H_
 #define SAFEPILCO_LEARN_OBJECTIVE_H_
 
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "safepilco/core/gp_posterior.h"
+#include "safepilco/core/objective.h"
 #include "safepilco/core/propagation.h"
 #include "safepilco/core/rollout.h"
 #include "safepilco/core/state_cost.h"
