@@ -37,25 +37,26 @@ void PrintTo(const ShippedTask& task, std::ostream* os) { *os << task.name << " 
 // Each entry's comment gives the random band it must clear and what the measured run of exactly
 // this configuration reached (docs/RESULTS.md has the full-length runs over ten seeds).
 const std::vector<ShippedTask> kTasks = {
-    // Random policy -4.3 +- 0.8 over 25 x 5 steps; reaching the goal pays +100 (measured: 95.2,
-    // 95.3, 95.6, 95.7; seeds 9 and 11 fall back to about -7 at the last iteration, RESULTS.md).
+    // Random policy -4.3 +- 0.8 over 25 x 5 steps; reaching the goal pays +100 (measured: 95.3,
+    // 95.3, 95.5, 95.6; seeds 9 and 11 fall back to about -7 at the last iteration, RESULTS.md).
     {"mountain-car", 0, {}, 50.0, false},
     // Random 6.2 +- 3.4 over 40 steps; evaluation runs 100 steps, 100 balances throughout
-    // (measured: 100 at iteration 3).
+    // (measured: 95.0, 100, 100).
     {"inverted-pendulum", 1, {}, 90.0, false},
-    // Random -992 +- 60; the full run has N = 8 (measured: -882, -810, -840, -633).
+    // Random -992 +- 60; the full run has N = 8 (measured before the GP fit drew its restarts
+    // from envs::Rng: -882, -810, -840, -633; since: -886, -742, -804, -857, below the bar).
     {"pendulum-swingup", 11, {"rollouts.N=4"}, -750.0, false},
-    // Random 54.7 +- 17.4 over 130 steps; the full run has N = 10 (measured: 180, 260, 923).
+    // Random 54.7 +- 17.4 over 130 steps; the full run has N = 10 (measured: 182, 260, 938).
     {"double-pendulum", 11, {"rollouts.N=3"}, 300.0, false},
     // Random 3.1 +- 11.8 over 200 x 5 steps, so 15 is above the band; the full run has N = 15
-    // (measured: 21.5 at iteration 1). One iteration is about 100 s of one core.
+    // (measured: 21.6 at iteration 1). One iteration is about 100 s of one core.
     {"swimmer", 11, {"rollouts.N=1"}, 15.0, false},
     // Car 1 crosses first: +1 per step past the junction, -1 before (25 steps); braking forever
     // scores -25, the paper's best safe return is -10.7 +- 2.7 (measured: -1.0 at iteration 8,
     // none blocked).
     {"safe-cars", 2, {}, -10.0, true},
     // Random -18 to -39 (this env's -((T_z1 - 20)^2 + (T_z2 - 20)^2) / 10 over 48 steps)
-    // (measured: -6.7, -4.1, -3.8, none blocked).
+    // (measured: -3.84, -3.84, -3.81, none blocked).
     {"bas", 0, {}, -15.0, true},
     // Random 0.2 +- 3.3 over 25 x 2 steps; the full run has N = 12 and one iteration is about
     // 270 s of one core, so CI checks the first (measured: accepted at risk 0.0506 < 0.2, 2.0).
