@@ -59,7 +59,7 @@ const std::vector<ShippedTask> kTasks = {
     // (measured: -3.84, -3.84, -3.81, none blocked).
     {"bas", 0, {}, -15.0, true},
     // Random 0.2 +- 3.3 over 25 x 2 steps; the full run has N = 12 and one iteration is about
-    // 270 s of one core, so CI checks the first (measured: accepted at risk 0.0506 < 0.2, 2.0).
+    // 270 s of one core, so CI checks the first (measured: accepted at risk 0.0483 < 0.2, 2.1).
     {"safe-swimmer", 11, {"rollouts.N=1"}, 1.0, true},
 };
 
