@@ -10,7 +10,6 @@ add_library(safepilco_pil STATIC
   src/firmware.cpp
   src/link.cpp
   src/qemu_process.cpp
-  src/monitored_plant.cpp
   src/run_pil.cpp
   src/serial_port.cpp
   src/session.cpp

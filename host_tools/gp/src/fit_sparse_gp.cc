@@ -7,7 +7,7 @@
 #include "fit_common.h"
 #include "fitc.h"
 #include "kmeans.h"
-#include "random.h"
+#include "safepilco/envs/random.h"
 #include "safepilco/gp/errors.h"
 #include "safepilco/gp/fit.h"
 #include "safepilco/gp/training_data.h"
@@ -44,7 +44,7 @@ Eigen::MatrixXd initial_inducing(const Eigen::MatrixXd& X, const SparseFitOption
   if (M >= X.rows()) return X;
   const detail::Standardiser cluster = detail::make_standardiser(X, true);
   const Eigen::MatrixXd Xc = cluster.to_fit(X);
-  std::mt19937_64 rng = detail::make_rng(o.base.seed, kInducingStream, 0);
+  envs::Rng rng(envs::derive_seed(o.base.seed, kInducingStream, 0));
   const Eigen::MatrixXd C = o.init == InducingInit::kKMeans
                                 ? detail::kmeans_centres(Xc, M, o.kmeans_iterations, rng)
                                 : detail::random_rows(Xc, M, rng);
@@ -55,7 +55,7 @@ Eigen::MatrixXd initial_inducing(const Eigen::MatrixXd& X, const SparseFitOption
 struct JointResult {
   std::vector<Eigen::VectorXd> h;
   Eigen::MatrixXd Z;
-  detail::BestOfRuns runs;
+  optimiser::Result runs;
   std::vector<double> output_objective;
   std::vector<int> failures;
 };
@@ -88,7 +88,7 @@ JointResult fit_joint(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const 
   std::vector<Eigen::MatrixXd> grad_z(static_cast<std::size_t>(E));
   std::vector<detail::FitcWorkspace> workspaces(static_cast<std::size_t>(E));
 
-  const detail::Objective f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
+  const optimiser::LossFunction f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
     const Eigen::MatrixXd Z = inducing_of(theta);
     detail::parallel_for_outputs(E, detail::thread_count(options), [&](Eigen::Index a) {
       const auto [start, size] = block(a);
@@ -132,8 +132,8 @@ JointResult fit_joint(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const 
     Eigen::Map<Eigen::MatrixXd>(theta.data() + nz, M, F) = Z0;
     return theta;
   };
-  result.runs = detail::minimise_best_of(1 + options.restarts, start, f, detail::minimiser_settings(options));
-  if (!std::isfinite(result.runs.f)) {
+  result.runs = optimiser::minimise(f, start(0), start, detail::optimiser_options(options));
+  if (!std::isfinite(result.runs.loss)) {
     throw FactorisationError("sparse GP: the objective could not be evaluated at any start point");
   }
   result.Z = inducing_of(result.runs.x);

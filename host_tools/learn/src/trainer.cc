@@ -12,8 +12,8 @@
 #include "safepilco/envs/random.h"
 #include "safepilco/learn/initial_risk.h"
 #include "safepilco/learn/objective.h"
-#include "safepilco/learn/policy_optimiser.h"
 #include "safepilco/learn/safety_schedule.h"
+#include "safepilco/optimiser/minimise.h"
 
 namespace safepilco::learn {
 namespace {
@@ -21,7 +21,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// Independent random streams (derive_seed's `stream`).
+// Independent random streams (envs::derive_seed's `stream`).
 enum Stream : std::uint64_t {
   kEnvReset = 1,
   kRandomActions = 2,
@@ -74,16 +74,6 @@ void normalisation_from(const std::vector<detail::EpisodeTransitions>& episodes,
 }
 
 }  // namespace
-
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
-  auto mix = [](std::uint64_t z) {
-    z += 0x9E3779B97F4A7C15ull;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  };
-  return mix(mix(mix(seed) ^ stream) ^ counter);
-}
 
 const char* to_string(Phase phase) {
   switch (phase) {
@@ -173,7 +163,6 @@ class Trainer {
     D_ = env.observation_space().dim();
     U_ = env.action_space().dim();
     validate_task(task, D_, U_);
-    raw_region_ = make_safe_region(task.constraints, static_cast<int>(D_));
     const envs::Box actions = env.action_space();
     exploration_ = actions.bounded() ? actions : envs::Box{-task.max_action, task.max_action};
   }
@@ -182,7 +171,6 @@ class Trainer {
   Trainer(const TaskConfig& task, Eigen::Index state_dim, Eigen::Index action_dim, const RunOptions& options)
       : task_(task), env_(nullptr), options_(options), D_(state_dim), U_(action_dim) {
     validate_task(task, D_, U_);
-    raw_region_ = make_safe_region(task.constraints, static_cast<int>(D_));
   }
 
   // One learning iteration on logged raw data instead of the random rollouts: nothing runs on a
@@ -234,7 +222,7 @@ class Trainer {
   void checkpoint() const {
     if (options_.hooks.on_checkpoint) options_.hooks.on_checkpoint(state_);
   }
-  std::uint64_t seed(Stream stream, std::uint64_t counter) const { return derive_seed(options_.seed, stream, counter); }
+  std::uint64_t seed(Stream stream, std::uint64_t counter) const { return envs::derive_seed(options_.seed, stream, counter); }
 
   void check_resume_state() const {
     if (state_.task_name != task_.name) throw std::invalid_argument("resume: the checkpoint is for task '" + state_.task_name + "'");
@@ -260,7 +248,7 @@ class Trainer {
       const std::int64_t id = next_episode();
       ids.push_back(id);
       envs::Rng rng(seed(kRandomActions, static_cast<std::uint64_t>(id)));
-      const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &raw_region_};
+      const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &task_.constraints};
       const EpisodeLog log = detail::run_episode(
           *env_, raw, spec, [&](const Eigen::VectorXd&) { return rng.sample(exploration_); },
           &episodes[static_cast<std::size_t>(j)]);
@@ -349,7 +337,7 @@ class Trainer {
     // trades safety for return (a relaxed xi), this one runs instead of blocking the episode.
     Eigen::VectorXd certified_params;
     double certified_objective = -HUGE_VAL;
-    const LossFunction loss = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
+    const optimiser::LossFunction loss = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
       const Prediction p = objective.evaluate(theta, true);
       if (safe && certified(p.risk, task_.epsilon) && p.objective > certified_objective) {
         certified_params = theta;
@@ -358,26 +346,24 @@ class Trainer {
       grad = -p.gradient;
       return -p.objective;
     };
-    const RestartFunction restart = [&](int run) {
+    const optimiser::RestartFunction restart = [&](int run) {
       envs::Rng rng(seed(kPolicyRestart, static_cast<std::uint64_t>(it) * 1024u + static_cast<std::uint64_t>(run)));
       controller_->set_params(state_.policy_params);
       controller_->randomise(rng);
       return controller_->params();
     };
-    OptimiserOptions options;
+    optimiser::Options options;
     options.max_iterations = task_.policy_maxiter;
     options.runs = task_.policy_restarts;
     options.time_budget_s = task_.policy_time_budget_s;
-    const OptimiserResult r = minimise(loss, state_.policy_params, restart, options, [&](const OptimiserProgress& p) {
+    const optimiser::Result r = optimiser::minimise(loss, state_.policy_params, restart, options, [&](const optimiser::Progress& p) {
       progress({Phase::kPolicyOptimisation, it, task_.N, p.run, p.evaluation, -p.best_loss, 0});
     });
     state_.policy_params = r.x;
     PolicyOptimisationLog& pl = log.policy;
     pl.runs = static_cast<int>(r.runs.size());
-    for (const RunReport& run : r.runs) {
-      pl.evaluations += run.evaluations;
-      pl.failed_evaluations += run.failed_evaluations;
-    }
+    pl.evaluations = r.evaluations;
+    for (const optimiser::RunReport& run : r.runs) pl.failed_evaluations += run.failed_evaluations;
     pl.best_run = r.best_run;
     pl.budget_exhausted = r.budget_exhausted;
     pl.best_objective = -r.loss;
@@ -400,7 +386,7 @@ class Trainer {
   }
 
   EpisodeLog run_policy_episode(int length, std::int64_t id, detail::EpisodeTransitions* transitions) {
-    const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &raw_region_};
+    const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &task_.constraints};
     return detail::run_episode(*env_, coordinates_, spec,
                                [&](const Eigen::VectorXd& x) { return controller_->action(x); }, transitions);
   }
@@ -526,7 +512,7 @@ class Trainer {
   const RunOptions& options_;
   Eigen::Index D_ = 0, U_ = 0;
   envs::Box exploration_;
-  SafeRegion raw_region_, planning_region_;
+  SafeRegion planning_region_;
   TrainingState state_;
   detail::Coordinates coordinates_;
   std::vector<InitialState> initial_states_;
