@@ -60,7 +60,8 @@ set_tests_properties(cli_exit_codes PROPERTIES TIMEOUT 600 LABELS cli)
 # safepilco upload against the firmware's update service under QEMU on a pseudo-terminal, per
 # board (docs/flashing.md); skipped (77) when the cross presets have not been built.
 add_executable(cli_upload_test upload_test.cpp cli_process.cpp)
-target_compile_definitions(cli_upload_test PRIVATE SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>")
+target_compile_definitions(cli_upload_test PRIVATE SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
+  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(cli_upload_test PRIVATE safepilco::pil safepilco_pil_test_blobs GTest::gtest util safepilco::warnings)
 add_dependencies(cli_upload_test safepilco)
 foreach(board_dir mps2-an386:cortex-m4f/ports/pil mps2-an385:cortex-m3/ports/pil
