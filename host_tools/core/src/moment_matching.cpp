@@ -107,9 +107,16 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
   {
     PairWorkspace ws;
 #pragma omp for schedule(dynamic, 1)
-    for (Eigen::Index p = 0; p < num_pairs; ++p) {
-      const Eigen::Index a = static_cast<Eigen::Index>((std::sqrt(8.0 * static_cast<double>(p) + 1.0) - 1.0) / 2.0);
-      const Eigen::Index b = p - a * (a + 1) / 2;
+    for (Eigen::Index q = 0; q < num_pairs; ++q) {
+      // The E diagonal pairs first: with gp0's trace term they cost the most, and the dearest
+      // work handed out first leaves the least idle time at the end.
+      Eigen::Index a = q, b = q;
+      if (q >= E) {
+        const Eigen::Index o = q - E;  // the off-diagonal pairs a > b in order
+        a = static_cast<Eigen::Index>((std::sqrt(8.0 * static_cast<double>(o) + 1.0) + 1.0) / 2.0);
+        b = o - (a - 1) * a / 2;
+      }
+      const Eigen::Index p = pair_index(a, b);
       GpMomentTape::Pair& pr = tp.pairs[static_cast<size_t>(p)];
       try {
         setup_pair(tp, a, b, &pr);
