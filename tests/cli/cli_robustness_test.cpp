@@ -419,7 +419,9 @@ TEST_F(Robustness, OpenMpThreadsWaitPassivelyUnlessTheUserChose) {
   const auto policy_seen = [&](const std::string& name) {
     const std::string report = path(name + ".policy");
     std::string task = external_task("ok");
-    const std::string shell = "command = [\"/bin/sh\", \"-c\", \"printf %s \\\"${OMP_WAIT_POLICY-unset}\\\" > '" +
+    // The child also reports its parent's process name: still "safepilco" after the restart.
+    const std::string shell = "command = [\"/bin/sh\", \"-c\", \"printf '%s %s' \\\"${OMP_WAIT_POLICY-unset}\\\" "
+                              "\\\"$(cat /proc/$PPID/comm)\\\" > '" +
                               report + "'; exec \\\"$0\\\" \\\"$@\\\"\", ";
     task.replace(task.find("command = ["), std::string("command = [").size(), shell);
     write(path(name + ".toml"), task);
@@ -430,9 +432,9 @@ TEST_F(Robustness, OpenMpThreadsWaitPassivelyUnlessTheUserChose) {
   const char* before = std::getenv("OMP_WAIT_POLICY");
   const std::string saved = before ? before : "";
   ::unsetenv("OMP_WAIT_POLICY");
-  EXPECT_EQ(policy_seen("default"), "PASSIVE");
+  EXPECT_EQ(policy_seen("default"), "PASSIVE safepilco");
   ::setenv("OMP_WAIT_POLICY", "ACTIVE", 1);
-  EXPECT_EQ(policy_seen("chosen"), "ACTIVE");
+  EXPECT_EQ(policy_seen("chosen"), "ACTIVE safepilco");
   if (before) {
     ::setenv("OMP_WAIT_POLICY", saved.c_str(), 1);
   } else {
