@@ -128,7 +128,7 @@ std::map<std::string, Result> run_on_every_target(const Problem& pr, bool with_t
 }
 
 TEST(PairBlockKernel, AgreesWithTheDefinitionOnEveryInstructionSet) {
-  for (size_t dims : {1u, 2u, 3u, 4u, 5u, 7u, 10u}) {
+  for (size_t dims : {1u, 2u, 3u, 4u, 5u, 7u, 10u, 33u}) {  // 33: more groups than a small array holds
     const Problem pr = make_problem(16, 37, dims, 40 + dims);
     for (bool with_t : {false, true}) {
       const Result want = reference(pr, with_t);

@@ -79,11 +79,6 @@ void PairBlockKernel(const PairBlockArgs& args) {
   const D d;
   const size_t N = hn::Lanes(d);
   const size_t ld = a.rows;
-  // Group sizes of the exponent's k: fours, then a two and a one as needed.
-  size_t groups[8], num_groups = 0;
-  for (size_t k = 0; k + 4 <= a.dims; k += 4) groups[num_groups++] = 4;
-  if (a.dims % 4 >= 2) groups[num_groups++] = 2;
-  if (a.dims % 2 == 1) groups[num_groups++] = 1;
   for (size_t r0 = 0; r0 < a.rows; r0 += N) {
     double* HWY_RESTRICT g = a.g + r0;  // column j of the chunk at g + j * ld
     const V ea = hn::LoadU(d, a.ea + r0);
@@ -106,26 +101,28 @@ void PairBlockKernel(const PairBlockArgs& args) {
         row_sum_odd = hn::Add(row_sum_odd, gj);
       }
     };
-    size_t k = 0;
-    for (size_t q = 0; q < num_groups; ++q) {
+    // The exponent's k in groups of four, then a two and a one as needed; the last group
+    // finishes the column.
+    for (size_t k = 0; k < a.dims;) {
+      const size_t group = a.dims - k >= 4 ? 4 : a.dims - k >= 2 ? 2 : 1;
       const double* x = a.x + r0 + k * a.ldx;
       const double* y = a.y + k * a.ldy;
-      const bool last = q + 1 == num_groups;
-      if (groups[q] == 4) {
+      const bool last = k + group == a.dims;
+      if (group == 4) {
         last ? AddProducts<4>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, finish)
              : AddProducts<4>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, store);
-      } else if (groups[q] == 2) {
+      } else if (group == 2) {
         last ? AddProducts<2>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, finish)
              : AddProducts<2>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, store);
       } else {
         AddProducts<1>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, finish);
       }
-      k += groups[q];
+      k += group;
     }
     hn::StoreU(hn::Add(row_sum_even, row_sum_odd), d, a.row_sum + r0);
 
     if (!a.p) continue;
-    k = 0;
+    size_t k = 0;
     for (; k + 4 <= a.dims; k += 4) StoreProducts<4>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
     if (k + 2 <= a.dims) {
       StoreProducts<2>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
