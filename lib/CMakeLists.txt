@@ -36,16 +36,16 @@ option(SAFEPILCO_EMBEDDED_EIGEN "EIGEN_MAX_STATIC_ALIGN_BYTES=0 and EIGEN_NO_IO 
        ${SAFEPILCO_EMBEDDED_EIGEN_DEFAULT})
 
 add_library(safepilco_runtime STATIC
-  src/assert_handler.cpp
-  src/blob_encoder.cpp
-  src/blob_loader.cpp
-  src/controller.cpp
-  src/controller_step.cpp
-  src/crc32.cpp
-  src/fast_math.cpp
-  src/names.cpp
-  src/policy.cpp
-  src/safe_set.cpp
+  src/assert_handler.cc
+  src/blob_encoder.cc
+  src/blob_loader.cc
+  src/controller.cc
+  src/controller_step.cc
+  src/crc32.cc
+  src/fast_math.cc
+  src/names.cc
+  src/policy.cc
+  src/safe_set.cc
 )
 add_library(safepilco::runtime ALIAS safepilco_runtime)
 set_target_properties(safepilco_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME safepilco_runtime)
@@ -79,9 +79,9 @@ endif()
 # compare against double precision with a tolerance, never bit for bit.
 target_compile_options(safepilco_runtime PRIVATE -ffp-contract=fast)
 # The per-step code is built for speed, the rest (loader, encoder, set-up, names) for size.
-set_source_files_properties(src/blob_encoder.cpp src/blob_loader.cpp src/controller.cpp src/names.cpp
+set_source_files_properties(src/blob_encoder.cc src/blob_loader.cc src/controller.cc src/names.cc
   PROPERTIES COMPILE_OPTIONS -Os)
-set_source_files_properties(src/policy.cpp src/controller_step.cpp src/safe_set.cpp src/fast_math.cpp
+set_source_files_properties(src/policy.cc src/controller_step.cc src/safe_set.cc src/fast_math.cc
   PROPERTIES COMPILE_OPTIONS -O2)
 if(TARGET safepilco_device_warnings)
   target_link_libraries(safepilco_runtime PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
@@ -90,7 +90,7 @@ endif()
 # The processor-in-the-loop link protocol (include/safepilco/pil_protocol.h): one codec for the
 # PIL firmware (ports/pil) and the host driver (host_tools/pil). Same freestanding rules as the
 # runtime; a separate archive so that firmware without a PIL link does not carry it.
-add_library(safepilco_pil_protocol STATIC src/pil_protocol.cpp src/pil_plant_config.cpp)
+add_library(safepilco_pil_protocol STATIC src/pil_protocol.cc src/pil_plant_config.cc)
 add_library(safepilco::pil_protocol ALIAS safepilco_pil_protocol)
 set_target_properties(safepilco_pil_protocol PROPERTIES
   EXPORT_NAME pil_protocol OUTPUT_NAME safepilco_pil_protocol)
@@ -106,7 +106,7 @@ endif()
 # Power-loss-safe policy storage in flash (include/safepilco/policy_store.h): two slots with a
 # commit marker, behind the FlashDevice interface. Same rules; its own archive, linked only by
 # firmware that stores policies in flash.
-add_library(safepilco_policy_store STATIC src/policy_store.cpp)
+add_library(safepilco_policy_store STATIC src/policy_store.cc)
 add_library(safepilco::policy_store ALIAS safepilco_policy_store)
 set_target_properties(safepilco_policy_store PROPERTIES
   EXPORT_NAME policy_store OUTPUT_NAME safepilco_policy_store)

@@ -30,9 +30,9 @@ if(CMAKE_CROSSCOMPILING)
     mps2/startup.c
     mps2/cortex_m_faults.c
     mps2/semihosting.c
-    mps2/cortex_m_board.cpp
-    mps2/board_mps2.cpp
-    mps2/serial_cmsdk_uart.cpp)
+    mps2/cortex_m_board.cc
+    mps2/board_mps2.cc
+    mps2/serial_cmsdk_uart.cc)
   string(TOUPPER "${SAFEPILCO_BOARD}" board_macro)
   string(REPLACE "-" "_" board_macro "${board_macro}")
   target_compile_definitions(safepilco_board PRIVATE
@@ -56,7 +56,7 @@ if(CMAKE_CROSSCOMPILING)
   target_link_options(safepilco_board_printf_float INTERFACE -Wl,-u,_printf_float)
 else()
   set(SAFEPILCO_BOARD host)
-  add_library(safepilco_board STATIC host/board_host.cpp)
+  add_library(safepilco_board STATIC host/board_host.cc)
   add_library(safepilco_board_printf_float INTERFACE)
   add_library(safepilco::board_printf_float ALIAS safepilco_board_printf_float)
 endif()
@@ -73,9 +73,9 @@ if(CMAKE_CROSSCOMPILING AND "netduinoplus2" IN_LIST SAFEPILCO_EXTRA_BOARDS)
     stm32f4/startup.c
     mps2/cortex_m_faults.c
     mps2/semihosting.c
-    mps2/cortex_m_board.cpp
-    stm32f4/board_stm32f4.cpp
-    stm32f4/serial_stm32f4_usart.cpp)
+    mps2/cortex_m_board.cc
+    stm32f4/board_stm32f4.cc
+    stm32f4/serial_stm32f4_usart.cc)
   target_include_directories(safepilco_board_netduinoplus2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mps2)
   target_link_libraries(safepilco_board_netduinoplus2 PUBLIC safepilco_board_api PRIVATE safepilco_device_warnings)
   target_link_options(safepilco_board_netduinoplus2 INTERFACE
@@ -89,7 +89,7 @@ if(CMAKE_CROSSCOMPILING AND "netduinoplus2" IN_LIST SAFEPILCO_EXTRA_BOARDS)
       ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f405.ld
       ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f4-sections.ld)
   # The flash controller driver behind lib's FlashDevice, for the policy store (docs/flashing.md).
-  add_library(safepilco_stm32f4_flash STATIC stm32f4/flash_stm32f4.cpp)
+  add_library(safepilco_stm32f4_flash STATIC stm32f4/flash_stm32f4.cc)
   target_include_directories(safepilco_stm32f4_flash PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4)
   target_link_libraries(safepilco_stm32f4_flash PUBLIC safepilco::policy_store PRIVATE safepilco_device_warnings)
   target_compile_options(safepilco_stm32f4_flash PRIVATE -Os)
@@ -103,14 +103,14 @@ endif()
 # The PIL link protocol, safepilco::pil_protocol, lives in lib/ (both ends include it).
 
 # Synthetic blobs of any size (benchmarks, PIL demo firmware, PIL tests).
-add_library(safepilco_synthetic_blob STATIC common/synthetic_blob.cpp)
+add_library(safepilco_synthetic_blob STATIC common/synthetic_blob.cc)
 target_include_directories(safepilco_synthetic_blob PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common>)
 target_link_libraries(safepilco_synthetic_blob PUBLIC safepilco::runtime PRIVATE safepilco_device_warnings)
 
 # NOR flash simulated in RAM behind lib's FlashDevice (the PIL firmware's policy store under QEMU,
 # the flash-store tests).
-add_library(safepilco_ram_flash STATIC common/ram_flash.cpp)
+add_library(safepilco_ram_flash STATIC common/ram_flash.cc)
 target_include_directories(safepilco_ram_flash PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common>)
 target_link_libraries(safepilco_ram_flash PUBLIC safepilco::policy_store PRIVATE safepilco_device_warnings)

@@ -4,7 +4,7 @@
 find_package(benchmark REQUIRED)
 set(SAFEPILCO_BENCH_PROBLEM ${SAFEPILCO_CORE_REFERENCE_DIR}/bench_D10_E8_n300_H15.json)
 
-add_executable(safepilco_bench_trainer trainer_bench.cpp)
+add_executable(safepilco_bench_trainer trainer_bench.cc)
 target_link_libraries(safepilco_bench_trainer PRIVATE hwy::hwy safepilco::core safepilco::refcheck safepilco::gp safepilco::envs
                                                       benchmark::benchmark safepilco::warnings)
 target_compile_definitions(safepilco_bench_trainer PRIVATE

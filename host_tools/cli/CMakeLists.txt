@@ -12,7 +12,7 @@ set(task_files "")
 foreach(task IN LISTS SAFEPILCO_BUILTIN_TASKS)
   list(APPEND task_files ${CMAKE_CURRENT_SOURCE_DIR}/tasks/${task}.toml)
 endforeach()
-set(builtin_tasks_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_tasks.cpp)
+set(builtin_tasks_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_tasks.cc)
 add_custom_command(
   OUTPUT ${builtin_tasks_cpp}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${builtin_tasks_cpp} -DTASK_DIR=${CMAKE_CURRENT_SOURCE_DIR}/tasks
@@ -22,24 +22,24 @@ add_custom_command(
   VERBATIM)
 
 add_library(safepilco_cli_lib STATIC
-  src/atomic_file.cpp
-  src/blob_description.cpp
-  src/blob_file.cpp
-  src/c_array.cpp
-  src/evaluation.cpp
-  src/exporter.cpp
-  src/feasibility.cpp
-  src/inducing_points_hint.cpp
-  src/learning_curve.cpp
-  src/pil_comparison.cpp
-  src/progress.cpp
-  src/report.cpp
-  src/rollout_plot.cpp
-  src/run_directory.cpp
-  src/svg.cpp
-  src/task_file.cpp
-  src/task_overrides.cpp
-  src/toml_reader.cpp
+  src/atomic_file.cc
+  src/blob_description.cc
+  src/blob_file.cc
+  src/c_array.cc
+  src/evaluation.cc
+  src/exporter.cc
+  src/feasibility.cc
+  src/inducing_points_hint.cc
+  src/learning_curve.cc
+  src/pil_comparison.cc
+  src/progress.cc
+  src/report.cc
+  src/rollout_plot.cc
+  src/run_directory.cc
+  src/svg.cc
+  src/task_file.cc
+  src/task_overrides.cc
+  src/toml_reader.cc
   ${builtin_tasks_cpp})
 add_library(safepilco::cli_lib ALIAS safepilco_cli_lib)
 target_include_directories(safepilco_cli_lib PUBLIC include PRIVATE src)
@@ -51,20 +51,20 @@ target_link_libraries(safepilco_cli_lib
 
 # The commands live beside main(): only the binary uses them.
 add_executable(safepilco
-  src/cmd_eval.cpp
-  src/cmd_export.cpp
-  src/cmd_inspect.cpp
-  src/cmd_pil.cpp
-  src/cmd_report.cpp
-  src/cmd_sweep.cpp
-  src/cmd_tasks.cpp
-  src/cmd_train.cpp
-  src/cmd_upload.cpp
-  src/eval_output.cpp
-  src/interrupt.cpp
-  src/main.cpp
-  src/openmp_wait_policy.cpp
-  src/training_session.cpp)
+  src/cmd_eval.cc
+  src/cmd_export.cc
+  src/cmd_inspect.cc
+  src/cmd_pil.cc
+  src/cmd_report.cc
+  src/cmd_sweep.cc
+  src/cmd_tasks.cc
+  src/cmd_train.cc
+  src/cmd_upload.cc
+  src/eval_output.cc
+  src/interrupt.cc
+  src/main.cc
+  src/openmp_wait_policy.cc
+  src/training_session.cc)
 target_compile_definitions(safepilco PRIVATE SAFEPILCO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(safepilco PRIVATE safepilco_cli_lib safepilco::pil safepilco::policy_store CLI11::CLI11 safepilco::warnings)
 set_target_properties(safepilco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

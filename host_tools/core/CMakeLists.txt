@@ -2,20 +2,20 @@
 # and their reverse-mode gradients. Uses Eigen and Highway (no other host_tools module); the
 # parity tool against MATLAB PILCO is host_tools/refcheck.
 add_library(safepilco_core
-  src/gp_factorisation.cpp
-  src/jacobian.cpp
-  src/joint_gaussian.cpp
-  src/linear_controller.cpp
-  src/moment_matching.cpp
-  src/moment_matching_pair.cpp
-  src/objective.cpp
-  src/pair_block_kernel.cpp
-  src/propagation.cpp
-  src/rbf_controller.cpp
-  src/rollout.cpp
-  src/squashed_controller.cpp
-  src/state_cost.cpp
-  src/trig_moments.cpp
+  src/gp_factorisation.cc
+  src/jacobian.cc
+  src/joint_gaussian.cc
+  src/linear_controller.cc
+  src/moment_matching.cc
+  src/moment_matching_pair.cc
+  src/objective.cc
+  src/pair_block_kernel.cc
+  src/propagation.cc
+  src/rbf_controller.cc
+  src/rollout.cc
+  src/squashed_controller.cc
+  src/state_cost.cc
+  src/trig_moments.cc
 )
 add_library(safepilco::core ALIAS safepilco_core)
 target_include_directories(safepilco_core PUBLIC
@@ -30,7 +30,7 @@ endif()
 # over the fallback for this kernel.
 target_link_libraries(safepilco_core PRIVATE hwy::hwy)
 target_include_directories(safepilco_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # HWY_TARGET_INCLUDE
-set_source_files_properties(src/pair_block_kernel.cpp PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
+set_source_files_properties(src/pair_block_kernel.cc PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
 set_target_properties(safepilco_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS safepilco_core ARCHIVE DESTINATION lib)
 install(DIRECTORY include/ DESTINATION include FILES_MATCHING PATTERN "*.h")

@@ -6,14 +6,14 @@ set(SAFEPILCO_PIL_FIRMWARE_DIR "${PROJECT_SOURCE_DIR}/build" CACHE PATH
     "Build tree holding the cross presets' PIL firmware (<dir>/<preset>/ports/pil/safepilco-pil.elf)")
 
 add_library(safepilco_pil STATIC
-  src/emulated_device.cpp
-  src/firmware.cpp
-  src/link.cpp
-  src/qemu_process.cpp
-  src/run_pil.cpp
-  src/serial_port.cpp
-  src/session.cpp
-  src/upload.cpp)
+  src/emulated_device.cc
+  src/firmware.cc
+  src/link.cc
+  src/qemu_process.cc
+  src/run_pil.cc
+  src/serial_port.cc
+  src/session.cc
+  src/upload.cc)
 add_library(safepilco::pil ALIAS safepilco_pil)
 target_include_directories(safepilco_pil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(safepilco_pil PRIVATE SAFEPILCO_PIL_FIRMWARE_DIR="${SAFEPILCO_PIL_FIRMWARE_DIR}")

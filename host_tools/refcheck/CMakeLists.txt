@@ -8,13 +8,13 @@
 set(SAFEPILCO_CORE_REFERENCE_DIR ${PROJECT_SOURCE_DIR}/../shared/reference/octave
     CACHE PATH "Octave reference vectors (MATLAB PILCO) for the parity tests and benchmarks")
 
-add_library(safepilco_refcheck src/reference_file.cpp src/refcheck.cpp)
+add_library(safepilco_refcheck src/reference_file.cc src/refcheck.cc)
 add_library(safepilco::refcheck ALIAS safepilco_refcheck)
 target_include_directories(safepilco_refcheck PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(safepilco_refcheck PUBLIC safepilco::core nlohmann_json::nlohmann_json
                                          PRIVATE safepilco::gp safepilco::warnings)
 
-add_executable(safepilco-refcheck tools/refcheck_main.cpp)
+add_executable(safepilco-refcheck tools/refcheck_main.cc)
 target_link_libraries(safepilco-refcheck PRIVATE safepilco::refcheck safepilco::warnings)
 set_target_properties(safepilco-refcheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 install(TARGETS safepilco-refcheck RUNTIME DESTINATION bin)

@@ -1,5 +1,5 @@
 // The linear policy's step, u = e .* sin(W' (x - mu) + b), as one inline function: included by
-// Policy::evaluate and inlined into the Controller's fast path (controller_step.cpp), so that a
+// Policy::evaluate and inlined into the Controller's fast path (controller_step.cc), so that a
 // linear control step is a single function with no call and no dispatch.
 #ifndef SAFEPILCO_SRC_LINEAR_ACTIONS_H_
 #define SAFEPILCO_SRC_LINEAR_ACTIONS_H_

@@ -3,13 +3,13 @@
 # writes build/<preset>/bench/embedded.json (see docs/BENCHMARKS.md, "Device runtime").
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-add_executable(safepilco_bench_step bench_step.cpp)
+add_executable(safepilco_bench_step bench_step.cc)
 target_link_libraries(safepilco_bench_step PRIVATE safepilco_synthetic_blob safepilco::board safepilco_device_warnings)
 
 # Size by difference: the same program with and without the runtime; neither prints.
-add_executable(safepilco_size_probe size_probe.cpp)
+add_executable(safepilco_size_probe size_probe.cc)
 target_link_libraries(safepilco_size_probe PRIVATE safepilco::runtime safepilco::board safepilco_device_warnings)
-add_executable(safepilco_size_baseline size_probe.cpp)
+add_executable(safepilco_size_baseline size_probe.cc)
 target_compile_definitions(safepilco_size_baseline PRIVATE SAFEPILCO_SIZE_PROBE_BASELINE=1)
 target_link_libraries(safepilco_size_baseline PRIVATE safepilco::runtime safepilco::board safepilco_device_warnings)
 
@@ -46,7 +46,7 @@ foreach(board ${boards})
   if(NOT suffix)
     continue()
   endif()
-  add_executable(safepilco_bench_step${suffix} bench_step.cpp)
+  add_executable(safepilco_bench_step${suffix} bench_step.cc)
   target_link_libraries(safepilco_bench_step${suffix} PRIVATE safepilco_synthetic_blob safepilco_device_warnings)
   safepilco_use_board(safepilco_bench_step${suffix} ${board})
   if(SAFEPILCO_BUILD_TESTS)

@@ -1,4 +1,4 @@
-// What the Cortex-M boards share (ports/mps2 and ports/stm32f4, in cortex_m_board.cpp): SysTick on
+// What the Cortex-M boards share (ports/mps2 and ports/stm32f4, in cortex_m_board.cc): SysTick on
 // the core clock as a 64-bit tick counter (the full 24-bit reload, a wrap interrupt counting the
 // wraps), and board.h's semihosting console and exit. Each board scales ticks to its counter units.
 #ifndef SAFEPILCO_PORTS_CORTEX_M_SYSTICK_H_

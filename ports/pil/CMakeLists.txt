@@ -6,7 +6,7 @@
 #   -DSAFEPILCO_PIL_BLOB_SYMBOL=<array name>       (default safepilco_blob)
 
 # The application, shared by every image.
-add_library(safepilco_pil_app OBJECT main.cpp pil_server.cpp)
+add_library(safepilco_pil_app OBJECT main.cc pil_server.cc)
 target_include_directories(safepilco_pil_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(safepilco_pil_app PUBLIC safepilco::pil_protocol safepilco::runtime safepilco::policy_store
                                                safepilco_board_api
@@ -26,9 +26,9 @@ function(safepilco_pil_firmware target output_name blob_c_array blob_symbol boar
   endif()
   set(SAFEPILCO_PIL_BLOB_C_ARRAY ${blob_c_array})
   set(SAFEPILCO_PIL_BLOB_SYMBOL ${blob_symbol})
-  set(builtin ${CMAKE_CURRENT_BINARY_DIR}/${target}_builtin_blob.cpp)
-  configure_file(builtin_blob.cpp.in ${builtin} @ONLY)
-  add_executable(${target} ${builtin} policy_flash_${flash}.cpp)
+  set(builtin ${CMAKE_CURRENT_BINARY_DIR}/${target}_builtin_blob.cc)
+  configure_file(builtin_blob.cc.in ${builtin} @ONLY)
+  add_executable(${target} ${builtin} policy_flash_${flash}.cc)
   if(flash STREQUAL "stm32f4")
     target_link_libraries(${target} PRIVATE safepilco_stm32f4_flash)
   elseif(board STREQUAL "netduinoplus2")
@@ -67,7 +67,7 @@ endif()
 
 # The demo firmware: the same application with a built-in blob (written at build time by
 # demo_blob_writer under QEMU), so that the linked-in path is built and tested on every board.
-add_executable(safepilco_pil_demo_blob_writer demo_blob_writer.cpp)
+add_executable(safepilco_pil_demo_blob_writer demo_blob_writer.cc)
 target_link_libraries(safepilco_pil_demo_blob_writer PRIVATE
   safepilco_synthetic_blob safepilco::board safepilco_device_warnings)
 string(REPLACE ";" "|" emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")

@@ -33,7 +33,7 @@ __attribute__((weak)) void safepilco_stm32f4_clock_init(void) {}
 
 void Reset_Handler(void) {
   // First, before .data exists (it uses only constants and registers): QEMU drops bytes that
-  // reach a disabled USART (serial_stm32f4_usart.cpp).
+  // reach a disabled USART (serial_stm32f4_usart.cc).
   safepilco_stm32f4_serial_early_init();
   for (uint32_t *src = __data_load__, *dst = __data_start__; dst < __data_end__;) {
     *dst++ = *src++;

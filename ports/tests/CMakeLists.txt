@@ -15,7 +15,7 @@ foreach(board ${boards})
 
   foreach(status 0 42)
     set(firmware board_exit_${status}${suffix})
-    add_executable(${firmware} exit_status.cpp)
+    add_executable(${firmware} exit_status.cc)
     safepilco_use_board(${firmware} ${board})
     target_link_libraries(${firmware} PRIVATE safepilco_device_warnings)
     target_compile_definitions(${firmware} PRIVATE EXIT_STATUS=${status})
@@ -26,7 +26,7 @@ foreach(board ${boards})
   endforeach()
 
   set(firmware board_fault${suffix})
-  add_executable(${firmware} bus_fault.cpp)
+  add_executable(${firmware} bus_fault.cc)
   safepilco_use_board(${firmware} ${board})
   target_link_libraries(${firmware} PRIVATE safepilco_device_warnings)
   add_test(NAME ${prefix}.fault_exits_101
@@ -35,7 +35,7 @@ foreach(board ${boards})
   set_tests_properties(${prefix}.fault_exits_101 PROPERTIES TIMEOUT 30 LABELS board)
 
   set(firmware board_counter_test${suffix})
-  add_executable(${firmware} counter_test.cpp)
+  add_executable(${firmware} counter_test.cc)
   safepilco_use_board(${firmware} ${board})
   target_link_libraries(${firmware} PRIVATE safepilco_device_warnings)
   if(board STREQUAL "netduinoplus2")
@@ -48,14 +48,14 @@ foreach(board ${boards})
   set_tests_properties(${prefix}.counter_calibration PROPERTIES TIMEOUT 60 LABELS board)
 endforeach()
 
-# The policy store through the STM32F4 flash driver under QEMU (flash_store_test.cpp): what QEMU
+# The policy store through the STM32F4 flash driver under QEMU (flash_store_test.cc): what QEMU
 # can show (boot choice, reads from memory-mapped flash, the driver reporting that the
 # unemulated controller did not erase) in three builds; the power-cut tests run on the host
-# (runtime.test_policy_store).
+# (runtime.policy_store).
 if("netduinoplus2" IN_LIST boards)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   foreach(mode 0 1 2)
-    add_executable(flash_store_test_${mode} flash_store_test.cpp)
+    add_executable(flash_store_test_${mode} flash_store_test.cc)
     target_compile_definitions(flash_store_test_${mode} PRIVATE FLASH_STORE_MODE=${mode})
     target_link_libraries(flash_store_test_${mode} PRIVATE safepilco_runtime_test_support safepilco_stm32f4_flash
                           safepilco_synthetic_blob safepilco_ram_flash safepilco_device_warnings)

@@ -3,12 +3,12 @@
 # MATLAB PILCO is tests/refcheck.
 
 add_executable(core_tests
-  controller_test.cpp
-  moment_matching_test.cpp
-  pair_block_kernel_test.cpp
-  propagation_test.cpp
-  state_cost_test.cpp
-  trig_moments_test.cpp
+  controller_test.cc
+  moment_matching_test.cc
+  pair_block_kernel_test.cc
+  propagation_test.cc
+  state_cost_test.cc
+  trig_moments_test.cc
 )
 target_link_libraries(core_tests PRIVATE safepilco::core hwy::hwy GTest::gtest_main safepilco::warnings)
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/host_tools/core/src)

@@ -1,5 +1,5 @@
 # Tests of host_tools/learn, in seconds. The end-to-end learning runs train the shipped task
-# files through the CLI (tests/cli/shipped_tasks_test.cpp).
+# files through the CLI (tests/cli/shipped_tasks_test.cc).
 add_executable(learn_unit_tests
   controllers_test.cc
   gaussian_test.cc

@@ -1,6 +1,6 @@
 // Loop mechanics: block/relax branches end to end, resume, determinism, bad input. Small
 // settings (linear controller, short horizon) keep these fast; learning itself is tested on the
-// shipped task files (tests/cli/shipped_tasks_test.cpp).
+// shipped task files (tests/cli/shipped_tasks_test.cc).
 #include "safepilco/learn/trainer.h"
 
 #include <gtest/gtest.h>

@@ -2,20 +2,20 @@
 # firmware of each board under QEMU and is skipped (exit 77, with a message) when that firmware
 # has not been built: build the cortex-m4f and cortex-m3 presets before the host preset's tests
 # (.ci/test does). SAFEPILCO_PIL_FIRMWARE_DIR (host_tools/pil) says where they are.
-add_library(safepilco_pil_test_blobs STATIC test_blobs.cpp)
+add_library(safepilco_pil_test_blobs STATIC test_blobs.cc)
 target_link_libraries(safepilco_pil_test_blobs PUBLIC safepilco::pil_protocol safepilco_synthetic_blob
                                                PRIVATE safepilco::warnings)
 target_include_directories(safepilco_pil_test_blobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-add_executable(safepilco_pil_protocol_test protocol_test.cpp)
+add_executable(safepilco_pil_protocol_test protocol_test.cc)
 target_link_libraries(safepilco_pil_protocol_test PRIVATE safepilco::pil_protocol GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(safepilco_pil_protocol_test TEST_PREFIX pil.)
 
-add_executable(safepilco_pil_unit_test read_blob_file_test.cpp upload_client_test.cpp)
+add_executable(safepilco_pil_unit_test read_blob_file_test.cc upload_client_test.cc)
 target_link_libraries(safepilco_pil_unit_test PRIVATE safepilco::pil GTest::gtest_main util safepilco::warnings)
 gtest_discover_tests(safepilco_pil_unit_test TEST_PREFIX pil.)
 
-add_executable(safepilco_pil_firmware_test firmware_test.cpp)
+add_executable(safepilco_pil_firmware_test firmware_test.cc)
 target_link_libraries(safepilco_pil_firmware_test PRIVATE
   safepilco::pil safepilco_pil_test_blobs safepilco::envs GTest::gtest safepilco::warnings)
 # netduinoplus2 (STM32F405) is built by the cortex-m4f preset, into ports/pil/netduinoplus2.

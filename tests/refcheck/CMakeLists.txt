@@ -6,7 +6,7 @@ if(NOT EXISTS ${SAFEPILCO_REFERENCE_DIR}/losssat.json)
                   "Set SAFEPILCO_CORE_REFERENCE_DIR.")
 endif()
 
-add_executable(refcheck_tests reference_parity_test.cpp)
+add_executable(refcheck_tests reference_parity_test.cc)
 target_link_libraries(refcheck_tests PRIVATE safepilco::refcheck GTest::gtest_main safepilco::warnings)
 target_compile_definitions(refcheck_tests PRIVATE SAFEPILCO_REFERENCE_DIR="${SAFEPILCO_REFERENCE_DIR}")
 gtest_discover_tests(refcheck_tests TEST_PREFIX "refcheck." DISCOVERY_TIMEOUT 60)

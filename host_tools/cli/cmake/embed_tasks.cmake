@@ -1,5 +1,5 @@
 # Writes a C++ source holding every built-in task file as a string literal (cmake -P script).
-# Inputs: OUTPUT (the .cpp to write), TASK_DIR (host_tools/cli/tasks), NAMES (;-list, in order).
+# Inputs: OUTPUT (the .cc to write), TASK_DIR (host_tools/cli/tasks), NAMES (;-list, in order).
 set(entries "")
 foreach(name IN LISTS NAMES)
   file(READ "${TASK_DIR}/${name}.toml" text)

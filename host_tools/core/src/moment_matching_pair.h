@@ -1,7 +1,7 @@
 // The (a, b) output-pair block of gp0/gp2 moment matching: the n x n matrix L of algorithm.md 3.4,
 // never stored whole (row blocks stay in cache), and the gradient of its covariance term. That
 // term enters S(a, b) with a scalar adjoint, so its gradient for a unit adjoint is computed in the
-// forward pass and the reverse pass only scales it. Internal to moment_matching.cpp.
+// forward pass and the reverse pass only scales it. Internal to moment_matching.cc.
 #ifndef SAFEPILCO_CORE_SRC_MOMENT_MATCHING_PAIR_H_
 #define SAFEPILCO_CORE_SRC_MOMENT_MATCHING_PAIR_H_
 

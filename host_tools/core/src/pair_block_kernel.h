@@ -1,7 +1,7 @@
 // The inner loop of gp0/gp2 moment matching (algorithm.md 3.4): one row block of the n x n pair
 // matrices L and G, with the sums the gradient needs, in one pass over vector registers. Compiled
 // for several instruction sets (Highway: AVX-512, AVX2 + FMA, SSE4, and a portable fallback) and
-// chosen at run time, so one binary is fast on every x86-64. Internal to moment_matching_pair.cpp.
+// chosen at run time, so one binary is fast on every x86-64. Internal to moment_matching_pair.cc.
 //
 // Every lane holds one row i and sums over j in order, so a row's result does not depend on the
 // vector width: the targets with FMA (AVX2, AVX-512) give the same bytes; SSE4 and the fallback

@@ -1,5 +1,5 @@
 // Single-precision exp and sin for the policy step: table-free, no libm, no double. Accuracy
-// (measured against double over dense sampling by tests/runtime/test_fast_math.cpp; figures and
+// (measured against double over dense sampling by tests/runtime/fast_math_test.cc; figures and
 // method in docs/runtime.md):
 //   fast_exp2_nonpositive: relative error <= 2e-7 on [-125, 0]; for t < -125 it returns 2^-125
 //              (absolute error < 3e-38). For t <= 0 or -Inf only (the RBF kernel's argument).
@@ -89,7 +89,7 @@ inline constexpr float kSinAccurateMax = 6433.0f;
 // so does 1 + s^2 h. Otherwise 1 - s/2 rounds with an error of at most 2^-25 (half an ulp below
 // 1), so the sum before the last rounding is at most 1 - 0.47 s + 2^-25 < 1 + 2^-24 (half an ulp
 // above 1) and rounds to at most 1. It is above 0.7, so its negation is in range as well.
-// tests/runtime/test_fast_math.cpp checks |y| <= 1 over the whole dense sampling too.
+// tests/runtime/fast_math_test.cc checks |y| <= 1 over the whole dense sampling too.
 inline float sin_reduced(float x) {
   constexpr float k2OverPi = 6.366197467e-01f;
   constexpr float kPio2Hi = 1.570800781e+00f;  // 12 significant bits each: n * hi, n * mid exact
@@ -112,7 +112,7 @@ inline float sin_reduced(float x) {
 
 }  // namespace fast_math_detail
 
-// fast_sinf beyond the accurate range, NaN and +-Inf (lib/src/fast_math.cpp): out of line, so
+// fast_sinf beyond the accurate range, NaN and +-Inf (lib/src/fast_math.cc): out of line, so
 // that the common case carries neither the guard's second compare nor the clamp.
 float fast_sinf_wide(float x);
 

@@ -20,7 +20,7 @@
 // a torn commit word is not the exact commit value. The old slot is never written by an update.
 //
 // Freestanding like the rest of lib/: no heap, no exceptions; the flash goes through FlashDevice,
-// implemented by the board (ports/stm32f4/flash_stm32f4.cpp) or by a simulation in the tests.
+// implemented by the board (ports/stm32f4/flash_stm32f4.cc) or by a simulation in the tests.
 #ifndef SAFEPILCO_POLICY_STORE_H_
 #define SAFEPILCO_POLICY_STORE_H_
 

@@ -9,7 +9,7 @@ if(CONSUMER_ADD_SUBDIRECTORY)
 else()
   find_package(safepilco 0.1 REQUIRED)
 endif()
-add_executable(consumer main.cpp)
+add_executable(consumer main.cc)
 target_link_libraries(consumer PRIVATE safepilco::runtime)
 target_compile_definitions(consumer PRIVATE EXPECTED_MAX_BASIS=${EXPECTED_MAX_BASIS}
   EXPECTED_MAX_STATE_DIM=${EXPECTED_MAX_STATE_DIM})

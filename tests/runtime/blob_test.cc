@@ -12,15 +12,15 @@
 #include "safepilco/blob_loader.h"
 #include "safepilco/crc32.h"
 #include "spec.h"
-#include "test_writer.h"
+#include "independent_writer.h"
 
 using safepilco::BlobError;
 using safepilco::BlobField;
 using safepilco::LoadResult;
 using safepilco::Relation;
-using test_writer::put_f32;
-using test_writer::put_u16;
-using test_writer::put_u32;
+using independent_writer::put_f32;
+using independent_writer::put_u16;
+using independent_writer::put_u32;
 
 namespace {
 
@@ -110,25 +110,25 @@ void expect_patched(const std::uint8_t* source, std::size_t size, Patch patch, B
                     const char* what) {
   std::memcpy(work, source, size);
   patch(work);
-  test_writer::reseal(work, size);
+  independent_writer::reseal(work, size);
   expect(work, size, error, field, what);
 }
 
 void test_crc() {
   const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   harness::check(safepilco::crc32(check, 9) == 0xcbf43926u, "crc32(\"123456789\") == 0xcbf43926 (zlib check value)");
-  harness::check(test_writer::crc32_bitwise(check, 9) == 0xcbf43926u, "test writer crc32 check value");
+  harness::check(independent_writer::crc32_bitwise(check, 9) == 0xcbf43926u, "test writer crc32 check value");
   std::uint8_t bytes[257];
   for (std::size_t i = 0; i < sizeof bytes; ++i) bytes[i] = static_cast<std::uint8_t>(i * 37u + 11u);
   const std::uint32_t whole = safepilco::crc32(bytes, sizeof bytes);
-  harness::check(whole == test_writer::crc32_bitwise(bytes, sizeof bytes) &&
+  harness::check(whole == independent_writer::crc32_bitwise(bytes, sizeof bytes) &&
                      whole == safepilco::crc32(bytes + 100, 157, safepilco::crc32(bytes, 100)),
                  "crc32 nibble table == bitwise reference, and running CRC == whole CRC");
 }
 
 void test_golden() {
   const Spec spec = example_spec();
-  const std::size_t size = test_writer::write(spec, golden, kCapacity);
+  const std::size_t size = independent_writer::write(spec, golden, kCapacity);
   const Offsets at(spec);
   if (std::getenv("SAFEPILCO_DUMP_EXAMPLE") != nullptr) {
     for (std::size_t i = 0; i < size; ++i) std::printf("%02x%s", golden[i], i % 16 == 15 ? "\n" : " ");
@@ -136,8 +136,8 @@ void test_golden() {
   }
   harness::check(size == at.total && size == 216, "example blob is 216 bytes (got %u)", static_cast<unsigned>(size));
   // Pinned: docs/blob-format.md shows this blob; a change of the format changes this CRC.
-  harness::check(test_writer::get_u32(golden + size - 4) == 0xa55ec643u, "example blob CRC == 0xa55ec643 (zlib.crc32) (got 0x%08x)",
-                 static_cast<unsigned>(test_writer::get_u32(golden + size - 4)));
+  harness::check(independent_writer::get_u32(golden + size - 4) == 0xa55ec643u, "example blob CRC == 0xa55ec643 (zlib.crc32) (got 0x%08x)",
+                 static_cast<unsigned>(independent_writer::get_u32(golden + size - 4)));
   std::uint8_t encoded[kCapacity];
   const safepilco::EncodeResult e = safepilco::encode_blob(contents_of(spec), encoded, kCapacity);
   harness::check(e.ok() && e.size == size && std::memcmp(encoded, golden, size) == 0,
@@ -167,8 +167,8 @@ void test_golden() {
   harness::check(std::strcmp(m.task_name, "example") == 0 && std::strcmp(m.trainer_version, "0.1.0") == 0 &&
                      m.seed == 42 && m.predicted_risk == 0.01f && m.risk_threshold == 0.05f && !m.export_forced,
                  "golden: metadata");
-  harness::check(m.content_id == (static_cast<std::uint64_t>(test_writer::get_u32(golden + at.metadata + 72)) << 32 |
-                                  test_writer::get_u32(golden + at.metadata + 68)),
+  harness::check(m.content_id == (static_cast<std::uint64_t>(independent_writer::get_u32(golden + at.metadata + 72)) << 32 |
+                                  independent_writer::get_u32(golden + at.metadata + 68)),
                  "golden: content id");
   float u;
   const float x[2] = {1.0f, -0.5f};
@@ -187,7 +187,7 @@ void test_golden() {
 void test_truncation_and_bit_flips() {
   const Spec spec = corruption_spec();
   std::uint8_t blob[kCapacity];
-  const std::size_t size = test_writer::write(spec, blob, kCapacity);
+  const std::size_t size = independent_writer::write(spec, blob, kCapacity);
   expect(blob, size, BlobError::kOk, BlobField::kNone, "corruption base blob (SafeCars size, full gate) loads");
   std::size_t accepted = 0, wrong_code = 0;
   for (std::size_t n = 0; n < size; ++n) {
@@ -215,7 +215,7 @@ void test_truncation_and_bit_flips() {
 
 void test_header() {
   const Spec spec = example_spec();
-  const std::size_t size = test_writer::write(spec, golden, kCapacity);
+  const std::size_t size = independent_writer::write(spec, golden, kCapacity);
   expect(nullptr, size, BlobError::kNullBuffer, BlobField::kNone, "null buffer");
   auto patch = [&](auto f, BlobError e, BlobField field, const char* what) { expect_patched(golden, size, f, e, field, what); };
   patch([](std::uint8_t* b) { b[0] = 'X'; }, BlobError::kBadMagic, BlobField::kMagic, "wrong magic byte 0");
@@ -225,7 +225,7 @@ void test_header() {
   patch([](std::uint8_t* b) { put_u16(b + 6, 1); }, BlobError::kUnsupportedVersion, BlobField::kVersion, "format minor 1 (newer)");
   patch([](std::uint8_t* b) { put_u32(b + 12, 28); }, BlobError::kBadHeaderSize, BlobField::kHeaderSize, "header size 28");
   patch([](std::uint8_t* b) { put_u32(b + 8, 0xfffffff0u); }, BlobError::kBadTotalSize, BlobField::kTotalSize, "total size 0xfffffff0");
-  patch([](std::uint8_t* b) { put_u32(b + 16, test_writer::get_u32(b + 16) + 4); }, BlobError::kBadTotalSize,
+  patch([](std::uint8_t* b) { put_u32(b + 16, independent_writer::get_u32(b + 16) + 4); }, BlobError::kBadTotalSize,
         BlobField::kTotalSize, "policy size + 4 (parts != total)");
   patch([](std::uint8_t* b) { put_u32(b + 16, 0xfffffffcu); put_u32(b + 20, 0xb4u); }, BlobError::kBadTotalSize,
         BlobField::kTotalSize, "section sizes that wrap around 32 bits");
@@ -234,9 +234,9 @@ void test_header() {
   expect(work, size, BlobError::kTruncated, BlobField::kTotalSize, "total size beyond the buffer");
   const Offsets at(spec);
   // Move 4 bytes from the gate to the policy section: parts still add up, sections do not.
-  patch([](std::uint8_t* b) { put_u32(b + 16, test_writer::get_u32(b + 16) + 4); put_u32(b + 20, test_writer::get_u32(b + 20) - 4); },
+  patch([](std::uint8_t* b) { put_u32(b + 16, independent_writer::get_u32(b + 16) + 4); put_u32(b + 20, independent_writer::get_u32(b + 20) - 4); },
         BlobError::kBadSectionSize, BlobField::kPolicySize, "policy/gate boundary moved by 4 bytes");
-  patch([](std::uint8_t* b) { put_u32(b + 20, test_writer::get_u32(b + 20) + 4); put_u32(b + 24, 72); },
+  patch([](std::uint8_t* b) { put_u32(b + 20, independent_writer::get_u32(b + 20) + 4); put_u32(b + 24, 72); },
         BlobError::kBadSectionSize, BlobField::kMetadataSize, "metadata size 72");
   patch([](std::uint8_t* b) { b[28] = 1; }, BlobError::kReservedNonZero, BlobField::kHeaderReserved, "header reserved");
   std::memcpy(work, golden, size);
@@ -244,14 +244,14 @@ void test_header() {
   expect(work, size, BlobError::kCrcMismatch, BlobField::kCrc, "CRC byte changed");
   std::memcpy(work, golden, size);
   work[at.metadata + 68] ^= 1;  // content id changed, CRC recomputed
-  put_u32(work + size - 4, test_writer::crc32_bitwise(work, size - 4));
+  put_u32(work + size - 4, independent_writer::crc32_bitwise(work, size - 4));
   expect(work, size, BlobError::kContentIdMismatch, BlobField::kContentId, "content id changed (CRC valid)");
 }
 
 void test_dims() {
   const Spec spec = make_spec(kSizeCases[4], 3u);  // Swimmer 8/2/40
   std::uint8_t blob[kCapacity];
-  const std::size_t size = test_writer::write(spec, blob, kCapacity);
+  const std::size_t size = independent_writer::write(spec, blob, kCapacity);
   auto patch = [&](auto f, BlobError e, BlobField field, const char* what) { expect_patched(blob, size, f, e, field, what); };
   patch([](std::uint8_t* b) { b[33] = safepilco::kMaxStateDim + 1; }, BlobError::kDimsTooLarge, BlobField::kStateDim, "state dim above capacity");
   patch([](std::uint8_t* b) { b[33] = 255; }, BlobError::kDimsTooLarge, BlobField::kStateDim, "state dim 255");
@@ -277,7 +277,7 @@ void test_non_finite() {
   Spec linear = example_spec();
   for (const Spec* spec : {&rbf, &linear}) {
     std::uint8_t blob[kCapacity];
-    const std::size_t size = test_writer::write(*spec, blob, kCapacity);
+    const std::size_t size = independent_writer::write(*spec, blob, kCapacity);
     const Offsets at(*spec);
     std::size_t cases = 0, accepted = 0, wrong_code = 0;
     for (std::size_t offset = at.mean; offset < at.clauses; offset += 4) {
@@ -285,7 +285,7 @@ void test_non_finite() {
       for (float value : bad) {
         std::memcpy(work, blob, size);
         put_f32(work + offset, value);
-        test_writer::reseal(work, size);
+        independent_writer::reseal(work, size);
         const LoadResult r = safepilco::load_blob(work, size, nullptr);
         ++cases;
         accepted += r.ok();
@@ -298,7 +298,7 @@ void test_non_finite() {
                    spec->task, static_cast<unsigned>(cases / 3), static_cast<unsigned>(cases));
   }
   // Literal bounds and the two risk values.
-  const std::size_t size = test_writer::write(rbf, golden, kCapacity);
+  const std::size_t size = independent_writer::write(rbf, golden, kCapacity);
   const Offsets at(rbf);
   const std::size_t literal0 = at.clauses + 4;
   const struct { std::size_t offset; BlobField field; const char* what; } fields[] = {
@@ -318,7 +318,7 @@ void test_non_finite() {
 
 void test_semantics() {
   const Spec spec = corruption_spec();
-  const std::size_t size = test_writer::write(spec, golden, kCapacity);
+  const std::size_t size = independent_writer::write(spec, golden, kCapacity);
   const Offsets at(spec);
   const std::size_t lit0 = at.clauses + 4;             // clause 0, literal 0
   const std::size_t clause1 = at.clauses + 4 + 2 * 12;  // clause 1 head

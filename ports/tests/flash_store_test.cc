@@ -1,5 +1,5 @@
 // The policy store on the STM32F405 under QEMU (netduinoplus2), through the real flash driver
-// (ports/stm32f4/flash_stm32f4.cpp), in one of three builds (FLASH_STORE_MODE):
+// (ports/stm32f4/flash_stm32f4.cc), in one of three builds (FLASH_STORE_MODE):
 //   0  plain: flash sectors 1-2 hold no slot, so boot() takes the compiled-in blob. QEMU does not
 //      emulate the flash controller (and maps flash as ROM), so an erase reports success at the
 //      registers but the blank check fails: erase_sector() and update() report the failure and

@@ -9,7 +9,7 @@
 #include "safepilco/blob_encoder.h"
 #include "safepilco/controller.h"
 #include "spec.h"
-#include "test_writer.h"
+#include "independent_writer.h"
 
 using safepilco::BlobError;
 using safepilco::Controller;
@@ -49,7 +49,7 @@ ControllerConfig config_4x1() {
   return c;
 }
 
-std::size_t write(const Spec& s, std::uint8_t* out) { return test_writer::write(s, out, 2048); }
+std::size_t write(const Spec& s, std::uint8_t* out) { return independent_writer::write(s, out, 2048); }
 
 bool near(float a, double b) { return std::fabs(a - b) <= 1e-6 * (1.0 + std::fabs(b)); }
 

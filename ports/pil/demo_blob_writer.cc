@@ -19,7 +19,7 @@ int main() {
   demo.basis = 25;
   const std::size_t size = safepilco::make_synthetic_blob(demo, g_blob, sizeof g_blob);
   if (size == 0) return 1;
-  std::printf("/* PIL demo blob: %s, written by ports/pil/demo_blob_writer.cpp. */\n", demo.task);
+  std::printf("/* PIL demo blob: %s, written by ports/pil/demo_blob_writer.cc. */\n", demo.task);
   std::printf("const unsigned char safepilco_blob[%u] = {", static_cast<unsigned>(size));
   for (std::size_t i = 0; i < size; ++i) std::printf("%s0x%02x,", i % 12 == 0 ? "\n  " : " ", g_blob[i]);
   std::printf("\n};\n");

@@ -1,6 +1,6 @@
 // Board API for the STM32F405 (QEMU netduinoplus2): SysTick instruction counter on the 168 MHz
 // core clock; the console and exit (semihosting) are the Cortex-M boards' shared ones
-// (ports/mps2/cortex_m_board.cpp).
+// (ports/mps2/cortex_m_board.cc).
 #include <cstdint>
 
 #include "cortex_m_systick.h"

@@ -1,15 +1,15 @@
 // An independent writer of blob format v1, written from docs/blob-format.md with its own offsets,
 // CRC-32 (bit by bit) and FNV-1a: it does not use lib's layout header or encoder, so that a
 // drift between the document, the encoder and the loader shows up as a test failure.
-#ifndef SAFEPILCO_TESTS_RUNTIME_TEST_WRITER_H_
-#define SAFEPILCO_TESTS_RUNTIME_TEST_WRITER_H_
+#ifndef SAFEPILCO_TESTS_RUNTIME_INDEPENDENT_WRITER_H_
+#define SAFEPILCO_TESTS_RUNTIME_INDEPENDENT_WRITER_H_
 
 #include <cstddef>
 #include <cstdint>
 
 #include "spec.h"
 
-namespace test_writer {
+namespace independent_writer {
 
 // Writes the blob of `spec` into out (capacity bytes); returns its size, 0 if it does not fit.
 std::size_t write(const Spec& spec, std::uint8_t* out, std::size_t capacity);
@@ -25,6 +25,6 @@ void put_u16(std::uint8_t* p, std::uint16_t v);
 void put_u32(std::uint8_t* p, std::uint32_t v);
 void put_f32(std::uint8_t* p, float v);
 
-}  // namespace test_writer
+}  // namespace independent_writer
 
-#endif  // SAFEPILCO_TESTS_RUNTIME_TEST_WRITER_H_
+#endif  // SAFEPILCO_TESTS_RUNTIME_INDEPENDENT_WRITER_H_

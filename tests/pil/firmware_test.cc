@@ -287,7 +287,7 @@ TEST(PilFirmware, BlobUpdatesSwapOnlyValidatedBlobs) {
 }
 
 // The update service's requests (safepilco upload drives them through a serial port: tests/cli
-// upload_test.cpp): blob-store needs no configuration, writes the policy store and runs the blob
+// upload_test.cc): blob-store needs no configuration, writes the policy store and runs the blob
 // as boot would; blob-commit still needs a configuration.
 TEST(PilFirmware, BlobStoreWritesTheStoreAndRunsTheBlob) {
   pil::PilSession session(session_options());

@@ -13,7 +13,7 @@
 #include "safepilco/policy_store.h"
 #include "sim_flash.h"
 #include "spec.h"
-#include "test_writer.h"
+#include "independent_writer.h"
 
 namespace {
 
@@ -52,7 +52,7 @@ void make_blob(Blob* blob, std::size_t D, float weight, const char* task) {
   for (std::size_t d = 0; d < D; ++d) s.scale[d] = 1.0f, s.weights[d] = weight * static_cast<float>(d + 1);
   s.amplitude[0] = 2.0f;
   std::strcpy(s.task, task);
-  blob->size = test_writer::write(s, blob->bytes, sizeof blob->bytes);
+  blob->size = independent_writer::write(s, blob->bytes, sizeof blob->bytes);
 }
 
 Blob g_v1, g_v2, g_v3, g_builtin;
@@ -156,12 +156,12 @@ void test_other_slot_when_newest_is_refused() {
   std::uint8_t* slot = flash.raw(kSlotB);
   std::memset(slot, 0xFF, kSlotSize);
   std::memcpy(slot + safepilco::store::kHeaderSize, bad.bytes, bad.size);
-  test_writer::put_u32(slot, safepilco::store::kMagic);
-  test_writer::put_u32(slot + safepilco::store::kOffSequence, 99);
-  test_writer::put_u32(slot + safepilco::store::kOffLength, static_cast<std::uint32_t>(bad.size));
-  test_writer::put_u32(slot + safepilco::store::kOffBlobCrc, safepilco::crc32(bad.bytes, bad.size));
-  test_writer::put_u32(slot + safepilco::store::kOffHeaderCrc, safepilco::crc32(slot, safepilco::store::kOffHeaderCrc));
-  test_writer::put_u32(slot + safepilco::store::kOffCommit, safepilco::store::kCommitted);
+  independent_writer::put_u32(slot, safepilco::store::kMagic);
+  independent_writer::put_u32(slot + safepilco::store::kOffSequence, 99);
+  independent_writer::put_u32(slot + safepilco::store::kOffLength, static_cast<std::uint32_t>(bad.size));
+  independent_writer::put_u32(slot + safepilco::store::kOffBlobCrc, safepilco::crc32(bad.bytes, bad.size));
+  independent_writer::put_u32(slot + safepilco::store::kOffHeaderCrc, safepilco::crc32(slot, safepilco::store::kOffHeaderCrc));
+  independent_writer::put_u32(slot + safepilco::store::kOffCommit, safepilco::store::kCommitted);
   BootChoice c;
   const Blob* allowed[] = {&g_v1};
   harness::check(boot_which(flash, allowed, 1, &c) == 0 && c.source == StoreSource::kSlotA &&
@@ -262,12 +262,12 @@ void test_unsafe_writer_is_caught() {
     // In place: slot A holds v1; erase it and write v2 with a header and commit, like update().
     std::uint8_t header[safepilco::store::kHeaderSize];
     std::memset(header, 0xFF, sizeof header);
-    test_writer::put_u32(header, safepilco::store::kMagic);
-    test_writer::put_u32(header + safepilco::store::kOffSequence, 2);
-    test_writer::put_u32(header + safepilco::store::kOffLength, static_cast<std::uint32_t>(g_v2.size));
-    test_writer::put_u32(header + safepilco::store::kOffBlobCrc, safepilco::crc32(g_v2.bytes, g_v2.size));
-    test_writer::put_u32(header + safepilco::store::kOffHeaderCrc, safepilco::crc32(header, safepilco::store::kOffHeaderCrc));
-    test_writer::put_u32(header + safepilco::store::kOffCommit, safepilco::store::kCommitted);
+    independent_writer::put_u32(header, safepilco::store::kMagic);
+    independent_writer::put_u32(header + safepilco::store::kOffSequence, 2);
+    independent_writer::put_u32(header + safepilco::store::kOffLength, static_cast<std::uint32_t>(g_v2.size));
+    independent_writer::put_u32(header + safepilco::store::kOffBlobCrc, safepilco::crc32(g_v2.bytes, g_v2.size));
+    independent_writer::put_u32(header + safepilco::store::kOffHeaderCrc, safepilco::crc32(header, safepilco::store::kOffHeaderCrc));
+    independent_writer::put_u32(header + safepilco::store::kOffCommit, safepilco::store::kCommitted);
     std::uint8_t padded[2048 + 4];
     std::memset(padded, 0xFF, sizeof padded);
     std::memcpy(padded, g_v2.bytes, g_v2.size);

@@ -1,4 +1,4 @@
-// Controller set-up and blob installation (cold path; the per-step code is controller_step.cpp).
+// Controller set-up and blob installation (cold path; the per-step code is controller_step.cc).
 #include "safepilco/controller.h"
 
 #include <cstring>

@@ -1,8 +1,8 @@
-#include "test_writer.h"
+#include "independent_writer.h"
 
 #include <cstring>
 
-namespace test_writer {
+namespace independent_writer {
 namespace {
 
 class Out {
@@ -156,4 +156,4 @@ std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
   return total;
 }
 
-}  // namespace test_writer
+}  // namespace independent_writer

@@ -1,5 +1,5 @@
 // Board API for the MPS2 boards under QEMU: SysTick instruction counter on the 25 MHz core clock;
-// the console and exit are the Cortex-M boards' shared ones (cortex_m_board.cpp).
+// the console and exit are the Cortex-M boards' shared ones (cortex_m_board.cc).
 #include <cstdint>
 
 #include "cortex_m_systick.h"

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "src/pair_block_kernel.cpp"
+#define HWY_TARGET_INCLUDE "src/pair_block_kernel.cc"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
 #include <hwy/contrib/math/math-inl.h>

@@ -89,7 +89,7 @@ json describe_metadata(const BlobMetadata& m) {
           {"seed", m.seed},
           {"predicted_risk", m.predicted_risk},
           {"epsilon", m.risk_threshold},
-          {"certified", !m.export_forced},  // the exporter's decision (exporter.cpp)
+          {"certified", !m.export_forced},  // the exporter's decision (exporter.cc)
           {"export_forced", m.export_forced},
           {"content_id", fmt::format("{:016x}", m.content_id)}};
 }
