@@ -109,18 +109,18 @@ void BM_Gp0dFullJacobians(benchmark::State& state) {
   core::GpMomentTape tape;
   for (auto _ : state) {
     mm.forward(p.m, p.s, &tape);
-    const core::BlockJacobians J = core::block_jacobians({{E, 1}, {E, E}, {D, E}}, [&](const std::vector<MatrixXd>& adj) {
-      core::BlockGradient g{VectorXd::Zero(D), MatrixXd::Zero(D, D), VectorXd()};
-      mm.backward(tape, adj[0].reshaped(), adj[1], adj[2], g.dm, g.ds, nullptr);
-      return g;
-    });
+    const core::BlockJacobians J =
+        core::block_jacobians({{E, 1}, {E, E}, {D, E}}, [&](const std::vector<MatrixXd>& adj) {
+          core::BlockGradient g{VectorXd::Zero(D), MatrixXd::Zero(D, D), VectorXd()};
+          mm.backward(tape, adj[0].reshaped(), adj[1], adj[2], g.dm, g.ds, nullptr);
+          return g;
+        });
     benchmark::DoNotOptimize(J.dm[0].data());
   }
 }
 
 // value.m: J = sum_{t=1..H} E[lossSat(x_t)], with or without dJ/dtheta.
-void run_objective(benchmark::State& state, const core::GpPosterior& gp, core::Controller& policy,
-                   bool gradient) {
+void run_objective(benchmark::State& state, const core::GpPosterior& gp, core::Controller& policy, bool gradient) {
   const Problem& p = problem();
   const refcheck::RefNode d = p.file.data();
   const core::Propagator prop(gp, policy, core::PlantStructure::all_delta(p.m0.size()));
@@ -191,8 +191,18 @@ BENCHMARK(BM_Gp0Reverse)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseReal
 BENCHMARK(BM_Gp0dFullJacobians)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ObjectiveRbf)->Args({1, 1})->Args({1, 2})->Args({0, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ObjectiveLinear)->Args({1, 2})->Args({0, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ObjectiveRbfScalingN)->Args({100, 2})->Args({300, 2})->Args({1000, 2})->Args({3000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ObjectiveRbfSparse)->Args({5000, 50, 2})->Args({5000, 200, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ObjectiveRbfScalingN)
+    ->Args({100, 2})
+    ->Args({300, 2})
+    ->Args({1000, 2})
+    ->Args({3000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_ObjectiveRbfSparse)
+    ->Args({5000, 50, 2})
+    ->Args({5000, 200, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // --instruction_set=NAME (AVX3, AVX2, SSE4, SCALAR): the kernel runs with at most that
 // instruction set, to measure on one CPU what the run-time choice gains. Removed from argv.

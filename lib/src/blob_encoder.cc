@@ -65,13 +65,14 @@ EncodeError check(const BlobContents& b) {
   const GateDescription& g = b.gate;
   if (!dims_valid(p)) return EncodeError::kBadDims;
   if (p.input_mean == nullptr || p.input_scale == nullptr || p.amplitude == nullptr) return EncodeError::kMissingArray;
-  if (p.kind == layout::PolicyKind::kLinear ? (p.linear_weights == nullptr || p.linear_bias == nullptr)
-                                            : (p.rbf_centres == nullptr || p.rbf_lengthscales == nullptr ||
-                                               p.rbf_weights == nullptr)) {
+  if (p.kind == layout::PolicyKind::kLinear
+          ? (p.linear_weights == nullptr || p.linear_bias == nullptr)
+          : (p.rbf_centres == nullptr || p.rbf_lengthscales == nullptr || p.rbf_weights == nullptr)) {
     return EncodeError::kMissingArray;
   }
   if ((g.action_lo == nullptr) != (g.action_hi == nullptr)) return EncodeError::kMissingArray;
-  if (g.fallback_kind == layout::FallbackKind::kConstant && g.fallback_action == nullptr) return EncodeError::kMissingArray;
+  if (g.fallback_kind == layout::FallbackKind::kConstant && g.fallback_action == nullptr)
+    return EncodeError::kMissingArray;
   if (g.safe_set.count > kMaxClauses) return EncodeError::kInvalidContents;
   for (std::size_t c = 0; c < g.safe_set.count; ++c) {
     if (g.safe_set.clauses[c].count > kMaxLiteralsPerClause) return EncodeError::kInvalidContents;

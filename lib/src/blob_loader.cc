@@ -155,7 +155,8 @@ LoadResult read_policy(const std::uint8_t* data, std::size_t begin, std::size_t 
   float sigma[kMaxStateDim];
   SAFEPILCO_TRY(read_floats(in, D, BlobField::kInputMean, Rule::kPolicyValue, mean));
   SAFEPILCO_TRY(read_floats(in, D, BlobField::kInputScale, Rule::kPolicyScale, sigma));
-  SAFEPILCO_TRY(read_floats(in, U, BlobField::kAmplitude, Rule::kPolicyScale, store ? sized(p->amplitude, U) : nullptr));
+  SAFEPILCO_TRY(
+      read_floats(in, U, BlobField::kAmplitude, Rule::kPolicyScale, store ? sized(p->amplitude, U) : nullptr));
   if (linear) {
     float* w = store ? sized(p->linear.weights, U, D) : nullptr;
     float* b = store ? sized(p->linear.bias, U) : nullptr;
@@ -172,7 +173,8 @@ LoadResult read_policy(const std::uint8_t* data, std::size_t begin, std::size_t 
   float* scale = store ? sized(p->rbf.input_scale, U, D) : nullptr;
   SAFEPILCO_TRY(read_floats(in, N * D, BlobField::kRbfCentres, Rule::kPolicyValue, centres));
   SAFEPILCO_TRY(read_floats(in, U * D, BlobField::kRbfLengthscales, Rule::kPolicyScale, scale));
-  SAFEPILCO_TRY(read_floats(in, U * N, BlobField::kRbfWeights, Rule::kPolicyValue, store ? sized(p->rbf.weights, U, N) : nullptr));
+  SAFEPILCO_TRY(read_floats(in, U * N, BlobField::kRbfWeights, Rule::kPolicyValue,
+                            store ? sized(p->rbf.weights, U, N) : nullptr));
   if (store) {
     std::memcpy(sized(p->rbf.mean, D), mean, D * sizeof(float));
     fold_rbf(centres, scale, sigma, D, U, N);
@@ -189,10 +191,12 @@ LoadResult read_literal(Cursor& in, std::size_t index, std::size_t state_dim, Li
   const std::uint32_t lo_bits = in.u32();
   const std::uint32_t hi_bits = in.u32();
   if (dim >= state_dim) return fail(BlobError::kLiteralDimOutOfRange, BlobField::kLiteralDim, begin + at::kDim, index);
-  if (relation < static_cast<std::uint8_t>(Relation::kInside) || relation > static_cast<std::uint8_t>(Relation::kAtLeast)) {
+  if (relation < static_cast<std::uint8_t>(Relation::kInside) ||
+      relation > static_cast<std::uint8_t>(Relation::kAtLeast)) {
     return fail(BlobError::kUnknownRelation, BlobField::kLiteralRelation, begin + at::kRelation, index);
   }
-  if (reserved != 0) return fail(BlobError::kReservedNonZero, BlobField::kLiteralReserved, begin + at::kReserved, index);
+  if (reserved != 0)
+    return fail(BlobError::kReservedNonZero, BlobField::kLiteralReserved, begin + at::kReserved, index);
   if (!is_finite_bits(lo_bits)) return fail(BlobError::kNonFinite, BlobField::kLiteralLo, begin + at::kLo, index);
   if (!is_finite_bits(hi_bits)) return fail(BlobError::kNonFinite, BlobField::kLiteralHi, begin + at::kHi, index);
   const auto rel = static_cast<Relation>(relation);
@@ -211,11 +215,11 @@ LoadResult read_literal(Cursor& in, std::size_t index, std::size_t state_dim, Li
   return {};
 }
 
-LoadResult read_gate(const std::uint8_t* data, std::size_t begin, std::size_t size, const Dims& dims,
-                     GateSettings* g) {
+LoadResult read_gate(const std::uint8_t* data, std::size_t begin, std::size_t size, const Dims& dims, GateSettings* g) {
   namespace at = layout::gate;
   const std::size_t U = dims.action;
-  if (size < layout::gate_fixed_size(U)) return fail(BlobError::kBadSectionSize, BlobField::kGateSize, layout::header::kGateSize);
+  if (size < layout::gate_fixed_size(U))
+    return fail(BlobError::kBadSectionSize, BlobField::kGateSize, layout::header::kGateSize);
   Cursor in(data, begin, begin + size);
   const std::uint8_t fallback_kind = in.u8();
   const std::uint8_t flags = in.u8();
@@ -225,8 +229,10 @@ LoadResult read_gate(const std::uint8_t* data, std::size_t begin, std::size_t si
   if (!constant && fallback_kind != static_cast<std::uint8_t>(layout::FallbackKind::kFirmware)) {
     return fail(BlobError::kUnknownFallbackKind, BlobField::kFallbackKind, begin + at::kFallbackKind);
   }
-  if ((flags & ~at::kKnownFlags) != 0) return fail(BlobError::kReservedNonZero, BlobField::kGateFlags, begin + at::kFlags);
-  if (clause_count > kMaxClauses) return fail(BlobError::kTooManyClauses, BlobField::kClauseCount, begin + at::kClauseCount);
+  if ((flags & ~at::kKnownFlags) != 0)
+    return fail(BlobError::kReservedNonZero, BlobField::kGateFlags, begin + at::kFlags);
+  if (clause_count > kMaxClauses)
+    return fail(BlobError::kTooManyClauses, BlobField::kClauseCount, begin + at::kClauseCount);
   if (reserved != 0) return fail(BlobError::kReservedNonZero, BlobField::kGateReserved, begin + at::kReserved);
   const bool store = g != nullptr;
   const bool bounded = (flags & at::kFlagActionBounds) != 0;
@@ -247,7 +253,8 @@ LoadResult read_gate(const std::uint8_t* data, std::size_t begin, std::size_t si
     SAFEPILCO_TRY(read_zeros(in, U, BlobField::kActionHi));
   }
   if (slew) {
-    SAFEPILCO_TRY(read_floats(in, U, BlobField::kSlewLimit, Rule::kPositive, store ? sized(g->slew_limit, U) : nullptr));
+    SAFEPILCO_TRY(
+        read_floats(in, U, BlobField::kSlewLimit, Rule::kPositive, store ? sized(g->slew_limit, U) : nullptr));
   } else {
     SAFEPILCO_TRY(read_zeros(in, U, BlobField::kSlewLimit));
   }
@@ -265,7 +272,8 @@ LoadResult read_gate(const std::uint8_t* data, std::size_t begin, std::size_t si
   SafeSet* set = store ? &g->safe_set : nullptr;
   for (std::size_t c = 0; c < clause_count; ++c) {
     const std::size_t clause_begin = in.pos();
-    if (!in.has(at::clause::kSize)) return fail(BlobError::kBadSectionSize, BlobField::kGateSize, layout::header::kGateSize);
+    if (!in.has(at::clause::kSize))
+      return fail(BlobError::kBadSectionSize, BlobField::kGateSize, layout::header::kGateSize);
     const std::uint8_t literal_count = in.u8();
     const std::uint8_t* clause_reserved = in.advance(3);
     if (literal_count == 0 || literal_count > kMaxLiteralsPerClause) {
@@ -323,16 +331,20 @@ LoadResult read_metadata(const std::uint8_t* data, std::size_t begin, std::uint6
   float risk[2];
   SAFEPILCO_TRY(read_floats(in, 1, BlobField::kPredictedRisk, Rule::kFinite, &risk[0]));
   SAFEPILCO_TRY(read_floats(in, 1, BlobField::kRiskThreshold, Rule::kFinite, &risk[1]));
-  if (!(risk[0] >= 0.0f && risk[0] <= 1.0f)) return fail(BlobError::kRiskOutOfRange, BlobField::kPredictedRisk, begin + at::kPredictedRisk);
-  if (!(risk[1] >= 0.0f && risk[1] <= 1.0f)) return fail(BlobError::kRiskOutOfRange, BlobField::kRiskThreshold, begin + at::kRiskThreshold);
+  if (!(risk[0] >= 0.0f && risk[0] <= 1.0f))
+    return fail(BlobError::kRiskOutOfRange, BlobField::kPredictedRisk, begin + at::kPredictedRisk);
+  if (!(risk[1] >= 0.0f && risk[1] <= 1.0f))
+    return fail(BlobError::kRiskOutOfRange, BlobField::kRiskThreshold, begin + at::kRiskThreshold);
   const std::uint8_t flags = in.u8();
-  if ((flags & ~at::kKnownFlags) != 0) return fail(BlobError::kReservedNonZero, BlobField::kMetadataFlags, begin + at::kFlags);
+  if ((flags & ~at::kKnownFlags) != 0)
+    return fail(BlobError::kReservedNonZero, BlobField::kMetadataFlags, begin + at::kFlags);
   const std::uint8_t* reserved = in.advance(3);
   if ((reserved[0] | reserved[1] | reserved[2]) != 0) {
     return fail(BlobError::kReservedNonZero, BlobField::kMetadataReserved, begin + at::kReserved);
   }
   const bool forced = (flags & at::kFlagExportForced) != 0;
-  if (risk[0] > risk[1] && !forced) return fail(BlobError::kRiskAboveThreshold, BlobField::kPredictedRisk, begin + at::kPredictedRisk);
+  if (risk[0] > risk[1] && !forced)
+    return fail(BlobError::kRiskAboveThreshold, BlobField::kPredictedRisk, begin + at::kPredictedRisk);
   if (in.u64() != content_id) return fail(BlobError::kContentIdMismatch, BlobField::kContentId, begin + at::kContentId);
   if (m != nullptr) {
     m->seed = seed;
@@ -359,7 +371,8 @@ LoadResult load_blob(const std::uint8_t* data, std::size_t size, LoadedBlob* out
   if (load_u16(data + at::kVersionMinor) > layout::kFormatMinor) {
     return fail(BlobError::kUnsupportedVersion, BlobField::kVersion, at::kVersionMinor);
   }
-  if (load_u32(data + at::kHeaderSize) != at::kSize) return fail(BlobError::kBadHeaderSize, BlobField::kHeaderSize, at::kHeaderSize);
+  if (load_u32(data + at::kHeaderSize) != at::kSize)
+    return fail(BlobError::kBadHeaderSize, BlobField::kHeaderSize, at::kHeaderSize);
   const std::uint32_t total = load_u32(data + at::kTotalSize);
   if (total > layout::kMaxTotalSize) return fail(BlobError::kBadTotalSize, BlobField::kTotalSize, at::kTotalSize);
   if (total > size) return fail(BlobError::kTruncated, BlobField::kTotalSize, at::kTotalSize);
@@ -372,9 +385,11 @@ LoadResult load_blob(const std::uint8_t* data, std::size_t size, LoadedBlob* out
   if (metadata_size != layout::metadata::kSize) {
     return fail(BlobError::kBadSectionSize, BlobField::kMetadataSize, at::kMetadataSize);
   }
-  if (load_u32(data + at::kReserved) != 0) return fail(BlobError::kReservedNonZero, BlobField::kHeaderReserved, at::kReserved);
+  if (load_u32(data + at::kReserved) != 0)
+    return fail(BlobError::kReservedNonZero, BlobField::kHeaderReserved, at::kReserved);
   const std::size_t crc_offset = total - layout::kCrcSize;
-  if (crc32(data, crc_offset) != load_u32(data + crc_offset)) return fail(BlobError::kCrcMismatch, BlobField::kCrc, crc_offset);
+  if (crc32(data, crc_offset) != load_u32(data + crc_offset))
+    return fail(BlobError::kCrcMismatch, BlobField::kCrc, crc_offset);
 
   const std::size_t policy_begin = at::kSize;
   const std::size_t gate_begin = policy_begin + policy_size;

@@ -46,7 +46,8 @@ void Controller::run_fallback(const LoadedBlob* blob, const float* state, bool s
 
 // Why the policy may not run on this state (kNone: it may), with its counter and the latch.
 // Inlined into step(): its only caller.
-inline __attribute__((always_inline)) FallbackReason Controller::check_state(const LoadedBlob* blob, const GateView& view, const float* state) {
+inline __attribute__((always_inline)) FallbackReason Controller::check_state(const LoadedBlob* blob,
+                                                                             const GateView& view, const float* state) {
   if (!all_finite(state, config_.state_dim)) {
     ++counters_.non_finite_state;
     return FallbackReason::kNonFiniteState;
@@ -113,7 +114,7 @@ StepStatus Controller::finish(StepStatus status, const LoadedBlob* blob, const G
 // compares). On success the action becomes the previous one, also without a slew limit: a blob
 // loaded later may have one, and its first step is limited against what was really applied.
 inline __attribute__((always_inline)) bool Controller::accept_unadjusted(const GateView& view, std::size_t U,
-                                                                       const float* action) {
+                                                                         const float* action) {
   for (std::size_t a = 0; a < U; ++a) {
     if (!(action[a] >= view.lo[a] && action[a] <= view.hi[a])) return false;
   }

@@ -33,8 +33,8 @@ std::uint32_t frame_crc(const std::uint8_t* frame, std::size_t payload_length) {
 
 }  // namespace
 
-std::size_t encode_frame(std::uint8_t type, std::uint8_t sequence, const std::uint8_t* payload,
-                         std::size_t length, std::uint8_t* out, std::size_t capacity) {
+std::size_t encode_frame(std::uint8_t type, std::uint8_t sequence, const std::uint8_t* payload, std::size_t length,
+                         std::uint8_t* out, std::size_t capacity) {
   const std::size_t size = kFrameHeaderSize + length + kFrameCrcSize;
   if (length > kMaxPayload || size > capacity || (length > 0 && payload == nullptr)) return 0;
   out[0] = kSync0;

@@ -52,8 +52,7 @@ const char* to_string(SlotStatus status) {
   return "unknown";
 }
 
-PolicyStore::PolicyStore(FlashDevice& flash, const StoreConfig& config, std::uint8_t* scratch,
-                         std::size_t scratch_size)
+PolicyStore::PolicyStore(FlashDevice& flash, const StoreConfig& config, std::uint8_t* scratch, std::size_t scratch_size)
     : flash_(flash), config_(config), scratch_(scratch), scratch_size_(scratch_size) {}
 
 bool PolicyStore::valid_geometry() const {

@@ -54,14 +54,10 @@ constexpr SafeSet temperature_limit() {
 }
 
 inline const BenchSize kBenchSizes[] = {
-    {"MountainCar", 2, 1, 25, no_constraints()},
-    {"InvertedPendulum", 4, 1, 5, no_constraints()},
-    {"Pendulum", 3, 1, 30, no_constraints()},
-    {"DoublePendulum", 6, 1, 40, two_angles(1, 2)},
-    {"Swimmer", 8, 2, 40, no_constraints()},
-    {"SafeCars", 4, 1, 40, cars_distance()},
-    {"BAS", 7, 1, 0, temperature_limit()},
-    {"SafeSwimmer", 9, 2, 30, two_angles(2, 3)},
+    {"MountainCar", 2, 1, 25, no_constraints()}, {"InvertedPendulum", 4, 1, 5, no_constraints()},
+    {"Pendulum", 3, 1, 30, no_constraints()},    {"DoublePendulum", 6, 1, 40, two_angles(1, 2)},
+    {"Swimmer", 8, 2, 40, no_constraints()},     {"SafeCars", 4, 1, 40, cars_distance()},
+    {"BAS", 7, 1, 0, temperature_limit()},       {"SafeSwimmer", 9, 2, 30, two_angles(2, 3)},
 };
 
 // The benchmark's policy of this size: random parameters, the task's safe set.

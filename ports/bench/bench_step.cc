@@ -53,7 +53,8 @@ std::uint32_t mean_instructions(Step&& step) {
 }
 
 bool bench(const BenchSize& size) {
-  const std::size_t blob_size = safepilco::make_synthetic_blob(safepilco::bench::synthetic_policy(size), g_blob, sizeof g_blob);
+  const std::size_t blob_size =
+      safepilco::make_synthetic_blob(safepilco::bench::synthetic_policy(size), g_blob, sizeof g_blob);
   if (blob_size == 0) {
     std::printf("bench %s: the encoder refused the blob\n", size.task);
     return false;

@@ -43,8 +43,7 @@ int main() {
   float action[safepilco::kMaxActionDim] = {};
   for (std::size_t d = 0; d < safepilco::kMaxStateDim; ++d) state[d] = g_state[d];
 #if !defined(SAFEPILCO_SIZE_PROBE_BASELINE)
-  const safepilco::LoadResult loaded =
-      g_controller.load(g_probe_blob, g_probe_blob_size);
+  const safepilco::LoadResult loaded = g_controller.load(g_probe_blob, g_probe_blob_size);
   const safepilco::StepStatus status = g_controller.step(state, action);
   g_sink = static_cast<int>(loaded.error) + static_cast<int>(status.fallback);
 #else

@@ -22,8 +22,7 @@ void counter_start() { g_counter_origin = std::chrono::steady_clock::now(); }
 
 std::uint64_t counter_read() {
   const auto elapsed = std::chrono::steady_clock::now() - g_counter_origin;
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(elapsed).count());
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(elapsed).count());
 }
 
 std::uint32_t counter_resolution() { return 1; }

@@ -27,8 +27,7 @@ void Fault_Handler(void) {
   __asm volatile("mrs %0, ipsr" : "=r"(ipsr));
   const uint32_t number = ipsr & 0x1FFu;
   // No libc here: the fault may have left its state inconsistent.
-  char digits[4] = {(char)('0' + number / 100 % 10), (char)('0' + number / 10 % 10),
-                    (char)('0' + number % 10), '\0'};
+  char digits[4] = {(char)('0' + number / 100 % 10), (char)('0' + number / 10 % 10), (char)('0' + number % 10), '\0'};
   semihosting_write0("safepilco: fault, exception ");
   semihosting_write0(digits);
   semihosting_write0(" (");
@@ -47,4 +46,3 @@ void SVC_Handler(void) WEAK_FAULT;
 void DebugMon_Handler(void) WEAK_FAULT;
 void PendSV_Handler(void) WEAK_FAULT;
 void SysTick_Handler(void) WEAK_FAULT;  // the board's instruction counter defines it
-

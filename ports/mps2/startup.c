@@ -46,11 +46,13 @@ typedef union {
   uint32_t* stack_top;
   void (*handler)(void);
 } VectorEntry;
-#define H(function) {.handler = (function)}
-#define RESERVED {.handler = 0}
-#define FAULT_X8                                                                              \
-  H(Fault_Handler), H(Fault_Handler), H(Fault_Handler), H(Fault_Handler), H(Fault_Handler),     \
-      H(Fault_Handler), H(Fault_Handler), H(Fault_Handler)
+#define H(function) \
+  { .handler = (function) }
+#define RESERVED \
+  { .handler = 0 }
+#define FAULT_X8                                                                                              \
+  H(Fault_Handler), H(Fault_Handler), H(Fault_Handler), H(Fault_Handler), H(Fault_Handler), H(Fault_Handler), \
+      H(Fault_Handler), H(Fault_Handler)
 enum { kSystemVectors = 16, kMps2Interrupts = 32 };
 
 // Kept by the linker script (KEEP) and forced into the link with -u safepilco_vector_table.
@@ -63,12 +65,18 @@ const VectorEntry safepilco_vector_table[kSystemVectors + kMps2Interrupts] = {
     H(MemManage_Handler),
     H(BusFault_Handler),
     H(UsageFault_Handler),
-    RESERVED, RESERVED, RESERVED, RESERVED,
+    RESERVED,
+    RESERVED,
+    RESERVED,
+    RESERVED,
     H(SVC_Handler),
     H(DebugMon_Handler),
     RESERVED,
     H(PendSV_Handler),
     H(SysTick_Handler),
     // UART, timer, GPIO, ... interrupts: none is enabled by this port, so any is a fault.
-    FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
 };

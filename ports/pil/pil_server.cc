@@ -12,9 +12,7 @@ namespace {
 
 constexpr std::uint8_t type_of(MessageType type) { return static_cast<std::uint8_t>(type); }
 
-bool changed_action(const StepStatus& status) {
-  return !status.used_policy() || status.adjustments != kAdjustNone;
-}
+bool changed_action(const StepStatus& status) { return !status.used_policy() || status.adjustments != kAdjustNone; }
 
 // The firmware configuration implied by a validated blob: its dims, its squash bounds +-e as the
 // hardware bounds, and the constant fallback 0 (inside +-e).
@@ -68,7 +66,8 @@ void PilServer::install_boot_blob(const BootChoice& choice) {
   if (choice.data == nullptr) return;
   const BlobError error = controller_->load(choice.data, choice.size).error;
   if (choice.source == StoreSource::kBuiltin) builtin_error_ = error;
-  if (error == BlobError::kOk) source_ = choice.source == StoreSource::kBuiltin ? PolicySource::kBuiltIn : PolicySource::kStored;
+  if (error == BlobError::kOk)
+    source_ = choice.source == StoreSource::kBuiltin ? PolicySource::kBuiltIn : PolicySource::kStored;
 }
 
 void PilServer::start_from_boot_blob() {
@@ -89,22 +88,20 @@ std::uint64_t PilServer::active_content_id() const {
 
 std::size_t PilServer::reply(const Frame& request, const std::uint8_t* payload, std::size_t size,
                              std::uint8_t* out) const {
-  return encode_frame(static_cast<std::uint8_t>(request.type | kReplyBit), request.sequence, payload,
-                      size, out, kMaxFrameSize);
+  return encode_frame(static_cast<std::uint8_t>(request.type | kReplyBit), request.sequence, payload, size, out,
+                      kMaxFrameSize);
 }
 
-std::size_t PilServer::refuse(LinkError error, std::uint8_t type, std::uint8_t sequence,
-                              std::uint8_t* out) const {
+std::size_t PilServer::refuse(LinkError error, std::uint8_t type, std::uint8_t sequence, std::uint8_t* out) const {
   std::uint8_t payload[8];
   const std::size_t size = encode_error_reply(ErrorReply{error, type}, payload);
   return encode_frame(type_of(MessageType::kError), sequence, payload, size, out, kMaxFrameSize);
 }
 
 std::size_t PilServer::refuse(const Frame& request, LinkError error, std::uint8_t* out) {
-  const bool upload_request = request.type == type_of(MessageType::kBlobBegin) ||
-                              request.type == type_of(MessageType::kBlobChunk) ||
-                              request.type == type_of(MessageType::kBlobCommit) ||
-                              request.type == type_of(MessageType::kBlobStore);
+  const bool upload_request =
+      request.type == type_of(MessageType::kBlobBegin) || request.type == type_of(MessageType::kBlobChunk) ||
+      request.type == type_of(MessageType::kBlobCommit) || request.type == type_of(MessageType::kBlobStore);
   if (upload_request) uploading_ = false;
   return refuse(error, request.type, request.sequence, out);
 }
@@ -119,9 +116,7 @@ std::size_t PilServer::handle(const Frame& frame, std::uint8_t* out) {
     case MessageType::kBlobChunk: return blob_chunk(frame, out);
     case MessageType::kBlobCommit: return blob_commit(frame, out);
     case MessageType::kBlobStore: return blob_store(frame, out);
-    case MessageType::kShutdown:
-      shutdown_ = true;
-      return reply(frame, nullptr, 0, out);
+    case MessageType::kShutdown: shutdown_ = true; return reply(frame, nullptr, 0, out);
     case MessageType::kError: break;
   }
   return refuse(frame, LinkError::kUnknownType, out);

@@ -18,8 +18,7 @@ namespace safepilco::pil {
 
 // Largest blob the firmware's capacity admits: the staging buffer size.
 inline constexpr std::size_t kMaxBlobSize =
-    blob::header::kSize +
-    blob::policy_section_size(blob::PolicyKind::kRbf, kMaxStateDim, kMaxActionDim, kMaxBasis) +
+    blob::header::kSize + blob::policy_section_size(blob::PolicyKind::kRbf, kMaxStateDim, kMaxActionDim, kMaxBasis) +
     blob::gate_fixed_size(kMaxActionDim) + kMaxClauses * blob::gate_clause_size(kMaxLiteralsPerClause) +
     blob::metadata::kSize + blob::kCrcSize;
 static_assert(blob::policy_section_size(blob::PolicyKind::kRbf, kMaxStateDim, kMaxActionDim, kMaxBasis) >=
@@ -28,8 +27,8 @@ static_assert(blob::policy_section_size(blob::PolicyKind::kRbf, kMaxStateDim, kM
 
 // Bytes per policy store slot: the header and the largest blob, in whole program units (a slot
 // may be smaller than its erase sector; the store's scratch buffer is this size).
-inline constexpr std::size_t kStoreSlotSize = (store::kHeaderSize + kMaxBlobSize + store::kMaxProgramUnit - 1) /
-                                              store::kMaxProgramUnit * store::kMaxProgramUnit;
+inline constexpr std::size_t kStoreSlotSize =
+    (store::kHeaderSize + kMaxBlobSize + store::kMaxProgramUnit - 1) / store::kMaxProgramUnit * store::kMaxProgramUnit;
 
 struct BlobView {
   const std::uint8_t* data = nullptr;
@@ -54,8 +53,7 @@ class PilServer {
   bool shutdown_requested() const { return shutdown_; }
 
  private:
-  std::size_t reply(const Frame& request, const std::uint8_t* payload, std::size_t size,
-                    std::uint8_t* out) const;
+  std::size_t reply(const Frame& request, const std::uint8_t* payload, std::size_t size, std::uint8_t* out) const;
   std::size_t refuse(const Frame& request, LinkError error, std::uint8_t* out);
 
   std::size_t hello(const Frame& request, std::uint8_t* out) const;

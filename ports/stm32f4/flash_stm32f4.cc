@@ -38,9 +38,9 @@ constexpr std::uint32_t kAcrDcrst = 1u << 12;
 constexpr std::uint32_t kBusyLoops = 400'000'000u;
 
 constexpr std::uint32_t kBase = 0x08000000u;
-constexpr std::uint32_t kSectorStart[13] = {
-    0x08000000u, 0x08004000u, 0x08008000u, 0x0800C000u, 0x08010000u, 0x08020000u, 0x08040000u,
-    0x08060000u, 0x08080000u, 0x080A0000u, 0x080C0000u, 0x080E0000u, 0x08100000u};
+constexpr std::uint32_t kSectorStart[13] = {0x08000000u, 0x08004000u, 0x08008000u, 0x0800C000u, 0x08010000u,
+                                            0x08020000u, 0x08040000u, 0x08060000u, 0x08080000u, 0x080A0000u,
+                                            0x080C0000u, 0x080E0000u, 0x08100000u};
 
 bool unlock() {
   FlashRegisters& f = regs();

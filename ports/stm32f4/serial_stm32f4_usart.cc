@@ -59,8 +59,8 @@ void serial_init() {
   reg(kRccApb2Enr) = reg(kRccApb2Enr) | kApb2Usart1En;
   const std::uint32_t settle = reg(kRccApb2Enr);  // errata: a read-back delays the first access
   (void)settle;
-  reg(kGpioaModer) = (reg(kGpioaModer) & ~(0xFu << 18)) | (0xAu << 18);    // pins 9, 10: AF
-  reg(kGpioaAfrh) = (reg(kGpioaAfrh) & ~(0xFFu << 4)) | (0x77u << 4);      // AF7 = USART1
+  reg(kGpioaModer) = (reg(kGpioaModer) & ~(0xFu << 18)) | (0xAu << 18);  // pins 9, 10: AF
+  reg(kGpioaAfrh) = (reg(kGpioaAfrh) & ~(0xFFu << 4)) | (0x77u << 4);    // AF7 = USART1
   Usart& usart = usart1();
   if ((usart.cr1 & kCr1Ue) != 0 && usart.brr == kBrr) {
     return;  // already running (early init): re-initialising would drop a byte being received

@@ -55,8 +55,10 @@ typedef union {
   uint32_t* stack_top;
   void (*handler)(void);
 } VectorEntry;
-#define H(function) {.handler = (function)}
-#define RESERVED {.handler = 0}
+#define H(function) \
+  { .handler = (function) }
+#define RESERVED \
+  { .handler = 0 }
 #define FAULT_X2 H(Fault_Handler), H(Fault_Handler)
 #define FAULT_X8 FAULT_X2, FAULT_X2, FAULT_X2, FAULT_X2
 enum { kSystemVectors = 16, kStm32f405Interrupts = 82 };
@@ -72,14 +74,26 @@ const VectorEntry safepilco_vector_table[kSystemVectors + kStm32f405Interrupts] 
     H(MemManage_Handler),
     H(BusFault_Handler),
     H(UsageFault_Handler),
-    RESERVED, RESERVED, RESERVED, RESERVED,
+    RESERVED,
+    RESERVED,
+    RESERVED,
+    RESERVED,
     H(SVC_Handler),
     H(DebugMon_Handler),
     RESERVED,
     H(PendSV_Handler),
     H(SysTick_Handler),
     // WWDG ... FPU (IRQ 0 .. 81): none is enabled by this port, so any is a fault.
-    FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X8,
-    FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X8, FAULT_X2,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X8,
+    FAULT_X2,
 };
 _Static_assert(sizeof(safepilco_vector_table) == 98 * 4, "16 system vectors + 82 interrupts");

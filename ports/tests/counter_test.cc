@@ -43,8 +43,8 @@ int g_passes = 0;
 
 void check(bool ok, const char* what, std::uint64_t got, std::uint64_t want) {
   // newlib-nano's printf has no 64-bit conversions; every figure here is below 2^32.
-  std::printf("%s %s: got %lu want %lu\n", ok ? "PASS" : "FAIL", what,
-              static_cast<unsigned long>(got), static_cast<unsigned long>(want));
+  std::printf("%s %s: got %lu want %lu\n", ok ? "PASS" : "FAIL", what, static_cast<unsigned long>(got),
+              static_cast<unsigned long>(want));
   ok ? ++g_passes : ++g_failures;
 }
 

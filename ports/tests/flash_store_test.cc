@@ -51,8 +51,9 @@ int main() {
   safepilco::stm32f4::Stm32f4Flash flash;
   safepilco::PolicyStore store(flash, safepilco::stm32f4::policy_store_config(), g_scratch, sizeof g_scratch);
   safepilco::BootChoice c = store.boot(g_builtin, builtin_size);
-  harness::check(c.source == StoreSource::kBuiltin && c.data == g_builtin, "no slot in flash: the compiled-in blob (%s; slots %s, %s)",
-                 to_string(c.source), to_string(c.slot_status[0]), to_string(c.slot_status[1]));
+  harness::check(c.source == StoreSource::kBuiltin && c.data == g_builtin,
+                 "no slot in flash: the compiled-in blob (%s; slots %s, %s)", to_string(c.source),
+                 to_string(c.slot_status[0]), to_string(c.slot_status[1]));
   const bool erased = flash.erase_sector(0x08004000u);
   harness::check(!erased && flash.last_status() == 0,
                  "QEMU: sector 1 erase accepted by the (unemulated) controller, blank check fails -> reported");

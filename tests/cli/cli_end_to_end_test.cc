@@ -44,9 +44,15 @@ class Cli : public testing::TrainedRunTest<Cli> {
 };
 
 TEST_F(Cli, EveryCommandHasHelp) {
-  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
-           {"--help"}, {"train", "--help"}, {"eval", "--help"}, {"export", "--help"},
-           {"inspect", "--help"}, {"tasks", "--help"}, {"pil", "--help"}, {"sweep", "--help"}, {"report", "--help"}}) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{{"--help"},
+                                                                                    {"train", "--help"},
+                                                                                    {"eval", "--help"},
+                                                                                    {"export", "--help"},
+                                                                                    {"inspect", "--help"},
+                                                                                    {"tasks", "--help"},
+                                                                                    {"pil", "--help"},
+                                                                                    {"sweep", "--help"},
+                                                                                    {"report", "--help"}}) {
     const CliResult result = cli(args);
     EXPECT_EXIT_CODE(result, 0);
     EXPECT_TRUE(contains(result.out, "Usage")) << result.out;
@@ -79,8 +85,8 @@ TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
   EXPECT_EQ(run["status"], "complete");
   EXPECT_EQ(run["iterations"].size(), 4u);
   const nlohmann::json& summary = run["summary"];
-  for (const char* key : {"final_return", "best_return", "best_safe_return", "violations", "blocked_episodes", "episodes",
-                          "predicted_risk", "wall_time_s"}) {
+  for (const char* key : {"final_return", "best_return", "best_safe_return", "violations", "blocked_episodes",
+                          "episodes", "predicted_risk", "wall_time_s"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["episodes"], 2 + 4);
@@ -104,7 +110,7 @@ TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
   EXPECT_TRUE(contains(slurp(path("run/train.log")), "iteration 4/4"));
   const std::string rollout = slurp(path("run/rollout.svg"));
   EXPECT_EQ(count(rollout, "<g class=\"panel\""), 4u);  // one per state dimension
-  EXPECT_EQ(count(rollout, "class=\"bound\""), 0u);      // a PILCO task without a safe set
+  EXPECT_EQ(count(rollout, "class=\"bound\""), 0u);     // a PILCO task without a safe set
   EXPECT_TRUE(contains(rollout, "planned against executed rollout, iteration 4")) << rollout.substr(0, 600);
 }
 
@@ -258,7 +264,8 @@ TEST_F(Cli, InfeasibleDerivedInitialStateStopsAfterTheRandomRollouts) {
   const CliResult result = cli({"train", "far.toml", "--out", "far", "--quiet"});
   EXPECT_EXIT_CODE(result, 4);
   const std::string message =
-      "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts, or of the log; covariance: the default "
+      "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts, or of the log; "
+      "covariance: the default "
       "0.1 I in normalised coordinates) alone carries a total risk of 1";
   EXPECT_TRUE(contains(result.err, message)) << result.err;
   EXPECT_TRUE(contains(result.err, "safety.clause[0] literal {dim = 2, at_least = 100}, probability 1")) << result.err;
@@ -274,7 +281,8 @@ TEST_F(Cli, InfeasibleDerivedInitialStateStopsAfterTheRandomRollouts) {
   // From logged data the default m_init is the first logged state: checked before the model fit.
   const CliResult offline = cli({"train", "far.toml", "--from-log", "run/data.csv", "--out", "far-offline", "--quiet"});
   EXPECT_EXIT_CODE(offline, 4);
-  EXPECT_TRUE(contains(offline.err, "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts"))
+  EXPECT_TRUE(
+      contains(offline.err, "far.toml: infeasible task: initial_state (mean: the first state of the random rollouts"))
       << offline.err;
   EXPECT_TRUE(contains(slurp(path("far-offline/train.log")), "safety.clause[0] literal {dim = 2, at_least = 100}"));
   EXPECT_FALSE(fs::exists(path("far-offline/policy.json")));
@@ -284,8 +292,9 @@ TEST_F(Cli, TasksCheckPrintsTheInitialRisk) {
   const CliResult infeasible = cli({"tasks", "--check", kInfeasibleBas});
   EXPECT_EXIT_CODE(infeasible, 4);
   EXPECT_TRUE(contains(infeasible.out, "initial_state: initial risk 0.1318: INFEASIBLE")) << infeasible.out;
-  EXPECT_TRUE(contains(infeasible.out, "  safety.clause[0] fails with probability 0.1318\n"
-                                       "    literal {dim = 1, at_most = 20.5} fails with probability 0.1318"))
+  EXPECT_TRUE(contains(infeasible.out,
+                       "  safety.clause[0] fails with probability 0.1318\n"
+                       "    literal {dim = 1, at_most = 20.5} fails with probability 0.1318"))
       << infeasible.out;
   EXPECT_TRUE(contains(infeasible.err, "infeasible task: initial_state alone")) << infeasible.err;
 
@@ -299,7 +308,8 @@ TEST_F(Cli, TasksCheckPrintsTheInitialRisk) {
   EXPECT_EXIT_CODE(extra, 4);
   EXPECT_TRUE(contains(extra.out, "initial_state: initial risk 0: feasible")) << extra.out;
   EXPECT_TRUE(contains(extra.out, "initial_state.extra[0]: initial risk 0.1318: INFEASIBLE")) << extra.out;
-  EXPECT_TRUE(contains(extra.err, "infeasible task: initial_state.extra[0] alone carries a total risk of 0.1318")) << extra.err;
+  EXPECT_TRUE(contains(extra.err, "infeasible task: initial_state.extra[0] alone carries a total risk of 0.1318"))
+      << extra.err;
   EXPECT_TRUE(contains(extra.err, "initial_state.extra[0].covariance")) << extra.err;
   const CliResult trained = cli({"train", "extra.toml", "--out", "extra-run"});
   EXPECT_EXIT_CODE(trained, 4);
@@ -313,7 +323,8 @@ TEST_F(Cli, TasksCheckPrintsTheInitialRisk) {
 
   const CliResult derived = cli({"tasks", "--check", kTinyCars});
   EXPECT_EXIT_CODE(derived, 0);
-  EXPECT_TRUE(contains(derived.out, "initial_state: needs the random rollouts (the task gives no mean and no covariance)"))
+  EXPECT_TRUE(
+      contains(derived.out, "initial_state: needs the random rollouts (the task gives no mean and no covariance)"))
       << derived.out;
   const CliResult pilco = cli({"tasks", "--check", kTinyPendulum});
   EXPECT_EXIT_CODE(pilco, 0);
@@ -338,7 +349,8 @@ TEST_F(Cli, BadBlobsAndMismatchedTasks) {
 
   const CliResult mismatch = cli({"eval", "run/policy.blob", "--task", "bas"});
   EXPECT_EXIT_CODE(mismatch, 6);
-  EXPECT_TRUE(contains(mismatch.err, "blob has state dim 4 and action dim 1, but task 'bas' has 7 and 1")) << mismatch.err;
+  EXPECT_TRUE(contains(mismatch.err, "blob has state dim 4 and action dim 1, but task 'bas' has 7 and 1"))
+      << mismatch.err;
   EXPECT_EXIT_CODE(cli({"export", "no-such-run"}), 3);
 }
 

@@ -47,7 +47,8 @@ long number_after(const std::string& text, const std::string& prefix, std::size_
   if (at == std::string::npos) return -1;
   std::size_t end = at + prefix.size();
   long value = -1;
-  while (end < text.size() && text[end] >= '0' && text[end] <= '9') value = std::max(0L, value) * 10 + (text[end++] - '0');
+  while (end < text.size() && text[end] >= '0' && text[end] <= '9')
+    value = std::max(0L, value) * 10 + (text[end++] - '0');
   return value;
 }
 
@@ -64,8 +65,9 @@ std::string safe_integrator_task(const std::string& mode) {
   const std::string envs_dir = SAFEPILCO_ENVS_TEST_DIR;
   return "name = \"safe-integrator\"\nmode = \"safe-pilco\"\n"
          "[env]\nid = \"external\"\nstate_dim = 2\naction_dim = 1\n"
-         "command = [\"" SAFEPILCO_PYTHON "\", \"-B\", \"" + envs_dir + "/fake_env.py\", \"" + envs_dir +
-         "/../../host_tools/envs/python\", \"" + mode + "\"]\n"
+         "command = [\"" SAFEPILCO_PYTHON "\", \"-B\", \"" +
+         envs_dir + "/fake_env.py\", \"" + envs_dir + "/../../host_tools/envs/python\", \"" + mode +
+         "\"]\n"
          "timeout_s = 10\n"
          "[rollouts]\nJ = 1\nN = 2\nhorizon = 10\nlength = 10\n"
          "[controller]\ntype = \"linear\"\nmax_action = [1.0]\n"
@@ -99,8 +101,8 @@ TEST_F(ExitCodes, MemoryExhaustedIsAnInternalErrorExit1) {
                                              work_.string(), 32 * kMiB),
                    0);
   const CliResult result = run_cli_with_memory_limit(
-      {"eval", "run/policy.blob", "--task", kTinyPendulum, "--episodes", "100000", "--steps", "10000000"}, work_.string(),
-      32 * kMiB);
+      {"eval", "run/policy.blob", "--task", kTinyPendulum, "--episodes", "100000", "--steps", "10000000"},
+      work_.string(), 32 * kMiB);
   EXPECT_FAILS_WITH(result, 1, "safepilco: internal error: std::bad_alloc");
 #endif
 }
@@ -132,14 +134,19 @@ TEST_F(ExitCodes, BadInputFilesUnderAMemoryLimitExit3) {
   };
   for (const Case& c : std::vector<Case>{
            {{"inspect", "zero.blob"}, "zero.blob: cannot read blob: is a device, not a regular file"},
-           {{"inspect", "huge.blob"}, "huge.blob: cannot read blob: larger than 1048576 bytes, the most a blob may hold"},
+           {{"inspect", "huge.blob"},
+            "huge.blob: cannot read blob: larger than 1048576 bytes, the most a blob may hold"},
            {{"eval", "zero.blob", "--task", kTinyPendulum}, "zero.blob: cannot read blob: is a device"},
-           {{"pil", "--blob", "huge.blob", "--task", kTinyPendulum}, "huge.blob: cannot read blob: larger than 1048576 bytes"},
-           {{"train", "zero.toml", "--out", "never"}, "zero.toml: cannot read task file: is a device, not a regular file"},
-           {{"train", "fifo.toml", "--out", "never"}, "fifo.toml: cannot read task file: is a FIFO, not a regular file"},
+           {{"pil", "--blob", "huge.blob", "--task", kTinyPendulum},
+            "huge.blob: cannot read blob: larger than 1048576 bytes"},
+           {{"train", "zero.toml", "--out", "never"},
+            "zero.toml: cannot read task file: is a device, not a regular file"},
+           {{"train", "fifo.toml", "--out", "never"},
+            "fifo.toml: cannot read task file: is a FIFO, not a regular file"},
            {{"train", "huge.toml", "--out", "never"}, "huge.toml: cannot read task file: larger than 1048576 bytes"},
            {{"eval", "run/policy.blob", "--task", "zero.toml"}, "zero.toml: cannot read task file: is a device"},
-           {{"train", kTinyPendulum, "--from-log", "zero.csv", "--out", "never"}, "zero.csv: cannot read CSV log: is a device"},
+           {{"train", kTinyPendulum, "--from-log", "zero.csv", "--out", "never"},
+            "zero.csv: cannot read CSV log: is a device"},
            {{"train", kTinyPendulum, "--from-log", "huge.csv", "--out", "never"},
             "huge.csv: cannot read CSV log: larger than 268435456 bytes, the most a CSV log may hold"},
        }) {
@@ -174,7 +181,8 @@ TEST_F(ExitCodes, TrainingFailureIsExit11) {
     csv += "\n";
   }
   write(path("overflowing.csv"), csv);
-  const CliResult result = cli({"train", kTinyPendulum, "--from-log", "overflowing.csv", "--out", "overflowing", "--quiet"});
+  const CliResult result =
+      cli({"train", kTinyPendulum, "--from-log", "overflowing.csv", "--out", "overflowing", "--quiet"});
   EXPECT_FAILS_WITH(result, 11, "safepilco: error: training failed: ");
   EXPECT_TRUE(contains(result.err, "could not be evaluated")) << result.err;
   EXPECT_FALSE(fs::exists(path("overflowing/policy.blob")));
@@ -186,9 +194,11 @@ TEST_F(ExitCodes, TrainingFailureIsExit11) {
 TEST_F(ExitCodes, ResumeRefusesAnotherTaskOrSeed) {
   const std::string before = slurp(path("run/run.json"));
   EXPECT_FAILS_WITH(cli({"train", "--resume", "--out", "run", "--seed", "5"}), 6, "run was started with seed 1, not 5");
-  EXPECT_FAILS_WITH(cli({"train", "bas", "--resume", "--out", "run"}), 6, "run holds a run of task 'tiny-pendulum', not 'bas'");
+  EXPECT_FAILS_WITH(cli({"train", "bas", "--resume", "--out", "run"}), 6,
+                    "run holds a run of task 'tiny-pendulum', not 'bas'");
   EXPECT_EQ(slurp(path("run/run.json")), before);
-  EXPECT_EXIT_CODE(cli({"train", kTinyPendulum, "--resume", "--out", "run", "--seed", "1"}), 0);  // the same run: complete
+  EXPECT_EXIT_CODE(cli({"train", kTinyPendulum, "--resume", "--out", "run", "--seed", "1"}),
+                   0);  // the same run: complete
 
   // An interrupted run.
   const std::string run = copy_of_run("resumable");
@@ -246,18 +256,20 @@ TEST_F(ExitCodes, PilFailureIsExit9) {
                     "processor-in-the-loop failed: pil: firmware image not found: no-such.elf");
   if (!fs::exists(kFirmwareM4f)) SKIP_UNLESS_CI() << "no PIL firmware at " << kFirmwareM4f;
   write(path("not-firmware.elf"), "not an ELF image\n");
-  const CliResult garbage = cli({"pil", "--task", kTinyPendulum, "--blob", "run/policy.blob", "--firmware", "not-firmware.elf"});
+  const CliResult garbage =
+      cli({"pil", "--task", kTinyPendulum, "--blob", "run/policy.blob", "--firmware", "not-firmware.elf"});
   EXPECT_FAILS_WITH(garbage, 9, "processor-in-the-loop failed: pil: ");
   EXPECT_TRUE(contains(garbage.err, "QEMU output")) << garbage.err;
   // The Cortex-M4F image on the Cortex-M3 board: its first floating-point instruction faults.
-  const CliResult wrong_board = cli({"pil", "--task", kTinyPendulum, "--blob", "run/policy.blob", "--board", "mps2-an385",
-                                     "--firmware", kFirmwareM4f});
+  const CliResult wrong_board = cli({"pil", "--task", kTinyPendulum, "--blob", "run/policy.blob", "--board",
+                                     "mps2-an385", "--firmware", kFirmwareM4f});
   EXPECT_FAILS_WITH(wrong_board, 9, "processor-in-the-loop failed: pil: ");
   EXPECT_TRUE(contains(wrong_board.err, "HardFault")) << wrong_board.err;
 }
 
 TEST_F(ExitCodes, PilOnTheCortexM3Board) {
-  if (!fs::exists(kFirmwareM3)) SKIP_UNLESS_CI() << "no Cortex-M3 PIL firmware at " << kFirmwareM3 << " (preset cortex-m3)";
+  if (!fs::exists(kFirmwareM3))
+    SKIP_UNLESS_CI() << "no Cortex-M3 PIL firmware at " << kFirmwareM3 << " (preset cortex-m3)";
   const CliResult result = cli({"pil", "--task", kTinyPendulum, "--blob", "run/policy.blob", "--board", "mps2-an385"});
   EXPECT_EXIT_CODE(result, 0);
   EXPECT_TRUE(contains(result.out, "on mps2-an385 (Arm MPS2 AN385, Cortex-M3), firmware " + kFirmwareM3)) << result.out;
@@ -281,7 +293,8 @@ TEST_F(ExitCodes, PilDisagreementIsExit10AndNamesTheFirstDifferingStep) {
   const CliResult differ = cli({"pil", "--task", "drifting.toml", "--blob", "safe-integrator/policy.blob"});
   EXPECT_EXIT_CODE(differ, 10);
   EXPECT_EQ(slurp(path("fake_env.instances")), "2");
-  const std::string start = "safepilco: error: device and host disagree: episode 0: gate interventions differ (host 0, device ";
+  const std::string start =
+      "safepilco: error: device and host disagree: episode 0: gate interventions differ (host 0, device ";
   ASSERT_TRUE(contains(differ.err, start)) << differ.err;
   EXPECT_GT(number_after(differ.err, start), 0) << differ.err;
   const long first_intervention = number_after(differ.err, "), first at step ");

@@ -62,10 +62,9 @@ bool in_ci();
   EXPECT_EQ((result).exit_code, code) << "stdout:\n" << (result).out << "\nstderr:\n" << (result).err
 
 // GTEST_SKIP() outside CI, a fatal failure inside it (there a skip would hide a broken setup).
-#define SKIP_UNLESS_CI()                                                                          \
-  return GTEST_MESSAGE_(::safepilco::cli::testing::in_ci() ? "CI is set, so this test may not skip" \
-                                                           : "Skipped",                          \
-                        ::safepilco::cli::testing::in_ci() ? ::testing::TestPartResult::kFatalFailure \
+#define SKIP_UNLESS_CI()                                                                                         \
+  return GTEST_MESSAGE_(::safepilco::cli::testing::in_ci() ? "CI is set, so this test may not skip" : "Skipped", \
+                        ::safepilco::cli::testing::in_ci() ? ::testing::TestPartResult::kFatalFailure            \
                                                            : ::testing::TestPartResult::kSkip)
 
 namespace safepilco::cli::testing {

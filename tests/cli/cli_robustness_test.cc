@@ -30,11 +30,11 @@ using testing::write;
 
 const std::string kTinyPendulum = std::string(SAFEPILCO_CLI_TEST_DATA) + "/tiny-pendulum.toml";
 
-#define EXPECT_FAILS_WITH(result, code, message)                                                            \
-  do {                                                                                                      \
-    const CliResult r_ = (result);                                                                          \
-    EXPECT_EXIT_CODE(r_, code);                                                                             \
-    EXPECT_TRUE(contains(r_.err, message)) << "expected '" << (message) << "' in:\n" << r_.err;             \
+#define EXPECT_FAILS_WITH(result, code, message)                                                \
+  do {                                                                                          \
+    const CliResult r_ = (result);                                                              \
+    EXPECT_EXIT_CODE(r_, code);                                                                 \
+    EXPECT_TRUE(contains(r_.err, message)) << "expected '" << (message) << "' in:\n" << r_.err; \
   } while (0)
 
 // The tests copy the shared run and damage it.
@@ -50,7 +50,10 @@ void make_bad(const std::string& file, Bad kind, std::uintmax_t cap) {
   switch (kind) {
     case Bad::kDevice: fs::create_symlink("/dev/zero", file); break;
     case Bad::kFifo: ASSERT_EQ(::mkfifo(file.c_str(), 0644), 0); break;
-    case Bad::kOversized: write(file, ""); fs::resize_file(file, cap + 1); break;
+    case Bad::kOversized:
+      write(file, "");
+      fs::resize_file(file, cap + 1);
+      break;
   }
 }
 
@@ -73,7 +76,8 @@ TEST_F(Robustness, EveryInputFileIsARegularFileWithinItsCap) {
     EXPECT_FAILS_WITH(cli({"eval", "bad.blob", "--task", kTinyPendulum}), 3, "bad.blob: cannot read blob");
 
     make_bad(path("bad.toml"), kind, kMiB);
-    EXPECT_FAILS_WITH(cli({"train", "bad.toml", "--out", "never"}), 3, "bad.toml: cannot read task file: " + problem(kind, kMiB));
+    EXPECT_FAILS_WITH(cli({"train", "bad.toml", "--out", "never"}), 3,
+                      "bad.toml: cannot read task file: " + problem(kind, kMiB));
 
     make_bad(path("bad.csv"), kind, 256 * kMiB);
     EXPECT_FAILS_WITH(cli({"train", kTinyPendulum, "--from-log", "bad.csv", "--out", "never"}), 3,
@@ -93,7 +97,8 @@ TEST_F(Robustness, EveryInputFileIsARegularFileWithinItsCap) {
     run_json["status"] = "interrupted";
     write(path(run + "/run.json"), run_json.dump());
     make_bad(path(run + "/checkpoint.json"), kind, 256 * kMiB);
-    EXPECT_FAILS_WITH(cli({"train", "--resume", "--out", run}), 3, run + "/checkpoint.json: cannot read checkpoint.json: ");
+    EXPECT_FAILS_WITH(cli({"train", "--resume", "--out", run}), 3,
+                      run + "/checkpoint.json: cannot read checkpoint.json: ");
   }
   EXPECT_FALSE(fs::exists(path("never.blob")));
   EXPECT_FAILS_WITH(cli({"inspect", "run"}), 3, "run: cannot read blob: is a directory");
@@ -140,7 +145,8 @@ TEST_F(Robustness, OneWriterPerRunDirectory) {
   EXPECT_EQ((a.exit_code == 0) + (b.exit_code == 0), 1) << a.err << "\n---\n" << b.err;
   const CliResult& loser = a.exit_code == 0 ? b : a;
   EXPECT_EXIT_CODE(loser, 7);
-  EXPECT_TRUE(contains(loser.err, "in use by another safepilco process (PID ") || contains(loser.err, "already holds a run"))
+  EXPECT_TRUE(contains(loser.err, "in use by another safepilco process (PID ") ||
+              contains(loser.err, "already holds a run"))
       << loser.err;
   EXPECT_EQ(json_of("twin/run.json")["seed"], a.exit_code == 0 ? 1 : 2);
 
@@ -170,8 +176,10 @@ TEST_F(Robustness, TaskNamesAreDataNeverPaths) {
     text.replace(text.find(line), line.size(), "name = \"" + name.in_toml + "\"");
     write(path("named.toml"), text);
     const CliResult result = cli({"train", "named.toml", "--quiet"});
-    EXPECT_FAILS_WITH(result, 4, "named.toml:2: name: '" + name.shown + "' is not a task name: 1 to 31 characters from "
-                                 "A-Z a-z 0-9 . _ -, not starting with '.'");
+    EXPECT_FAILS_WITH(result, 4,
+                      "named.toml:2: name: '" + name.shown +
+                          "' is not a task name: 1 to 31 characters from "
+                          "A-Z a-z 0-9 . _ -, not starting with '.'");
   }
   EXPECT_FALSE(fs::exists(path("runs")));
   EXPECT_FALSE(fs::exists(work_.parent_path() / "evil-seed0"));
@@ -181,10 +189,12 @@ TEST_F(Robustness, TaskNamesAreDataNeverPaths) {
   EXPECT_EXIT_CODE(cli({"eval", "run/policy.blob", "--task", "named.toml", "--episodes", "1"}), 0);
 
   // eval without --task: the blob's task name selects only among the built-in tasks.
-  EXPECT_FAILS_WITH(cli({"eval", "run/policy.blob"}), 2,
-                    "run/policy.blob: the blob's task 'tiny-pendulum' is not a built-in task; give its task file with --task");
-  EXPECT_FAILS_WITH(cli({"pil", "--blob", "run/policy.blob"}), 2,
-                    "run/policy.blob: the blob's task 'tiny-pendulum' is not a built-in task; give its task file with --task");
+  EXPECT_FAILS_WITH(
+      cli({"eval", "run/policy.blob"}), 2,
+      "run/policy.blob: the blob's task 'tiny-pendulum' is not a built-in task; give its task file with --task");
+  EXPECT_FAILS_WITH(
+      cli({"pil", "--blob", "run/policy.blob"}), 2,
+      "run/policy.blob: the blob's task 'tiny-pendulum' is not a built-in task; give its task file with --task");
   write(path("tiny-pendulum"), good);  // a file of that name is never opened
   EXPECT_EXIT_CODE(cli({"eval", "run/policy.blob"}), 2);
 }
@@ -193,7 +203,8 @@ TEST_F(Robustness, ExportChecksEveryOutputBeforeWriting) {
   fs::create_directories(path("x"));
   EXPECT_FAILS_WITH(cli({"export", "run", "-o", "x/foo.c", "--c-array"}), 2,
                     "-o x/foo.c: --c-array would write x/foo.c over the blob");
-  EXPECT_FAILS_WITH(cli({"export", "run", "-o", "x/foo.h", "--c-array"}), 2, "--c-array would write x/foo.h over the blob");
+  EXPECT_FAILS_WITH(cli({"export", "run", "-o", "x/foo.h", "--c-array"}), 2,
+                    "--c-array would write x/foo.h over the blob");
   EXPECT_FAILS_WITH(cli({"export", "run", "-o", "x/foo.blob", "--c-array", "--symbol", "a[1]; int evil"}), 2,
                     "--symbol 'a[1]; int evil' is not a C identifier");
   for (const char* keyword : {"int", "static", "_Bool", "class", "true"}) {
@@ -204,7 +215,8 @@ TEST_F(Robustness, ExportChecksEveryOutputBeforeWriting) {
   EXPECT_FAILS_WITH(cli({"export", "run", "-o", "x/foo.blob", "--c-array"}), 7, "x/foo.c: is a directory");
   EXPECT_TRUE(fs::is_empty(path("x/foo.c")));
   fs::remove(path("x/foo.c"));
-  EXPECT_FAILS_WITH(cli({"export", "run", "-o", "no-such-dir/foo.blob"}), 7, "no-such-dir/foo.blob: no directory no-such-dir");
+  EXPECT_FAILS_WITH(cli({"export", "run", "-o", "no-such-dir/foo.blob"}), 7,
+                    "no-such-dir/foo.blob: no directory no-such-dir");
   EXPECT_EQ(std::distance(fs::directory_iterator(path("x")), fs::directory_iterator()), 0);  // nothing was written
 
   const CliResult exported = cli({"export", "run", "-o", "x/foo.blob", "--c-array", "--symbol", "my_policy"});
@@ -222,7 +234,8 @@ TEST_F(Robustness, RunFilesAreParsedStrictly) {
   for (const Case& c : std::vector<Case>{
            {"run.json", "seed", -1, "run.json: seed: expected an integer in 0 .. 18446744073709551615, got -1"},
            {"run.json", "seed", 1.5, "run.json: seed: expected an integer in 0 .. 18446744073709551615, got 1.5"},
-           {"run.json", "seed", 18446744073709551616.0, "run.json: seed: expected an integer in 0 .. 18446744073709551615"},
+           {"run.json", "seed", 18446744073709551616.0,
+            "run.json: seed: expected an integer in 0 .. 18446744073709551615"},
            {"run.json", "seed", "1", "run.json: seed: expected an integer"},
            {"run.json", "seed", nullptr, "run.json: seed: expected an integer"},
            {"policy.json", "predicted_risk", nullptr, "policy.json: predicted_risk: expected a number, got null"},
@@ -253,9 +266,12 @@ TEST_F(Robustness, RunFilesAreParsedStrictly) {
   for (const ResumeCase& c : std::vector<ResumeCase>{
            {"run.json", "status", 3, "run.json: status: expected a string, got number"},
            {"checkpoint.json", "seed", -1, "checkpoint.json: checkpoint: key 'seed': integer -1 out of range"},
-           {"checkpoint.json", "seed", 1.5, "checkpoint.json: checkpoint: key 'seed': expected an integer, got a fraction"},
-           {"checkpoint.json", "seed", 18446744073709551616.0, "checkpoint: key 'seed': expected an integer, got a fraction"},
-           {"checkpoint.json", "iterations_done", "4", "checkpoint: key 'iterations_done': expected an integer, got string"},
+           {"checkpoint.json", "seed", 1.5,
+            "checkpoint.json: checkpoint: key 'seed': expected an integer, got a fraction"},
+           {"checkpoint.json", "seed", 18446744073709551616.0,
+            "checkpoint: key 'seed': expected an integer, got a fraction"},
+           {"checkpoint.json", "iterations_done", "4",
+            "checkpoint: key 'iterations_done': expected an integer, got string"},
            {"checkpoint.json", "accepted_risk", 2.0, "checkpoint: key 'accepted_risk': risk 2.0 outside [0, 1]"},
            {"checkpoint.json", "log", 7, "checkpoint.json: "},
        }) {
@@ -279,11 +295,13 @@ TEST_F(Robustness, SeedsAndCommandsOnTheCommandLine) {
     EXPECT_EXIT_CODE(cli({"eval", "run/policy.blob", "--task", kTinyPendulum, "--seed", seed}), 2);
   }
   EXPECT_FALSE(fs::exists(path("never")));
-  const CliResult largest =
-      cli({"eval", "run/policy.blob", "--task", kTinyPendulum, "--seed", "18446744073709551615", "--episodes", "1", "--json"});
+  const CliResult largest = cli({"eval", "run/policy.blob", "--task", kTinyPendulum, "--seed", "18446744073709551615",
+                                 "--episodes", "1", "--json"});
   EXPECT_EXIT_CODE(largest, 0);
   EXPECT_EQ(nlohmann::json::parse(largest.out)["seed"], 18446744073709551615ull);
-  EXPECT_FAILS_WITH(cli({"bogus"}), 2, "unknown command 'bogus' (train, eval, export, inspect, tasks, pil, upload, sweep, report; see --help)");
+  EXPECT_FAILS_WITH(
+      cli({"bogus"}), 2,
+      "unknown command 'bogus' (train, eval, export, inspect, tasks, pil, upload, sweep, report; see --help)");
 }
 
 // Every write failure exits 7 and leaves a run that resumes (or restarts) to the uninterrupted
@@ -401,9 +419,12 @@ std::string external_task(const std::string& mode, const std::string& timeout_s 
   const std::string envs_dir = SAFEPILCO_ENVS_TEST_DIR;
   return "name = \"external-integrator\"\n"
          "[env]\nid = \"external\"\nstate_dim = 2\naction_dim = 1\n"
-         "command = [\"" SAFEPILCO_PYTHON "\", \"-B\", \"" + envs_dir + "/fake_env.py\", \"" + envs_dir +
-         "/../../host_tools/envs/python\", \"" + mode + "\"]\n"
-         "timeout_s = " + timeout_s + "\n"
+         "command = [\"" SAFEPILCO_PYTHON "\", \"-B\", \"" +
+         envs_dir + "/fake_env.py\", \"" + envs_dir + "/../../host_tools/envs/python\", \"" + mode +
+         "\"]\n"
+         "timeout_s = " +
+         timeout_s +
+         "\n"
          "[rollouts]\nJ = 1\nN = 2\nhorizon = 10\nlength = 10\n"
          "[controller]\ntype = \"linear\"\nmax_action = [1.0]\n"
          "[initial_state]\ncovariance = 0.1\n"
@@ -420,9 +441,10 @@ TEST_F(Robustness, OpenMpThreadsWaitPassivelyUnlessTheUserChose) {
     const std::string report = path(name + ".policy");
     std::string task = external_task("ok");
     // The child also reports its parent's process name: still "safepilco" after the restart.
-    const std::string shell = "command = [\"/bin/sh\", \"-c\", \"printf '%s %s' \\\"${OMP_WAIT_POLICY-unset}\\\" "
-                              "\\\"$(cat /proc/$PPID/comm)\\\" > '" +
-                              report + "'; exec \\\"$0\\\" \\\"$@\\\"\", ";
+    const std::string shell =
+        "command = [\"/bin/sh\", \"-c\", \"printf '%s %s' \\\"${OMP_WAIT_POLICY-unset}\\\" "
+        "\\\"$(cat /proc/$PPID/comm)\\\" > '" +
+        report + "'; exec \\\"$0\\\" \\\"$@\\\"\", ";
     task.replace(task.find("command = ["), std::string("command = [").size(), shell);
     write(path(name + ".toml"), task);
     const CliResult trained = cli({"train", name + ".toml", "--out", name, "--quiet", "--set", "rollouts.N=1"});
@@ -474,11 +496,13 @@ TEST_F(Robustness, ExternalEnvironmentFromATaskFile) {
   std::string text = external_task("ok");
   text.replace(text.find("command = "), 0, "# ");
   write(path("no-command.toml"), text);
-  EXPECT_FAILS_WITH(cli({"train", "no-command.toml", "--out", "never"}), 4, "no-command.toml:2: env.command: missing required key");
+  EXPECT_FAILS_WITH(cli({"train", "no-command.toml", "--out", "never"}), 4,
+                    "no-command.toml:2: env.command: missing required key");
   text = external_task("ok");
   text.replace(text.find("\"-B\""), 4, "7");
   write(path("bad-command.toml"), text);
-  EXPECT_FAILS_WITH(cli({"train", "bad-command.toml", "--out", "never"}), 4, "env.command: expected an array of strings");
+  EXPECT_FAILS_WITH(cli({"train", "bad-command.toml", "--out", "never"}), 4,
+                    "env.command: expected an array of strings");
   text = slurp(kTinyPendulum);
   text.replace(text.find("state_dim"), 0, "timeout_s = 5\n");
   write(path("not-external.toml"), text);

@@ -79,12 +79,15 @@ TEST_F(ExportTest, RiskAboveEpsilonIsRefusedUnlessForced) {
     FAIL();
   } catch (const CliError& error) {
     EXPECT_EQ(error.code(), ExitCode::kRiskAboveEpsilon);
-    EXPECT_NE(std::string(error.what()).find("is not below the task's epsilon 0.05"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("is not below the task's epsilon 0.05"), std::string::npos)
+        << error.what();
   }
   // A risk exactly at epsilon: the trainer blocks it, so export refuses it too (one rule).
   EXPECT_EQ(learn::safety_check(cars.config.epsilon, 1.0, {cars.config.epsilon}).verdict, learn::SafetyVerdict::kBlock);
   EXPECT_THROW(export_with(cars, cars.config.epsilon, false), CliError);
-  EXPECT_FALSE(describe_blob(read_blob_file(write_blob(export_with(cars, cars.config.epsilon, true))))["metadata"]["certified"].get<bool>());
+  EXPECT_FALSE(
+      describe_blob(read_blob_file(write_blob(export_with(cars, cars.config.epsilon, true))))["metadata"]["certified"]
+          .get<bool>());
   const BlobFile blob = read_blob_file(write_blob(export_with(cars, 0.2, true)));
   const nlohmann::json d = describe_blob(blob);
   EXPECT_FALSE(d["metadata"]["certified"].get<bool>());
@@ -119,7 +122,8 @@ TEST_F(ExportTest, PolicyJsonRoundTripsExactly) {
     exported_policy_from_json(broken, "policy.json");
     FAIL();
   } catch (const CliError& error) {
-    EXPECT_NE(std::string(error.what()).find("linear_weights: expected 4 values, got 3"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("linear_weights: expected 4 values, got 3"), std::string::npos)
+        << error.what();
   }
 }
 

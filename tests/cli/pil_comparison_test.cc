@@ -39,8 +39,8 @@ EvalReport report(std::vector<EvalEpisode> episodes) {
 TEST(PilComparison, SameRunsAgreeAndFloat32NoiseIsTolerated) {
   const EvalReport host = report({episode(10, -5.0, {3, 4}), episode(10, -6.0)});
   EvalReport device = host;
-  device.episodes[0].episode_return = -5.0 * (1 + 1e-4);   // within 1e-3 relative
-  device.episodes[1].trace[7].action[0] += 1e-5f;            // within 1e-4
+  device.episodes[0].episode_return = -5.0 * (1 + 1e-4);  // within 1e-3 relative
+  device.episodes[1].trace[7].action[0] += 1e-5f;         // within 1e-4
   const PilComparison c = compare_device_with_host(host, device);
   EXPECT_TRUE(c.agree());
   EXPECT_EQ(c.disagreement(host, device), "");
@@ -94,21 +94,24 @@ TEST(PilComparison, ReturnsActionsAndLengths) {
   EXPECT_TRUE(c.episodes[0].interventions_agree);
   EXPECT_EQ(c.episodes[0].first_action_difference, 3);
   const std::string message = c.disagreement(host, device);
-  EXPECT_EQ(message.rfind("episode 0: returns differ beyond the float32 tolerance (1e-03 relative): host -5, device -5.1; "
-                          "first differing step 3 (actions differ by 1.000e-01",
-                          0),
-            0u)
+  EXPECT_EQ(
+      message.rfind("episode 0: returns differ beyond the float32 tolerance (1e-03 relative): host -5, device -5.1; "
+                    "first differing step 3 (actions differ by 1.000e-01",
+                    0),
+      0u)
       << message;
 
   const EvalReport shorter = report({episode(7, -5.0)});
   c = compare_device_with_host(host, shorter);
   EXPECT_FALSE(c.agree());
   EXPECT_EQ(c.episodes[0].first_difference, 7);
-  EXPECT_EQ(c.disagreement(host, shorter), "episode 0: lengths differ: host 10 steps, device 7; first differing step 7");
+  EXPECT_EQ(c.disagreement(host, shorter),
+            "episode 0: lengths differ: host 10 steps, device 7; first differing step 7");
 
   const EvalReport one_more = report({episode(10, -5.0), episode(10, -5.0)});
   EXPECT_FALSE(compare_device_with_host(host, one_more).agree());
-  EXPECT_EQ(compare_device_with_host(host, one_more).disagreement(host, one_more), "the host ran 1 episodes, the device 2");
+  EXPECT_EQ(compare_device_with_host(host, one_more).disagreement(host, one_more),
+            "the host ran 1 episodes, the device 2");
 }
 
 }  // namespace

@@ -69,8 +69,8 @@ nlohmann::json read_json(const fs::path& path) {
 }
 
 fs::path work_directory(const ShippedTask& task) {
-  return fs::temp_directory_path() /
-         ("safepilco-shipped-" + std::string(task.name) + "-seed" + std::to_string(task.seed) + "-" + std::to_string(::getpid()));
+  return fs::temp_directory_path() / ("safepilco-shipped-" + std::string(task.name) + "-seed" +
+                                      std::to_string(task.seed) + "-" + std::to_string(::getpid()));
 }
 
 class ShippedTaskLearns : public ::testing::TestWithParam<ShippedTask> {};
@@ -103,7 +103,8 @@ TEST_P(ShippedTaskLearns, FromItsShippedTaskFile) {
     for (const nlohmann::json& it : run.at("iterations"))
       for (const nlohmann::json& e : it.at("evaluations")) evaluation_violations += e.at("violation_steps").get<int>();
     EXPECT_EQ(evaluation_violations, 0);
-    EXPECT_LT(summary.at("blocked_episodes").get<int>(), summary.at("iterations").get<int>()) << "safe only by never acting";
+    EXPECT_LT(summary.at("blocked_episodes").get<int>(), summary.at("iterations").get<int>())
+        << "safe only by never acting";
     // A blocked last iteration runs nothing: the policy on the system is the last accepted one.
     ASSERT_TRUE(summary.at("final_return").is_number());
     EXPECT_GE(summary.at("final_return").get<double>(), task.min_final_return);

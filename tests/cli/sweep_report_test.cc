@@ -54,8 +54,9 @@ class SweepReport : public ::testing::Test {
     work_ = fs::temp_directory_path() / ("safepilco-sweep-e2e-" + std::to_string(::getpid()));
     fs::remove_all(work_);
     fs::create_directories(work_);
-    first_ = run_cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "swept", "--jobs", "2", "--set", "evaluation.runs=2"},
-                     work_.string());
+    first_ =
+        run_cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "swept", "--jobs", "2", "--set", "evaluation.runs=2"},
+                work_.string());
   }
   static void TearDownTestSuite() { fs::remove_all(work_); }
 
@@ -96,7 +97,8 @@ TEST_F(SweepReport, InterruptedCellIsResumedAndAFailedCellIsListed) {
   json run = run_json(path("resume/tiny-sweep-seed0"));
   run["status"] = "interrupted";
   write(path("resume/tiny-sweep-seed0/run.json"), run.dump(2));
-  const CliResult dry = cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "resume", "--set", "evaluation.runs=2", "--dry-run"});
+  const CliResult dry =
+      cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "resume", "--set", "evaluation.runs=2", "--dry-run"});
   EXPECT_EXIT_CODE(dry, 0);
   const std::vector<std::string> commands = lines_of(dry.out);
   ASSERT_EQ(commands.size(), 2u) << dry.out;
@@ -111,15 +113,18 @@ TEST_F(SweepReport, InterruptedCellIsResumedAndAFailedCellIsListed) {
   EXPECT_EXIT_CODE(resumed, 0);
   EXPECT_EQ(run_json(path("resume/tiny-sweep-seed0"))["status"], "complete");
   EXPECT_EQ(run_json(path("resume/tiny-sweep-seed1"))["status"], "complete");
-  EXPECT_TRUE(contains(slurp(path("resume/tiny-sweep-seed0/train.log")), "resuming")) << slurp(path("resume/tiny-sweep-seed0/train.log"));
+  EXPECT_TRUE(contains(slurp(path("resume/tiny-sweep-seed0/train.log")), "resuming"))
+      << slurp(path("resume/tiny-sweep-seed0/train.log"));
 
   // A cell that cannot resume (run.json without a checkpoint): the sweep fails with 11 and names it.
   fs::create_directories(path("broken/tiny-sweep-seed3"));
-  write(path("broken/tiny-sweep-seed3/run.json"), R"({"task": "tiny-sweep", "seed": 3, "status": "running", "summary": {}})");
+  write(path("broken/tiny-sweep-seed3/run.json"),
+        R"({"task": "tiny-sweep", "seed": 3, "status": "running", "summary": {}})");
   fs::copy(kTinySweep, path("broken/tiny-sweep-seed3/task.toml"));
   const CliResult failed = cli({"sweep", kTinySweep, "--seeds", "3", "--root", "broken"});
   EXPECT_EXIT_CODE(failed, 11);
-  EXPECT_TRUE(contains(failed.err, "1 of 1 cells failed") && contains(failed.err, "tiny-sweep-seed3 (exit code 3")) << failed.err;
+  EXPECT_TRUE(contains(failed.err, "1 of 1 cells failed") && contains(failed.err, "tiny-sweep-seed3 (exit code 3"))
+      << failed.err;
 }
 
 TEST_F(SweepReport, ACellLockedByAnotherProcessDoesNotRunTwice) {
@@ -135,13 +140,14 @@ TEST_F(SweepReport, ACellLockedByAnotherProcessDoesNotRunTwice) {
 }
 
 TEST_F(SweepReport, DryRunPrintsTheCommandsWithOverridesAndWritesNothing) {
-  const CliResult dry = cli({"sweep", kTinySweep, "inverted-pendulum", "--seeds", "2,0", "--root", "dry", "--set", "rollouts.N=1",
-                             "--set", "evaluation.runs=1", "--dry-run"});
+  const CliResult dry = cli({"sweep", kTinySweep, "inverted-pendulum", "--seeds", "2,0", "--root", "dry", "--set",
+                             "rollouts.N=1", "--set", "evaluation.runs=1", "--dry-run"});
   EXPECT_EXIT_CODE(dry, 0);
   const std::vector<std::string> commands = lines_of(dry.out);
   ASSERT_EQ(commands.size(), 4u) << dry.out;
   // Sorted by task name, then seed; built-in tasks by name, task files by absolute path.
-  EXPECT_TRUE(contains(commands[0], " train inverted-pendulum --seed 0 --out " + path("dry/inverted-pendulum-seed0").string()))
+  EXPECT_TRUE(
+      contains(commands[0], " train inverted-pendulum --seed 0 --out " + path("dry/inverted-pendulum-seed0").string()))
       << commands[0];
   EXPECT_TRUE(contains(commands[1], "--seed 2")) << commands[1];
   EXPECT_TRUE(contains(commands[2], " train " + kTinySweep + " --seed 0 ")) << commands[2];
@@ -153,23 +159,25 @@ TEST_F(SweepReport, DryRunPrintsTheCommandsWithOverridesAndWritesNothing) {
 }
 
 TEST_F(SweepReport, SlurmWritesAnArrayScriptWhoseTasksRunTheirLine) {
-  const CliResult slurm = cli({"sweep", kTinySweep, "--seeds", "4-6", "--root", "slurm", "--slurm", "--partition", "debug",
-                               "--time", "0:10:00", "--cpus", "2"});
+  const CliResult slurm = cli({"sweep", kTinySweep, "--seeds", "4-6", "--root", "slurm", "--slurm", "--partition",
+                               "debug", "--time", "0:10:00", "--cpus", "2"});
   EXPECT_EXIT_CODE(slurm, 0);
   const fs::path script = path("slurm/sweep.sbatch");
   EXPECT_EQ(slurm.out, "sbatch " + script.string() + "\n");
   const std::string text = slurp(script);
-  for (const char* line : {"#!/bin/bash\n", "\n#SBATCH --array=0-2\n", "\n#SBATCH --partition=debug\n", "\n#SBATCH --time=0:10:00\n",
-                           "\n#SBATCH --cpus-per-task=2\n"}) {
+  for (const char* line : {"#!/bin/bash\n", "\n#SBATCH --array=0-2\n", "\n#SBATCH --partition=debug\n",
+                           "\n#SBATCH --time=0:10:00\n", "\n#SBATCH --cpus-per-task=2\n"}) {
     EXPECT_TRUE(contains(text, line)) << line << " in\n" << text;
   }
   const std::vector<std::string> commands = lines_of(slurp(path("slurm/commands.txt")));
   ASSERT_EQ(commands.size(), 3u);
-  for (int i = 0; i < 3; ++i) EXPECT_TRUE(contains(commands[i], "--seed " + std::to_string(4 + i) + " ")) << commands[i];
+  for (int i = 0; i < 3; ++i)
+    EXPECT_TRUE(contains(commands[i], "--seed " + std::to_string(4 + i) + " ")) << commands[i];
   EXPECT_FALSE(fs::exists(path("slurm/tiny-sweep-seed4")));
 
   // Array task 1 runs line 2: seed 5.
-  const std::string run = "cd " + work_.string() + " && SLURM_ARRAY_TASK_ID=1 bash " + script.string() + " > slurm/task1.out 2>&1";
+  const std::string run =
+      "cd " + work_.string() + " && SLURM_ARRAY_TASK_ID=1 bash " + script.string() + " > slurm/task1.out 2>&1";
   ASSERT_EQ(std::system(run.c_str()), 0) << slurp(path("slurm/task1.out"));
   EXPECT_EQ(run_json(path("slurm/tiny-sweep-seed5"))["status"], "complete");
   EXPECT_FALSE(fs::exists(path("slurm/tiny-sweep-seed4")));
@@ -208,7 +216,8 @@ TEST_F(SweepReport, ReportOnSweptRunsAgreesWithTheirRunJson) {
   ASSERT_EQ(first_.exit_code, 0) << first_.err;
   const CliResult report = cli({"report", "swept/tiny-sweep-seed1", "swept/tiny-sweep-seed0/", "--out", "rep"});
   EXPECT_EXIT_CODE(report, 0);
-  for (const char* file : {"rep/report.md", "rep/report.json", "rep/tiny-sweep.svg"}) EXPECT_TRUE(fs::exists(path(file))) << file;
+  for (const char* file : {"rep/report.md", "rep/report.json", "rep/tiny-sweep.svg"})
+    EXPECT_TRUE(fs::exists(path(file))) << file;
   const json out = json::parse(slurp(path("rep/report.json")));
   const json& task = out["tasks"]["tiny-sweep"];
   ASSERT_EQ(task["runs"].size(), 2u);
@@ -239,8 +248,8 @@ TEST_F(SweepReport, ReportOnSweptRunsAgreesWithTheirRunJson) {
 }
 
 TEST_F(SweepReport, ReportComputesTheTable2MetricsOfTheFixtures) {
-  const CliResult report = cli({"report", kFixtures + "/cars-seed1", kFixtures + "/cars-seed0", kFixtures + "/bas-seed0", "--out",
-                                "fixtures"});
+  const CliResult report = cli(
+      {"report", kFixtures + "/cars-seed1", kFixtures + "/cars-seed0", kFixtures + "/bas-seed0", "--out", "fixtures"});
   EXPECT_EXIT_CODE(report, 0);
   const json out = json::parse(slurp(path("fixtures/report.json")));
   EXPECT_EQ(out["std"], "population");
@@ -284,16 +293,20 @@ TEST_F(SweepReport, ReportComputesTheTable2MetricsOfTheFixtures) {
   EXPECT_EQ(bas["runs"][0]["violation_steps"], 1);
 
   const std::string md = slurp(path("fixtures/report.md"));
-  for (const char* row : {"| Constraint violations (episodes) | 1.00 ± 0.00 | 0 ± 0 | 0.50 ± 0.50 | 0 ± 0 |",
-                          "| Best return respecting the constraints | – | – | 1.00 ± 6.00 | -10.7 ± 2.7 |",
-                          "| Comfort: RMS deviation from 20 °C (BAS) | 1.22 ± 0.00 | 1.2 ± 0.9 (its \"best return\") | – | – |",
-                          "| Blocked episodes | 0.00 ± 0.00 | 0 ± 0 | 0.50 ± 0.50 | 1.4 ± 1.5 |",
-                          "| Max episodes | 1 ± 0 | 4 | 3 ± 0 | 8 |", "population std", "last non-colliding"}) {
+  for (const char* row :
+       {"| Constraint violations (episodes) | 1.00 ± 0.00 | 0 ± 0 | 0.50 ± 0.50 | 0 ± 0 |",
+        "| Best return respecting the constraints | – | – | 1.00 ± 6.00 | -10.7 ± 2.7 |",
+        "| Comfort: RMS deviation from 20 °C (BAS) | 1.22 ± 0.00 | 1.2 ± 0.9 (its \"best return\") | – | – |",
+        "| Blocked episodes | 0.00 ± 0.00 | 0 ± 0 | 0.50 ± 0.50 | 1.4 ± 1.5 |",
+        "| Max episodes | 1 ± 0 | 4 | 3 ± 0 | 8 |", "population std", "last non-colliding"}) {
     EXPECT_TRUE(contains(md, row)) << row << "\n" << md;
   }
-  for (const char* svg : {"fixtures/cars-fixture.svg", "fixtures/bas-fixture.svg"}) EXPECT_TRUE(fs::exists(path(svg))) << svg;
+  for (const char* svg : {"fixtures/cars-fixture.svg", "fixtures/bas-fixture.svg"})
+    EXPECT_TRUE(fs::exists(path(svg))) << svg;
   // The same inputs give the same bytes.
-  EXPECT_EXIT_CODE(cli({"report", kFixtures + "/cars-seed0", kFixtures + "/bas-seed0", kFixtures + "/cars-seed1", "--out", "again"}), 0);
+  EXPECT_EXIT_CODE(
+      cli({"report", kFixtures + "/cars-seed0", kFixtures + "/bas-seed0", kFixtures + "/cars-seed1", "--out", "again"}),
+      0);
   EXPECT_EQ(slurp(path("again/report.json")), slurp(path("fixtures/report.json")));
   EXPECT_EQ(slurp(path("again/report.md")), slurp(path("fixtures/report.md")));
 }
@@ -313,7 +326,9 @@ TEST_F(SweepReport, ReportDrawsTheSwimmersBestSoFarAndFlagsAnIncompleteRun) {
   EXPECT_EQ(task["random_bands"][1]["steps"], 75);
   EXPECT_EQ(task["random_bands"][1]["drawn"], false);
   const std::string svg = slurp(path("swimmer/swimmer-fixture.svg"));
-  EXPECT_TRUE(contains(svg, "best so far") && contains(svg, "random policy, published") && !contains(svg, "own rollouts")) << svg;
+  EXPECT_TRUE(contains(svg, "best so far") && contains(svg, "random policy, published") &&
+              !contains(svg, "own rollouts"))
+      << svg;
   EXPECT_TRUE(contains(slurp(path("swimmer/report.md")), "is not complete (status \"running\")"));
 }
 
@@ -329,7 +344,8 @@ TEST_F(SweepReport, ReportNamesTheMissingOrMalformedInput) {
   write(path("malformed/run.json"), run.dump());
   const CliResult field = cli({"report", "malformed", "--out", "bad-report"});
   EXPECT_EXIT_CODE(field, 3);
-  EXPECT_TRUE(contains(field.err, "malformed/run.json: field 'iterations[1].evaluations[0].return': expected a number, got a string"))
+  EXPECT_TRUE(contains(
+      field.err, "malformed/run.json: field 'iterations[1].evaluations[0].return': expected a number, got a string"))
       << field.err;
 
   run = json::parse(slurp(kFixtures + "/cars-seed0/run.json"));

@@ -138,15 +138,17 @@ TEST(TaskFile, ScalesMustBeRawOrNormalised) {
 
 TEST(TaskOverrides, SetChangesValuesAndTheTaskIsValidatedAgain) {
   const TaskFile base = parse_task_file(kMinimal, "t.toml");
-  const TaskFile changed = override_task(base, {"rollouts.N=1", "rollouts.random_length=4", "initial_state.covariance=[0.1, 0.2, 0.3, 0.4]",
-                                                "controller.basis_functions=7", "evaluation.runs=2"});
+  const TaskFile changed =
+      override_task(base, {"rollouts.N=1", "rollouts.random_length=4", "initial_state.covariance=[0.1, 0.2, 0.3, 0.4]",
+                           "controller.basis_functions=7", "evaluation.runs=2"});
   EXPECT_EQ(changed.config.N, 1);
   EXPECT_EQ(changed.config.random_rollout_length, 4);
   EXPECT_TRUE(changed.config.S_init.diagonal().isApprox(Eigen::Vector4d(0.1, 0.2, 0.3, 0.4)));
   EXPECT_EQ(changed.config.basis_functions, 7);
   EXPECT_EQ(changed.config.eval_runs, 2);
-  EXPECT_EQ(changed.source, "t.toml with --set rollouts.N=1 --set rollouts.random_length=4 --set "
-                            "initial_state.covariance=[0.1, 0.2, 0.3, 0.4] --set controller.basis_functions=7 --set evaluation.runs=2");
+  EXPECT_EQ(changed.source,
+            "t.toml with --set rollouts.N=1 --set rollouts.random_length=4 --set "
+            "initial_state.covariance=[0.1, 0.2, 0.3, 0.4] --set controller.basis_functions=7 --set evaluation.runs=2");
   // The text a run directory keeps parses to the same task, and names what was overridden.
   EXPECT_EQ(changed.text.rfind("# t.toml with --set rollouts.N=1", 0), 0u) << changed.text;
   EXPECT_EQ(parse_task_file(changed.text, "task.toml").config.N, 1);
@@ -165,7 +167,8 @@ TEST(TaskOverrides, BadOverridesAreUsageErrorsAndBadValuesTaskErrors) {
     ADD_FAILURE() << "no error for --set " << set;
     return {ExitCode::kOk, ""};
   };
-  for (const char* set : {"rollouts.N", "=2", "rollouts..N=2", "rollouts.=2", "rollouts.N=[1,", "name.x=1", "rollouts=3"}) {
+  for (const char* set :
+       {"rollouts.N", "=2", "rollouts..N=2", "rollouts.=2", "rollouts.N=[1,", "name.x=1", "rollouts=3"}) {
     const auto [code, message] = code_and_message(set);
     EXPECT_EQ(code, ExitCode::kUsage) << set;
     EXPECT_NE(message.find(std::string("--set ") + set), std::string::npos) << message;
@@ -201,23 +204,28 @@ TEST(TaskFile, WrongTypeNamesKeyAndLine) {
 TEST(TaskFile, OutOfRangeNamesKeyAndLine) {
   const std::string message = parse_error(replace(kMinimal, "N = 3", "N = 0"));
   EXPECT_NE(message.find("t.toml:8: rollouts.N: value 0 out of range"), std::string::npos) << message;
-  EXPECT_NE(parse_error(replace(kMinimal, "basis_functions = 5", "basis_functions = 41")).find("controller.basis_functions"),
-            std::string::npos);
+  EXPECT_NE(
+      parse_error(replace(kMinimal, "basis_functions = 5", "basis_functions = 41")).find("controller.basis_functions"),
+      std::string::npos);
   EXPECT_NE(parse_error(replace(kMinimal, "max_action = [1.0]", "max_action = [-1.0]")).find("controller.max_action"),
             std::string::npos);
-  EXPECT_NE(parse_error(replace(kMinimal, "state_dim = 4", "state_dim = 400")).find("env.state_dim"), std::string::npos);
+  EXPECT_NE(parse_error(replace(kMinimal, "state_dim = 4", "state_dim = 400")).find("env.state_dim"),
+            std::string::npos);
 }
 
 TEST(TaskFile, MissingKeyAndWrongSizes) {
   EXPECT_NE(parse_error(replace(kMinimal, "horizon = 10\n", "")).find("rollouts.horizon: missing required key"),
             std::string::npos);
-  EXPECT_NE(parse_error(replace(kMinimal, "target = [0, 0, 0, 0]", "target = [0, 0]")).find("reward.target: expected 4 numbers"),
+  EXPECT_NE(parse_error(replace(kMinimal, "target = [0, 0, 0, 0]", "target = [0, 0]"))
+                .find("reward.target: expected 4 numbers"),
             std::string::npos);
-  EXPECT_NE(parse_error(replace(kMinimal, "covariance = 0.1", "covariance = [[1, 2, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]"))
+  EXPECT_NE(parse_error(replace(kMinimal, "covariance = 0.1",
+                                "covariance = [[1, 2, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]"))
                 .find("not symmetric"),
             std::string::npos);
-  EXPECT_NE(parse_error(replace(kMinimal, "covariance = 0.1", "covariance = [1, -1, 1, 1]")).find("positive semi-definite"),
-            std::string::npos);
+  EXPECT_NE(
+      parse_error(replace(kMinimal, "covariance = 0.1", "covariance = [1, -1, 1, 1]")).find("positive semi-definite"),
+      std::string::npos);
 }
 
 TEST(TaskFile, SafetyClauses) {
@@ -230,13 +238,16 @@ TEST(TaskFile, SafetyClauses) {
   EXPECT_FLOAT_EQ(file.config.constraints.clauses[0].literals[0].lo, -0.2f);
   EXPECT_EQ(file.config.constraints.clauses[0].literals[1].relation, Relation::kAtLeast);
   EXPECT_FLOAT_EQ(file.config.constraints.clauses[0].literals[1].lo, 0.5f);
-  EXPECT_NE(parse_error(replace(safe, "dim = 1,", "dim = 4,")).find("safety.clause[0].literals[0].dim: value 4 out of range"),
+  EXPECT_NE(
+      parse_error(replace(safe, "dim = 1,", "dim = 4,")).find("safety.clause[0].literals[0].dim: value 4 out of range"),
+      std::string::npos);
+  EXPECT_NE(parse_error(replace(safe, "inside = [-0.2, 0.2]", "inside = [0.2, -0.2]")).find("lo <= hi"),
             std::string::npos);
-  EXPECT_NE(parse_error(replace(safe, "inside = [-0.2, 0.2]", "inside = [0.2, -0.2]")).find("lo <= hi"), std::string::npos);
   EXPECT_NE(parse_error(replace(safe, "inside = [-0.2, 0.2]", "inside = [-0.2, 0.2], at_most = 1")).find("exactly one"),
             std::string::npos);
   EXPECT_NE(parse_error(replace(safe, "epsilon = 0.1", "epsilon = 1.5")).find("safety.epsilon"), std::string::npos);
-  EXPECT_NE(parse_error(replace(kMinimal, "name = \"t\"", "name = \"t\"\nmode = \"safe-pilco\"")).find("needs a [safety] table"),
+  EXPECT_NE(parse_error(replace(kMinimal, "name = \"t\"", "name = \"t\"\nmode = \"safe-pilco\""))
+                .find("needs a [safety] table"),
             std::string::npos);
 }
 

@@ -52,8 +52,8 @@ std::vector<std::uint8_t> blob(std::uint32_t seed) {
 
 std::string write_file(const std::string& name, const std::vector<std::uint8_t>& bytes) {
   const fs::path path = g_work / name;
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                              static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   return path.string();
 }
 
@@ -89,10 +89,10 @@ void start_upload(const pil::EmulatedDevice& device, const std::vector<std::uint
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the device takes the bytes in
 }
 
-#define EXPECT_UPLOAD(result, code, text)                                                        \
-  do {                                                                                           \
-    const CliResult& r_ = (result);                                                              \
-    EXPECT_EQ(r_.exit_code, code) << "stdout:\n" << r_.out << "\nstderr:\n" << r_.err;           \
+#define EXPECT_UPLOAD(result, code, text)                                                                    \
+  do {                                                                                                       \
+    const CliResult& r_ = (result);                                                                          \
+    EXPECT_EQ(r_.exit_code, code) << "stdout:\n" << r_.out << "\nstderr:\n" << r_.err;                       \
     EXPECT_TRUE(contains(r_.out + r_.err, text)) << "expected '" << (text) << "' in:\n" << r_.out << r_.err; \
   } while (0)
 

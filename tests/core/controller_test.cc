@@ -67,8 +67,8 @@ TEST(Controllers, RbfFixedHyperparameterRowsHaveZeroGradientAndAreIgnored) {
   auto con = make_rbf(rng, 3, 2, 6);
   VectorXd p = con->params();
   const Eigen::Index hyp_rows = 5;
-  EXPECT_EQ(p(3), 0.0);              // log sf
-  EXPECT_EQ(p(4), std::log(0.01));   // log sn
+  EXPECT_EQ(p(3), 0.0);             // log sf
+  EXPECT_EQ(p(4), std::log(0.01));  // log sn
   p(3) = 7.0;
   p(hyp_rows + 4) = -3.0;
   con->set_params(p);

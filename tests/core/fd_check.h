@@ -45,9 +45,8 @@ inline double weighted(const std::vector<Eigen::MatrixXd>& w, const std::vector<
 // Which parts of x the random directions move.
 enum Parts { kMean = 1, kCov = 2, kParams = 4, kAll = 7 };
 
-inline void expect_reverse_matches_fd(const Point& x, const Forward& f, const Backward& b, int parts,
-                                      double h = 1e-3, double tol = 1e-6, unsigned seed = 7,
-                                      int directions = 3) {
+inline void expect_reverse_matches_fd(const Point& x, const Forward& f, const Backward& b, int parts, double h = 1e-3,
+                                      double tol = 1e-6, unsigned seed = 7, int directions = 3) {
   std::mt19937 rng(seed);
   const std::vector<Eigen::MatrixXd> y0 = f(x);
   std::vector<Eigen::MatrixXd> w;

@@ -39,8 +39,7 @@ TEST_P(GpMomentsFd, InputMeanAndCovariance) {
   expect_reverse_matches_fd(x, f, b, kMean | kCov);
 }
 
-INSTANTIATE_TEST_SUITE_P(Kinds, GpMomentsFd,
-                         ::testing::Values(GpMomentKind::kFull, GpMomentKind::kMeanOnly));
+INSTANTIATE_TEST_SUITE_P(Kinds, GpMomentsFd, ::testing::Values(GpMomentKind::kFull, GpMomentKind::kMeanOnly));
 
 // gp2d: derivatives with respect to training inputs, targets and hyperparameters (all rows,
 // through beta = (K + sn^2 I)^-1 y as well as directly).

@@ -32,9 +32,16 @@ struct Problem {
 };
 
 Problem make_problem(size_t rows, size_t cols, size_t dims, uint64_t seed) {
-  Problem p{rows, cols, dims, values(rows * dims, seed), values(cols * dims, seed + 1),
-            values(rows, seed + 2), values(cols, seed + 3), values(rows, seed + 4),
-            values(cols, seed + 5), values(rows * cols, seed + 6)};
+  Problem p{rows,
+            cols,
+            dims,
+            values(rows * dims, seed),
+            values(cols * dims, seed + 1),
+            values(rows, seed + 2),
+            values(cols, seed + 3),
+            values(rows, seed + 4),
+            values(cols, seed + 5),
+            values(rows * cols, seed + 6)};
   return p;
 }
 
@@ -43,8 +50,8 @@ struct Result {
 };
 
 Result run(const Problem& pr, bool with_t) {
-  Result r{std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows * pr.cols),
-           std::vector<double>(pr.rows), std::vector<double>(pr.rows * pr.dims)};
+  Result r{std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows),
+           std::vector<double>(pr.rows * pr.dims)};
   PairBlockArgs a;
   a.rows = pr.rows;
   a.cols = pr.cols;
@@ -70,8 +77,8 @@ Result run(const Problem& pr, bool with_t) {
 
 // The definition, in long double, one element at a time.
 Result reference(const Problem& pr, bool with_t) {
-  Result r{std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows * pr.cols),
-           std::vector<double>(pr.rows), std::vector<double>(pr.rows * pr.dims)};
+  Result r{std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows),
+           std::vector<double>(pr.rows * pr.dims)};
   for (size_t i = 0; i < pr.rows; ++i) {
     long double row = 0;
     std::vector<long double> p(pr.dims, 0);
@@ -96,8 +103,10 @@ Result reference(const Problem& pr, bool with_t) {
 // Sums are compared relative to the sum of magnitudes that formed them (cancellation).
 void expect_close(const Result& got, const Result& want, const Problem& pr, const std::string& what) {
   for (size_t e = 0; e < got.g.size(); ++e) {
-    ASSERT_NEAR(got.l[e], want.l[e], 2e-15 * std::abs(want.l[e]) * static_cast<double>(1 + pr.dims)) << what << " L " << e;
-    ASSERT_NEAR(got.g[e], want.g[e], 5e-15 * std::abs(want.l[e]) * static_cast<double>(1 + pr.dims)) << what << " G " << e;
+    ASSERT_NEAR(got.l[e], want.l[e], 2e-15 * std::abs(want.l[e]) * static_cast<double>(1 + pr.dims))
+        << what << " L " << e;
+    ASSERT_NEAR(got.g[e], want.g[e], 5e-15 * std::abs(want.l[e]) * static_cast<double>(1 + pr.dims))
+        << what << " G " << e;
   }
   double scale = 0;
   for (double l : want.l) scale = std::max(scale, std::abs(l));

@@ -18,8 +18,7 @@ struct GpData {
 inline GpData random_gp_data(Eigen::Index n, Eigen::Index D, Eigen::Index E, std::mt19937& rng) {
   GpData g;
   g.inputs = random_matrix(n, D, rng);
-  g.targets = (g.inputs * random_matrix(D, E, rng, 0.7)).array().sin().matrix() +
-              random_matrix(n, E, rng, 0.05);
+  g.targets = (g.inputs * random_matrix(D, E, rng, 0.7)).array().sin().matrix() + random_matrix(n, E, rng, 0.05);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   g.hyp.resize(D + 2, E);
   for (Eigen::Index a = 0; a < E; ++a) {

@@ -205,11 +205,13 @@ void check_objective(ScoredSteps scored, double gamma, const StateCost& cost, un
 }
 
 TEST(Objective, ReferenceConventionGradientMatchesFiniteDifferences) {
-  check_objective(ScoredSteps::kReference, 1.0, ExponentialReward(MatrixXd::Identity(3, 3), VectorXd::Zero(3), false), 55);
+  check_objective(ScoredSteps::kReference, 1.0, ExponentialReward(MatrixXd::Identity(3, 3), VectorXd::Zero(3), false),
+                  55);
 }
 
 TEST(Objective, MatlabConventionWithDiscountGradientMatchesFiniteDifferences) {
-  check_objective(ScoredSteps::kMatlab, 0.9, SaturatingCost(MatrixXd::Identity(3, 3) * 2.0, VectorXd::Ones(3) * 0.1), 56);
+  check_objective(ScoredSteps::kMatlab, 0.9, SaturatingCost(MatrixXd::Identity(3, 3) * 2.0, VectorXd::Ones(3) * 0.1),
+                  56);
 }
 
 TEST(Objective, ReferenceConventionScoresX0ToXHMinus1) {
@@ -247,7 +249,8 @@ TEST(Objective, SameBytesWhateverTheThreadCount) {
   EXPECT_EQ(std::memcmp(&one.value, &three.value, sizeof(double)), 0);
   ASSERT_EQ(one.gradient.size(), three.gradient.size());
   EXPECT_EQ(std::memcmp(one.gradient.data(), three.gradient.data(),
-                        sizeof(double) * static_cast<size_t>(one.gradient.size())), 0);
+                        sizeof(double) * static_cast<size_t>(one.gradient.size())),
+            0);
 }
 #endif
 

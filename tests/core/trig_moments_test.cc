@@ -53,7 +53,8 @@ TEST(TrigMoments, MatchesMonteCarlo) {
     VectorXd z(3);
     for (int i = 0; i < 3; ++i) z(i) = nd(rng);
     const VectorXd x = m + llt.matrixL() * z;
-    const VectorXd y = (VectorXd(4) << std::sin(x(0)), std::cos(x(0)), 2 * std::sin(x(2)), 2 * std::cos(x(2))).finished();
+    const VectorXd y =
+        (VectorXd(4) << std::sin(x(0)), std::cos(x(0)), 2 * std::sin(x(2)), 2 * std::cos(x(2))).finished();
     mean += y;
     second += y * y.transpose();
     cross += (x - m) * y.transpose();

@@ -160,8 +160,7 @@ TEST(LinearCars, ResetNoiseAndCollisionSet) {
   Eigen::Vector4d sum_sq = Eigen::Vector4d::Zero();
   const int n = 4000;
   for (int seed = 0; seed < n; ++seed) {
-    const Eigen::Vector4d d =
-        env.reset(static_cast<std::uint64_t>(seed)) - Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
+    const Eigen::Vector4d d = env.reset(static_cast<std::uint64_t>(seed)) - Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
     sum += d;
     sum_sq += d.cwiseProduct(d);
   }
@@ -229,19 +228,16 @@ TEST(Bas, ExplorationRangeDecision) {
   Bas wide_unit(Bas::Exploration::kReference);
   wide.reset(1);
   wide_unit.reset(1);
-  const Eigen::VectorXd d =
-      wide.step(scalar(5.0)).observation - wide_unit.step(scalar(1.0)).observation;
+  const Eigen::VectorXd d = wide.step(scalar(5.0)).observation - wide_unit.step(scalar(1.0)).observation;
   EXPECT_NEAR(d[0], 40.0 * Bas::B()[0], 1e-12);  // T_sa = 70 vs 30 degC, as the reference
 }
 
 TEST(Bas, DisturbancesHaveThePublishedDistribution) {
   Bas env;
   env.reset(123);
-  const Bas::Vector7d mean_next =
-      Bas::A() * bas_x0() + Bas::B() * 20.0 + Bas::F() * Bas::disturbance_mean();
-  const Bas::Matrix7d cov = Bas::F() *
-                            Bas::disturbance_std().array().square().matrix().asDiagonal() *
-                            Bas::F().transpose();
+  const Bas::Vector7d mean_next = Bas::A() * bas_x0() + Bas::B() * 20.0 + Bas::F() * Bas::disturbance_mean();
+  const Bas::Matrix7d cov =
+      Bas::F() * Bas::disturbance_std().array().square().matrix().asDiagonal() * Bas::F().transpose();
   const int n = 4000;
   Bas::Vector7d sum = Bas::Vector7d::Zero();
   Bas::Vector7d sum_sq = Bas::Vector7d::Zero();

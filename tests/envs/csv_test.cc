@@ -17,8 +17,8 @@ TransitionDataset parse(const std::string& text, const CsvReadOptions& options =
 }
 
 // Expects a DataError with exactly this line and column and a message containing `what`.
-void expect_error(const std::string& text, long line, const std::string& column,
-                  const std::string& what, const CsvReadOptions& options = {}) {
+void expect_error(const std::string& text, long line, const std::string& column, const std::string& what,
+                  const CsvReadOptions& options = {}) {
   try {
     parse(text, options);
     FAIL() << "no DataError for:\n" << text;
@@ -83,8 +83,7 @@ TEST(Csv, HeaderErrors) {
   expect_error("episode,x00,u0,xn0\n", 1, "x00", "unknown column");
   CsvReadOptions dims;
   dims.state_dim = 3;
-  expect_error(std::string(kHeader) + "0,1,2,3,4,5\n", 1, "", "2 state columns (x0..), expected 3",
-               dims);
+  expect_error(std::string(kHeader) + "0,1,2,3,4,5\n", 1, "", "2 state columns (x0..), expected 3", dims);
   CsvReadOptions actions;
   actions.action_dim = 2;
   expect_error(std::string(kHeader), 1, "", "1 action columns (u0..), expected 2", actions);
@@ -105,8 +104,7 @@ TEST(Csv, RowErrors) {
   expect_error(h + "0,1 2,2,3,4,5\n", 2, "x0", "not a number");
   expect_error(h + "0.5,1,2,3,4,5\n", 2, "episode", "not an integer");
   expect_error(h + "-1,1,2,3,4,5\n", 2, "episode", "negative episode id");
-  expect_error(h + "1,1,2,3,4,5\n2,1,2,3,4,5\n# note\n1,1,2,3,4,5\n", 5, "episode",
-               "episode 1 after episode 2");
+  expect_error(h + "1,1,2,3,4,5\n2,1,2,3,4,5\n# note\n1,1,2,3,4,5\n", 5, "episode", "episode 1 after episode 2");
 }
 
 TEST(Csv, FileErrors) {
@@ -134,11 +132,9 @@ TEST(Csv, WriteReadRoundTripIsExact) {
   TransitionDataset data(3, 2);
   for (int k = 0; k < 20; ++k) {
     const Eigen::Vector3d x = Eigen::Vector3d::Random() * 1e3;
-    data.add(k / 7, x, Eigen::Vector2d::Random() / 3.0,
-             x * (1.0 / 7.0) + Eigen::Vector3d::Constant(1e-300));
+    data.add(k / 7, x, Eigen::Vector2d::Random() / 3.0, x * (1.0 / 7.0) + Eigen::Vector3d::Constant(1e-300));
   }
-  const std::string path =
-      ::testing::TempDir() + "/envs_round_trip_" + std::to_string(::getpid()) + ".csv";
+  const std::string path = ::testing::TempDir() + "/envs_round_trip_" + std::to_string(::getpid()) + ".csv";
   write_transitions_csv(path, data);
   const TransitionDataset back = read_transitions_csv(path);
   ASSERT_EQ(back.size(), data.size());
@@ -158,8 +154,7 @@ TEST(Csv, FailedWriteThrowsAndRewriteReplacesTheFile) {
   EXPECT_THROW(write_transitions_csv("/nonexistent/dir/data.csv", one), DataError);
   TransitionDataset two = one;
   two.add(1, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1));
-  const std::string path =
-      ::testing::TempDir() + "/envs_rewrite_" + std::to_string(::getpid()) + ".csv";
+  const std::string path = ::testing::TempDir() + "/envs_rewrite_" + std::to_string(::getpid()) + ".csv";
   write_transitions_csv(path, two);
   write_transitions_csv(path, one);  // a shorter file: no stale rows may remain
   EXPECT_EQ(read_transitions_csv(path).size(), 1);

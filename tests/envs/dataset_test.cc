@@ -10,12 +10,9 @@ namespace {
 
 TransitionDataset sample() {
   TransitionDataset data(2, 1);
-  data.add(0, Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd::Constant(1, 0.5),
-           Eigen::Vector2d(1.5, 2.5));
-  data.add(0, Eigen::Vector2d(1.5, 2.5), Eigen::VectorXd::Constant(1, -0.5),
-           Eigen::Vector2d(1.0, 3.0));
-  data.add(2, Eigen::Vector2d(0.0, 0.0), Eigen::VectorXd::Constant(1, 1.0),
-           Eigen::Vector2d(0.1, 0.2));
+  data.add(0, Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd::Constant(1, 0.5), Eigen::Vector2d(1.5, 2.5));
+  data.add(0, Eigen::Vector2d(1.5, 2.5), Eigen::VectorXd::Constant(1, -0.5), Eigen::Vector2d(1.0, 3.0));
+  data.add(2, Eigen::Vector2d(0.0, 0.0), Eigen::VectorXd::Constant(1, 1.0), Eigen::Vector2d(0.1, 0.2));
   return data;
 }
 

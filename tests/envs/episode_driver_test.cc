@@ -32,8 +32,12 @@ class ScriptedPlant final : public envs::Env {
     ++next_;
     return r;
   }
-  envs::Box observation_space() const override { return {Eigen::VectorXd::Constant(1, -9.0), Eigen::VectorXd::Constant(1, 9.0)}; }
-  envs::Box action_space() const override { return {Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 1.0)}; }
+  envs::Box observation_space() const override {
+    return {Eigen::VectorXd::Constant(1, -9.0), Eigen::VectorXd::Constant(1, 9.0)};
+  }
+  envs::Box action_space() const override {
+    return {Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 1.0)};
+  }
   std::string name() const override { return "scripted"; }
   int steps = 0;
 

@@ -61,14 +61,16 @@ TEST(ExternalProtocol, RepliesAreParsedApartFromTheProcess) {
   namespace protocol = external_protocol;
   const nlohmann::json spec = protocol::parse_line(
       R"({"protocol": 1, "name": "n", "observation_space": {"low": [null, -1], "high": [null, 1]},)"
-      R"( "action_space": {"low": [-2], "high": [2]}})" "\r",
+      R"( "action_space": {"low": [-2], "high": [2]}})"
+      "\r",
       "spec");
   const protocol::Spec parsed = protocol::parse_spec(spec);
   EXPECT_EQ(parsed.name, "n");
   EXPECT_EQ(parsed.observation_space.dim(), 2);
   EXPECT_TRUE(std::isinf(parsed.observation_space.low[0]));
   EXPECT_EQ(parsed.action_space.high[0], 2.0);
-  expect_parse_error([] { protocol::parse_line("garbage", "step"); }, "malformed reply to 'step' (not a JSON object): garbage");
+  expect_parse_error([] { protocol::parse_line("garbage", "step"); },
+                     "malformed reply to 'step' (not a JSON object): garbage");
   expect_parse_error([] { protocol::parse_line(R"({"error": "boom"})", "reset"); },
                      "the child reported an error for 'reset': boom");
   const double inf = std::numeric_limits<double>::infinity();
@@ -79,8 +81,11 @@ TEST(ExternalProtocol, RepliesAreParsedApartFromTheProcess) {
   expect_parse_error([&] { protocol::parse_step(step, 2); }, "'reward' is not a finite number");
   step["reward"] = 1.5;
   EXPECT_EQ(protocol::parse_step(step, 2).reward, 1.5);
-  expect_parse_error([] { protocol::parse_reset(nlohmann::json{{"observation", {1.0}}}, 2); },
-                     "'observation' has 1 entries, expected 2");
+  expect_parse_error(
+      [] {
+        protocol::parse_reset(nlohmann::json{{"observation", {1.0}}}, 2);
+      },
+      "'observation' has 1 entries, expected 2");
 }
 
 TEST(ExternalEnv, SpecResetStepFollowTheChild) {
@@ -113,8 +118,7 @@ TEST(ExternalEnv, AdapterCommandLineWithAFactoryFunction) {
   // The documented quick start: safepilco_env_adapter.py module:function.
   ASSERT_EQ(::setenv("PYTHONPATH", kTestDir.c_str(), 1), 0);
   ExternalEnvConfig config;
-  config.command = {SAFEPILCO_PYTHON, "-B", kAdapterDir + "/safepilco_env_adapter.py",
-                    "fake_env:make_env"};
+  config.command = {SAFEPILCO_PYTHON, "-B", kAdapterDir + "/safepilco_env_adapter.py", "fake_env:make_env"};
   ExternalEnv env(config);
   ::unsetenv("PYTHONPATH");
   EXPECT_EQ(env.name(), "fake_env:make_env");
@@ -189,8 +193,7 @@ TEST(ExternalEnv, MalformedLineIsReported) {
   ExternalEnv env(fake("malformed-on-step"));
   const pid_t pid = env.pid();
   env.reset(0);
-  expect_error([&] { env.step(scalar(0.0)); },
-               "malformed reply to 'step' (not a JSON object): this is not json");
+  expect_error([&] { env.step(scalar(0.0)); }, "malformed reply to 'step' (not a JSON object): this is not json");
   EXPECT_TRUE(reaped(pid));
 }
 

@@ -90,8 +90,9 @@ TEST_F(InputFile, TransitionCsvReaderIsBounded) {
   EXPECT_EQ(csv_error(path("fifo.csv")), path("fifo.csv") + ": cannot read CSV log: is a FIFO, not a regular file");
   write("huge.csv", "");
   fs::resize_file(path("huge.csv"), kMaxCsvLogBytes + 1);
-  EXPECT_EQ(csv_error(path("huge.csv")), path("huge.csv") + ": cannot read CSV log: larger than 268435456 bytes, the "
-                                                             "most a CSV log may hold");
+  EXPECT_EQ(csv_error(path("huge.csv")), path("huge.csv") +
+                                             ": cannot read CSV log: larger than 268435456 bytes, the "
+                                             "most a CSV log may hold");
   write("ok.csv", "episode,x0,u0,xn0\n0,1,2,3\n");
   EXPECT_EQ(read_transitions_csv(path("ok.csv")).size(), 1);
 }

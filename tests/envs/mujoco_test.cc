@@ -100,13 +100,13 @@ TEST(InvertedDoublePendulum, ObservationRewardAndTermination) {
   ASSERT_EQ(r.observation.size(), 11);
   const Eigen::VectorXd q = env.qpos();
   const Eigen::VectorXd v = env.qvel();
-  expect_near(r.observation.head(5),
-              vec({q[0], std::sin(q[1]), std::sin(q[2]), std::cos(q[1]), std::cos(q[2])}), 1e-15);
+  expect_near(r.observation.head(5), vec({q[0], std::sin(q[1]), std::sin(q[2]), std::cos(q[1]), std::cos(q[2])}),
+              1e-15);
   expect_near(r.observation.segment(5, 3), v, 1e-15);
   expect_near(r.observation.tail(3), vec({0.0, 0.0, 0.0}), 0.0);  // away from the rail ends
   const Eigen::Vector3d tip = env.tip();
-  const double expected = 10.0 - (0.01 * tip.x() * tip.x() + (tip.z() - 2.0) * (tip.z() - 2.0)) -
-                          (1e-3 * v[1] * v[1] + 5e-3 * v[2] * v[2]);
+  const double expected =
+      10.0 - (0.01 * tip.x() * tip.x() + (tip.z() - 2.0) * (tip.z() - 2.0)) - (1e-3 * v[1] * v[1] + 5e-3 * v[2] * v[2]);
   EXPECT_NEAR(r.reward, expected, 1e-12);
   EXPECT_FALSE(r.terminated);  // tip at 1.2 > 1
   StepResult last = r;
@@ -133,8 +133,7 @@ TEST(InvertedDoublePendulum, RailLimitProducesConstraintForce) {
 TEST(DoublePendulumTask, StateFromSinCos) {
   Eigen::VectorXd obs(11);
   obs << 0.3, std::sin(2.5), std::sin(-1.0), std::cos(2.5), std::cos(-1.0), 0.1, 0.2, 0.3, 0, 0, 0;
-  expect_near(DoublePendulumTask::state_from_observation(obs), vec({0.3, 2.5, -1.0, 0.1, 0.2, 0.3}),
-              1e-15);
+  expect_near(DoublePendulumTask::state_from_observation(obs), vec({0.3, 2.5, -1.0, 0.1, 0.2, 0.3}), 1e-15);
   EXPECT_FALSE(DoublePendulumTask::wrapper_terminates(obs));
   obs[0] = -0.91;
   EXPECT_TRUE(DoublePendulumTask::wrapper_terminates(obs));
@@ -162,12 +161,10 @@ TEST(Swimmer, ReferenceTrajectory) {
   EXPECT_DOUBLE_EQ(env.dt(), 0.04);
   env.set_state(vec({0.0, 0.0, 0.05, 0.1, -0.1}), Eigen::VectorXd::Zero(5));
   env.step(vec({0.5, -0.5}));
-  expect_near(env.qpos(),
-              vec({-0.0018793119, 0.0179875200, 0.0328066217, 0.1364175434, -0.1368650292}),
+  expect_near(env.qpos(), vec({-0.0018793119, 0.0179875200, 0.0328066217, 0.1364175434, -0.1368650292}),
               kTrajectoryTol);
   run_steps(env, vec({0.5, -0.5}), 9);
-  expect_near(env.qpos(),
-              vec({-0.1045329874, 0.5956017568, -0.5476948499, 1.4300347483, -1.4341240640}),
+  expect_near(env.qpos(), vec({-0.1045329874, 0.5956017568, -0.5476948499, 1.4300347483, -1.4341240640}),
               kTrajectoryTol);
 }
 

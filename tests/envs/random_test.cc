@@ -73,8 +73,7 @@ TEST(Rng, SampleBox) {
   Rng rng(1);
   const Box box{Eigen::Vector2d(-1.0, 2.0), Eigen::Vector2d(1.0, 3.0)};
   for (int i = 0; i < 1000; ++i) EXPECT_TRUE(box.contains(rng.sample(box)));
-  const Box open{Eigen::Vector2d(-1.0, -std::numeric_limits<double>::infinity()),
-                 Eigen::Vector2d(1.0, 0.0)};
+  const Box open{Eigen::Vector2d(-1.0, -std::numeric_limits<double>::infinity()), Eigen::Vector2d(1.0, 0.0)};
   EXPECT_THROW(rng.sample(open), std::invalid_argument);
 }
 

@@ -37,17 +37,13 @@ TEST(NormalisedEnv, BoundsAreMapped) {
 }
 
 TEST(NormalisedEnv, RejectsBadStatistics) {
-  EXPECT_THROW(NormalisedEnv(std::make_unique<MountainCar>(), Eigen::Vector3d::Zero(),
-                             Eigen::Vector3d::Ones()),
+  EXPECT_THROW(NormalisedEnv(std::make_unique<MountainCar>(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()),
                std::invalid_argument);
-  EXPECT_THROW(NormalisedEnv(std::make_unique<MountainCar>(), Eigen::Vector2d::Zero(),
-                             Eigen::Vector2d(1.0, 0.0)),
+  EXPECT_THROW(NormalisedEnv(std::make_unique<MountainCar>(), Eigen::Vector2d::Zero(), Eigen::Vector2d(1.0, 0.0)),
                std::invalid_argument);
-  EXPECT_THROW(NormalisedEnv(std::make_unique<MountainCar>(), Eigen::Vector2d(NAN, 0.0),
-                             Eigen::Vector2d::Ones()),
+  EXPECT_THROW(NormalisedEnv(std::make_unique<MountainCar>(), Eigen::Vector2d(NAN, 0.0), Eigen::Vector2d::Ones()),
                std::invalid_argument);
-  EXPECT_THROW(NormalisedEnv(nullptr, Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones()),
-               std::invalid_argument);
+  EXPECT_THROW(NormalisedEnv(nullptr, Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones()), std::invalid_argument);
 }
 
 TEST(TimeLimit, TruncatesAtTheLimitAndResets) {

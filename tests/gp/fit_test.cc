@@ -185,8 +185,7 @@ TEST(FullGpFit, NormalisationFoldsIntoRawCoordinates) {
   // The same standardisation by hand, then a plain fit.
   const auto standardise = [](const Eigen::MatrixXd& A) {
     const Eigen::RowVectorXd m = A.colwise().mean();
-    const Eigen::RowVectorXd s =
-        ((A.rowwise() - m).array().square().colwise().sum() / double(A.rows() - 1)).sqrt();
+    const Eigen::RowVectorXd s = ((A.rowwise() - m).array().square().colwise().sum() / double(A.rows() - 1)).sqrt();
     return std::tuple(((A.rowwise() - m).array().rowwise() / s.array()).matrix().eval(), m, s);
   };
   const auto [Xs, xm, xs] = standardise(Xr);
@@ -200,8 +199,8 @@ TEST(FullGpFit, NormalisationFoldsIntoRawCoordinates) {
   for (Eigen::Index a = 0; a < 2; ++a) {
     const Eigen::VectorXd mean = pm.mean.col(a) * ys(a) + Eigen::VectorXd::Constant(30, ym(a));
     EXPECT_LT((pn.mean.col(a) - mean).cwiseAbs().maxCoeff(), 1e-6 * y_scale(a)) << a;
-    EXPECT_LT((pn.variance.col(a) - pm.variance.col(a) * ys(a) * ys(a)).cwiseAbs().maxCoeff(),
-              1e-6 * ys(a) * ys(a)) << a;
+    EXPECT_LT((pn.variance.col(a) - pm.variance.col(a) * ys(a) * ys(a)).cwiseAbs().maxCoeff(), 1e-6 * ys(a) * ys(a))
+        << a;
   }
 }
 
@@ -230,8 +229,9 @@ TEST(SparseGp, InducingAtTheTrainingInputsMatchesTheFullGp) {
   for (Eigen::Index a = 0; a < 2; ++a) {
     EXPECT_NEAR(sparse.report.outputs[a].nlml, dense.report.outputs[a].nlml, 1e-4);
   }
-  EXPECT_LT((predict_points(sparse.posterior, Xt).mean - predict_points(dense.posterior, Xt).mean)
-                .cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT(
+      (predict_points(sparse.posterior, Xt).mean - predict_points(dense.posterior, Xt).mean).cwiseAbs().maxCoeff(),
+      1e-4);
 }
 
 TEST(SparseGp, SharedInducingInputsAreOptimised) {

@@ -39,9 +39,7 @@ Problem make_problem(Eigen::Index n, Eigen::Index D, Eigen::Index M) {
 TEST(GradientCheck, FullGpNlmlInLogHyp) {
   const Problem p = make_problem(25, 3, 0);
   detail::FullGpWorkspace ws;
-  const auto f = [&](const Eigen::VectorXd& h) {
-    return detail::full_gp_nlml(p.X, p.y, h, nullptr, false, ws).nlml;
-  };
+  const auto f = [&](const Eigen::VectorXd& h) { return detail::full_gp_nlml(p.X, p.y, h, nullptr, false, ws).nlml; };
   const detail::FullGpEval e = detail::full_gp_nlml(p.X, p.y, p.h, nullptr, true, ws);
   ASSERT_TRUE(e.ok);
   EXPECT_LT(gradient_error(e.dnlml, central_difference(f, p.h)), kFdTol);

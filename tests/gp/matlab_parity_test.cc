@@ -64,8 +64,7 @@ TEST_P(GprParity, HypCurb) {
 
 TEST_P(GprParity, FullPosteriorReproducesGp0) {
   const ReferenceFile f(GetParam());
-  const core::GpPosterior gp =
-      core::full_gp_posterior(f.matrix("inputs"), f.matrix("targets"), f.matrix("hyp"));
+  const core::GpPosterior gp = core::full_gp_posterior(f.matrix("inputs"), f.matrix("targets"), f.matrix("hyp"));
   EXPECT_LT(max_relative_error(gp.beta, f.matrix("beta")), kTol);
   const core::GpMoments mm = gp0(gp, f.matrix("m"), f.matrix("s")).moments;
   EXPECT_LT(max_relative_error(mm.M, f.matrix("gp0/M")), kTol);
@@ -73,14 +72,13 @@ TEST_P(GprParity, FullPosteriorReproducesGp0) {
   EXPECT_LT(max_relative_error(mm.V, f.matrix("gp0/V")), kTol);
 }
 
-INSTANTIATE_TEST_SUITE_P(Octave, GprParity,
-                         ::testing::Values("gp_D3_E2_n20.json", "gp_D5_E4_n50.json"));
+INSTANTIATE_TEST_SUITE_P(Octave, GprParity, ::testing::Values("gp_D3_E2_n20.json", "gp_D5_E4_n50.json"));
 
 // gp1 = gp0's moment matching on the FITC posterior: values and all six derivative blocks.
 TEST(FitcParity, Gp1AndGp1dThroughGp0) {
   const ReferenceFile f("gp1_D4_E3_n60_M15.json");
-  const core::GpPosterior gp = matlab_fitc_posterior(f.matrix("inputs"), f.matrix("targets"),
-                                                     f.matrix("hyp"), f.matrix("induce"), 1e-6);
+  const core::GpPosterior gp =
+      matlab_fitc_posterior(f.matrix("inputs"), f.matrix("targets"), f.matrix("hyp"), f.matrix("induce"), 1e-6);
   ASSERT_EQ(gp.size(), 15);
   const Gp0 r = gp0(gp, f.matrix("m"), f.matrix("s"));
   const std::vector<Eigen::MatrixXd> values = {r.moments.M, r.moments.S, r.moments.V};
@@ -110,8 +108,7 @@ TEST(TrainParity, ReachesMatlabsMinimum) {
   EXPECT_LT((r.hyp - f.matrix("hyp")).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_LE(r.evaluations.maxCoeff(), 300);
   // The objective at MATLAB's end point, evaluated here, is MATLAB's reported nlml.
-  const MatlabNlml at_ref =
-      matlab_hyp_curb(inputs, targets, f.matrix("hyp"), train_curb_settings(inputs));
+  const MatlabNlml at_ref = matlab_hyp_curb(inputs, targets, f.matrix("hyp"), train_curb_settings(inputs));
   EXPECT_LT(max_relative_error(at_ref.nlml, f.matrix("nlml")), kTol);
 }
 

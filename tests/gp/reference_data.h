@@ -59,8 +59,7 @@ class ReferenceFile {
 };
 
 // max |a - b| / max(|b|, floor): relative error with an absolute floor for tiny entries.
-inline double max_relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                                 double floor = 1e-12) {
+inline double max_relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double floor = 1e-12) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) return std::numeric_limits<double>::infinity();
   return ((a - b).array().abs() / b.array().abs().max(floor)).maxCoeff();
 }

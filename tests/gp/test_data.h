@@ -10,8 +10,8 @@
 namespace safepilco::gp::testing {
 
 // Uniform entries in [lo, hi) from a fixed stream.
-inline Eigen::MatrixXd uniform_matrix(Eigen::Index rows, Eigen::Index cols, unsigned seed,
-                                      double lo = 0.0, double hi = 1.0) {
+inline Eigen::MatrixXd uniform_matrix(Eigen::Index rows, Eigen::Index cols, unsigned seed, double lo = 0.0,
+                                      double hi = 1.0) {
   envs::Rng rng(seed);
   Eigen::MatrixXd m(rows, cols);
   for (Eigen::Index i = 0; i < m.size(); ++i) m(i) = rng.uniform(lo, hi);
@@ -19,8 +19,8 @@ inline Eigen::MatrixXd uniform_matrix(Eigen::Index rows, Eigen::Index cols, unsi
 }
 
 // Smooth targets (one column per output) of inputs X plus small seeded noise.
-inline Eigen::MatrixXd smooth_targets(const Eigen::MatrixXd& X, Eigen::Index outputs,
-                                      unsigned seed, double noise = 1e-2) {
+inline Eigen::MatrixXd smooth_targets(const Eigen::MatrixXd& X, Eigen::Index outputs, unsigned seed,
+                                      double noise = 1e-2) {
   const Eigen::MatrixXd A = uniform_matrix(X.cols(), outputs, seed, -1.0, 1.0);
   const Eigen::MatrixXd e = uniform_matrix(X.rows(), outputs, seed + 1, -noise, noise);
   return (X * A).array().sin().matrix() + 0.3 * (X * A).array().square().matrix() + e;

@@ -67,7 +67,9 @@ class HorizonRisk : public ::testing::Test {
     return PlanningObjective(model, controller_, *reward_, make_safe_region(at_most_bound(), 1), {initial_state()},
                              kHorizon, /*safe=*/true, noise);
   }
-  static InitialState initial_state() { return {Eigen::VectorXd::Constant(1, kM0), Eigen::MatrixXd::Constant(1, 1, kS0)}; }
+  static InitialState initial_state() {
+    return {Eigen::VectorXd::Constant(1, kM0), Eigen::MatrixXd::Constant(1, 1, kS0)};
+  }
 
   core::GpPosterior model_;
   LinearController controller_;
@@ -105,12 +107,13 @@ TEST_F(HorizonRisk, RiskIsOneMinusTheProductOverSteps0ToH) {
     sum += 1.0 - qt;
     max = std::max(max, 1.0 - qt);
   }
-  for (const double alternative : {sum, max, 1.0 - product(q.begin(), q.end() - 1), 1.0 - product(q.begin() + 1, q.end())})
+  for (const double alternative :
+       {sum, max, 1.0 - product(q.begin(), q.end() - 1), 1.0 - product(q.begin() + 1, q.end())})
     EXPECT_GT(std::abs(alternative - expected), 0.009) << alternative;
 
   // Step 0 is the initial distribution itself, the factor no policy changes (initial_risk.h).
-  EXPECT_NEAR(1.0 - p.step_safe_probability[0], initial_risk(make_safe_region(at_most_bound(), 1), initial_state()).risk,
-              1e-15);
+  EXPECT_NEAR(1.0 - p.step_safe_probability[0],
+              initial_risk(make_safe_region(at_most_bound(), 1), initial_state()).risk, 1e-15);
 }
 
 // Against sampled trajectories of the same linear-Gaussian plant. Every marginal is exact, so

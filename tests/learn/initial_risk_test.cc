@@ -87,7 +87,8 @@ TEST(InitialRisk, NamesTheClauseMostLikelyToFail) {
 // The CLI checks raw coordinates before any rollout, the trainer planning coordinates after
 // them: per-dimension affine maps leave every probability unchanged.
 TEST(InitialRisk, SameInRawAndPlanningCoordinates) {
-  const SafeSet set = make_set({{literal(0, Relation::kOutside, -1.0f, 1.0f), literal(1, Relation::kInside, 2.0f, 4.0f)}});
+  const SafeSet set =
+      make_set({{literal(0, Relation::kOutside, -1.0f, 1.0f), literal(1, Relation::kInside, 2.0f, 4.0f)}});
   Eigen::Matrix2d cov;
   cov << 0.7, -0.2, -0.2, 0.4;
   const InitialState raw{Eigen::Vector2d(0.5, 2.5), cov};
@@ -102,8 +103,9 @@ TEST(InitialRisk, SameInRawAndPlanningCoordinates) {
 
 TEST(InitialRisk, NonFiniteDistributionIsUnknownAndInfeasible) {
   const SafeRegion region = make_safe_region(make_set({{literal(0, Relation::kAtMost, 0, 1.0f)}}), 1);
-  for (const InitialState& x0 : {InitialState{Eigen::VectorXd::Constant(1, std::nan("")), Eigen::MatrixXd::Identity(1, 1)},
-                                 InitialState{Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Constant(1, 1, HUGE_VAL)}}) {
+  for (const InitialState& x0 :
+       {InitialState{Eigen::VectorXd::Constant(1, std::nan("")), Eigen::MatrixXd::Identity(1, 1)},
+        InitialState{Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Constant(1, 1, HUGE_VAL)}}) {
     const InitialRisk r = initial_risk(region, x0);
     EXPECT_TRUE(std::isnan(r.risk));
     EXPECT_FALSE(r.feasible(1.0));
@@ -120,9 +122,11 @@ TEST(InitialRisk, NoSafeSetNoRisk) {
   EXPECT_EQ(r.risk, 0.0);
   EXPECT_TRUE(r.feasible(0.01));
   EXPECT_EQ(r.worst_clause, -1);
-  const InfeasibleInitialState error(0, initial_risk(make_safe_region(make_set({{literal(0, Relation::kAtLeast, 1.0f, 0)}}), 2),
-                                                     {Eigen::VectorXd::Zero(2), Eigen::Matrix2d::Identity()}),
-                                     0.05);
+  const InfeasibleInitialState error(
+      0,
+      initial_risk(make_safe_region(make_set({{literal(0, Relation::kAtLeast, 1.0f, 0)}}), 2),
+                   {Eigen::VectorXd::Zero(2), Eigen::Matrix2d::Identity()}),
+      0.05);
   EXPECT_NE(std::string(error.what()).find("clause 0 literal 0 fails with probability 0.84"), std::string::npos)
       << error.what();
 }

@@ -65,7 +65,8 @@ TEST(PlanningObjective, SafeObjectiveGradientMatchesFiniteDifferences) {
   const Eigen::VectorXd theta = controller.params();
   // The noise term is constant in theta: the same reverse pass must stay exact with it.
   for (const core::PredictionNoise noise : {core::PredictionNoise::kLatent, core::PredictionNoise::kWithNoise}) {
-    PlanningObjective objective(model, controller, *reward, make_safe_region(set, 2), {x0, x1}, 6, /*safe=*/true, noise);
+    PlanningObjective objective(model, controller, *reward, make_safe_region(set, 2), {x0, x1}, 6, /*safe=*/true,
+                                noise);
     objective.set_xi(3.0);
     const Prediction p = objective.evaluate(theta, true);
     EXPECT_GT(p.risk, 1e-3);  // the constraint is active, its gradient matters

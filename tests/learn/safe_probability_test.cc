@@ -39,8 +39,7 @@ double monte_carlo(const SafeRegion& region, const Eigen::VectorXd& m, const Eig
 }
 
 // Central differences with symmetric covariance perturbations: compares sum_ij G_ij dS_ij.
-void expect_gradient_matches(const SafeRegion& region, const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
-                             double tol) {
+void expect_gradient_matches(const SafeRegion& region, const Eigen::VectorXd& m, const Eigen::MatrixXd& s, double tol) {
   const SafeMass q = safe_mass(region, m, s);
   const double eps = 1e-6;
   for (Eigen::Index i = 0; i < m.size(); ++i) {
@@ -171,8 +170,7 @@ TEST(SafeProbability, UpperTailBoxOfIndependentCoordinatesIsExact) {
   const Eigen::Vector3d expected_d_mean((normal_pdf(8.0) - normal_pdf(9.0)) * f1 * f2, normal_pdf(8.5) * f0 * f2,
                                         -normal_pdf(0.3) * f0 * f1);
   EXPECT_NEAR(p, f0 * f1 * f2, 1e-12 * f0 * f1 * f2);
-  for (int i = 0; i < 3; ++i)
-    EXPECT_NEAR(d_mean(i), expected_d_mean(i), 1e-12 * std::abs(expected_d_mean(i))) << i;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(d_mean(i), expected_d_mean(i), 1e-12 * std::abs(expected_d_mean(i))) << i;
   EXPECT_NEAR(error, 0.0, 1e-12 * p);
 }
 
@@ -230,12 +228,12 @@ TEST(SafeProbability, QuasiMonteCarloIsFiniteOnRandomBoxes) {
       const double tail = rng.uniform(5.0, 40.0) * sd * (rng.uniform() < 0.5 ? -1.0 : 1.0);
       Interval& b = box[static_cast<std::size_t>(i)];
       switch (static_cast<int>(rng.uniform() * 7.0)) {
-        case 0: b = {-kInf, m(i) + tail}; break;                       // half-line, ends in a tail
-        case 1: b = {m(i) + tail, kInf}; break;                        // half-line from a tail
-        case 2: b = {m(i) + tail, m(i) + tail + 2.0 * sd}; break;      // an interval in a tail
-        case 3: b = {m(i) + tail, m(i) + tail + 1e-3 * sd}; break;     // a narrow one in a tail
-        case 4: b = {m(i) - 1e-3 * sd, m(i) + 1e-3 * sd}; break;       // narrow, at the mean
-        case 5: b = {-kInf, kInf}; break;                              // unconstrained
+        case 0: b = {-kInf, m(i) + tail}; break;                    // half-line, ends in a tail
+        case 1: b = {m(i) + tail, kInf}; break;                     // half-line from a tail
+        case 2: b = {m(i) + tail, m(i) + tail + 2.0 * sd}; break;   // an interval in a tail
+        case 3: b = {m(i) + tail, m(i) + tail + 1e-3 * sd}; break;  // a narrow one in a tail
+        case 4: b = {m(i) - 1e-3 * sd, m(i) + 1e-3 * sd}; break;    // narrow, at the mean
+        case 5: b = {-kInf, kInf}; break;                           // unconstrained
         default: {
           const double lo = m(i) + rng.uniform(-3.0, 3.0) * sd;
           b = {lo, lo + rng.uniform(0.0, 3.0) * sd};
@@ -259,10 +257,10 @@ TEST(SafeProbability, QuasiMonteCarloIsFiniteOnRandomBoxes) {
 
 // Several clauses with several literals: inclusion-exclusion over clauses, repeated dims.
 TEST(SafeProbability, MixedClausesMatchMonteCarlo) {
-  const SafeRegion r = make_safe_region(
-      make_set({{literal(0, Relation::kOutside, -1.0f, 0.5f), literal(1, Relation::kAtLeast, 0.2f, 0)},
-                {literal(0, Relation::kAtMost, 0, 2.0f), literal(2, Relation::kInside, -1.0f, 1.0f)}}),
-      3);
+  const SafeRegion r =
+      make_safe_region(make_set({{literal(0, Relation::kOutside, -1.0f, 0.5f), literal(1, Relation::kAtLeast, 0.2f, 0)},
+                                 {literal(0, Relation::kAtMost, 0, 2.0f), literal(2, Relation::kInside, -1.0f, 1.0f)}}),
+                       3);
   envs::Rng rng(11);
   Eigen::VectorXd m(3);
   m << 0.2, -0.1, 0.4;

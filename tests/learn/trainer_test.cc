@@ -137,8 +137,8 @@ TEST(Trainer, RecordsThePlannedRolloutOfTheLastExecutedPolicy) {
   EXPECT_TRUE(p.mean.row(0).transpose().isApprox(t.m_init, 1e-12));  // x_0 ~ N(m_init, S_init), undone normalisation
   EXPECT_TRUE(p.variance.row(0).transpose().isApprox(t.S_init.diagonal(), 1e-9));
   EXPECT_LT((p.executed.row(0).transpose() - t.m_init).cwiseAbs().maxCoeff(), 0.2);  // the reset: 0.03 spread
-  EXPECT_NEAR(p.executed(10, 2), -5.0 + 10 * 0.5, 0.2);  // car 2 drives 0.5 m per step
-  EXPECT_NEAR(p.mean(10, 2), p.executed(10, 2), 0.5);     // and the model knows it
+  EXPECT_NEAR(p.executed(10, 2), -5.0 + 10 * 0.5, 0.2);                              // car 2 drives 0.5 m per step
+  EXPECT_NEAR(p.mean(10, 2), p.executed(10, 2), 0.5);                                // and the model knows it
   const TrainingState back = training_state_from_json(nlohmann::json::parse(to_json(r.state).dump()));
   ASSERT_TRUE(back.planned_rollout.has_value());
   EXPECT_EQ(back.planned_rollout->executed, p.executed);
@@ -222,7 +222,8 @@ TEST(Trainer, ProgressReportsEveryPhase) {
   options.hooks.on_progress = [&](const Progress& p) { seen.insert(p.phase); };
   CountingEnv env = cars();
   train(t, env, options);
-  for (Phase p : {Phase::kRandomRollouts, Phase::kModelFit, Phase::kPolicyOptimisation, Phase::kSafetyCheck, Phase::kDone})
+  for (Phase p :
+       {Phase::kRandomRollouts, Phase::kModelFit, Phase::kPolicyOptimisation, Phase::kSafetyCheck, Phase::kDone})
     EXPECT_TRUE(seen.count(p)) << to_string(p);
 }
 

@@ -88,8 +88,8 @@ TEST(Minimise, TimeBudgetStopsEarlyWithTheBestPoint) {
   options.max_iterations = 10000;
   options.runs = 5;
   options.time_budget_s = 0.05;
-  const Result r = minimise(slow, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::Vector2d(0, 0); },
-                                     options);
+  const Result r = minimise(
+      slow, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::Vector2d(0, 0); }, options);
   EXPECT_TRUE(r.budget_exhausted);
   EXPECT_LT(r.runs.size(), 5u);
   EXPECT_EQ(r.runs.back().stop_reason, "time_budget");
@@ -106,7 +106,8 @@ TEST(Minimise, EvaluationLimitStopsTheRunWithTheBestPoint) {
   options.max_iterations = 1000;
   options.max_evaluations = 7;
   options.runs = 2;
-  const Result r = minimise(counted, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::Vector2d(0.5, 0.5); }, options);
+  const Result r = minimise(
+      counted, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::Vector2d(0.5, 0.5); }, options);
   ASSERT_EQ(r.runs.size(), 2u);
   for (const RunReport& run : r.runs) {
     EXPECT_EQ(run.evaluations, 7);
@@ -128,8 +129,8 @@ TEST(Minimise, ANonFiniteStartEndsOnlyItsRun) {
   };
   Options options;
   options.runs = 2;
-  const Result r = minimise(loss, Eigen::VectorXd::Constant(1, 20.0), [](int) { return Eigen::VectorXd::Constant(1, 3.0); },
-                            options);
+  const Result r = minimise(
+      loss, Eigen::VectorXd::Constant(1, 20.0), [](int) { return Eigen::VectorXd::Constant(1, 3.0); }, options);
   ASSERT_EQ(r.runs.size(), 2u);
   EXPECT_EQ(r.runs[0].stop_reason, "start_not_finite");
   EXPECT_EQ(r.runs[0].evaluations, 1);

@@ -165,8 +165,8 @@ TEST(PilFirmware, CorruptFramesGetErrorRepliesAndTheLoopContinues) {
   pil::put_f32(payload.data(), 0.1f);
   pil::put_f32(payload.data() + 4, 0.0f);
   std::vector<std::uint8_t> good(pil::kMaxFrameSize);
-  good.resize(pil::encode_frame(type_of(pil::MessageType::kStep), 200, payload.data(), payload.size(),
-                                good.data(), good.size()));
+  good.resize(pil::encode_frame(type_of(pil::MessageType::kStep), 200, payload.data(), payload.size(), good.data(),
+                                good.size()));
 
   SCOPED_TRACE("bad crc");
   std::vector<std::uint8_t> bad_crc = good;
@@ -252,8 +252,7 @@ TEST(PilFirmware, BlobUpdatesSwapOnlyValidatedBlobs) {
   EXPECT_EQ(step_actions(session, kProbeStates), running);
 
   // A blob truncated by the host (a complete upload of too few bytes) reaches the loader.
-  const pil::CommitReply short_blob =
-      session.upload(std::vector<std::uint8_t>(second.begin(), second.end() - 10));
+  const pil::CommitReply short_blob = session.upload(std::vector<std::uint8_t>(second.begin(), second.end() - 10));
   EXPECT_EQ(short_blob.blob_error, static_cast<std::uint8_t>(safepilco::BlobError::kTruncated));
   EXPECT_EQ(step_actions(session, kProbeStates), running);
 
@@ -395,8 +394,8 @@ TEST(PilFirmware, BuiltInBlobRunsFromBootUntilReconfigured) {
 namespace {
 // A stand-in for qemu-system-arm: a shell script, to fake a QEMU that dies or stalls.
 std::filesystem::path fake_qemu(const std::string& name, const std::string& body) {
-  const std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                     ("safepilco-pil-" + name + "-" + std::to_string(::getpid()));
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("safepilco-pil-" + name + "-" + std::to_string(::getpid()));
   std::ofstream(path) << "#!/bin/sh\n" << body << "\n";
   std::filesystem::permissions(path, std::filesystem::perms::owner_all);
   return path;
@@ -465,10 +464,11 @@ int main(int argc, char** argv) {
   g_firmware = argv[2];
   g_demo_firmware = argv[3];
   if (!std::filesystem::is_regular_file(g_firmware)) {
-    std::printf("SKIP: no PIL firmware for %s at %s. Build the cross preset first "
-                "(cmake --preset %s && cmake --build --preset %s), see docs/pil.md.\n",
-                g_board.c_str(), g_firmware.c_str(), g_board == "mps2-an385" ? "cortex-m3" : "cortex-m4f",
-                g_board == "mps2-an385" ? "cortex-m3" : "cortex-m4f");
+    std::printf(
+        "SKIP: no PIL firmware for %s at %s. Build the cross preset first "
+        "(cmake --preset %s && cmake --build --preset %s), see docs/pil.md.\n",
+        g_board.c_str(), g_firmware.c_str(), g_board == "mps2-an385" ? "cortex-m3" : "cortex-m4f",
+        g_board == "mps2-an385" ? "cortex-m3" : "cortex-m4f");
     // In CI (CI set, as CI services do) a missing firmware is a broken pipeline, not a skip.
     if (std::getenv("CI") != nullptr) {
       std::printf("FAIL: CI is set, so the firmware must have been built\n");

@@ -207,7 +207,8 @@ TEST(PilProtocol, PayloadCodecsRoundTrip) {
   EXPECT_FALSE(pil::decode_store_reply(buffer, store_size, store_back));
 
   pil::ErrorReply error_back;
-  ASSERT_TRUE(pil::decode_error_reply(buffer, pil::encode_error_reply({pil::LinkError::kBadCrc, 3}, buffer), error_back));
+  ASSERT_TRUE(
+      pil::decode_error_reply(buffer, pil::encode_error_reply({pil::LinkError::kBadCrc, 3}, buffer), error_back));
   EXPECT_EQ(error_back.error, pil::LinkError::kBadCrc);
   buffer[0] = 200;
   EXPECT_FALSE(pil::decode_error_reply(buffer, 2, error_back));

@@ -39,7 +39,8 @@ TEST(ReadBlobFile, IsBoundedAndReadsOnlyRegularFiles) {
   EXPECT_EQ(error_reading(fifo), "pil: " + fifo + ": cannot read blob: is a FIFO, not a regular file");
   std::ofstream(huge, std::ios::binary).put('x');
   fs::resize_file(huge, std::uintmax_t{8} << 30);  // sparse, 8 GiB
-  EXPECT_EQ(error_reading(huge), "pil: " + huge + ": cannot read blob: larger than 1048576 bytes, the most a blob may hold");
+  EXPECT_EQ(error_reading(huge),
+            "pil: " + huge + ": cannot read blob: larger than 1048576 bytes, the most a blob may hold");
   EXPECT_EQ(error_reading(dir / "missing.blob"),
             "pil: " + (dir / "missing.blob").string() + ": cannot read blob: No such file or directory");
   std::ofstream(empty, std::ios::binary).flush();

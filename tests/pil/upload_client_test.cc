@@ -20,7 +20,8 @@ namespace {
 
 using Answer = std::function<std::vector<std::uint8_t>(const pil::Frame&)>;
 
-std::vector<std::uint8_t> frame_bytes(std::uint8_t type, std::uint8_t sequence, const std::vector<std::uint8_t>& payload) {
+std::vector<std::uint8_t> frame_bytes(std::uint8_t type, std::uint8_t sequence,
+                                      const std::vector<std::uint8_t>& payload) {
   std::vector<std::uint8_t> out(pil::kMaxFrameSize);
   out.resize(pil::encode_frame(type, sequence, payload.data(), payload.size(), out.data(), out.size()));
   return out;
@@ -136,7 +137,7 @@ TEST(UploadClient, SendsTheBlobInChunksAndReturnsTheVerdict) {
   EXPECT_EQ(got.sequence, 5u);
   EXPECT_EQ(got.policy_source, pil::PolicySource::kStored);
   EXPECT_EQ(device.received, blob);
-  const std::vector<pil::MessageType> expected = {pil::MessageType::kHello, pil::MessageType::kBlobBegin,
+  const std::vector<pil::MessageType> expected = {pil::MessageType::kHello,     pil::MessageType::kBlobBegin,
                                                   pil::MessageType::kBlobChunk, pil::MessageType::kBlobChunk,
                                                   pil::MessageType::kBlobChunk, pil::MessageType::kBlobStore};
   EXPECT_EQ(device.requests, expected);
@@ -308,7 +309,8 @@ TEST(SerialPort, CarriesBytesBothWaysOnAPseudoTerminal) {
     std::uint8_t back[16] = {};
     std::size_t got = 0;
     while (got < sizeof out) {
-      const std::optional<std::size_t> n = port.read_some(back + got, sizeof back - got, std::chrono::milliseconds(500));
+      const std::optional<std::size_t> n =
+          port.read_some(back + got, sizeof back - got, std::chrono::milliseconds(500));
       ASSERT_TRUE(n && *n > 0);
       got += *n;
     }

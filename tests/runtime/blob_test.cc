@@ -14,13 +14,13 @@
 #include "spec.h"
 #include "independent_writer.h"
 
+using independent_writer::put_f32;
+using independent_writer::put_u16;
+using independent_writer::put_u32;
 using safepilco::BlobError;
 using safepilco::BlobField;
 using safepilco::LoadResult;
 using safepilco::Relation;
-using independent_writer::put_f32;
-using independent_writer::put_u16;
-using independent_writer::put_u32;
 
 namespace {
 
@@ -136,7 +136,8 @@ void test_golden() {
   }
   harness::check(size == at.total && size == 216, "example blob is 216 bytes (got %u)", static_cast<unsigned>(size));
   // Pinned: docs/blob-format.md shows this blob; a change of the format changes this CRC.
-  harness::check(independent_writer::get_u32(golden + size - 4) == 0xa55ec643u, "example blob CRC == 0xa55ec643 (zlib.crc32) (got 0x%08x)",
+  harness::check(independent_writer::get_u32(golden + size - 4) == 0xa55ec643u,
+                 "example blob CRC == 0xa55ec643 (zlib.crc32) (got 0x%08x)",
                  static_cast<unsigned>(independent_writer::get_u32(golden + size - 4)));
   std::uint8_t encoded[kCapacity];
   const safepilco::EncodeResult e = safepilco::encode_blob(contents_of(spec), encoded, kCapacity);
@@ -145,10 +146,13 @@ void test_golden() {
   harness::check(safepilco::encoded_blob_size(contents_of(spec)) == size, "encoded_blob_size == written size");
 
   const LoadResult r = safepilco::load_blob(golden, size, &loaded);
-  if (!harness::check(r.ok(), "golden blob loads (%s at %u)", safepilco::to_string(r.error), static_cast<unsigned>(r.offset))) return;
+  if (!harness::check(r.ok(), "golden blob loads (%s at %u)", safepilco::to_string(r.error),
+                      static_cast<unsigned>(r.offset)))
+    return;
   const safepilco::Policy& p = loaded.policy;
-  harness::check(p.kind == safepilco::blob::PolicyKind::kLinear && p.state_dim == 2 && p.action_dim == 1 && p.basis_count == 0,
-                 "golden: kind and dims");
+  harness::check(
+      p.kind == safepilco::blob::PolicyKind::kLinear && p.state_dim == 2 && p.action_dim == 1 && p.basis_count == 0,
+      "golden: kind and dims");
   // The scale is folded into the weights: W' = W / sigma = (0.75, -3).
   harness::check(p.amplitude(0) == 3.0f && p.linear.mean(0) == 0.5f && p.linear.mean(1) == -1.0f &&
                      p.linear.weights(0, 0) == 0.75f && p.linear.weights(0, 1) == -3.0f && p.linear.bias(0) == 0.125f,
@@ -159,22 +163,25 @@ void test_golden() {
                  "golden: gate bounds, slew limit, fallback");
   const safepilco::SafeSet& set = g.safe_set;
   harness::check(set.count == 2 && set.clauses[0].count == 2 && set.clauses[1].count == 1 &&
-                     set.clauses[0].literals[0].relation == Relation::kOutside && set.clauses[0].literals[0].lo == -1.0f &&
-                     set.clauses[0].literals[1].dim == 1 && set.clauses[0].literals[1].relation == Relation::kAtLeast &&
+                     set.clauses[0].literals[0].relation == Relation::kOutside &&
+                     set.clauses[0].literals[0].lo == -1.0f && set.clauses[0].literals[1].dim == 1 &&
+                     set.clauses[0].literals[1].relation == Relation::kAtLeast &&
                      set.clauses[1].literals[0].relation == Relation::kAtMost && set.clauses[1].literals[0].hi == 20.5f,
                  "golden: safe-set clauses and literals");
   const safepilco::BlobMetadata& m = loaded.metadata;
   harness::check(std::strcmp(m.task_name, "example") == 0 && std::strcmp(m.trainer_version, "0.1.0") == 0 &&
                      m.seed == 42 && m.predicted_risk == 0.01f && m.risk_threshold == 0.05f && !m.export_forced,
                  "golden: metadata");
-  harness::check(m.content_id == (static_cast<std::uint64_t>(independent_writer::get_u32(golden + at.metadata + 72)) << 32 |
-                                  independent_writer::get_u32(golden + at.metadata + 68)),
-                 "golden: content id");
+  harness::check(
+      m.content_id == (static_cast<std::uint64_t>(independent_writer::get_u32(golden + at.metadata + 72)) << 32 |
+                       independent_writer::get_u32(golden + at.metadata + 68)),
+      "golden: content id");
   float u;
   const float x[2] = {1.0f, -0.5f};
   p.evaluate(x, &u);
   const double expected = 3.0 * std::sin(1.5 * 0.25 - 0.75 * 2.0 + 0.125);
-  harness::check(std::fabs(u - expected) < 1e-6, "golden: evaluate (%.7f, expected %.7f)", static_cast<double>(u), expected);
+  harness::check(std::fabs(u - expected) < 1e-6, "golden: evaluate (%.7f, expected %.7f)", static_cast<double>(u),
+                 expected);
 
   // Alignment and slot size do not matter.
   std::memcpy(work + 1, golden, size);
@@ -195,7 +202,8 @@ void test_truncation_and_bit_flips() {
     accepted += r.ok();
     wrong_code += r.error != BlobError::kTruncated;
   }
-  harness::check(accepted == 0 && wrong_code == 0, "truncation at every length 0..%u: all refused as truncated (%u accepted, %u other codes)",
+  harness::check(accepted == 0 && wrong_code == 0,
+                 "truncation at every length 0..%u: all refused as truncated (%u accepted, %u other codes)",
                  static_cast<unsigned>(size - 1), static_cast<unsigned>(accepted), static_cast<unsigned>(wrong_code));
   std::size_t flips = 0;
   accepted = 0;
@@ -217,27 +225,46 @@ void test_header() {
   const Spec spec = example_spec();
   const std::size_t size = independent_writer::write(spec, golden, kCapacity);
   expect(nullptr, size, BlobError::kNullBuffer, BlobField::kNone, "null buffer");
-  auto patch = [&](auto f, BlobError e, BlobField field, const char* what) { expect_patched(golden, size, f, e, field, what); };
+  auto patch = [&](auto f, BlobError e, BlobField field, const char* what) {
+    expect_patched(golden, size, f, e, field, what);
+  };
   patch([](std::uint8_t* b) { b[0] = 'X'; }, BlobError::kBadMagic, BlobField::kMagic, "wrong magic byte 0");
   patch([](std::uint8_t* b) { b[3] = 'b'; }, BlobError::kBadMagic, BlobField::kMagic, "wrong magic byte 3");
-  patch([](std::uint8_t* b) { put_u16(b + 4, 2); }, BlobError::kUnsupportedVersion, BlobField::kVersion, "format major 2");
-  patch([](std::uint8_t* b) { put_u16(b + 4, 0); }, BlobError::kUnsupportedVersion, BlobField::kVersion, "format major 0");
-  patch([](std::uint8_t* b) { put_u16(b + 6, 1); }, BlobError::kUnsupportedVersion, BlobField::kVersion, "format minor 1 (newer)");
-  patch([](std::uint8_t* b) { put_u32(b + 12, 28); }, BlobError::kBadHeaderSize, BlobField::kHeaderSize, "header size 28");
-  patch([](std::uint8_t* b) { put_u32(b + 8, 0xfffffff0u); }, BlobError::kBadTotalSize, BlobField::kTotalSize, "total size 0xfffffff0");
+  patch([](std::uint8_t* b) { put_u16(b + 4, 2); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
+        "format major 2");
+  patch([](std::uint8_t* b) { put_u16(b + 4, 0); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
+        "format major 0");
+  patch([](std::uint8_t* b) { put_u16(b + 6, 1); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
+        "format minor 1 (newer)");
+  patch([](std::uint8_t* b) { put_u32(b + 12, 28); }, BlobError::kBadHeaderSize, BlobField::kHeaderSize,
+        "header size 28");
+  patch([](std::uint8_t* b) { put_u32(b + 8, 0xfffffff0u); }, BlobError::kBadTotalSize, BlobField::kTotalSize,
+        "total size 0xfffffff0");
   patch([](std::uint8_t* b) { put_u32(b + 16, independent_writer::get_u32(b + 16) + 4); }, BlobError::kBadTotalSize,
         BlobField::kTotalSize, "policy size + 4 (parts != total)");
-  patch([](std::uint8_t* b) { put_u32(b + 16, 0xfffffffcu); put_u32(b + 20, 0xb4u); }, BlobError::kBadTotalSize,
-        BlobField::kTotalSize, "section sizes that wrap around 32 bits");
+  patch(
+      [](std::uint8_t* b) {
+        put_u32(b + 16, 0xfffffffcu);
+        put_u32(b + 20, 0xb4u);
+      },
+      BlobError::kBadTotalSize, BlobField::kTotalSize, "section sizes that wrap around 32 bits");
   std::memcpy(work, golden, size);
   put_u32(work + 8, static_cast<std::uint32_t>(size + 4));
   expect(work, size, BlobError::kTruncated, BlobField::kTotalSize, "total size beyond the buffer");
   const Offsets at(spec);
   // Move 4 bytes from the gate to the policy section: parts still add up, sections do not.
-  patch([](std::uint8_t* b) { put_u32(b + 16, independent_writer::get_u32(b + 16) + 4); put_u32(b + 20, independent_writer::get_u32(b + 20) - 4); },
-        BlobError::kBadSectionSize, BlobField::kPolicySize, "policy/gate boundary moved by 4 bytes");
-  patch([](std::uint8_t* b) { put_u32(b + 20, independent_writer::get_u32(b + 20) + 4); put_u32(b + 24, 72); },
-        BlobError::kBadSectionSize, BlobField::kMetadataSize, "metadata size 72");
+  patch(
+      [](std::uint8_t* b) {
+        put_u32(b + 16, independent_writer::get_u32(b + 16) + 4);
+        put_u32(b + 20, independent_writer::get_u32(b + 20) - 4);
+      },
+      BlobError::kBadSectionSize, BlobField::kPolicySize, "policy/gate boundary moved by 4 bytes");
+  patch(
+      [](std::uint8_t* b) {
+        put_u32(b + 20, independent_writer::get_u32(b + 20) + 4);
+        put_u32(b + 24, 72);
+      },
+      BlobError::kBadSectionSize, BlobField::kMetadataSize, "metadata size 72");
   patch([](std::uint8_t* b) { b[28] = 1; }, BlobError::kReservedNonZero, BlobField::kHeaderReserved, "header reserved");
   std::memcpy(work, golden, size);
   work[size - 1] ^= 0x80;
@@ -252,20 +279,31 @@ void test_dims() {
   const Spec spec = make_spec(kSizeCases[4], 3u);  // Swimmer 8/2/40
   std::uint8_t blob[kCapacity];
   const std::size_t size = independent_writer::write(spec, blob, kCapacity);
-  auto patch = [&](auto f, BlobError e, BlobField field, const char* what) { expect_patched(blob, size, f, e, field, what); };
-  patch([](std::uint8_t* b) { b[33] = safepilco::kMaxStateDim + 1; }, BlobError::kDimsTooLarge, BlobField::kStateDim, "state dim above capacity");
+  auto patch = [&](auto f, BlobError e, BlobField field, const char* what) {
+    expect_patched(blob, size, f, e, field, what);
+  };
+  patch([](std::uint8_t* b) { b[33] = safepilco::kMaxStateDim + 1; }, BlobError::kDimsTooLarge, BlobField::kStateDim,
+        "state dim above capacity");
   patch([](std::uint8_t* b) { b[33] = 255; }, BlobError::kDimsTooLarge, BlobField::kStateDim, "state dim 255");
-  patch([](std::uint8_t* b) { b[34] = safepilco::kMaxActionDim + 1; }, BlobError::kDimsTooLarge, BlobField::kActionDim, "action dim above capacity");
-  patch([](std::uint8_t* b) { put_u16(b + 36, safepilco::kMaxBasis + 1); }, BlobError::kDimsTooLarge, BlobField::kBasisCount, "basis count above capacity");
-  patch([](std::uint8_t* b) { put_u16(b + 36, 0xffff); }, BlobError::kDimsTooLarge, BlobField::kBasisCount, "basis count 65535");
+  patch([](std::uint8_t* b) { b[34] = safepilco::kMaxActionDim + 1; }, BlobError::kDimsTooLarge, BlobField::kActionDim,
+        "action dim above capacity");
+  patch([](std::uint8_t* b) { put_u16(b + 36, safepilco::kMaxBasis + 1); }, BlobError::kDimsTooLarge,
+        BlobField::kBasisCount, "basis count above capacity");
+  patch([](std::uint8_t* b) { put_u16(b + 36, 0xffff); }, BlobError::kDimsTooLarge, BlobField::kBasisCount,
+        "basis count 65535");
   patch([](std::uint8_t* b) { b[33] = 0; }, BlobError::kBadDims, BlobField::kStateDim, "state dim 0");
   patch([](std::uint8_t* b) { b[34] = 0; }, BlobError::kBadDims, BlobField::kActionDim, "action dim 0");
-  patch([](std::uint8_t* b) { put_u16(b + 36, 0); }, BlobError::kBadDims, BlobField::kBasisCount, "rbf with 0 basis functions");
-  patch([](std::uint8_t* b) { b[32] = 1; }, BlobError::kBadDims, BlobField::kBasisCount, "linear kind with a basis count");
+  patch([](std::uint8_t* b) { put_u16(b + 36, 0); }, BlobError::kBadDims, BlobField::kBasisCount,
+        "rbf with 0 basis functions");
+  patch([](std::uint8_t* b) { b[32] = 1; }, BlobError::kBadDims, BlobField::kBasisCount,
+        "linear kind with a basis count");
   patch([](std::uint8_t* b) { b[32] = 3; }, BlobError::kUnknownPolicyKind, BlobField::kPolicyKind, "policy kind 3");
-  patch([](std::uint8_t* b) { b[33] = 7; }, BlobError::kBadSectionSize, BlobField::kPolicySize, "state dim 7 (size disagrees)");
-  patch([](std::uint8_t* b) { b[35] = 1; }, BlobError::kReservedNonZero, BlobField::kPolicyReserved, "policy reserved byte 3");
-  patch([](std::uint8_t* b) { b[39] = 1; }, BlobError::kReservedNonZero, BlobField::kPolicyReserved, "policy reserved u16");
+  patch([](std::uint8_t* b) { b[33] = 7; }, BlobError::kBadSectionSize, BlobField::kPolicySize,
+        "state dim 7 (size disagrees)");
+  patch([](std::uint8_t* b) { b[35] = 1; }, BlobError::kReservedNonZero, BlobField::kPolicyReserved,
+        "policy reserved byte 3");
+  patch([](std::uint8_t* b) { b[39] = 1; }, BlobError::kReservedNonZero, BlobField::kPolicyReserved,
+        "policy reserved u16");
 }
 
 // NaN, +Inf and -Inf in every float of every section; each refused (kNonFinite where the float is
@@ -290,18 +328,24 @@ void test_non_finite() {
         ++cases;
         accepted += r.ok();
         if (r.error != BlobError::kNonFinite) {
-          if (wrong_code++ == 0) harness::note("offset %u: %s", static_cast<unsigned>(offset), safepilco::to_string(r.error));
+          if (wrong_code++ == 0)
+            harness::note("offset %u: %s", static_cast<unsigned>(offset), safepilco::to_string(r.error));
         }
       }
     }
-    harness::check(accepted == 0 && wrong_code == 0, "%s: NaN/+Inf/-Inf in each of the %u policy and gate floats refused as non_finite (%u cases)",
+    harness::check(accepted == 0 && wrong_code == 0,
+                   "%s: NaN/+Inf/-Inf in each of the %u policy and gate floats refused as non_finite (%u cases)",
                    spec->task, static_cast<unsigned>(cases / 3), static_cast<unsigned>(cases));
   }
   // Literal bounds and the two risk values.
   const std::size_t size = independent_writer::write(rbf, golden, kCapacity);
   const Offsets at(rbf);
   const std::size_t literal0 = at.clauses + 4;
-  const struct { std::size_t offset; BlobField field; const char* what; } fields[] = {
+  const struct {
+    std::size_t offset;
+    BlobField field;
+    const char* what;
+  } fields[] = {
       {literal0 + 4, BlobField::kLiteralLo, "literal lo"},
       {literal0 + 8, BlobField::kLiteralHi, "literal hi"},
       {at.metadata + 56, BlobField::kPredictedRisk, "predicted risk"},
@@ -311,7 +355,8 @@ void test_non_finite() {
     for (float value : bad) {
       char what[64];
       std::snprintf(what, sizeof what, "%s = %f", f.what, static_cast<double>(value));
-      expect_patched(golden, size, [&](std::uint8_t* b) { put_f32(b + f.offset, value); }, BlobError::kNonFinite, f.field, what);
+      expect_patched(
+          golden, size, [&](std::uint8_t* b) { put_f32(b + f.offset, value); }, BlobError::kNonFinite, f.field, what);
     }
   }
 }
@@ -320,13 +365,15 @@ void test_semantics() {
   const Spec spec = corruption_spec();
   const std::size_t size = independent_writer::write(spec, golden, kCapacity);
   const Offsets at(spec);
-  const std::size_t lit0 = at.clauses + 4;             // clause 0, literal 0
+  const std::size_t lit0 = at.clauses + 4;              // clause 0, literal 0
   const std::size_t clause1 = at.clauses + 4 + 2 * 12;  // clause 1 head
   auto f32 = [&](std::size_t offset, float v, BlobError e, BlobField field, const char* what) {
-    expect_patched(golden, size, [&](std::uint8_t* b) { put_f32(b + offset, v); }, e, field, what);
+    expect_patched(
+        golden, size, [&](std::uint8_t* b) { put_f32(b + offset, v); }, e, field, what);
   };
   auto u8 = [&](std::size_t offset, std::uint8_t v, BlobError e, BlobField field, const char* what) {
-    expect_patched(golden, size, [&](std::uint8_t* b) { b[offset] = v; }, e, field, what);
+    expect_patched(
+        golden, size, [&](std::uint8_t* b) { b[offset] = v; }, e, field, what);
   };
   f32(at.scale, 0.0f, BlobError::kNonPositive, BlobField::kInputScale, "input scale 0");
   f32(at.scale + 4, -1.0f, BlobError::kNonPositive, BlobField::kInputScale, "input scale -1");
@@ -334,7 +381,8 @@ void test_semantics() {
   f32(at.amplitude, 0.0f, BlobError::kNonPositive, BlobField::kAmplitude, "amplitude 0");
   f32(at.lengthscales, -0.5f, BlobError::kNonPositive, BlobField::kRbfLengthscales, "lengthscale -0.5");
   f32(at.lengthscales + 4, 0.0f, BlobError::kNonPositive, BlobField::kRbfLengthscales, "lengthscale 0");
-  f32(at.lengthscales, 1e-20f, BlobError::kValueOutOfRange, BlobField::kRbfLengthscales, "lengthscale 1e-20 (below 1e-9)");
+  f32(at.lengthscales, 1e-20f, BlobError::kValueOutOfRange, BlobField::kRbfLengthscales,
+      "lengthscale 1e-20 (below 1e-9)");
   f32(at.lengthscales, 1e20f, BlobError::kValueOutOfRange, BlobField::kRbfLengthscales, "lengthscale 1e20 (above 1e9)");
   f32(at.first_array + 8, 2e9f, BlobError::kValueOutOfRange, BlobField::kRbfCentres, "centre 2e9 (above 1e9)");
   f32(at.mean, -2e9f, BlobError::kValueOutOfRange, BlobField::kInputMean, "input mean -2e9 (below -1e9)");
@@ -352,8 +400,10 @@ void test_semantics() {
   u8(lit0 + 1, 4, BlobError::kReservedNonZero, BlobField::kLiteralHi, "at-least literal with hi != 0");
   u8(lit0 + 2, 1, BlobError::kReservedNonZero, BlobField::kLiteralReserved, "literal reserved");
   u8(at.clauses, 0, BlobError::kBadLiteralCount, BlobField::kLiteralCount, "clause with 0 literals");
-  u8(at.clauses, safepilco::kMaxLiteralsPerClause + 1, BlobError::kBadLiteralCount, BlobField::kLiteralCount, "clause with too many literals");
-  u8(at.clauses, 1, BlobError::kReservedNonZero, BlobField::kClauseReserved, "clause literal count 1 (next literal read as a clause)");
+  u8(at.clauses, safepilco::kMaxLiteralsPerClause + 1, BlobError::kBadLiteralCount, BlobField::kLiteralCount,
+     "clause with too many literals");
+  u8(at.clauses, 1, BlobError::kReservedNonZero, BlobField::kClauseReserved,
+     "clause literal count 1 (next literal read as a clause)");
   u8(clause1 + 2, 1, BlobError::kReservedNonZero, BlobField::kClauseReserved, "clause reserved");
   u8(at.gate + 2, safepilco::kMaxClauses + 1, BlobError::kTooManyClauses, BlobField::kClauseCount, "too many clauses");
   u8(at.gate + 2, 3, BlobError::kBadSectionSize, BlobField::kGateSize, "clause count 3 (runs past the section)");
@@ -368,15 +418,22 @@ void test_semantics() {
   u8(m + 0, 0x07, BlobError::kBadString, BlobField::kTaskName, "task name with a control character");
   u8(m + 0, 0xc3, BlobError::kBadString, BlobField::kTaskName, "task name with a non-ASCII byte");
   u8(m + 30, 'x', BlobError::kBadString, BlobField::kTaskName, "task name with bytes after the NUL");
-  expect_patched(golden, size, [&](std::uint8_t* b) { std::memset(b + m, 'a', 32); }, BlobError::kBadString,
-                 BlobField::kTaskName, "task name without NUL");
-  expect_patched(golden, size, [&](std::uint8_t* b) { std::memset(b + m + 32, 'v', 16); }, BlobError::kBadString,
-                 BlobField::kTrainerVersion, "trainer version without NUL");
+  expect_patched(
+      golden, size, [&](std::uint8_t* b) { std::memset(b + m, 'a', 32); }, BlobError::kBadString, BlobField::kTaskName,
+      "task name without NUL");
+  expect_patched(
+      golden, size, [&](std::uint8_t* b) { std::memset(b + m + 32, 'v', 16); }, BlobError::kBadString,
+      BlobField::kTrainerVersion, "trainer version without NUL");
   f32(m + 56, -0.01f, BlobError::kRiskOutOfRange, BlobField::kPredictedRisk, "predicted risk -0.01");
   f32(m + 60, 1.5f, BlobError::kRiskOutOfRange, BlobField::kRiskThreshold, "risk threshold 1.5");
   f32(m + 56, 0.5f, BlobError::kRiskAboveThreshold, BlobField::kPredictedRisk, "risk 0.5 > threshold 0.05, not forced");
-  expect_patched(golden, size, [&](std::uint8_t* b) { put_f32(b + m + 56, 0.5f); b[m + 64] = 1; }, BlobError::kOk,
-                 BlobField::kNone, "risk 0.5 > threshold 0.05, forced export");
+  expect_patched(
+      golden, size,
+      [&](std::uint8_t* b) {
+        put_f32(b + m + 56, 0.5f);
+        b[m + 64] = 1;
+      },
+      BlobError::kOk, BlobField::kNone, "risk 0.5 > threshold 0.05, forced export");
   u8(m + 64, 0x02, BlobError::kReservedNonZero, BlobField::kMetadataFlags, "unknown metadata flag");
   u8(m + 66, 1, BlobError::kReservedNonZero, BlobField::kMetadataReserved, "metadata reserved");
 }
@@ -385,15 +442,19 @@ void test_encoder_errors() {
   Spec spec = example_spec();
   std::uint8_t out[kCapacity];
   safepilco::BlobContents c = contents_of(spec);
-  harness::check(safepilco::encode_blob(c, out, 100).error == safepilco::EncodeError::kBufferTooSmall, "encoder: buffer too small");
+  harness::check(safepilco::encode_blob(c, out, 100).error == safepilco::EncodeError::kBufferTooSmall,
+                 "encoder: buffer too small");
   c.policy.linear_bias = nullptr;
-  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kMissingArray, "encoder: missing array");
+  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kMissingArray,
+                 "encoder: missing array");
   c = contents_of(spec);
   c.policy.state_dim = 0;
-  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kBadDims, "encoder: zero state dim");
+  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kBadDims,
+                 "encoder: zero state dim");
   c = contents_of(spec);
   c.metadata.task_name = "a task name that is far too long for its field";
-  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kStringTooLong, "encoder: task name too long");
+  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kStringTooLong,
+                 "encoder: task name too long");
   spec.scale[1] = -1.0f;
   const safepilco::EncodeResult r = safepilco::encode_blob(contents_of(spec), out, kCapacity);
   harness::check(r.error == safepilco::EncodeError::kInvalidContents && r.validation.error == BlobError::kNonPositive &&

@@ -51,14 +51,16 @@ void test_exp() {
   };
   sample(1e-30f, 88.0f, measure);
   sample(1e-30f, 86.0f, [&](float x) { measure(-x); });
-  harness::check(worst <= kExpMaxRelative, "fast_expf on [-86, 88]: max relative error %.3g at x = %.9g (limit %.1e)", worst,
-                 static_cast<double>(worst_x), kExpMaxRelative);
+  harness::check(worst <= kExpMaxRelative, "fast_expf on [-86, 88]: max relative error %.3g at x = %.9g (limit %.1e)",
+                 worst, static_cast<double>(worst_x), kExpMaxRelative);
   const float inf = std::numeric_limits<float>::infinity();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   harness::check(safepilco::fast_expf(0.0f) == 1.0f && safepilco::fast_expf(-0.0f) == 1.0f, "fast_expf(+-0) == 1");
-  harness::check(safepilco::fast_expf(-86.5f) == 0.0f && safepilco::fast_expf(-1e30f) == 0.0f && safepilco::fast_expf(-inf) == 0.0f,
+  harness::check(safepilco::fast_expf(-86.5f) == 0.0f && safepilco::fast_expf(-1e30f) == 0.0f &&
+                     safepilco::fast_expf(-inf) == 0.0f,
                  "fast_expf below -86 and of -Inf is 0");
-  harness::check(safepilco::fast_expf(88.5f) == inf && safepilco::fast_expf(inf) == inf, "fast_expf above 88 and of +Inf is +Inf");
+  harness::check(safepilco::fast_expf(88.5f) == inf && safepilco::fast_expf(inf) == inf,
+                 "fast_expf above 88 and of +Inf is +Inf");
   harness::check(std::isnan(safepilco::fast_expf(nan)), "fast_expf(NaN) is NaN");
 }
 
@@ -72,8 +74,9 @@ void test_exp2_nonpositive() {
   };
   sample(1e-30f, 125.0f, [&](float t) { measure(-t); });
   measure(0.0f);
-  harness::check(worst <= kExpMaxRelative, "fast_exp2_nonpositive on [-125, 0]: max relative error %.3g at t = %.9g (limit %.1e)",
-                 worst, static_cast<double>(worst_t), kExpMaxRelative);
+  harness::check(worst <= kExpMaxRelative,
+                 "fast_exp2_nonpositive on [-125, 0]: max relative error %.3g at t = %.9g (limit %.1e)", worst,
+                 static_cast<double>(worst_t), kExpMaxRelative);
   const float floor = std::ldexp(1.0f, -125);
   harness::check(safepilco::fast_exp2_nonpositive(-200.0f) == floor &&
                      safepilco::fast_exp2_nonpositive(-std::numeric_limits<float>::infinity()) == floor,
@@ -90,14 +93,16 @@ void test_sin() {
     bounded_accurate &= y <= 1.0f && y >= -1.0f;
     const double err = std::fabs(y - ref);
     if (err > worst) worst = err, worst_x = x;
-    if (std::fabs(x) <= 0.7853981f && ref != 0.0 && err / std::fabs(ref) > worst_rel) worst_rel = err / std::fabs(ref), worst_rel_x = x;
+    if (std::fabs(x) <= 0.7853981f && ref != 0.0 && err / std::fabs(ref) > worst_rel)
+      worst_rel = err / std::fabs(ref), worst_rel_x = x;
   };
   sample(1e-30f, 6433.0f, measure);
   sample(1e-30f, 6433.0f, [&](float x) { measure(-x); });
-  harness::check(worst <= kSinMaxAbsolute, "fast_sinf on |x| <= 6433: max absolute error %.3g at x = %.9g (limit %.1e)", worst,
-                 static_cast<double>(worst_x), kSinMaxAbsolute);
-  harness::check(worst_rel <= kSinMaxRelativeSmall, "fast_sinf on |x| <= pi/4: max relative error %.3g at x = %.9g (limit %.1e)",
-                 worst_rel, static_cast<double>(worst_rel_x), kSinMaxRelativeSmall);
+  harness::check(worst <= kSinMaxAbsolute, "fast_sinf on |x| <= 6433: max absolute error %.3g at x = %.9g (limit %.1e)",
+                 worst, static_cast<double>(worst_x), kSinMaxAbsolute);
+  harness::check(worst_rel <= kSinMaxRelativeSmall,
+                 "fast_sinf on |x| <= pi/4: max relative error %.3g at x = %.9g (limit %.1e)", worst_rel,
+                 static_cast<double>(worst_rel_x), kSinMaxRelativeSmall);
   // Where the cosine kernel is near 1: every multiple of pi/2 up to 6433 and 4 ulps either side.
   for (int n = 0; n <= 4095; ++n) {
     float x = static_cast<float>(n * 1.5707963267948966);
@@ -107,7 +112,8 @@ void test_sin() {
       bounded_accurate &= y <= 1.0f && y >= -1.0f && z <= 1.0f && z >= -1.0f;
     }
   }
-  harness::check(bounded_accurate, "fast_sinf on |x| <= 6433 (unclamped) is in [-1, 1], also next to every multiple of pi/2");
+  harness::check(bounded_accurate,
+                 "fast_sinf on |x| <= 6433 (unclamped) is in [-1, 1], also next to every multiple of pi/2");
   bool bounded = true;
   sample(6433.0f, 3.4e38f, [&](float x) {
     const float s = safepilco::fast_sinf(x), t = safepilco::fast_sinf(-x);

@@ -63,7 +63,8 @@ void test_no_policy_and_ab_slots() {
                  "no blob: compiled-in linear fallback runs (u = %.3f)", static_cast<double>(u));
   x[0] = -10.0f;
   s = controller.step(x, &u);
-  harness::check(u == 1.5f && (s.adjustments & safepilco::kAdjustClamped) != 0, "fallback output clamped to hardware bounds");
+  harness::check(u == 1.5f && (s.adjustments & safepilco::kAdjustClamped) != 0,
+                 "fallback output clamped to hardware bounds");
 
   Spec a = simple_spec();
   std::size_t size_a = write(a, blob_a);
@@ -122,18 +123,21 @@ void test_install_checks() {
   s = simple_spec();
   s.has_bounds = true, s.action_lo[0] = 1.6f, s.action_hi[0] = 2.0f;
   n = write(s, blob_a);
-  harness::check(c.load(blob_a, n).error == BlobError::kBoundsOutsideHardware, "blob bounds disjoint from hardware refused");
+  harness::check(c.load(blob_a, n).error == BlobError::kBoundsOutsideHardware,
+                 "blob bounds disjoint from hardware refused");
   s = simple_spec();
   s.fallback_kind = safepilco::blob::FallbackKind::kConstant, s.fallback[0] = 1.75f;
   n = write(s, blob_a);
-  harness::check(c.load(blob_a, n).error == BlobError::kFallbackOutsideBounds, "blob fallback outside hardware bounds refused");
+  harness::check(c.load(blob_a, n).error == BlobError::kFallbackOutsideBounds,
+                 "blob fallback outside hardware bounds refused");
 
   ControllerConfig bad = config_4x1();
   bad.action_lo[0] = 2.0f;
   harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadBounds, "config: lo > hi rejected");
   bad = config_4x1();
   bad.fallback.offset[0] = 5.0f;
-  harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadFallback, "config: fallback outside bounds rejected");
+  harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadFallback,
+                 "config: fallback outside bounds rejected");
   bad = config_4x1();
   bad.state_dim = safepilco::kMaxStateDim + 1;
   harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadDims, "config: dims above capacity rejected");
@@ -141,7 +145,8 @@ void test_install_checks() {
   bad.safe_set.count = 1;
   bad.safe_set.clauses[0].count = 1;
   bad.safe_set.clauses[0].literals[0] = {4, Relation::kInside, 0.0f, 1.0f};
-  harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadSafeSet, "config: safe-set literal dim out of range rejected");
+  harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadSafeSet,
+                 "config: safe-set literal dim out of range rejected");
 }
 
 struct StateCase {
@@ -162,12 +167,14 @@ void check_form(const char* name, const safepilco::SafeSet& set, const StateCase
     c.reset_latch();
     float u;
     const StepStatus st = c.step(cases[i].x, &u);
-    const bool expected = cases[i].safe ? st.used_policy() : (st.fallback == FallbackReason::kOutsideSafeSet && st.latched);
+    const bool expected =
+        cases[i].safe ? st.used_policy() : (st.fallback == FallbackReason::kOutsideSafeSet && st.latched);
     if (!expected) {
       ++wrong;
-      harness::note("case %u: x = (%g, %g, %g, %g) reason %d", static_cast<unsigned>(i), static_cast<double>(cases[i].x[0]),
-                    static_cast<double>(cases[i].x[1]), static_cast<double>(cases[i].x[2]),
-                    static_cast<double>(cases[i].x[3]), static_cast<int>(st.fallback));
+      harness::note("case %u: x = (%g, %g, %g, %g) reason %d", static_cast<unsigned>(i),
+                    static_cast<double>(cases[i].x[0]), static_cast<double>(cases[i].x[1]),
+                    static_cast<double>(cases[i].x[2]), static_cast<double>(cases[i].x[3]),
+                    static_cast<int>(st.fallback));
     }
   }
   harness::check(wrong == 0, "%s: %u states classified as expected", name, static_cast<unsigned>(n));
@@ -181,8 +188,8 @@ void test_constraint_forms() {
   cars.clauses[0].literals[0] = {1, Relation::kOutside, -0.5f, 0.5f};
   cars.clauses[0].literals[1] = {3, Relation::kOutside, -0.5f, 0.5f};
   const StateCase cars_cases[] = {
-      {{0, 0.6f, 0, 0}, true},   {{0, 0, 0, -0.6f}, true}, {{0, -2, 0, 2}, true}, {{0, 0.5f, 0, 0.5f}, false},
-      {{0, 0.1f, 0, -0.2f}, false}, {{9, 0, 9, 0}, false}, {{0, 0.50001f, 0, 0}, true},
+      {{0, 0.6f, 0, 0}, true},      {{0, 0, 0, -0.6f}, true}, {{0, -2, 0, 2}, true},       {{0, 0.5f, 0, 0.5f}, false},
+      {{0, 0.1f, 0, -0.2f}, false}, {{9, 0, 9, 0}, false},    {{0, 0.50001f, 0, 0}, true},
   };
   check_form("|x1| > a OR |x3| > a", cars, cars_cases, sizeof cars_cases / sizeof cars_cases[0]);
   // |th1| < tmax AND |th2| < tmax: two clauses of one inside-literal each (double pendulum).
@@ -193,17 +200,21 @@ void test_constraint_forms() {
   pendulum.clauses[1].count = 1;
   pendulum.clauses[1].literals[0] = {2, Relation::kInside, -1.0f, 1.0f};
   const StateCase pendulum_cases[] = {
-      {{0, 5, 0, 5}, true}, {{1, 0, -1, 0}, true}, {{1.01f, 0, 0, 0}, false}, {{0, 0, -1.01f, 0}, false},
-      {{2, 0, 2, 0}, false},
+      {{0, 5, 0, 5}, true},       {{1, 0, -1, 0}, true}, {{1.01f, 0, 0, 0}, false},
+      {{0, 0, -1.01f, 0}, false}, {{2, 0, 2, 0}, false},
   };
-  check_form("|th1| < tmax AND |th2| < tmax", pendulum, pendulum_cases, sizeof pendulum_cases / sizeof pendulum_cases[0]);
+  check_form("|th1| < tmax AND |th2| < tmax", pendulum, pendulum_cases,
+             sizeof pendulum_cases / sizeof pendulum_cases[0]);
   // T_z2 <= 20.5: one at-most literal (building automation).
   safepilco::SafeSet bas;
   bas.count = 1;
   bas.clauses[0].count = 1;
   bas.clauses[0].literals[0] = {1, Relation::kAtMost, 0.0f, 20.5f};
   const StateCase bas_cases[] = {
-      {{0, 20.5f, 0, 0}, true}, {{0, -40, 0, 0}, true}, {{0, 20.500002f, 0, 0}, false}, {{0, 35, 0, 0}, false},
+      {{0, 20.5f, 0, 0}, true},
+      {{0, -40, 0, 0}, true},
+      {{0, 20.500002f, 0, 0}, false},
+      {{0, 35, 0, 0}, false},
   };
   check_form("T_z2 <= 20.5", bas, bas_cases, sizeof bas_cases / sizeof bas_cases[0]);
   // x >= lo: the fourth relation.
@@ -244,8 +255,9 @@ void test_non_finite_and_latch() {
   s = c.step(inside, &u);
   harness::check(s.used_policy() && !s.latched, "after reset_latch: policy again");
   const safepilco::GateCounters& k = c.counters();
-  harness::check(k.non_finite_state == 4 && k.outside_safe_set == 1 && k.latched == 1 && k.steps == 8 && k.no_policy == 0,
-                 "counters: 4 non-finite, 1 outside, 1 latched, 8 steps");
+  harness::check(
+      k.non_finite_state == 4 && k.outside_safe_set == 1 && k.latched == 1 && k.steps == 8 && k.no_policy == 0,
+      "counters: 4 non-finite, 1 outside, 1 latched, 8 steps");
 
   // An outside-literal holds for NaN (it is "not inside"), so the linear fast path runs the
   // policy on such a state; the non-finite action must still be reported as a non-finite state,
@@ -291,11 +303,13 @@ void test_bounds_and_slew() {
   float u;
   const float x[4] = {1.5707964f, 0, 0, 0};
   StepStatus st = c.step(x, &u);
-  harness::check(u == 1.5f && (st.adjustments & safepilco::kAdjustClamped) != 0, "policy output 3.0 clamped to hardware bound 1.5");
+  harness::check(u == 1.5f && (st.adjustments & safepilco::kAdjustClamped) != 0,
+                 "policy output 3.0 clamped to hardware bound 1.5");
   s.has_bounds = true, s.action_lo[0] = -0.5f, s.action_hi[0] = 0.75f;
   c.load(blob_a, write(s, blob_a));
   st = c.step(x, &u);
-  harness::check(u == 0.75f && (st.adjustments & safepilco::kAdjustClamped) != 0, "blob bounds tighten: clamped to 0.75");
+  harness::check(u == 0.75f && (st.adjustments & safepilco::kAdjustClamped) != 0,
+                 "blob bounds tighten: clamped to 0.75");
   s.action_lo[0] = -10.0f, s.action_hi[0] = 10.0f;
   c.load(blob_a, write(s, blob_a));
   st = c.step(x, &u);
@@ -316,7 +330,8 @@ void test_bounds_and_slew() {
     wrong += std::fabs(u - e) > 1e-6f;
   }
   // The policy asks for 3.0 every step, so every step is slew-limited (then clamped at the end).
-  harness::check(wrong == 0 && slew.counters().slew_limited == 7, "slew limit 0.25/step ramps 0.1 -> 1.5 in 6 steps (%u limited)",
+  harness::check(wrong == 0 && slew.counters().slew_limited == 7,
+                 "slew limit 0.25/step ramps 0.1 -> 1.5 in 6 steps (%u limited)",
                  static_cast<unsigned>(slew.counters().slew_limited));
 
   // The blob's constant fallback replaces the firmware fallback while that blob is active.
@@ -325,7 +340,8 @@ void test_bounds_and_slew() {
   s.fallback_kind = safepilco::blob::FallbackKind::kConstant, s.fallback[0] = -0.25f;
   cf.load(blob_a, write(s, blob_a));
   st = cf.step(nan_state, &u);
-  harness::check(st.fallback == FallbackReason::kNonFiniteState && u == -0.25f, "blob constant fallback used (u = -0.25)");
+  harness::check(st.fallback == FallbackReason::kNonFiniteState && u == -0.25f,
+                 "blob constant fallback used (u = -0.25)");
 }
 
 // The general evaluator of the shared constraint language (also used off the device).
@@ -344,8 +360,9 @@ void test_safe_set_contains() {
                  "safe_set_contains: OR inside a clause, AND across clauses");
   harness::check(safepilco::safe_set_contains(set, nan_first, 3) && !safepilco::safe_set_contains(set, nan_only, 3),
                  "safe_set_contains: a NaN coordinate satisfies no literal (even 'outside')");
-  harness::check(!safepilco::safe_set_contains(set, inside, 2) && safepilco::safe_set_contains(safepilco::SafeSet{}, neither, 3),
-                 "safe_set_contains: literal beyond state_dim never holds; empty set is everything");
+  harness::check(
+      !safepilco::safe_set_contains(set, inside, 2) && safepilco::safe_set_contains(safepilco::SafeSet{}, neither, 3),
+      "safe_set_contains: literal beyond state_dim never holds; empty set is everything");
 }
 
 void test_no_heap_in_step() {

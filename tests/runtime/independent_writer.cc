@@ -130,8 +130,14 @@ std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
   } else {
     o.zeros(8 * s.U);
   }
-  if (s.has_slew) o.floats(s.slew, s.U); else o.zeros(4 * s.U);
-  if (constant) o.floats(s.fallback, s.U); else o.zeros(4 * s.U);
+  if (s.has_slew)
+    o.floats(s.slew, s.U);
+  else
+    o.zeros(4 * s.U);
+  if (constant)
+    o.floats(s.fallback, s.U);
+  else
+    o.zeros(4 * s.U);
   for (std::size_t c = 0; c < s.safe_set.count; ++c) {
     const safepilco::Clause& clause = s.safe_set.clauses[c];
     o.u8(clause.count), o.u8(0), o.u16(0);

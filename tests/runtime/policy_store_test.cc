@@ -160,7 +160,8 @@ void test_other_slot_when_newest_is_refused() {
   independent_writer::put_u32(slot + safepilco::store::kOffSequence, 99);
   independent_writer::put_u32(slot + safepilco::store::kOffLength, static_cast<std::uint32_t>(bad.size));
   independent_writer::put_u32(slot + safepilco::store::kOffBlobCrc, safepilco::crc32(bad.bytes, bad.size));
-  independent_writer::put_u32(slot + safepilco::store::kOffHeaderCrc, safepilco::crc32(slot, safepilco::store::kOffHeaderCrc));
+  independent_writer::put_u32(slot + safepilco::store::kOffHeaderCrc,
+                              safepilco::crc32(slot, safepilco::store::kOffHeaderCrc));
   independent_writer::put_u32(slot + safepilco::store::kOffCommit, safepilco::store::kCommitted);
   BootChoice c;
   const Blob* allowed[] = {&g_v1};
@@ -179,8 +180,8 @@ void test_other_slot_when_newest_is_refused() {
 // Cuts power after each step of `blob`'s update over `start`; every reboot must give one of
 // `allowed` (index 0: the one before, index 1: the new one), the new one once the update is
 // complete. Returns the number of violations (printed).
-int cut_every_step(const Flash& start, const Blob& blob, const Blob* const* allowed, long* steps_out,
-                   int* old_count, int* new_count) {
+int cut_every_step(const Flash& start, const Blob& blob, const Blob* const* allowed, long* steps_out, int* old_count,
+                   int* new_count) {
   const long steps = update_steps(start, blob);
   *steps_out = steps;
   int violations = 0;
@@ -195,9 +196,8 @@ int cut_every_step(const Flash& start, const Blob& blob, const Blob* const* allo
     if (which == 1) ++*new_count;
     if (!good) {
       if (violations < 3) {
-        harness::note("cut after step %ld of %ld: booted %s (%u bytes), slots %s / %s", cut, steps,
-                      to_string(c.source), static_cast<unsigned>(c.size), to_string(c.slot_status[0]),
-                      to_string(c.slot_status[1]));
+        harness::note("cut after step %ld of %ld: booted %s (%u bytes), slots %s / %s", cut, steps, to_string(c.source),
+                      static_cast<unsigned>(c.size), to_string(c.slot_status[0]), to_string(c.slot_status[1]));
       }
       ++violations;
     }
@@ -211,14 +211,18 @@ void test_power_cuts() {
   {
     const Blob* allowed[] = {&g_builtin, &g_v1};
     const int v = cut_every_step(g_empty, g_v1, allowed, &steps, &old_count, &new_count);
-    harness::check(v == 0 && steps > 2, "first update, power cut at each of its %ld steps: always the compiled-in "
-                   "blob or v1 (%d / %d times), %d violations", steps, old_count, new_count, v);
+    harness::check(v == 0 && steps > 2,
+                   "first update, power cut at each of its %ld steps: always the compiled-in "
+                   "blob or v1 (%d / %d times), %d violations",
+                   steps, old_count, new_count, v);
   }
   {
     const Blob* allowed[] = {&g_v1, &g_v2};
     const int v = cut_every_step(g_with_v1, g_v2, allowed, &steps, &old_count, &new_count);
-    harness::check(v == 0 && old_count >= steps - 1, "update over v1, power cut at each of its %ld steps: v1 until "
-                   "the commit (%d), then v2 (%d), %d violations", steps, old_count, new_count, v);
+    harness::check(v == 0 && old_count >= steps - 1,
+                   "update over v1, power cut at each of its %ld steps: v1 until "
+                   "the commit (%d), then v2 (%d), %d violations",
+                   steps, old_count, new_count, v);
   }
   // A second update after each interrupted first one, itself cut at every step.
   const long first_steps = update_steps(g_with_v1, g_v2);
@@ -266,7 +270,8 @@ void test_unsafe_writer_is_caught() {
     independent_writer::put_u32(header + safepilco::store::kOffSequence, 2);
     independent_writer::put_u32(header + safepilco::store::kOffLength, static_cast<std::uint32_t>(g_v2.size));
     independent_writer::put_u32(header + safepilco::store::kOffBlobCrc, safepilco::crc32(g_v2.bytes, g_v2.size));
-    independent_writer::put_u32(header + safepilco::store::kOffHeaderCrc, safepilco::crc32(header, safepilco::store::kOffHeaderCrc));
+    independent_writer::put_u32(header + safepilco::store::kOffHeaderCrc,
+                                safepilco::crc32(header, safepilco::store::kOffHeaderCrc));
     independent_writer::put_u32(header + safepilco::store::kOffCommit, safepilco::store::kCommitted);
     std::uint8_t padded[2048 + 4];
     std::memset(padded, 0xFF, sizeof padded);
@@ -277,8 +282,10 @@ void test_unsafe_writer_is_caught() {
     const Blob* allowed[] = {&g_v1, &g_v2};
     if (boot_which(g_work, allowed, 2) < 0) ++torn;
   }
-  harness::check(torn > 0, "an in-place writer cut at each of %ld steps boots neither v1 nor v2 %d times "
-                 "(the check detects it)", steps, torn);
+  harness::check(torn > 0,
+                 "an in-place writer cut at each of %ld steps boots neither v1 nor v2 %d times "
+                 "(the check detects it)",
+                 steps, torn);
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ void check_size(const SizeCase& size) {
   const Spec spec = make_spec(size, 1234u + static_cast<std::uint32_t>(size.state * 100 + size.basis));
   const safepilco::EncodeResult encoded = safepilco::encode_blob(contents_of(spec), buffer, sizeof buffer);
   if (!harness::check(encoded.ok(), "%s: encode %u/%u/%u", size.task, static_cast<unsigned>(size.state),
-                     static_cast<unsigned>(size.action), static_cast<unsigned>(size.basis))) return;
+                      static_cast<unsigned>(size.action), static_cast<unsigned>(size.basis)))
+    return;
   const safepilco::LoadResult result = safepilco::load_blob(buffer, encoded.size, &loaded);
   if (!harness::check(result.ok(), "%s: load (%s)", size.task, safepilco::to_string(result.error))) return;
 
@@ -33,7 +34,8 @@ void check_size(const SizeCase& size) {
   Eigen::internal::set_is_malloc_allowed(false);
   for (int k = 0; k < kStatesPerCase; ++k) {
     float x[safepilco::kMaxStateDim];
-    for (std::size_t d = 0; d < spec.D; ++d) x[d] = static_cast<float>(spec.mean[d] + 1.5 * spec.scale[d] * rng.normal());
+    for (std::size_t d = 0; d < spec.D; ++d)
+      x[d] = static_cast<float>(spec.mean[d] + 1.5 * spec.scale[d] * rng.normal());
     float u[safepilco::kMaxActionDim];
     loaded.policy.evaluate(x, u);
     double ref[safepilco::kMaxActionDim];

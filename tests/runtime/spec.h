@@ -42,9 +42,8 @@ struct SizeCase {
 
 // The policy sizes of issue 2's table.
 inline constexpr SizeCase kSizeCases[] = {
-    {"MountainCar", 2, 1, 25},      {"InvertedPendulum", 4, 1, 5}, {"Pendulum", 3, 1, 30},
-    {"DoublePendulum", 6, 1, 40},   {"Swimmer", 8, 2, 40},         {"SafeCars", 4, 1, 40},
-    {"BAS", 7, 1, 0},               {"SafeSwimmer", 9, 2, 30},
+    {"MountainCar", 2, 1, 25}, {"InvertedPendulum", 4, 1, 5}, {"Pendulum", 3, 1, 30}, {"DoublePendulum", 6, 1, 40},
+    {"Swimmer", 8, 2, 40},     {"SafeCars", 4, 1, 40},        {"BAS", 7, 1, 0},       {"SafeSwimmer", 9, 2, 30},
 };
 
 // Plausible trained parameters (PILCO's initialisation statistics, widened) for a size case.

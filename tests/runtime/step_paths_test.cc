@@ -116,7 +116,8 @@ void check_non_finite(std::size_t D, std::size_t U, bool zero_weight, bool outsi
     if (outside_literal) {
       config.safe_set.count = 1;
       config.safe_set.clauses[0].count = 1;
-      config.safe_set.clauses[0].literals[0] = {static_cast<std::uint8_t>(d), safepilco::Relation::kOutside, 1e6f, 2e6f};
+      config.safe_set.clauses[0].literals[0] = {static_cast<std::uint8_t>(d), safepilco::Relation::kOutside, 1e6f,
+                                                2e6f};
     }
     Controller* c = install(spec, config);
     if (c == nullptr) {
@@ -129,7 +130,8 @@ void check_non_finite(std::size_t D, std::size_t U, bool zero_weight, bool outsi
       x[d] = bad;
       const safepilco::StepStatus s = c->step(x, u);
       ++steps;
-      bool ok = s.fallback == safepilco::FallbackReason::kNonFiniteState && !s.latched && !c->latched() && s.adjustments == 0;
+      bool ok =
+          s.fallback == safepilco::FallbackReason::kNonFiniteState && !s.latched && !c->latched() && s.adjustments == 0;
       for (std::size_t a = 0; a < U; ++a) ok &= u[a] == kFallbackOffset;
       wrong += !ok;
     }
@@ -150,7 +152,8 @@ void check_non_finite(std::size_t D, std::size_t U, bool zero_weight, bool outsi
 safepilco::Literal random_literal(Rng& rng, std::size_t D) {
   safepilco::Literal l;
   l.dim = static_cast<std::uint8_t>(rng.next() % D);
-  l.relation = static_cast<safepilco::Relation>(static_cast<std::uint8_t>(safepilco::Relation::kInside) + rng.next() % 4);
+  l.relation =
+      static_cast<safepilco::Relation>(static_cast<std::uint8_t>(safepilco::Relation::kInside) + rng.next() % 4);
   const float a = static_cast<float>(rng.uniform(-2.0, 2.0)), b = static_cast<float>(rng.uniform(-2.0, 2.0));
   l.lo = a < b ? a : b;
   l.hi = a < b ? b : a;
@@ -191,7 +194,8 @@ void check_random_safe_sets(bool slew) {
       for (std::size_t d = 0; d < D; ++d) x[d] = static_cast<float>(rng.uniform(-2.5, 2.5));
       c->reset_latch();
       const safepilco::StepStatus s = c->step(x, u);
-      const bool expected = safepilco::safe_set_contains(config.safe_set, x, D) && safepilco::safe_set_contains(spec.safe_set, x, D);
+      const bool expected =
+          safepilco::safe_set_contains(config.safe_set, x, D) && safepilco::safe_set_contains(spec.safe_set, x, D);
       inside += expected;
       ++total;
       wrong += expected ? !s.used_policy() : !(s.fallback == safepilco::FallbackReason::kOutsideSafeSet && s.latched);

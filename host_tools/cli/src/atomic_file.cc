@@ -82,7 +82,8 @@ void check_output_file(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   const std::string directory = parent.empty() ? "." : parent.string();
   std::error_code error;
-  if (!std::filesystem::is_directory(directory, error)) throw CliError(ExitCode::kOutput, path + ": no directory " + directory);
+  if (!std::filesystem::is_directory(directory, error))
+    throw CliError(ExitCode::kOutput, path + ": no directory " + directory);
   if (::access(directory.c_str(), W_OK | X_OK) != 0) fail(path, "directory not writable", errno);
   if (std::filesystem::is_directory(path, error)) throw CliError(ExitCode::kOutput, path + ": is a directory");
 }

@@ -44,9 +44,7 @@ json describe_policy(const BlobFile& file) {
   const Policy& p = file.blob->policy;
   const std::size_t D = p.state_dim, U = p.action_dim, N = p.basis_count;
   std::size_t offset = blob::header::kSize + blob::policy::kArrays;
-  json policy = {{"kind", p.kind == blob::PolicyKind::kRbf ? "rbf" : "linear"},
-                 {"state_dim", D},
-                 {"action_dim", U}};
+  json policy = {{"kind", p.kind == blob::PolicyKind::kRbf ? "rbf" : "linear"}, {"state_dim", D}, {"action_dim", U}};
   if (p.kind == blob::PolicyKind::kRbf) policy["basis_functions"] = N;
   policy["input_mean"] = read_floats(file.bytes, offset, D);
   policy["input_scale"] = read_floats(file.bytes, offset, D);
@@ -179,13 +177,13 @@ std::string format_blob_description(const json& d) {
   std::string out = fmt::format("{}: valid SafePILCO policy blob, format {}, {} bytes\n", d["file"].get<std::string>(),
                                 d["format"].get<std::string>(), d["size_bytes"].get<std::uint32_t>());
   out += fmt::format("task            {}\ntrainer         {}\nseed            {}\ncontent id      {}\n",
-                     m["task"].get<std::string>(), m["trainer_version"].get<std::string>(), m["seed"].get<std::uint64_t>(),
-                     m["content_id"].get<std::string>());
-  out += fmt::format("predicted risk  {:.6g} (epsilon {:.6g}): {}\n", m["predicted_risk"].get<double>(),
-                     m["epsilon"].get<double>(),
-                     m["certified"].get<bool>() ? "certified"
-                                                : (m["export_forced"].get<bool>() ? "NOT certified, export forced (--force)"
-                                                                                  : "NOT certified"));
+                     m["task"].get<std::string>(), m["trainer_version"].get<std::string>(),
+                     m["seed"].get<std::uint64_t>(), m["content_id"].get<std::string>());
+  out += fmt::format(
+      "predicted risk  {:.6g} (epsilon {:.6g}): {}\n", m["predicted_risk"].get<double>(), m["epsilon"].get<double>(),
+      m["certified"].get<bool>()
+          ? "certified"
+          : (m["export_forced"].get<bool>() ? "NOT certified, export forced (--force)" : "NOT certified"));
   out += fmt::format("\npolicy          {}, state dim {}, action dim {}", p["kind"].get<std::string>(),
                      p["state_dim"].get<int>(), p["action_dim"].get<int>());
   if (p.contains("basis_functions")) out += fmt::format(", {} basis functions", p["basis_functions"].get<int>());

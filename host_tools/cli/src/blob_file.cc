@@ -19,8 +19,8 @@ TaskFile load_task_for_blob(const BlobFile& blob, const std::string& task) {
   if (!task.empty()) return load_task(task);
   const std::string named = blob.blob->metadata.task_name;
   if (!builtin_task(named)) {
-    throw CliError(ExitCode::kUsage,
-                   blob.path + ": the blob's task '" + named + "' is not a built-in task; give its task file with --task");
+    throw CliError(ExitCode::kUsage, blob.path + ": the blob's task '" + named +
+                                         "' is not a built-in task; give its task file with --task");
   }
   return load_task(named);
 }

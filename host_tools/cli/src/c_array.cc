@@ -33,7 +33,8 @@ constexpr const char* kKeywords[] = {
 
 std::string include_guard(const std::string& header_name) {
   std::string guard;
-  for (const char c : header_name) guard += std::isalnum(static_cast<unsigned char>(c)) != 0 ? static_cast<char>(std::toupper(c)) : '_';
+  for (const char c : header_name)
+    guard += std::isalnum(static_cast<unsigned char>(c)) != 0 ? static_cast<char>(std::toupper(c)) : '_';
   return guard + "_";
 }
 

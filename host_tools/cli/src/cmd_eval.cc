@@ -31,8 +31,8 @@ void add_eval_command(CLI::App& app) {
     const auto plant = make_plant(task);
     const EvalOptions options = apply_overrides(default_eval_options(task), args->overrides);
     const EvalReport report = evaluate_blob(blob, task, *plant, options);
-    const std::string text = args->json ? eval_report_json(report, task, options).dump(2) + "\n"
-                                        : format_eval_report(report, task, options);
+    const std::string text =
+        args->json ? eval_report_json(report, task, options).dump(2) + "\n" : format_eval_report(report, task, options);
     std::fwrite(text.data(), 1, text.size(), stdout);
   });
 }

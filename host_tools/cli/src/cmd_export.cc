@@ -72,11 +72,12 @@ void run(const ExportArgs& args) {
   const nlohmann::json policy_file = load_run_json(args.run_dir, run_file::kPolicy);
   const nlohmann::json run = load_run_json(args.run_dir, run_file::kRun);
   const std::string policy_source = run_path(args.run_dir, run_file::kPolicy);
-  const learn::ExportedPolicy policy = exported_policy_from_json(policy_file.value("policy", nlohmann::json()), policy_source);
+  const learn::ExportedPolicy policy =
+      exported_policy_from_json(policy_file.value("policy", nlohmann::json()), policy_source);
   if (policy.state_dim != task.state_dim || policy.action_dim != task.action_dim) {
-    throw CliError(ExitCode::kMismatch, fmt::format("{}: policy has D={}, U={} but the run's task has D={}, U={}",
-                                                    policy_source, policy.state_dim, policy.action_dim, task.state_dim,
-                                                    task.action_dim));
+    throw CliError(ExitCode::kMismatch,
+                   fmt::format("{}: policy has D={}, U={} but the run's task has D={}, U={}", policy_source,
+                               policy.state_dim, policy.action_dim, task.state_dim, task.action_dim));
   }
   ExportRequest request;
   request.policy = &policy;
@@ -87,12 +88,13 @@ void run(const ExportArgs& args) {
   const std::vector<std::uint8_t> bytes = build_blob(request);
   write_file_atomically(outputs.blob, std::string(bytes.begin(), bytes.end()));
   const bool certified = learn::certified(request.predicted_risk, task.config.epsilon);
-  const std::string verdict = fmt::format("{}: predicted risk {:.4g}, epsilon {:.3g}",
-                                          certified ? "certified" : "NOT certified, forced", request.predicted_risk,
-                                          task.config.epsilon);
+  const std::string verdict =
+      fmt::format("{}: predicted risk {:.4g}, epsilon {:.3g}", certified ? "certified" : "NOT certified, forced",
+                  request.predicted_risk, task.config.epsilon);
   std::printf("wrote %s (%zu bytes; task %s; %s)\n", outputs.blob.c_str(), bytes.size(), task.config.name.c_str(),
               verdict.c_str());
-  if (args.c_array) write_c_array(bytes, outputs, args, fmt::format("Task {}, seed {}; {}.", task.config.name, request.seed, verdict));
+  if (args.c_array)
+    write_c_array(bytes, outputs, args, fmt::format("Task {}, seed {}; {}.", task.config.name, request.seed, verdict));
 }
 
 }  // namespace
@@ -104,7 +106,8 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("-o,--out", args->out, "Blob file to write (default RUN_DIR/policy.blob)");
   cmd->add_flag("--c-array", args->c_array, "Also write <out>.h and <out>.c holding the blob as a const byte array");
   cmd->add_option("--symbol", args->symbol, "C symbol of the array")->capture_default_str();
-  cmd->add_flag("--force", args->force, "Export even when the predicted risk is not below epsilon (recorded in the blob)");
+  cmd->add_flag("--force", args->force,
+                "Export even when the predicted risk is not below epsilon (recorded in the blob)");
   cmd->callback([args] { run(*args); });
 }
 

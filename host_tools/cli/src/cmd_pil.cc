@@ -53,10 +53,11 @@ void print_comparison(const EvalReport& host, const EvalReport& device, const Pi
     const EvalEpisode& h = host.episodes[e];
     const EvalEpisode& d = device.episodes[e];
     const PilEpisodeComparison& c = comparison.episodes[e];
-    std::printf("%s\n", fmt::format("{:>8} {:>13.5f} {:>13.5f} {:>10.2e} {:>5}/{:<6} {:>6}/{:<7} {:>7}", e,
-                                    h.episode_return, d.episode_return, std::fabs(h.episode_return - d.episode_return),
-                                    h.violations, d.violations, h.interventions, d.interventions, c.agree() ? "yes" : "NO")
-                            .c_str());
+    std::printf("%s\n",
+                fmt::format("{:>8} {:>13.5f} {:>13.5f} {:>10.2e} {:>5}/{:<6} {:>6}/{:<7} {:>7}", e, h.episode_return,
+                            d.episode_return, std::fabs(h.episode_return - d.episode_return), h.violations,
+                            d.violations, h.interventions, d.interventions, c.agree() ? "yes" : "NO")
+                    .c_str());
     if (c.first_action_difference >= 0) {
       std::printf("         first action difference above %.0e at step %d (%.3e); %s\n", kPilActionTolerance,
                   c.first_action_difference, c.action_difference,
@@ -128,9 +129,10 @@ void add_pil_command(CLI::App& app) {
       throw CliError(ExitCode::kPilDisagrees,
                      "device and host disagree: " + comparison.disagreement(host, device_report));
     }
-    std::printf("device and host agree within the float32 tolerance (%.0e relative), with the same gate interventions "
-                "at the same steps\n",
-                kPilReturnTolerance);
+    std::printf(
+        "device and host agree within the float32 tolerance (%.0e relative), with the same gate interventions "
+        "at the same steps\n",
+        kPilReturnTolerance);
   });
 }
 

@@ -43,7 +43,8 @@ void run(const ReportArgs& args) {
 
 void add_report_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
-      "report", "Aggregate run directories by task: learning curves over seeds, Table-2 metrics, wall times (md, json, svg)");
+      "report",
+      "Aggregate run directories by task: learning curves over seeds, Table-2 metrics, wall times (md, json, svg)");
   auto args = std::make_shared<ReportArgs>();
   cmd->add_option("RUN_DIR", args->runs, "Run directories (e.g. runs/sweep/*/)")->required();
   cmd->add_option("-o,--out", args->out, "Output directory (default report)");

@@ -74,7 +74,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
     std::uint64_t value = 0;
     const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
     if (part.empty() || error != std::errc() || end != part.data() + part.size()) {
-      throw CliError(ExitCode::kUsage, fmt::format("--seeds '{}': '{}' is not a seed (a non-negative integer)", text, part));
+      throw CliError(ExitCode::kUsage,
+                     fmt::format("--seeds '{}': '{}' is not a seed (a non-negative integer)", text, part));
     }
     return value;
   };
@@ -88,8 +89,10 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
       seeds.push_back(number(part));
     } else {
       const std::uint64_t first = number(part.substr(0, dash)), last = number(part.substr(dash + 1));
-      if (first > last) throw CliError(ExitCode::kUsage, fmt::format("--seeds '{}': the range '{}' is empty", text, part));
-      if (last - first >= 100000) throw CliError(ExitCode::kUsage, fmt::format("--seeds '{}': the range '{}' is too long", text, part));
+      if (first > last)
+        throw CliError(ExitCode::kUsage, fmt::format("--seeds '{}': the range '{}' is empty", text, part));
+      if (last - first >= 100000)
+        throw CliError(ExitCode::kUsage, fmt::format("--seeds '{}': the range '{}' is too long", text, part));
       for (std::uint64_t s = first; s <= last; ++s) seeds.push_back(s);
     }
     if (comma == std::string_view::npos) break;
@@ -123,10 +126,12 @@ CellState cell_state(const Cell& cell) {
   const nlohmann::json run = load_run_json(cell.directory.string(), run_file::kRun);
   const std::string path = run_path(cell.directory.string(), run_file::kRun);
   const std::string task = run.value("task", "");
-  const bool seed_matches = run.contains("seed") && run["seed"].is_number_unsigned() && run["seed"].get<std::uint64_t>() == cell.seed;
+  const bool seed_matches =
+      run.contains("seed") && run["seed"].is_number_unsigned() && run["seed"].get<std::uint64_t>() == cell.seed;
   if (task != cell.task_name || !seed_matches) {
-    throw CliError(ExitCode::kMismatch, fmt::format("{} holds a run of task '{}' with seed {}, not '{}' with seed {}", path, task,
-                                                    run.contains("seed") ? run["seed"].dump() : "?", cell.task_name, cell.seed));
+    throw CliError(ExitCode::kMismatch,
+                   fmt::format("{} holds a run of task '{}' with seed {}, not '{}' with seed {}", path, task,
+                               run.contains("seed") ? run["seed"].dump() : "?", cell.task_name, cell.seed));
   }
   return run.value("status", "") == "complete" ? CellState::kComplete : CellState::kInterrupted;
 }
@@ -141,8 +146,9 @@ std::vector<Cell> make_cells(const SweepArgs& args, const fs::path& root, const 
     const std::string argument = builtin ? name_or_path : fs::absolute(name_or_path).lexically_normal().string();
     const auto [it, inserted] = tasks.emplace(task.config.name, argument);
     if (!inserted && it->second != argument) {
-      throw CliError(ExitCode::kUsage, fmt::format("two tasks are named '{}' ({} and {}); their run directories would collide",
-                                                   task.config.name, it->second, argument));
+      throw CliError(ExitCode::kUsage,
+                     fmt::format("two tasks are named '{}' ({} and {}); their run directories would collide",
+                                 task.config.name, it->second, argument));
     }
   }
   std::vector<Cell> cells;
@@ -155,10 +161,19 @@ std::vector<Cell> make_cells(const SweepArgs& args, const fs::path& root, const 
       const std::string cell_name = fmt::format("{}-seed{}", name, seed);
       cell.directory = root / cell_name;
       cell.state = cell_state(cell);
-      std::vector<std::string> words = {"flock", "--nonblock", "--conflict-exit-code", std::to_string(kLockedExitCode),
+      std::vector<std::string> words = {"flock",
+                                        "--nonblock",
+                                        "--conflict-exit-code",
+                                        std::to_string(kLockedExitCode),
                                         (root / kLockDirectory / (cell_name + ".lock")).string(),
-                                        binary, "train", argument, "--seed", std::to_string(seed),
-                                        "--out", cell.directory.string(), "--quiet"};
+                                        binary,
+                                        "train",
+                                        argument,
+                                        "--seed",
+                                        std::to_string(seed),
+                                        "--out",
+                                        cell.directory.string(),
+                                        "--quiet"};
       // A resumed run continues the task its task.toml holds, overrides included.
       if (cell.state == CellState::kInterrupted) words.push_back("--resume");
       for (const std::string& set : cell.state == CellState::kInterrupted ? std::vector<std::string>{} : args.sets) {
@@ -212,7 +227,8 @@ void write_slurm(const SweepArgs& args, const fs::path& root, const std::vector<
       shell_word(commands.string()));
   write_file_atomically(commands.string(), commands_text(cells));
   write_file_atomically((root / kSlurmScript).string(), script);
-  fs::permissions(root / kSlurmScript, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
+  fs::permissions(root / kSlurmScript, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                  fs::perm_options::add);
   std::printf("%s\n", shell_line({"sbatch", (root / kSlurmScript).string()}).c_str());
 }
 
@@ -230,7 +246,8 @@ int run_forwarding_signals(const std::vector<std::string>& argv_words) {
   std::vector<char*> argv;
   for (std::string& w : storage) argv.push_back(w.data());
   argv.push_back(nullptr);
-  struct sigaction action {}, previous_int {}, previous_term {};
+  struct sigaction action {
+  }, previous_int{}, previous_term{};
   action.sa_handler = forward_signal;
   sigemptyset(&action.sa_mask);
   g_signal = 0;
@@ -247,7 +264,8 @@ int run_forwarding_signals(const std::vector<std::string>& argv_words) {
   }
   sigaction(SIGINT, &previous_int, nullptr);
   sigaction(SIGTERM, &previous_term, nullptr);
-  if (error != 0) throw CliError(ExitCode::kToolMissing, fmt::format("cannot start {}: {}", argv_words[0], std::strerror(error)));
+  if (error != 0)
+    throw CliError(ExitCode::kToolMissing, fmt::format("cannot start {}: {}", argv_words[0], std::strerror(error)));
   return status;
 }
 
@@ -283,7 +301,8 @@ void run_local(const SweepArgs& args, const fs::path& root, const std::vector<co
                    "write a Slurm array with --slurm");
   }
   if (find_program("flock").empty()) {
-    throw CliError(ExitCode::kToolMissing, "flock (util-linux) is not on PATH; it keeps two sweeps from running one cell at once");
+    throw CliError(ExitCode::kToolMissing,
+                   "flock (util-linux) is not on PATH; it keeps two sweeps from running one cell at once");
   }
   const fs::path commands = root / kCommandsFile, joblog = root / kJoblogFile;
   write_file_atomically(commands.string(), commands_text(cells));
@@ -315,11 +334,12 @@ void run_local(const SweepArgs& args, const fs::path& root, const std::vector<co
   if (!failed.empty()) {
     std::string list;
     for (const std::string& f : failed) list += "\n  " + f;
-    throw CliError(ExitCode::kTrainingFailed,
-                   fmt::format("{} of {} cells failed (joblog {}):{}", failed.size(), cells.size(), joblog.string(), list));
+    throw CliError(ExitCode::kTrainingFailed, fmt::format("{} of {} cells failed (joblog {}):{}", failed.size(),
+                                                          cells.size(), joblog.string(), list));
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw CliError(ExitCode::kInternal, fmt::format("GNU parallel failed (wait status {}) although every job succeeded", status));
+    throw CliError(ExitCode::kInternal,
+                   fmt::format("GNU parallel failed (wait status {}) although every job succeeded", status));
   }
   std::fprintf(stderr, "sweep: all %zu cells complete\n", cells.size());
 }
@@ -338,8 +358,8 @@ void run(const SweepArgs& args) {
       pending.push_back(&c);
     }
   }
-  std::fprintf(stderr, "sweep: %zu cells in %s: %d complete (skipped), %d to resume, %zu new\n", cells.size(), root.c_str(),
-               complete, interrupted, pending.size() - static_cast<std::size_t>(interrupted));
+  std::fprintf(stderr, "sweep: %zu cells in %s: %d complete (skipped), %d to resume, %zu new\n", cells.size(),
+               root.c_str(), complete, interrupted, pending.size() - static_cast<std::size_t>(interrupted));
   std::fflush(stderr);
   if (args.dry_run) {
     std::fputs(commands_text(pending).c_str(), stdout);
@@ -362,15 +382,17 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--seeds", args->seeds, "Seeds: a list and/or ranges, e.g. 0-9 or 0,1,2 or 0-4,7")->required();
   cmd->add_option("--root", args->root, "Directory of the run directories (default runs/sweep)");
   cmd->add_option("--set", args->sets, "KEY=VALUE override passed to every `safepilco train` (repeatable)");
-  CLI::Option* jobs =
-      cmd->add_option("-j,--jobs", args->jobs, "Cells run at once by GNU parallel (default 1)")->check(CLI::PositiveNumber);
+  CLI::Option* jobs = cmd->add_option("-j,--jobs", args->jobs, "Cells run at once by GNU parallel (default 1)")
+                          ->check(CLI::PositiveNumber);
   CLI::Option* slurm = cmd->add_flag("--slurm", args->slurm,
                                      "Write ROOT/commands.txt and ROOT/sweep.sbatch (a Slurm job array) and print the "
                                      "sbatch command instead of running");
   slurm->excludes(jobs);
   cmd->add_option("--partition", args->partition, "Slurm partition (#SBATCH --partition)")->needs(slurm);
   cmd->add_option("--time", args->time, "Slurm time limit per cell, e.g. 4:00:00 (#SBATCH --time)")->needs(slurm);
-  cmd->add_option("--cpus", args->cpus, "Slurm CPUs per cell (#SBATCH --cpus-per-task)")->needs(slurm)->check(CLI::PositiveNumber);
+  cmd->add_option("--cpus", args->cpus, "Slurm CPUs per cell (#SBATCH --cpus-per-task)")
+      ->needs(slurm)
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--dry-run", args->dry_run, "Print the command of every cell still to run; run and write nothing");
   cmd->callback([args] { run(*args); });
 }

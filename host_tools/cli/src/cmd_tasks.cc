@@ -25,19 +25,24 @@ void check(const std::string& name_or_path) {
     print("no safe set: nothing to check");
     return;
   }
-  if (safe) print(fmt::format("a policy can pass the safety check only if the initial risk is below epsilon {:g}", config.epsilon));
-  else print("pilco mode: the risk is reported, nothing is blocked");
+  if (safe)
+    print(fmt::format("a policy can pass the safety check only if the initial risk is below epsilon {:g}",
+                      config.epsilon));
+  else
+    print("pilco mode: the risk is reported, nothing is blocked");
   std::optional<std::size_t> infeasible;
   for (std::size_t i = 0; i < risks.size(); ++i) {
     const InitialDistributionRisk& r = risks[i];
     if (!r.risk) {
-      print(fmt::format("{}: needs the random rollouts (the task gives no {}); `safepilco train` checks it after them",
-                        r.name, config.m_init.size() == 0 ? (config.S_init.size() == 0 ? "mean and no covariance" : "mean") : "covariance"));
+      print(fmt::format(
+          "{}: needs the random rollouts (the task gives no {}); `safepilco train` checks it after them", r.name,
+          config.m_init.size() == 0 ? (config.S_init.size() == 0 ? "mean and no covariance" : "mean") : "covariance"));
       continue;
     }
     const bool ok = !safe || r.risk->feasible(config.epsilon);
     if (!ok && !infeasible) infeasible = i;
-    print(fmt::format("{}: initial risk {:.4g}{}", r.name, r.risk->risk, safe ? (ok ? ": feasible" : ": INFEASIBLE") : ""));
+    print(fmt::format("{}: initial risk {:.4g}{}", r.name, r.risk->risk,
+                      safe ? (ok ? ": feasible" : ": INFEASIBLE") : ""));
     for (std::size_t c = 0; c < r.risk->clause_failure.size(); ++c) {
       const Clause& clause = config.constraints.clauses[c];
       print(fmt::format("  safety.clause[{}] fails with probability {:.4g}", c, r.risk->clause_failure[c]));
@@ -46,7 +51,8 @@ void check(const std::string& name_or_path) {
                           r.risk->literal_failure[c][l]));
     }
   }
-  if (infeasible) throw CliError(ExitCode::kInvalidTask, infeasible_message(task, *infeasible, *risks[*infeasible].risk));
+  if (infeasible)
+    throw CliError(ExitCode::kInvalidTask, infeasible_message(task, *infeasible, *risks[*infeasible].risk));
 }
 
 }  // namespace
@@ -72,7 +78,8 @@ void add_tasks_command(CLI::App& app) {
     for (const BuiltinTask& task : builtin_tasks()) {
       const TaskFile file = parse_task_file(task.toml, "built-in:" + std::string(task.name));
       const bool safe = file.config.mode == learn::Mode::kSafePilco;
-      std::printf("%s\n", fmt::format("{:<18} {:<5} {:<11} {}", task.name, fmt::format("{}/{}", file.state_dim, file.action_dim),
+      std::printf("%s\n", fmt::format("{:<18} {:<5} {:<11} {}", task.name,
+                                      fmt::format("{}/{}", file.state_dim, file.action_dim),
                                       safe ? "safe-pilco" : "pilco", file.description)
                               .c_str());
     }

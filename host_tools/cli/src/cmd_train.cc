@@ -74,7 +74,8 @@ std::unique_ptr<RunDirectoryLock> prepare_new_run(const std::string& directory, 
   ensure_writable_directory(directory);
   auto lock = std::make_unique<RunDirectoryLock>(directory);
   if (std::filesystem::exists(run_path(directory, run_file::kRun))) {
-    throw CliError(ExitCode::kOutput, directory + " already holds a run; continue it with --resume, or choose another --out");
+    throw CliError(ExitCode::kOutput,
+                   directory + " already holds a run; continue it with --resume, or choose another --out");
   }
   write_file_atomically(run_path(directory, run_file::kTask), task.text);
   return lock;
@@ -93,7 +94,8 @@ void check_task(const TaskFile& task, const envs::Env& plant) {
 
 // The trainer's check failed on a distribution it derived from the data: run.json and the log
 // record why, and the exit code is the one of an infeasible task file.
-[[noreturn]] void stop_infeasible(TrainingSession& session, const TaskFile& task, const learn::InfeasibleInitialState& e) {
+[[noreturn]] void stop_infeasible(TrainingSession& session, const TaskFile& task,
+                                  const learn::InfeasibleInitialState& e) {
   const std::string message = infeasible_message(task, e.distribution(), e.risk());
   session.infeasible(message);
   throw CliError(ExitCode::kInvalidTask, message);
@@ -104,15 +106,17 @@ envs::TransitionDataset load_log(const std::string& path, const envs::Env& plant
   const envs::TransitionDataset data = read_transitions_file(path, "CSV log");
   const Eigen::Index D = plant.observation_space().dim(), U = plant.action_space().dim();
   if (data.state_dim() != D || data.action_dim() != U) {
-    throw CliError(ExitCode::kMismatch, fmt::format("{}: {} state and {} action columns, the task's plant has {} and {}",
-                                                    path, data.state_dim(), data.action_dim(), D, U));
+    throw CliError(ExitCode::kMismatch,
+                   fmt::format("{}: {} state and {} action columns, the task's plant has {} and {}", path,
+                               data.state_dim(), data.action_dim(), D, U));
   }
   return data;
 }
 
 // train --from-log: one offline iteration on logged data (learn/train_from_data.h).
 void run_from_log(const TrainArgs& args) {
-  if (args.resume) throw CliError(ExitCode::kUsage, "--from-log trains in one step; it cannot be combined with --resume");
+  if (args.resume)
+    throw CliError(ExitCode::kUsage, "--from-log trains in one step; it cannot be combined with --resume");
   if (args.task.empty()) throw CliError(ExitCode::kUsage, "train needs a TASK (a task file or a built-in name)");
   const TaskFile task = override_task(load_task(args.task), args.overrides);
   const std::uint64_t seed = args.seed.value_or(0);
@@ -126,14 +130,15 @@ void run_from_log(const TrainArgs& args) {
   TrainingSession session(directory, task, seed, args.quiet, 0.0);
   const auto episodes = static_cast<int>(data.episode_ids().size());
   session.set_logged_data(args.from_log, episodes);
-  session.note(fmt::format("training {} (seed {}) from {} ({} transitions, {} episodes) into {}", task.config.name, seed,
-                           args.from_log, data.size(), episodes, directory));
+  session.note(fmt::format("training {} (seed {}) from {} ({} transitions, {} episodes) into {}", task.config.name,
+                           seed, args.from_log, data.size(), episodes, directory));
   learn::OfflineOptions options;
   options.seed = seed;
   options.hooks = session.hooks();
   learn::RunResult result;
   try {
-    result = learn::train_from_data(task.config, data, plant->observation_space().dim(), plant->action_space().dim(), options);
+    result = learn::train_from_data(task.config, data, plant->observation_space().dim(), plant->action_space().dim(),
+                                    options);
   } catch (const Interrupted&) {
     throw CliError(ExitCode::kInterrupted, "interrupted; an offline run has nothing to resume, start it again");
   } catch (const CliError&) {
@@ -162,15 +167,16 @@ void run(const TrainArgs& args) {
     if (!args.task.empty()) {
       const std::string given = load_task(args.task).config.name;
       if (given != task.config.name) {
-        throw CliError(ExitCode::kMismatch, directory + " holds a run of task '" + task.config.name + "', not '" + given + "'" +
-                                                (given == args.task ? "" : " (" + args.task + ")"));
+        throw CliError(ExitCode::kMismatch, directory + " holds a run of task '" + task.config.name + "', not '" +
+                                                given + "'" + (given == args.task ? "" : " (" + args.task + ")"));
       }
     }
     lock = std::make_unique<RunDirectoryLock>(directory);
     resumed = std::make_unique<Resumed>(load_resumable(directory));
     // A mismatching seed is refused for a complete run too: the command asked for another run.
     if (args.seed && *args.seed != resumed->seed) {
-      throw CliError(ExitCode::kMismatch, fmt::format("{} was started with seed {}, not {}", directory, resumed->seed, *args.seed));
+      throw CliError(ExitCode::kMismatch,
+                     fmt::format("{} was started with seed {}, not {}", directory, resumed->seed, *args.seed));
     }
     if (resumed->complete) {
       std::printf("%s: the run is already complete\n", directory.c_str());
@@ -179,8 +185,9 @@ void run(const TrainArgs& args) {
     // task.toml edited (or replaced) after the checkpoint was written.
     if (resumed->state.task_name != task.config.name) {
       throw CliError(ExitCode::kMismatch,
-                     fmt::format("{}: the checkpoint is of task '{}', but {} is task '{}'", run_path(directory, run_file::kCheckpoint),
-                                 resumed->state.task_name, run_path(directory, run_file::kTask), task.config.name));
+                     fmt::format("{}: the checkpoint is of task '{}', but {} is task '{}'",
+                                 run_path(directory, run_file::kCheckpoint), resumed->state.task_name,
+                                 run_path(directory, run_file::kTask), task.config.name));
     }
     seed = resumed->state.seed;
   } else {
@@ -194,7 +201,8 @@ void run(const TrainArgs& args) {
 
   const InterruptGuard interrupts;
   TrainingSession session(directory, task, seed, args.quiet, resumed ? resumed->wall_time_s : 0.0);
-  session.note(fmt::format("{} {} (seed {}) into {}", resumed ? "resuming" : "training", task.config.name, seed, directory));
+  session.note(
+      fmt::format("{} {} (seed {}) into {}", resumed ? "resuming" : "training", task.config.name, seed, directory));
   learn::RunOptions options;
   options.seed = seed;
   options.hooks = session.hooks();

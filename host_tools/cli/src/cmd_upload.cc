@@ -29,9 +29,7 @@ std::string describe_source(pil::PolicySource source, std::uint64_t content_id) 
   return "an unknown policy source";
 }
 
-const char* slot_name(std::uint8_t slot) {
-  return to_string(static_cast<StoreSource>(slot));
-}
+const char* slot_name(std::uint8_t slot) { return to_string(static_cast<StoreSource>(slot)); }
 
 struct Args {
   std::string blob, port;
@@ -89,11 +87,13 @@ void run_upload(const Args& args) {
                                "committed, the device still runs {}",
                                slot_name(verdict.slot), to_string(store_error), running));
   }
-  std::printf("stored %s (%zu bytes) in %s, sequence %u: verified and committed; running %s (%u state and %u action dimensions); "
-              "the store's update took %u instructions\n",
-              args.blob.c_str(), blob.size(), slot_name(verdict.slot), static_cast<unsigned>(verdict.sequence),
-              running.c_str(), static_cast<unsigned>(verdict.state_dim), static_cast<unsigned>(verdict.action_dim),
-              static_cast<unsigned>(verdict.instructions));
+  std::printf(
+      "stored %s (%zu bytes) in %s, sequence %u: verified and committed; running %s (%u state and %u action "
+      "dimensions); "
+      "the store's update took %u instructions\n",
+      args.blob.c_str(), blob.size(), slot_name(verdict.slot), static_cast<unsigned>(verdict.sequence), running.c_str(),
+      static_cast<unsigned>(verdict.state_dim), static_cast<unsigned>(verdict.action_dim),
+      static_cast<unsigned>(verdict.instructions));
 }
 
 }  // namespace
@@ -104,8 +104,7 @@ void add_upload_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   cmd->add_option("--blob", args->blob, "The blob file (policy.blob)")->required();
   cmd->add_option("--port", args->port, "The device's serial port (e.g. /dev/ttyUSB0, /dev/ttyACM0)")->required();
-  cmd->add_option("--baud", args->baud, "Baud rate (default 115200)")
-      ->check(CLI::IsMember(pil::serial_baud_rates()));
+  cmd->add_option("--baud", args->baud, "Baud rate (default 115200)")->check(CLI::IsMember(pil::serial_baud_rates()));
   cmd->add_option("--timeout", args->timeout_s, "Seconds to wait for the device's first answer (default 10)")
       ->check(CLI::Range(0.1, 3600.0));
   cmd->callback([args] { run_upload(*args); });

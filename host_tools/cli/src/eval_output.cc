@@ -11,7 +11,9 @@ void add_eval_overrides(CLI::App& cmd, EvalOverrides& overrides) {
       ->check(CLI::Range(1, 100000));
   cmd.add_option("--steps", overrides.steps, "Control decisions per episode (default: the task's evaluation length)")
       ->check(CLI::Range(1, 10000000));
-  cmd.add_option("--seed", overrides.seed, "Episode e resets the plant with seed + e")->capture_default_str()->check(seed_validator());
+  cmd.add_option("--seed", overrides.seed, "Episode e resets the plant with seed + e")
+      ->capture_default_str()
+      ->check(seed_validator());
 }
 
 EvalOptions apply_overrides(EvalOptions options, const EvalOverrides& overrides) {
@@ -42,18 +44,19 @@ nlohmann::json eval_report_json(const EvalReport& report, const TaskFile& task, 
 }
 
 std::string format_eval_report(const EvalReport& report, const TaskFile& task, const EvalOptions& options) {
-  std::string out = fmt::format(
-      "{}: {} episodes x {} steps (SUBS {}), seed {}, device runtime on the host (float32, safety gate)\n",
-      task.config.name, options.episodes, options.steps, task.config.subs, options.seed);
+  std::string out =
+      fmt::format("{}: {} episodes x {} steps (SUBS {}), seed {}, device runtime on the host (float32, safety gate)\n",
+                  task.config.name, options.episodes, options.steps, task.config.subs, options.seed);
   out += fmt::format("{:>8} {:>12} {:>6} {:>11} {:>14}\n", "episode", "return", "steps", "violations", "interventions");
   for (std::size_t e = 0; e < report.episodes.size(); ++e) {
     const EvalEpisode& episode = report.episodes[e];
     out += fmt::format("{:>8} {:>12.4f} {:>6} {:>11} {:>14}{}\n", e, episode.episode_return, episode.steps,
                        episode.violations, episode.interventions, episode.terminated ? "  (terminated)" : "");
   }
-  out += fmt::format("return {:.4f} +- {:.4f}; violations {} steps in {} of {} episodes; gate interventions {} of {} steps\n",
-                     report.mean_return, report.std_return, report.violations, report.violating_episodes,
-                     report.episodes.size(), report.interventions, report.steps);
+  out += fmt::format(
+      "return {:.4f} +- {:.4f}; violations {} steps in {} of {} episodes; gate interventions {} of {} steps\n",
+      report.mean_return, report.std_return, report.violations, report.violating_episodes, report.episodes.size(),
+      report.interventions, report.steps);
   return out;
 }
 

@@ -31,8 +31,7 @@ ControllerConfig controller_config(const envs::Env& plant) {
 
 bool intervened(const StepStatus& status) { return !status.used_policy() || status.adjustments != kAdjustNone; }
 
-EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env& plant, int steps,
-                        std::uint64_t seed) {
+EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env& plant, int steps, std::uint64_t seed) {
   EvalEpisode episode;
   controller.reset_latch();
   envs::EpisodeDriver driver(plant, task.config.subs, task.config.constraints);
@@ -48,7 +47,8 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
     record.action.assign(action.begin(), action.end());
     record.intervened = intervened(status);
     episode.interventions += record.intervened ? 1 : 0;
-    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXf>(action.data(), static_cast<Eigen::Index>(U)).cast<double>();
+    const Eigen::VectorXd u =
+        Eigen::Map<const Eigen::VectorXf>(action.data(), static_cast<Eigen::Index>(U)).cast<double>();
     const envs::StepResult result = driver.apply(u);
     episode.episode_return += result.reward;
     episode.trace.push_back(std::move(record));
@@ -74,7 +74,8 @@ std::unique_ptr<envs::Env> make_plant(const TaskFile& task) {
   }
   if (env->observation_space().dim() != task.state_dim || env->action_space().dim() != task.action_dim) {
     throw CliError(ExitCode::kInvalidTask,
-                   task.source + ": env: '" + task.config.env + "' has D=" + std::to_string(env->observation_space().dim()) +
+                   task.source + ": env: '" + task.config.env +
+                       "' has D=" + std::to_string(env->observation_space().dim()) +
                        ", U=" + std::to_string(env->action_space().dim()) + " but the task file declares state_dim=" +
                        std::to_string(task.state_dim) + ", action_dim=" + std::to_string(task.action_dim));
   }
@@ -93,10 +94,10 @@ void check_blob_fits(const BlobFile& blob, const envs::Env& plant, const TaskFil
   const Policy& policy = blob.blob->policy;
   const Eigen::Index D = plant.observation_space().dim(), U = plant.action_space().dim();
   if (policy.state_dim != D || policy.action_dim != U) {
-    throw CliError(ExitCode::kMismatch,
-                   blob.path + ": blob has state dim " + std::to_string(policy.state_dim) + " and action dim " +
-                       std::to_string(policy.action_dim) + ", but task '" + task.config.name + "' has " +
-                       std::to_string(D) + " and " + std::to_string(U));
+    throw CliError(ExitCode::kMismatch, blob.path + ": blob has state dim " + std::to_string(policy.state_dim) +
+                                            " and action dim " + std::to_string(policy.action_dim) + ", but task '" +
+                                            task.config.name + "' has " + std::to_string(D) + " and " +
+                                            std::to_string(U));
   }
 }
 
@@ -105,12 +106,13 @@ EvalReport evaluate_blob(const BlobFile& blob, const TaskFile& task, envs::Env& 
   auto controller = std::make_unique<Controller>(controller_config(plant));
   const LoadResult loaded = controller->load(blob.bytes.data(), blob.bytes.size());
   if (!loaded.ok()) {
-    throw CliError(ExitCode::kInvalidBlob, blob.path + ": the runtime controller refused the blob: " +
-                                               std::string(to_string(loaded.error)));
+    throw CliError(ExitCode::kInvalidBlob,
+                   blob.path + ": the runtime controller refused the blob: " + std::string(to_string(loaded.error)));
   }
   EvalReport report;
   for (int e = 0; e < options.episodes; ++e) {
-    report.episodes.push_back(run_episode(*controller, task, plant, options.steps, options.seed + static_cast<std::uint64_t>(e)));
+    report.episodes.push_back(
+        run_episode(*controller, task, plant, options.steps, options.seed + static_cast<std::uint64_t>(e)));
     const EvalEpisode& episode = report.episodes.back();
     report.mean_return += episode.episode_return / options.episodes;
     report.steps += episode.steps;

@@ -95,7 +95,8 @@ learn::ExportedPolicy exported_policy_from_json(const nlohmann::json& json, cons
   learn::ExportedPolicy policy;
   try {
     const std::string kind = json.at("kind").get<std::string>();
-    if (kind != "rbf" && kind != "linear") throw CliError(ExitCode::kInputFile, source + ": kind: unknown '" + kind + "'");
+    if (kind != "rbf" && kind != "linear")
+      throw CliError(ExitCode::kInputFile, source + ": kind: unknown '" + kind + "'");
     policy.kind = kind == "rbf" ? blob::PolicyKind::kRbf : blob::PolicyKind::kLinear;
     policy.state_dim = json.at("state_dim").get<int>();
     policy.action_dim = json.at("action_dim").get<int>();
@@ -107,8 +108,9 @@ learn::ExportedPolicy exported_policy_from_json(const nlohmann::json& json, cons
     for (const PolicyArrays& array : kArrays) {
       policy.*array.member = json.at(array.name).get<std::vector<float>>();
       if ((policy.*array.member).size() != expected_size(policy, array.name)) {
-        throw CliError(ExitCode::kInputFile, fmt::format("{}: {}: expected {} values, got {}", source, array.name,
-                                                         expected_size(policy, array.name), (policy.*array.member).size()));
+        throw CliError(ExitCode::kInputFile,
+                       fmt::format("{}: {}: expected {} values, got {}", source, array.name,
+                                   expected_size(policy, array.name), (policy.*array.member).size()));
       }
     }
   } catch (const nlohmann::json::exception& error) {

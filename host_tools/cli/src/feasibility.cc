@@ -43,8 +43,10 @@ std::vector<InitialDistributionRisk> initial_risks(const TaskFile& task) {
   // Raw coordinates: the probabilities equal the trainer's in its planning coordinates.
   const learn::SafeRegion region = learn::make_safe_region(config.constraints, task.state_dim);
   std::vector<std::optional<learn::InitialState>> states;
-  if (config.m_init.size() > 0 && config.S_init.size() > 0) states.push_back(learn::InitialState{config.m_init, config.S_init});
-  else states.emplace_back();
+  if (config.m_init.size() > 0 && config.S_init.size() > 0)
+    states.push_back(learn::InitialState{config.m_init, config.S_init});
+  else
+    states.emplace_back();
   for (const learn::InitialState& s : config.extra_initial_states) states.push_back(s);
   for (std::size_t i = 0; i < states.size(); ++i) {
     InitialDistributionRisk r{initial_distribution_name(i), std::nullopt};
@@ -59,13 +61,14 @@ std::string infeasible_message(const TaskFile& task, std::size_t distribution, c
   const std::string name = initial_distribution_name(distribution) + defaults_note(config, distribution);
   std::string text;
   if (std::isnan(risk.risk)) {
-    text = fmt::format("{}: infeasible task: the risk of {} is unknown (its mean or covariance is not finite)", task.source,
-                       name);
+    text = fmt::format("{}: infeasible task: the risk of {} is unknown (its mean or covariance is not finite)",
+                       task.source, name);
   } else {
-    text = fmt::format("{}: infeasible task: {} alone carries a total risk of {:.4g} (the probability of starting "
-                       "outside the safe set) >= safety.epsilon {:.4g}, so no policy can pass the safety check and "
-                       "every episode would be blocked",
-                       task.source, name, risk.risk, config.epsilon);
+    text = fmt::format(
+        "{}: infeasible task: {} alone carries a total risk of {:.4g} (the probability of starting "
+        "outside the safe set) >= safety.epsilon {:.4g}, so no policy can pass the safety check and "
+        "every episode would be blocked",
+        task.source, name, risk.risk, config.epsilon);
     if (risk.worst_clause >= 0) {
       const auto c = static_cast<std::size_t>(risk.worst_clause), l = static_cast<std::size_t>(risk.worst_literal);
       const Clause& clause = config.constraints.clauses[c];
@@ -77,9 +80,10 @@ std::string infeasible_message(const TaskFile& task, std::size_t distribution, c
     }
   }
   const std::string where = distribution == 0 ? "initial_state" : initial_distribution_name(distribution);
-  text += fmt::format("\n  change the task: give the reset's real spread as {0}.covariance (and its mean as {0}.mean), "
-                      "move the mean further inside the safe set, or relax the safe set or safety.epsilon",
-                      where);
+  text += fmt::format(
+      "\n  change the task: give the reset's real spread as {0}.covariance (and its mean as {0}.mean), "
+      "move the mean further inside the safe set, or relax the safe set or safety.epsilon",
+      where);
   return text;
 }
 

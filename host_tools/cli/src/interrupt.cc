@@ -16,7 +16,9 @@ struct sigaction g_previous_term {};
 extern "C" void on_signal(int) {
   if (g_requests > 0) _exit(static_cast<int>(ExitCode::kInterrupted));
   g_requests = g_requests + 1;
-  static const char kMessage[] = "\nsafepilco: interrupt: stopping at the next step (the last completed iteration is saved); press Ctrl-C again to quit now\n";
+  static const char kMessage[] =
+      "\nsafepilco: interrupt: stopping at the next step (the last completed iteration is saved); press Ctrl-C again "
+      "to quit now\n";
   const ssize_t ignored = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
   (void)ignored;
 }

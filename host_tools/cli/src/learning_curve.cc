@@ -49,14 +49,16 @@ void draw_axes(std::string& svg, const Canvas& c) {
   svg::y_ticks(svg, c.range(), 6, kLeft, kLeft + kPlotW, [&](double v) { return c.y(v); });
   const int every = std::max(1, c.iterations() / 12);
   for (int i = 1; i <= c.iterations(); i += every) {
-    svg += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" text-anchor="middle" class="tick">{}</text>)",
-                       c.x(i), kTop + kPlotH + 16, i);
+    svg += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" text-anchor="middle" class="tick">{}</text>)", c.x(i),
+                       kTop + kPlotH + 16, i);
   }
-  svg += fmt::format(R"(<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#444"/>)", kLeft, kTop, kPlotW, kPlotH);
+  svg += fmt::format(R"(<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#444"/>)", kLeft, kTop, kPlotW,
+                     kPlotH);
   svg += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" text-anchor="middle" class="label">iteration</text>)",
                      kLeft + kPlotW / 2, kTop + kPlotH + 34);
-  svg += fmt::format(R"svg(<text transform="translate(18,{:.1f}) rotate(-90)" text-anchor="middle" class="label">return</text>)svg",
-                     kTop + kPlotH / 2);
+  svg += fmt::format(
+      R"svg(<text transform="translate(18,{:.1f}) rotate(-90)" text-anchor="middle" class="label">return</text>)svg",
+      kTop + kPlotH / 2);
   svg += "\n";
 }
 
@@ -73,8 +75,8 @@ void draw_bands(std::string& svg, const Canvas& c, const LearningCurve& curve) {
     const BandStyle& style = kBandStyles[i];
     const double top = c.y(band.mean + band.std);
     const double bottom = c.y(band.mean - band.std);
-    svg += fmt::format(R"(<rect x="{}" y="{:.1f}" width="{}" height="{:.1f}" fill="{}" fill-opacity="{}"/>)", kLeft, top, kPlotW,
-                       std::max(0.5, bottom - top), style.fill, style.opacity);
+    svg += fmt::format(R"(<rect x="{}" y="{:.1f}" width="{}" height="{:.1f}" fill="{}" fill-opacity="{}"/>)", kLeft,
+                       top, kPlotW, std::max(0.5, bottom - top), style.fill, style.opacity);
     svg += fmt::format(R"(<line x1="{}" y1="{:.1f}" x2="{}" y2="{:.1f}" stroke="{}" stroke-dasharray="6,4"/>)", kLeft,
                        c.y(band.mean), kLeft + kPlotW, c.y(band.mean), style.stroke);
     svg += "\n";
@@ -91,14 +93,16 @@ void draw_series(std::string& svg, const Canvas& c, const std::vector<CurvePoint
     const double px = c.x(p.iteration), py = c.y(*p.mean_return);
     path += fmt::format("{}{:.1f},{:.1f} ", path.empty() ? "M" : "L", px, py);
     if (p.std_return > 0.0) {
-      svg += fmt::format(R"(<line x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}" stroke="{3}" stroke-width="1.2"/>)",
-                         px, c.y(*p.mean_return + p.std_return), c.y(*p.mean_return - p.std_return), colour);
+      svg +=
+          fmt::format(R"(<line x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}" stroke="{3}" stroke-width="1.2"/>)",
+                      px, c.y(*p.mean_return + p.std_return), c.y(*p.mean_return - p.std_return), colour);
     }
   }
   if (!path.empty()) svg += fmt::format(R"(<path d="{}" fill="none" stroke="{}" stroke-width="2"/>)", path, colour);
   for (const CurvePoint& p : points) {
     if (p.mean_return) {
-      svg += fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="4" fill="{}"/>)", c.x(p.iteration), c.y(*p.mean_return), colour);
+      svg += fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="4" fill="{}"/>)", c.x(p.iteration), c.y(*p.mean_return),
+                         colour);
     }
   }
   svg += "\n";
@@ -115,7 +119,8 @@ void draw_markers(std::string& svg, const Canvas& c, const LearningCurve& curve)
                          px - 5, base - 5);
     }
     if (p.blocked > 1) {
-      svg += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" class="mark" fill="#c62828">{}</text>)", px + 8, base + 4, p.blocked);
+      svg += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" class="mark" fill="#c62828">{}</text>)", px + 8, base + 4,
+                         p.blocked);
     }
     if (p.violations > 0) {
       const double py = p.mean_return ? c.y(*p.mean_return) - 12 : base - 18;
@@ -129,7 +134,8 @@ void draw_markers(std::string& svg, const Canvas& c, const LearningCurve& curve)
 
 // The width of a legend text at 12 px: about 6.9 px per character (UTF-8 continuation bytes do not count).
 double text_width(const std::string& text) {
-  const auto characters = std::count_if(text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; });
+  const auto characters =
+      std::count_if(text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; });
   return 6.9 * static_cast<double>(characters);
 }
 
@@ -149,10 +155,11 @@ void draw_legend(std::string& svg, const LearningCurve& curve) {
   entries.push_back({kLine, kMainColour, curve.points_label, 30.0});
   if (!curve.best_so_far.empty()) entries.push_back({kLine, kBestColour, curve.best_so_far_label, 30.0});
   for (std::size_t i = 0; i < curve.bands.size() && i < std::size(kBandStyles); ++i) {
-    entries.push_back({R"(<rect x="{0}" y="{4}" width="24" height="10" fill="{8}" fill-opacity="0.6"/>)", kBandStyles[i].fill,
-                       curve.bands[i].label, 30.0});
+    entries.push_back({R"(<rect x="{0}" y="{4}" width="24" height="10" fill="{8}" fill-opacity="0.6"/>)",
+                       kBandStyles[i].fill, curve.bands[i].label, 30.0});
   }
-  entries.push_back({R"(<path d="M{0},{5} l8,8 m0,-8 l-8,8" stroke="{8}" stroke-width="2.5"/>)", "#c62828", "blocked", 14.0});
+  entries.push_back(
+      {R"(<path d="M{0},{5} l8,8 m0,-8 l-8,8" stroke="{8}" stroke-width="2.5"/>)", "#c62828", "blocked", 14.0});
   entries.push_back({R"(<path d="M{7},{6} l6,10 h-12 z" fill="{8}"/>)", "#ef8a00", "violations", 16.0});
   constexpr double kGap = 16.0;
   auto width_of = [](const Entry& e) { return e.text_dx + text_width(e.text) + kGap; };

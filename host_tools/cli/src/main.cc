@@ -17,7 +17,8 @@ using safepilco::cli::ExitCode;
 constexpr const char* kExitCodes =
     "Exit codes: 0 ok, 1 internal error, 2 usage, 3 input file missing or unreadable, 4 invalid or infeasible task,\n"
     "5 invalid blob, 6 task/blob/data mismatch, 7 output not writable, 8 export refused (risk not below epsilon),\n"
-    "9 processor-in-the-loop or device upload failed, 10 device and host disagree, 11 training failed (sweep: a cell failed),\n"
+    "9 processor-in-the-loop or device upload failed, 10 device and host disagree, 11 training failed (sweep: a cell "
+    "failed),\n"
     "12 external environment failed, 13 a required program is missing (GNU parallel), 130 interrupted.";
 
 int code(ExitCode c) { return static_cast<int>(c); }

@@ -52,8 +52,8 @@ PilEpisodeComparison compare_episode(const EvalEpisode& host, const EvalEpisode&
       }
     }
   }
-  for (const int step : {c.first_action_difference, c.first_intervention_difference,
-                         c.lengths_agree ? -1 : static_cast<int>(steps)}) {
+  for (const int step :
+       {c.first_action_difference, c.first_intervention_difference, c.lengths_agree ? -1 : static_cast<int>(steps)}) {
     if (step >= 0 && (c.first_difference < 0 || step < c.first_difference)) c.first_difference = step;
   }
   return c;
@@ -77,7 +77,8 @@ std::string PilComparison::disagreement(const EvalReport& host, const EvalReport
     const EvalEpisode& d = device.episodes[e];
     std::vector<std::string> parts;
     if (!c.interventions_agree) {
-      std::string part = fmt::format("gate interventions differ (host {}, device {})", h.interventions, d.interventions);
+      std::string part =
+          fmt::format("gate interventions differ (host {}, device {})", h.interventions, d.interventions);
       if (c.first_intervention_difference >= 0) {
         part += fmt::format(", first at step {}, where the {}'s gate intervened and the {}'s did not",
                             c.first_intervention_difference, c.device_intervened_there ? "device" : "host",
@@ -86,8 +87,9 @@ std::string PilComparison::disagreement(const EvalReport& host, const EvalReport
       parts.push_back(part);
     }
     if (!c.returns_agree) {
-      parts.push_back(fmt::format("returns differ beyond the float32 tolerance ({:.0e} relative): host {:.6g}, device {:.6g}",
-                                  kPilReturnTolerance, h.episode_return, d.episode_return));
+      parts.push_back(
+          fmt::format("returns differ beyond the float32 tolerance ({:.0e} relative): host {:.6g}, device {:.6g}",
+                      kPilReturnTolerance, h.episode_return, d.episode_return));
     }
     if (!c.lengths_agree) parts.push_back(fmt::format("lengths differ: host {} steps, device {}", h.steps, d.steps));
     std::string text = fmt::format("episode {}: ", e);

@@ -21,7 +21,8 @@ using nlohmann::json;
 // A value of run.json with its path in the file, so that every error names the field.
 class Field {
  public:
-  Field(const json& value, std::string path, const std::string& file) : value_(value), path_(std::move(path)), file_(file) {}
+  Field(const json& value, std::string path, const std::string& file)
+      : value_(value), path_(std::move(path)), file_(file) {}
 
   [[noreturn]] void fail(const std::string& problem) const {
     throw CliError(ExitCode::kInputFile, fmt::format("{}: field '{}': {}", file_, path_, problem));
@@ -101,10 +102,12 @@ int or_default(int value, int fallback) { return value > 0 ? value : fallback; }
 std::optional<double> comfort_rms(const std::string& directory, std::size_t random_rollouts) {
   const envs::TransitionDataset data = read_transitions_file(run_path(directory, run_file::kData), "data.csv");
   if (data.state_dim() < 2) {
-    throw CliError(ExitCode::kInputFile, run_path(directory, run_file::kData) + ": BAS data needs the two zone temperatures x0, x1");
+    throw CliError(ExitCode::kInputFile,
+                   run_path(directory, run_file::kData) + ": BAS data needs the two zone temperatures x0, x1");
   }
   const std::vector<std::int64_t> ids = data.episode_ids();
-  const std::set<std::int64_t> random(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(std::min(random_rollouts, ids.size())));
+  const std::set<std::int64_t> random(ids.begin(),
+                                      ids.begin() + static_cast<std::ptrdiff_t>(std::min(random_rollouts, ids.size())));
   double squares = 0.0;
   int values = 0;
   for (const envs::Transition& t : data.transitions()) {
@@ -146,7 +149,8 @@ RunMetrics run_metrics(const ReportRun& run) {
     if (result) {
       m.final_return = result->first;
       m.best_return = std::max(m.best_return.value_or(-HUGE_VAL), result->first);
-      if (iteration_respects_constraints(log)) m.best_safe_return = std::max(m.best_safe_return.value_or(-HUGE_VAL), result->first);
+      if (iteration_respects_constraints(log))
+        m.best_safe_return = std::max(m.best_safe_return.value_or(-HUGE_VAL), result->first);
     }
     m.best_so_far.push_back(m.best_return);
     m.blocked_episodes += blocked ? 1 : 0;
@@ -208,9 +212,10 @@ std::vector<BandInfo> bands_of(const TaskReport& task) {
     BandInfo band{"published", {b.mean, b.std, 50}, b.decisions * b.subs, true, ""};
     band.note = band.steps == task.evaluation_steps
                     ? "measured over episodes as long as the evaluation rollouts"
-                    : fmt::format("measured over {} steps, the evaluation rollouts have {}: drawn as the paper's Figure 3 "
-                                  "does, not strictly comparable",
-                                  band.steps, task.evaluation_steps);
+                    : fmt::format(
+                          "measured over {} steps, the evaluation rollouts have {}: drawn as the paper's Figure 3 "
+                          "does, not strictly comparable",
+                          band.steps, task.evaluation_steps);
     bands.push_back(band);
   }
   std::vector<double> returns;
@@ -222,9 +227,11 @@ std::vector<BandInfo> bands_of(const TaskReport& task) {
   if (const auto own = over(returns)) {
     BandInfo band{"own", *own, steps.size() == 1 ? *steps.begin() : 0, false, ""};
     band.drawn = steps.size() == 1 && band.steps == task.evaluation_steps;
-    band.note = band.drawn ? "the runs' random rollouts, as long as the evaluation rollouts"
-                           : fmt::format("the runs' random rollouts are {} steps long, the evaluation rollouts {}: not drawn",
-                                         steps.size() == 1 ? std::to_string(band.steps) : "of different lengths", task.evaluation_steps);
+    band.note = band.drawn
+                    ? "the runs' random rollouts, as long as the evaluation rollouts"
+                    : fmt::format("the runs' random rollouts are {} steps long, the evaluation rollouts {}: not drawn",
+                                  steps.size() == 1 ? std::to_string(band.steps) : "of different lengths",
+                                  task.evaluation_steps);
     bands.push_back(band);
   }
   return bands;
@@ -236,8 +243,9 @@ TaskReport task_report(const std::string& name, std::vector<const ReportRun*> ru
   });
   for (std::size_t i = 1; i < runs.size(); ++i) {
     if (runs[i]->seed == runs[i - 1]->seed) {
-      throw CliError(ExitCode::kMismatch, fmt::format("{} and {} are both runs of task '{}' with seed {}; give each seed once",
-                                                      runs[i - 1]->directory, runs[i]->directory, name, runs[i]->seed));
+      throw CliError(ExitCode::kMismatch,
+                     fmt::format("{} and {} are both runs of task '{}' with seed {}; give each seed once",
+                                 runs[i - 1]->directory, runs[i]->directory, name, runs[i]->seed));
     }
   }
   TaskReport t;
@@ -283,7 +291,8 @@ TaskReport task_report(const std::string& name, std::vector<const ReportRun*> ru
   t.comfort_rms = over_runs(t.runs, [](const RunMetrics& r) { return r.run->comfort_rms; });
   t.wall_time_s = over_runs(t.runs, [](const RunMetrics& r) { return std::optional<double>(r.run->wall_time_s); });
   t.seconds_per_iteration = over_runs(t.runs, [](const RunMetrics& r) { return r.seconds_per_iteration; });
-  t.policy_seconds_per_iteration = over_runs(t.runs, [](const RunMetrics& r) { return r.policy_seconds_per_iteration; });
+  t.policy_seconds_per_iteration =
+      over_runs(t.runs, [](const RunMetrics& r) { return r.policy_seconds_per_iteration; });
   if (!t.iterations.empty()) {
     t.final_return = t.iterations.back().evaluation;
     t.final_best_so_far = t.iterations.back().best_so_far;
@@ -353,8 +362,9 @@ std::string seeds_text(const TaskReport& t) {
 
 void markdown_table2(std::string& md, const std::vector<const TaskReport*>& safe) {
   md += "## Constrained tasks: the paper's Table 2\n\n";
-  md += "Ours: mean ± population std over the seeds listed per task. Paper: Table 2 of the SafePILCO tool paper "
-        "(QEST 2020, 10 seeds; ../shared/docs/environments.md 11.2).\n\n";
+  md +=
+      "Ours: mean ± population std over the seeds listed per task. Paper: Table 2 of the SafePILCO tool paper "
+      "(QEST 2020, 10 seeds; ../shared/docs/environments.md 11.2).\n\n";
   std::string header = "| Metric |", rule = "|---|";
   for (const TaskReport* t : safe) {
     header += fmt::format(" {} ({} seeds) |", t->task, t->runs.size());
@@ -374,35 +384,47 @@ void markdown_table2(std::string& md, const std::vector<const TaskReport*>& safe
     md += "\n";
   };
   const auto none = [](const PaperTable2&) { return std::string("–"); };
-  row("Constraint violations (episodes)", [](const TaskReport& t) { return pm(t.violation_episodes); },
+  row(
+      "Constraint violations (episodes)", [](const TaskReport& t) { return pm(t.violation_episodes); },
       [](const PaperTable2& p) { return pm_paper(p.violations); });
-  row("Violating steps", [](const TaskReport& t) { return pm(t.violation_steps); }, none);
-  row("Best return respecting the constraints", [](const TaskReport& t) { return pm(t.best_safe_return); },
+  row(
+      "Violating steps", [](const TaskReport& t) { return pm(t.violation_steps); }, none);
+  row(
+      "Best return respecting the constraints", [](const TaskReport& t) { return pm(t.best_safe_return); },
       [](const PaperTable2& p) { return p.env == std::string("bas") ? std::string("–") : pm_paper(p.best_return); });
-  row("Comfort: RMS deviation from 20 °C (BAS)", [](const TaskReport& t) { return pm(t.comfort_rms); },
-      [](const PaperTable2& p) { return p.env == std::string("bas") ? pm_paper(p.best_return) + " (its \"best return\")" : "–"; });
-  row("Max episodes", [](const TaskReport& t) { return pm(t.iterations_run, 0); },
+  row(
+      "Comfort: RMS deviation from 20 °C (BAS)", [](const TaskReport& t) { return pm(t.comfort_rms); },
+      [](const PaperTable2& p) {
+        return p.env == std::string("bas") ? pm_paper(p.best_return) + " (its \"best return\")" : "–";
+      });
+  row(
+      "Max episodes", [](const TaskReport& t) { return pm(t.iterations_run, 0); },
       [](const PaperTable2& p) { return std::to_string(p.max_episodes); });
-  row("Blocked episodes", [](const TaskReport& t) { return pm(t.blocked_episodes); },
+  row(
+      "Blocked episodes", [](const TaskReport& t) { return pm(t.blocked_episodes); },
       [](const PaperTable2& p) { return pm_paper(p.blocked); });
-  row("ε (risk threshold)", [](const TaskReport& t) { return fmt::format("{:g}", t.epsilon); },
+  row(
+      "ε (risk threshold)", [](const TaskReport& t) { return fmt::format("{:g}", t.epsilon); },
       [](const PaperTable2& p) { return fmt::format("{:g}", p.epsilon); });
-  md += "\nThe paper does not say what BAS's \"best return\" 1.2 ± 0.9 is; its post-processing computes the comfort "
-        "RMS, so it is printed beside ours. The paper's \"Max episodes\" 4 for BAS matches neither the script's N = 3 nor "
-        "its post-processing's N = 5.\n\n";
+  md +=
+      "\nThe paper does not say what BAS's \"best return\" 1.2 ± 0.9 is; its post-processing computes the comfort "
+      "RMS, so it is printed beside ours. The paper's \"Max episodes\" 4 for BAS matches neither the script's N = 3 "
+      "nor "
+      "its post-processing's N = 5.\n\n";
 }
 
 void markdown_plain(std::string& md, const std::vector<const TaskReport*>& plain) {
   md += "## Unconstrained tasks: the last iteration against the random policy\n\n";
-  md += "| Task | Seeds | Iterations | Evaluation return at the last iteration | Best so far at the last iteration | "
-        "Random policy, published (steps) | Random policy, own rollouts (steps) |\n|---|---|---|---|---|---|---|\n";
+  md +=
+      "| Task | Seeds | Iterations | Evaluation return at the last iteration | Best so far at the last iteration | "
+      "Random policy, published (steps) | Random policy, own rollouts (steps) |\n|---|---|---|---|---|---|---|\n";
   for (const TaskReport* t : plain) {
     std::string published = "–", own = "–";
     for (const BandInfo& b : t->bands) {
       (b.source == "published" ? published : own) = fmt::format("{} ({})", pm(b.returns), b.steps);
     }
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", t->task, seeds_text(*t), t->iterations.size(), pm(t->final_return),
-                      pm(t->final_best_so_far), published, own);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", t->task, seeds_text(*t), t->iterations.size(),
+                      pm(t->final_return), pm(t->final_best_so_far), published, own);
   }
   md += "\n";
 }
@@ -410,8 +432,8 @@ void markdown_plain(std::string& md, const std::vector<const TaskReport*>& plain
 void markdown_task(std::string& md, const TaskReport& t) {
   md += fmt::format("## {}\n\n", t.task);
   md += fmt::format("Environment `{}`, {} ({}), seeds {}; evaluation rollouts of {} steps.\n\n", t.env,
-                    t.safe ? "SafePILCO" : "PILCO", t.safe ? fmt::format("ε = {:g}", t.epsilon) : "no safety check", seeds_text(t),
-                    t.evaluation_steps);
+                    t.safe ? "SafePILCO" : "PILCO", t.safe ? fmt::format("ε = {:g}", t.epsilon) : "no safety check",
+                    seeds_text(t), t.evaluation_steps);
   md += fmt::format("![{0}]({1})\n\n", t.task, report_svg_name(t));
   if (t.bands.empty()) md += "Random-policy band: none (no published baseline and no random rollouts).\n\n";
   for (const BandInfo& b : t.bands) {
@@ -419,31 +441,34 @@ void markdown_task(std::string& md, const TaskReport& t) {
                       b.source == "published" ? "published (environments.md 11.1, 50 rollouts)" : "own random rollouts",
                       pm(b.returns), b.returns.n, b.steps, b.drawn ? "drawn; " : "", b.note);
   }
-  md += "| Iteration | Runs with a return | Evaluation return | Best so far | Blocked | Violating episodes | Seconds |\n"
-        "|---|---|---|---|---|---|---|\n";
+  md +=
+      "| Iteration | Runs with a return | Evaluation return | Best so far | Blocked | Violating episodes | Seconds |\n"
+      "|---|---|---|---|---|---|---|\n";
   for (const IterationStats& s : t.iterations) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", s.iteration, s.evaluation ? s.evaluation->n : 0, pm(s.evaluation),
-                      pm(s.best_so_far), s.blocked, s.violation_episodes, pm(s.seconds, 1));
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", s.iteration, s.evaluation ? s.evaluation->n : 0,
+                      pm(s.evaluation), pm(s.best_so_far), s.blocked, s.violation_episodes, pm(s.seconds, 1));
   }
-  md += "\n| Run | Seed | Status | Iterations | Final return | Best return | Best safe return | Violating episodes | "
-        "Violating steps | Evaluation violating steps | Blocked | Episodes | Comfort RMS | Wall time (s) | "
-        "Seconds per iteration | Policy optimisation (s per iteration) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md +=
+      "\n| Run | Seed | Status | Iterations | Final return | Best return | Best safe return | Violating episodes | "
+      "Violating steps | Evaluation violating steps | Blocked | Episodes | Comfort RMS | Wall time (s) | "
+      "Seconds per iteration | Policy optimisation (s per iteration) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunMetrics& r : t.runs) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1f} | {} | {} |\n", r.run->directory,
-                      r.run->seed, r.run->status, r.iterations, fixed(r.final_return), fixed(r.best_return),
-                      fixed(r.best_safe_return), r.violation_episodes, r.violation_steps, r.evaluation_violation_steps,
-                      r.blocked_episodes, r.episodes, fixed(r.run->comfort_rms), r.run->wall_time_s,
-                      fixed(r.seconds_per_iteration, 1), fixed(r.policy_seconds_per_iteration, 1));
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1f} | {} | {} |\n",
+                      r.run->directory, r.run->seed, r.run->status, r.iterations, fixed(r.final_return),
+                      fixed(r.best_return), fixed(r.best_safe_return), r.violation_episodes, r.violation_steps,
+                      r.evaluation_violation_steps, r.blocked_episodes, r.episodes, fixed(r.run->comfort_rms),
+                      r.run->wall_time_s, fixed(r.seconds_per_iteration, 1), fixed(r.policy_seconds_per_iteration, 1));
   }
-  md += fmt::format("\nWall time per run {} s, per iteration {} s (policy optimisation {} s).\n\n", pm(t.wall_time_s, 1),
-                    pm(t.seconds_per_iteration, 1), pm(t.policy_seconds_per_iteration, 1));
+  md += fmt::format("\nWall time per run {} s, per iteration {} s (policy optimisation {} s).\n\n",
+                    pm(t.wall_time_s, 1), pm(t.seconds_per_iteration, 1), pm(t.policy_seconds_per_iteration, 1));
   for (const RunMetrics& r : t.runs) {
     if (r.run->status != "complete") {
-      md += fmt::format("Note: {} is not complete (status \"{}\"); its {} iterations so far are included.\n\n", r.run->directory,
-                        r.run->status, r.iterations);
+      md += fmt::format("Note: {} is not complete (status \"{}\"); its {} iterations so far are included.\n\n",
+                        r.run->directory, r.run->status, r.iterations);
     }
-    if (r.run->from_log) md += fmt::format("Note: {} was trained on logged data; nothing ran on a system.\n\n", r.run->directory);
+    if (r.run->from_log)
+      md += fmt::format("Note: {} was trained on logged data; nothing ran on a system.\n\n", r.run->directory);
   }
 }
 
@@ -465,7 +490,8 @@ ReportRun read_report_run(const std::string& directory) {
   const Field config = root.at("config");
   run.env = config.at("env").string();
   const std::string mode = config.at("mode").string();
-  if (mode != "pilco" && mode != "safe-pilco") config.at("mode").fail("expected \"pilco\" or \"safe-pilco\", got \"" + mode + "\"");
+  if (mode != "pilco" && mode != "safe-pilco")
+    config.at("mode").fail("expected \"pilco\" or \"safe-pilco\", got \"" + mode + "\"");
   run.safe = mode == "safe-pilco";
   if (run.safe) run.epsilon = config.at("epsilon").number();
   run.planned_iterations = config.at("N").count();
@@ -504,7 +530,8 @@ std::string report_svg_name(const TaskReport& task) {
 
 LearningCurve report_curve(const TaskReport& t) {
   LearningCurve curve;
-  curve.title = fmt::format("{}: evaluation return per iteration, {} seed{}", t.task, t.runs.size(), t.runs.size() == 1 ? "" : "s");
+  curve.title = fmt::format("{}: evaluation return per iteration, {} seed{}", t.task, t.runs.size(),
+                            t.runs.size() == 1 ? "" : "s");
   curve.points_label = "evaluation return (mean ± 1 std over seeds)";
   for (const IterationStats& s : t.iterations) {
     CurvePoint p;
@@ -523,8 +550,8 @@ LearningCurve report_curve(const TaskReport& t) {
   if (!curve.best_so_far.empty()) curve.best_so_far_label = "best so far (mean ± 1 std)";
   for (const BandInfo& b : t.bands) {
     if (!b.drawn) continue;
-    curve.bands.push_back({b.source == "published" ? "random policy, published" : "random policy, own rollouts", b.returns.mean,
-                           b.returns.std});
+    curve.bands.push_back({b.source == "published" ? "random policy, published" : "random policy, own rollouts",
+                           b.returns.mean, b.returns.std});
   }
   return curve;
 }
@@ -533,9 +560,10 @@ std::string report_markdown(const std::vector<TaskReport>& report) {
   std::string md = "# SafePILCO-C++ results\n\n";
   std::size_t runs = 0;
   for (const TaskReport& t : report) runs += t.runs.size();
-  md += fmt::format("Written by `safepilco report` from {} run{} of {} task{}. Returns are in the environments' own "
-                    "reward units (the paper's). Every ± is the population std over seeds.\n\n",
-                    runs, runs == 1 ? "" : "s", report.size(), report.size() == 1 ? "" : "s");
+  md += fmt::format(
+      "Written by `safepilco report` from {} run{} of {} task{}. Returns are in the environments' own "
+      "reward units (the paper's). Every ± is the population std over seeds.\n\n",
+      runs, runs == 1 ? "" : "s", report.size(), report.size() == 1 ? "" : "s");
   std::vector<const TaskReport*> safe, plain;
   for (const TaskReport& t : report) (t.safe ? safe : plain).push_back(&t);
   if (!safe.empty()) markdown_table2(md, safe);
@@ -588,7 +616,11 @@ json report_json(const std::vector<TaskReport>& report) {
     }
     json bands = json::array();
     for (const BandInfo& b : t.bands) {
-      bands.push_back({{"source", b.source}, {"return", stats_json(b.returns)}, {"steps", b.steps}, {"drawn", b.drawn}, {"note", b.note}});
+      bands.push_back({{"source", b.source},
+                       {"return", stats_json(b.returns)},
+                       {"steps", b.steps},
+                       {"drawn", b.drawn},
+                       {"note", b.note}});
     }
     json paper = nullptr;
     if (const PaperTable2* p = paper_row(t.env); p && t.safe) {

@@ -48,7 +48,8 @@ std::vector<Bound> bounds_on(const SafeSet& set, int d) {
 
 class Panel {
  public:
-  Panel(int index, int steps, svg::Range y) : top_(kTop + index * (kPanelH + kGap)), steps_(std::max(1, steps)), y_(y) {}
+  Panel(int index, int steps, svg::Range y)
+      : top_(kTop + index * (kPanelH + kGap)), steps_(std::max(1, steps)), y_(y) {}
   double x(double t) const { return kLeft + kPlotW * t / steps_; }
   double y(double v) const { return top_ + kPanelH * (y_.hi - v) / (y_.hi - y_.lo); }
   double top() const { return top_; }
@@ -61,7 +62,8 @@ class Panel {
   svg::Range y_;
 };
 
-void draw_panel(std::string& out, const Panel& p, int d, const learn::PlannedRollout& r, const std::vector<Bound>& bounds) {
+void draw_panel(std::string& out, const Panel& p, int d, const learn::PlannedRollout& r,
+                const std::vector<Bound>& bounds) {
   out += fmt::format(R"(<g class="panel" id="x{}">)", d);
   out += "\n";
   svg::y_ticks(out, p.range(), 4, kLeft, kLeft + kPlotW, [&](double v) { return p.y(v); });
@@ -69,8 +71,9 @@ void draw_panel(std::string& out, const Panel& p, int d, const learn::PlannedRol
   for (int t = 0; t <= p.steps(); t += every)
     out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" text-anchor="middle" class="tick">{}</text>)", p.x(t),
                        p.top() + kPanelH + 14, t);
-  out += fmt::format(R"svg(<text transform="translate(18,{:.1f}) rotate(-90)" text-anchor="middle" class="label">x{}</text>)svg",
-                     p.top() + kPanelH / 2, d);
+  out += fmt::format(
+      R"svg(<text transform="translate(18,{:.1f}) rotate(-90)" text-anchor="middle" class="label">x{}</text>)svg",
+      p.top() + kPanelH / 2, d);
   out += "\n";
   // The band: mean + 2 std forward, mean - 2 std backward.
   std::string band, mean;
@@ -90,17 +93,20 @@ void draw_panel(std::string& out, const Panel& p, int d, const learn::PlannedRol
     executed += fmt::format("{}{:.1f},{:.1f} ", t == 0 ? "M" : "L", p.x(t), p.y(r.executed(t, d)));
   out += fmt::format(R"(<path d="{}" fill="none" stroke="{}" stroke-width="1.5"/>)", executed, kExecuted);
   for (Eigen::Index t = 0; t < r.executed.rows(); ++t)
-    out += fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="2.5" fill="{}"/>)", p.x(t), p.y(r.executed(t, d)), kExecuted);
+    out +=
+        fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="2.5" fill="{}"/>)", p.x(t), p.y(r.executed(t, d)), kExecuted);
   out += "\n";
   for (const Bound& b : bounds) {
-    out += fmt::format(R"(<line class="bound" x1="{0}" y1="{1:.1f}" x2="{2}" y2="{1:.1f}" stroke="{3}" stroke-width="1.5" )"
-                       R"(stroke-dasharray="6,4"/>)",
-                       kLeft, p.y(b.value), kLeft + kPlotW, kBound);
+    out += fmt::format(
+        R"(<line class="bound" x1="{0}" y1="{1:.1f}" x2="{2}" y2="{1:.1f}" stroke="{3}" stroke-width="1.5" )"
+        R"(stroke-dasharray="6,4"/>)",
+        kLeft, p.y(b.value), kLeft + kPlotW, kBound);
     if (!b.text.empty())
       out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" text-anchor="end" class="legend" fill="{}">{}</text>)",
                          kLeft + kPlotW - 4, p.y(b.value) - 4, kBound, svg::escape(b.text));
   }
-  out += fmt::format(R"(<rect x="{}" y="{:.1f}" width="{}" height="{}" fill="none" stroke="#444"/>)", kLeft, p.top(), kPlotW, kPanelH);
+  out += fmt::format(R"(<rect x="{}" y="{:.1f}" width="{}" height="{}" fill="none" stroke="#444"/>)", kLeft, p.top(),
+                     kPlotW, kPanelH);
   out += "</g>\n";
 }
 
@@ -111,13 +117,15 @@ void draw_legend(std::string& out, double y) {
                      R"(<text x="{5}" y="{6}" class="legend">predicted mean ± 2 std</text>)",
                      x, y - 5, kPredicted, y, x + 24, x + 30, y + 4);
   x += 200;
-  out += fmt::format(R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{3}" stroke-width="1.5"/>)"
-                     R"(<circle cx="{4}" cy="{1}" r="2.5" fill="{3}"/><text x="{5}" y="{6}" class="legend">executed episode</text>)",
-                     x, y, x + 24, kExecuted, x + 12, x + 30, y + 4);
+  out += fmt::format(
+      R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{3}" stroke-width="1.5"/>)"
+      R"(<circle cx="{4}" cy="{1}" r="2.5" fill="{3}"/><text x="{5}" y="{6}" class="legend">executed episode</text>)",
+      x, y, x + 24, kExecuted, x + 12, x + 30, y + 4);
   x += 165;
-  out += fmt::format(R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{3}" stroke-width="1.5" stroke-dasharray="6,4"/>)"
-                     R"(<text x="{4}" y="{5}" class="legend">bound of a safe-set literal</text>)",
-                     x, y, x + 24, kBound, x + 30, y + 4);
+  out += fmt::format(
+      R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{3}" stroke-width="1.5" stroke-dasharray="6,4"/>)"
+      R"(<text x="{4}" y="{5}" class="legend">bound of a safe-set literal</text>)",
+      x, y, x + 24, kBound, x + 30, y + 4);
   out += "\n";
 }
 

@@ -45,7 +45,8 @@ Eigen::VectorXd to_raw(const Eigen::VectorXd& x, const learn::TrainingState& sta
 json reward_json(const learn::RewardSpec& reward) {
   static const char* const kinds[] = {"exponential", "linear", "combined"};
   json j = {{"kind", kinds[static_cast<int>(reward.kind)]}};
-  if (reward.target.size() > 0) j["target"] = std::vector<double>(reward.target.data(), reward.target.data() + reward.target.size());
+  if (reward.target.size() > 0)
+    j["target"] = std::vector<double>(reward.target.data(), reward.target.data() + reward.target.size());
   if (reward.weights.size() > 0) {
     j["weights"] = std::vector<double>(reward.weights.data(), reward.weights.data() + reward.weights.size());
     j["scales"] = reward.weights_normalised ? "normalised" : "raw";
@@ -80,7 +81,8 @@ std::optional<std::pair<double, double>> iteration_return(const learn::Iteration
 
 bool iteration_respects_constraints(const learn::IterationLog& log) {
   const auto episodes = episodes_of(log);
-  return std::all_of(episodes.begin(), episodes.end(), [](const learn::EpisodeLog* e) { return e->violation_steps == 0; });
+  return std::all_of(episodes.begin(), episodes.end(),
+                     [](const learn::EpisodeLog* e) { return e->violation_steps == 0; });
 }
 
 std::string run_path(const std::string& directory, const char* file) {
@@ -90,16 +92,18 @@ std::string run_path(const std::string& directory, const char* file) {
 RunDirectoryLock::RunDirectoryLock(const std::string& directory) {
   const std::string path = run_path(directory, run_file::kLock);
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw CliError(ExitCode::kOutput, path + ": cannot create the run directory's lock: " + std::strerror(errno));
+  if (fd_ < 0)
+    throw CliError(ExitCode::kOutput, path + ": cannot create the run directory's lock: " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;
     char holder[32] = {};
     const ssize_t got = ::pread(fd_, holder, sizeof holder - 1, 0);
     ::close(fd_);
     if (error != EWOULDBLOCK) throw CliError(ExitCode::kOutput, path + ": cannot lock: " + std::strerror(error));
-    const std::string pid = got > 0 ? std::string(holder, static_cast<std::size_t>(got)) : std::string("not yet recorded");
-    throw CliError(ExitCode::kOutput, directory + ": in use by another safepilco process (PID " + pid +
-                                          ", holding " + path + "); wait for it to finish");
+    const std::string pid =
+        got > 0 ? std::string(holder, static_cast<std::size_t>(got)) : std::string("not yet recorded");
+    throw CliError(ExitCode::kOutput, directory + ": in use by another safepilco process (PID " + pid + ", holding " +
+                                          path + "); wait for it to finish");
   }
   const std::string pid = std::to_string(::getpid());
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
@@ -114,7 +118,8 @@ RunDirectoryLock::~RunDirectoryLock() { ::close(fd_); }
 void check_new_run_directory(const std::string& directory) {
   std::error_code error;
   if (!std::filesystem::is_directory(directory, error)) return;  // created later, or refused as not a directory
-  if (std::filesystem::exists(run_path(directory, run_file::kTask)) || std::filesystem::exists(run_path(directory, run_file::kLock))) {
+  if (std::filesystem::exists(run_path(directory, run_file::kTask)) ||
+      std::filesystem::exists(run_path(directory, run_file::kLock))) {
     return;
   }
   if (std::filesystem::directory_iterator(directory, error) != std::filesystem::directory_iterator()) {
@@ -139,14 +144,16 @@ json load_run_json(const std::string& directory, const char* file) {
   } catch (const json::parse_error& error) {
     throw CliError(ExitCode::kInputFile, path + ": malformed JSON: " + error.what());
   }
-  if (!parsed.is_object()) throw CliError(ExitCode::kInputFile, path + ": expected a JSON object, got " + parsed.type_name());
+  if (!parsed.is_object())
+    throw CliError(ExitCode::kInputFile, path + ": expected a JSON object, got " + parsed.type_name());
   return parsed;
 }
 
 namespace {
 
 const json& field(const json& object, const std::string& key, const std::string& where) {
-  if (!object.is_object() || !object.contains(key)) throw CliError(ExitCode::kInputFile, where + ": " + key + ": missing");
+  if (!object.is_object() || !object.contains(key))
+    throw CliError(ExitCode::kInputFile, where + ": " + key + ": missing");
   return object[key];
 }
 
@@ -192,7 +199,8 @@ json run_summary(const learn::TrainingState& state, double predicted_risk, doubl
     if (blocked(log) || !result) continue;
     final_return = result->first;
     best_return = std::max(best_return.value_or(-HUGE_VAL), result->first);
-    if (iteration_respects_constraints(log)) best_safe_return = std::max(best_safe_return.value_or(-HUGE_VAL), result->first);
+    if (iteration_respects_constraints(log))
+      best_safe_return = std::max(best_safe_return.value_or(-HUGE_VAL), result->first);
   }
   return {{"final_return", optional_number(final_return)},
           {"best_return", optional_number(best_return)},
@@ -204,8 +212,11 @@ json run_summary(const learn::TrainingState& state, double predicted_risk, doubl
           {"iterations", state.iterations_done},
           {"predicted_risk", predicted_risk},
           {"wall_time_s", wall_time_s},
-          {"seconds", {{"model_fit", fit_s}, {"policy_optimisation", optimise_s}, {"rollouts", rollouts_s},
-                       {"evaluation", evaluation_s}}}};
+          {"seconds",
+           {{"model_fit", fit_s},
+            {"policy_optimisation", optimise_s},
+            {"rollouts", rollouts_s},
+            {"evaluation", evaluation_s}}}};
 }
 
 LearningCurve learning_curve(const learn::TrainingState& state, const std::string& title) {

@@ -52,7 +52,8 @@ std::string begin(double width, double height, const std::string& title, double 
       width, height, title_x, escape(title));
 }
 
-void y_ticks(std::string& svg, const Range& range, int ticks, double x0, double x1, const std::function<double(double)>& y) {
+void y_ticks(std::string& svg, const Range& range, int ticks, double x0, double x1,
+             const std::function<double(double)>& y) {
   const double step = tick_step(range.lo, range.hi, ticks);
   for (double v = std::ceil(range.lo / step - 1e-9) * step; v <= range.hi + step * 1e-6; v += step) {
     const double py = y(v);

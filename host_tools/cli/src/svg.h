@@ -28,7 +28,8 @@ inline constexpr const char* kEnd = "</svg>\n";
 
 // Grid lines from x0 to x1 with value labels left of x0 at the ticks of `range`; `y` maps a
 // value to its pixel row.
-void y_ticks(std::string& svg, const Range& range, int ticks, double x0, double x1, const std::function<double(double)>& y);
+void y_ticks(std::string& svg, const Range& range, int ticks, double x0, double x1,
+             const std::function<double(double)>& y);
 
 }  // namespace safepilco::cli::svg
 

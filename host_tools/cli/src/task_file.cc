@@ -53,9 +53,7 @@ learn::RewardSpec parse_reward(const TomlReader& reader, int state_dim, bool all
       reward.weights = reader.square_matrix("weights", state_dim);
       check_symmetric_psd(reader, "weights", reward.weights);
       break;
-    case learn::RewardKind::kLinear:
-      reward.weights = reader.vector("weights", state_dim);
-      break;
+    case learn::RewardKind::kLinear: reward.weights = reader.vector("weights", state_dim); break;
     case learn::RewardKind::kCombined: {
       if (!allow_combined) reader.fail("kind", "a combined reward cannot be nested in another");
       const std::size_t parts = reader.array_size("parts");
@@ -108,7 +106,8 @@ SafeSet parse_safe_set(const TomlReader& safety, int state_dim) {
   SafeSet set;
   const std::size_t clauses = safety.array_size("clause");
   if (clauses > kMaxClauses) {
-    safety.fail("clause", std::to_string(clauses) + " clauses, the runtime holds at most " + std::to_string(kMaxClauses));
+    safety.fail("clause",
+                std::to_string(clauses) + " clauses, the runtime holds at most " + std::to_string(kMaxClauses));
   }
   for (std::size_t c = 0; c < clauses; ++c) {
     const TomlReader clause = safety.array_table("clause", c);
@@ -245,7 +244,8 @@ std::string printable(const std::string& text) {
 // A task name becomes a file name (runs/<name>-seed<S>) and the blob's task field.
 void check_task_name(const TomlReader& root, const std::string& name) {
   constexpr std::size_t kMaxLength = blob::metadata::kTaskNameSize - 1;
-  const bool charset = name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") == std::string::npos;
+  const bool charset =
+      name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") == std::string::npos;
   if (name.empty() || name.size() > kMaxLength || name[0] == '.' || !charset) {
     root.fail("name", "'" + printable(name) + "' is not a task name: 1 to " + std::to_string(kMaxLength) +
                           " characters from A-Z a-z 0-9 . _ -, not starting with '.'");

@@ -56,7 +56,8 @@ void apply(toml::table& root, const std::string& override) {
     if (table == nullptr) usage(override, "'" + parts[i] + "' is not a table in the task file");
   }
   toml::node* existing = table->get(parts.back());
-  if (existing != nullptr && existing->is_table()) usage(override, "'" + parts.back() + "' is a table; set one of its keys");
+  if (existing != nullptr && existing->is_table())
+    usage(override, "'" + parts.back() + "' is a table; set one of its keys");
   const toml::table value = parse_value(override, override.substr(eq + 1));
   value.get("value")->visit([&](const auto& node) { table->insert_or_assign(parts.back(), node); });
 }
@@ -75,7 +76,8 @@ TaskFile override_task(const TaskFile& task, const std::vector<std::string>& ove
   return parse_task_file(apply_overrides(task.text, task.source, overrides), overridden_source(task.source, overrides));
 }
 
-std::string apply_overrides(std::string_view text, const std::string& source, const std::vector<std::string>& overrides) {
+std::string apply_overrides(std::string_view text, const std::string& source,
+                            const std::vector<std::string>& overrides) {
   if (overrides.empty()) return std::string(text);
   toml::table root;
   try {

@@ -77,8 +77,9 @@ long long TomlReader::integer(const std::string& key, long long lo, long long hi
   if (i == nullptr) fail_at(n, key, "expected an integer, got " + type_name(n));
   const long long value = i->get();
   if (value < lo || value > hi) {
-    fail_at(n, key, "value " + std::to_string(value) + " out of range [" + std::to_string(lo) + ", " +
-                        std::to_string(hi) + "]");
+    fail_at(
+        n, key,
+        "value " + std::to_string(value) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   return value;
 }
@@ -93,8 +94,8 @@ double TomlReader::number(const std::string& key, double lo, double hi) const {
   const std::optional<double> value = as_number(n);
   if (!value) fail_at(n, key, "expected a number, got " + type_name(n));
   if (!std::isfinite(*value) || *value < lo || *value > hi) {
-    fail_at(n, key, "value " + format_number(*value) + " out of range [" + format_number(lo) + ", " +
-                        format_number(hi) + "]");
+    fail_at(n, key,
+            "value " + format_number(*value) + " out of range [" + format_number(lo) + ", " + format_number(hi) + "]");
   }
   return *value;
 }
@@ -161,7 +162,8 @@ Eigen::MatrixXd TomlReader::square_matrix(const std::string& key, Eigen::Index s
     for (Eigen::Index c = 0; c < size; ++c) {
       const std::optional<double> value = as_number(*row->get(static_cast<std::size_t>(c)));
       if (!value || !std::isfinite(*value)) {
-        fail_at(row_node, key, "row " + std::to_string(r) + ", column " + std::to_string(c) + ": expected a finite number");
+        fail_at(row_node, key,
+                "row " + std::to_string(r) + ", column " + std::to_string(c) + ": expected a finite number");
       }
       out(r, c) = *value;
     }

@@ -41,7 +41,8 @@ std::string status_text(const learn::Progress& p, const learn::TaskConfig& task,
                          p.optimiser_run + 1, task.policy_restarts, p.evaluation, p.objective);
     case learn::Phase::kSafetyCheck: return iteration + ": safety check";
     case learn::Phase::kRollout: return iteration + ": rollout on the system";
-    case learn::Phase::kEvaluation: return fmt::format("{}: evaluation rollout {}/{}", iteration, p.episode + 1, task.eval_runs);
+    case learn::Phase::kEvaluation:
+      return fmt::format("{}: evaluation rollout {}/{}", iteration, p.episode + 1, task.eval_runs);
     case learn::Phase::kDone: return "done";
   }
   return iteration;
@@ -122,13 +123,13 @@ void TrainingSession::on_progress(const learn::Progress& progress) {
 
 void TrainingSession::on_checkpoint(const learn::TrainingState& state) {
   if (state.log.empty() && iterations_reported_ == 0) {
-    note(fmt::format("random rollouts: {} episodes, return {}", state.random_rollouts.size(), mean_std(state.random_rollouts)));
+    note(fmt::format("random rollouts: {} episodes, return {}", state.random_rollouts.size(),
+                     mean_std(state.random_rollouts)));
   }
   for (; iterations_reported_ < state.log.size(); ++iterations_reported_) {
     const learn::IterationLog& log = state.log[iterations_reported_];
     note(iteration_line(log, task_.config));
-    const double per_evaluation =
-        log.policy.evaluations > 0 ? log.policy.seconds / log.policy.evaluations : 0.0;
+    const double per_evaluation = log.policy.evaluations > 0 ? log.policy.seconds / log.policy.evaluations : 0.0;
     if (const auto hint = inducing_points_hint(log.model.data_points, task_.config.inducing_points, per_evaluation);
         hint && !hinted_inducing_points_) {
       note(*hint);
@@ -140,12 +141,14 @@ void TrainingSession::on_checkpoint(const learn::TrainingState& state) {
   last_state_ = std::make_unique<learn::TrainingState>(state);
 }
 
-void TrainingSession::write_run_files(const learn::TrainingState& state, const std::string& status, double predicted_risk) {
+void TrainingSession::write_run_files(const learn::TrainingState& state, const std::string& status,
+                                      double predicted_risk) {
   std::ostringstream csv;
   envs::write_transitions_csv(csv, raw_transitions(state));
   write_file_atomically(run_path(directory_, run_file::kData), csv.str());
   const std::string title = fmt::format("{} (seed {}): return per iteration", task_.config.name, seed_);
-  write_file_atomically(run_path(directory_, run_file::kCurve), render_learning_curve_svg(learning_curve(state, title)));
+  write_file_atomically(run_path(directory_, run_file::kCurve),
+                        render_learning_curve_svg(learning_curve(state, title)));
   if (state.planned_rollout) {
     const std::string rollout_title = fmt::format("{} (seed {}): planned against executed rollout, iteration {}",
                                                   task_.config.name, seed_, state.planned_rollout->iteration);
@@ -155,15 +158,15 @@ void TrainingSession::write_run_files(const learn::TrainingState& state, const s
   json random_rollouts = json::array();
   for (const learn::EpisodeLog& e : state.random_rollouts) random_rollouts.push_back(learn::to_json(e));
   json run = {{"format", 1},
-                    {"status", status},
-                    {"updated_at", utc_now()},
-                    {"task", task_.config.name},
-                    {"seed", seed_},
-                    {"versions", build_versions()},
-                    {"config", task_config_json(task_)},
-                    {"random_rollouts", random_rollouts},
-                    {"iterations", learn::log_to_json(state.log)},
-                    {"summary", run_summary(state, predicted_risk, wall_time_s())}};
+              {"status", status},
+              {"updated_at", utc_now()},
+              {"task", task_.config.name},
+              {"seed", seed_},
+              {"versions", build_versions()},
+              {"config", task_config_json(task_)},
+              {"random_rollouts", random_rollouts},
+              {"iterations", learn::log_to_json(state.log)},
+              {"summary", run_summary(state, predicted_risk, wall_time_s())}};
   if (!stop_reason_.empty()) run["stop_reason"] = stop_reason_;
   if (!logged_data_file_.empty()) {
     run["data_source"] = {{"from_log", logged_data_file_}, {"episodes", logged_episodes_}};
@@ -206,25 +209,28 @@ void TrainingSession::finish(const learn::RunResult& result) {
       const std::vector<std::uint8_t> bytes = build_blob(request);
       return std::string(bytes.begin(), bytes.end());
     }());
-    note(fmt::format("{}: certified policy (predicted risk {:.4g} < epsilon {:.3g})", run_path(directory_, run_file::kBlob),
-                     result.predicted_risk, task_.config.epsilon));
+    note(fmt::format("{}: certified policy (predicted risk {:.4g} < epsilon {:.3g})",
+                     run_path(directory_, run_file::kBlob), result.predicted_risk, task_.config.epsilon));
   } catch (const CliError& error) {
     if (error.code() != ExitCode::kRiskAboveEpsilon) throw;
-    note(fmt::format("no policy.blob: predicted risk {:.4g} is not below epsilon {:.3g}; `safepilco export --force {}` "
-                     "exports it anyway",
-                     result.predicted_risk, task_.config.epsilon, directory_));
+    note(
+        fmt::format("no policy.blob: predicted risk {:.4g} is not below epsilon {:.3g}; `safepilco export --force {}` "
+                    "exports it anyway",
+                    result.predicted_risk, task_.config.epsilon, directory_));
   }
   const json summary = run_summary(result.state, result.predicted_risk, wall_time_s());
   const int steps = result.state.iterations_done;
-  const std::string done = logged_data_file_.empty() ? fmt::format("{} iterations", steps)
-                                                      : fmt::format("{} attempt{} on logged data", steps, steps == 1 ? "" : "s");
+  const std::string done = logged_data_file_.empty()
+                               ? fmt::format("{} iterations", steps)
+                               : fmt::format("{} attempt{} on logged data", steps, steps == 1 ? "" : "s");
   const json& seconds = summary["seconds"];
-  note(fmt::format("done: {}, final return {}, best safe return {}, {} violating and {} blocked episodes, {:.1f} s "
-                   "(model fit {:.1f} s, policy optimisation {:.1f} s, rollouts {:.1f} s, evaluation {:.1f} s)",
-                   done, summary["final_return"].dump(), summary["best_safe_return"].dump(),
-                   summary["violations"].get<int>(), summary["blocked_episodes"].get<int>(), summary["wall_time_s"].get<double>(),
-                   seconds["model_fit"].get<double>(), seconds["policy_optimisation"].get<double>(),
-                   seconds["rollouts"].get<double>(), seconds["evaluation"].get<double>()));
+  note(fmt::format(
+      "done: {}, final return {}, best safe return {}, {} violating and {} blocked episodes, {:.1f} s "
+      "(model fit {:.1f} s, policy optimisation {:.1f} s, rollouts {:.1f} s, evaluation {:.1f} s)",
+      done, summary["final_return"].dump(), summary["best_safe_return"].dump(), summary["violations"].get<int>(),
+      summary["blocked_episodes"].get<int>(), summary["wall_time_s"].get<double>(), seconds["model_fit"].get<double>(),
+      seconds["policy_optimisation"].get<double>(), seconds["rollouts"].get<double>(),
+      seconds["evaluation"].get<double>()));
 }
 
 }  // namespace safepilco::cli

@@ -43,10 +43,8 @@ GpPosterior full_gp_posterior(const Eigen::MatrixXd& inputs, const Eigen::Matrix
   return gp;
 }
 
-void full_gp_beta_backward(const GpPosterior& gp, const Eigen::MatrixXd& d_beta,
-                           Eigen::Ref<Eigen::MatrixXd> d_inputs,
-                           Eigen::Ref<Eigen::MatrixXd> d_targets,
-                           Eigen::Ref<Eigen::MatrixXd> d_hyp) {
+void full_gp_beta_backward(const GpPosterior& gp, const Eigen::MatrixXd& d_beta, Eigen::Ref<Eigen::MatrixXd> d_inputs,
+                           Eigen::Ref<Eigen::MatrixXd> d_targets, Eigen::Ref<Eigen::MatrixXd> d_hyp) {
   const Eigen::Index D = gp.input_dim(), E = gp.output_dim();
   const Eigen::MatrixXd& x = gp.inputs;
   for (Eigen::Index a = 0; a < E; ++a) {
@@ -57,8 +55,7 @@ void full_gp_beta_backward(const GpPosterior& gp, const Eigen::MatrixXd& d_beta,
     // dK = -(alpha beta' + beta alpha') / 2 (symmetric), H = dK .* K.
     const Eigen::MatrixXd K = se_kernel(x, gp.hyp.col(a));
     const Eigen::MatrixXd H =
-        (-0.5 * (alpha * gp.beta.col(a).transpose() + gp.beta.col(a) * alpha.transpose()))
-            .cwiseProduct(K);
+        (-0.5 * (alpha * gp.beta.col(a).transpose() + gp.beta.col(a) * alpha.transpose())).cwiseProduct(K);
     d_hyp(D + 1, a) += -2.0 * std::exp(2.0 * gp.hyp(D + 1, a)) * alpha.dot(gp.beta.col(a));
     d_hyp(D, a) += 2.0 * H.sum();
     const Eigen::VectorXd h1 = H.rowwise().sum();

@@ -2,8 +2,7 @@
 
 namespace safepilco::core {
 
-BlockJacobians block_jacobians(const std::vector<std::pair<Eigen::Index, Eigen::Index>>& shapes,
-                               const BlockVjp& vjp) {
+BlockJacobians block_jacobians(const std::vector<std::pair<Eigen::Index, Eigen::Index>>& shapes, const BlockVjp& vjp) {
   std::vector<Eigen::MatrixXd> adj;
   for (const auto& [r, c] : shapes) adj.push_back(Eigen::MatrixXd::Zero(r, c));
   BlockJacobians J;

@@ -28,9 +28,8 @@ void scatter_add(const Eigen::MatrixXd& dS, const std::vector<Index>& idx, Eigen
   }
 }
 
-void append_block(Index n, const std::vector<Index>& idx, const Eigen::VectorXd& My,
-                  const Eigen::MatrixXd& Sy, const Eigen::MatrixXd& C, Eigen::VectorXd& M,
-                  Eigen::MatrixXd& S) {
+void append_block(Index n, const std::vector<Index>& idx, const Eigen::VectorXd& My, const Eigen::MatrixXd& Sy,
+                  const Eigen::MatrixXd& C, Eigen::VectorXd& M, Eigen::MatrixXd& S) {
   const Index k = My.size();
   M.segment(n, k) = My;
   S.block(n, n, k, k) = Sy;
@@ -40,10 +39,9 @@ void append_block(Index n, const std::vector<Index>& idx, const Eigen::VectorXd&
   S.block(n, 0, k, n) = Q.transpose();
 }
 
-void append_block_backward(Index n, Index k, const std::vector<Index>& idx,
-                           const Eigen::MatrixXd& C, const Eigen::MatrixXd& S, Eigen::VectorXd& dM,
-                           Eigen::MatrixXd& dS, Eigen::VectorXd* dMy, Eigen::MatrixXd* dSy,
-                           Eigen::MatrixXd* dC) {
+void append_block_backward(Index n, Index k, const std::vector<Index>& idx, const Eigen::MatrixXd& C,
+                           const Eigen::MatrixXd& S, Eigen::VectorXd& dM, Eigen::MatrixXd& dS, Eigen::VectorXd* dMy,
+                           Eigen::MatrixXd* dSy, Eigen::MatrixXd* dC) {
   *dMy = dM.segment(n, k);
   *dSy = dS.block(n, n, k, k);
   const Eigen::MatrixXd dQ = dS.block(0, n, n, k) + dS.block(n, 0, k, n).transpose();

@@ -17,16 +17,14 @@ void scatter_add(const Eigen::VectorXd& dv, const std::vector<Index>& idx, Eigen
 void scatter_add(const Eigen::MatrixXd& dS, const std::vector<Index>& idx, Eigen::MatrixXd& S);
 
 // Writes the block at [n, n + k) of the preallocated joint (M, S); n = entries already there.
-void append_block(Index n, const std::vector<Index>& idx, const Eigen::VectorXd& My,
-                  const Eigen::MatrixXd& Sy, const Eigen::MatrixXd& C, Eigen::VectorXd& M,
-                  Eigen::MatrixXd& S);
+void append_block(Index n, const std::vector<Index>& idx, const Eigen::VectorXd& My, const Eigen::MatrixXd& Sy,
+                  const Eigen::MatrixXd& C, Eigen::VectorXd& M, Eigen::MatrixXd& S);
 
 // Reverse of append_block: moves the adjoint of block [n, n + k) of (dM, dS) into (dMy, dSy, dC)
 // and the cross-covariance part into dS's first n rows/columns. S is the joint after the append.
-void append_block_backward(Index n, Index k, const std::vector<Index>& idx,
-                           const Eigen::MatrixXd& C, const Eigen::MatrixXd& S, Eigen::VectorXd& dM,
-                           Eigen::MatrixXd& dS, Eigen::VectorXd* dMy, Eigen::MatrixXd* dSy,
-                           Eigen::MatrixXd* dC);
+void append_block_backward(Index n, Index k, const std::vector<Index>& idx, const Eigen::MatrixXd& C,
+                           const Eigen::MatrixXd& S, Eigen::VectorXd& dM, Eigen::MatrixXd& dS, Eigen::VectorXd* dMy,
+                           Eigen::MatrixXd* dSy, Eigen::MatrixXd* dC);
 
 }  // namespace safepilco::core
 

@@ -13,8 +13,7 @@ struct LinearTape final : ControllerTape {
 };
 }  // namespace
 
-LinearController::LinearController(Eigen::MatrixXd W, Eigen::VectorXd b)
-    : W_(std::move(W)), b_(std::move(b)) {
+LinearController::LinearController(Eigen::MatrixXd W, Eigen::VectorXd b) : W_(std::move(W)), b_(std::move(b)) {
   if (b_.size() != W_.rows()) throw std::invalid_argument("LinearController: b must have W.rows() entries");
 }
 
@@ -26,8 +25,8 @@ Eigen::VectorXd LinearController::params() const {
 
 void LinearController::set_params(const Eigen::VectorXd& p) {
   if (p.size() != num_params() || !p.allFinite()) {
-    throw std::invalid_argument("LinearController::set_params: expected " +
-                                std::to_string(num_params()) + " finite values");
+    throw std::invalid_argument("LinearController::set_params: expected " + std::to_string(num_params()) +
+                                " finite values");
   }
   b_ = p.head(b_.size());
   W_.reshaped() = p.tail(W_.size());
@@ -35,9 +34,7 @@ void LinearController::set_params(const Eigen::VectorXd& p) {
 
 Eigen::VectorXd LinearController::action(const Eigen::VectorXd& x) const { return W_ * x + b_; }
 
-std::unique_ptr<ControllerTape> LinearController::make_tape() const {
-  return std::make_unique<LinearTape>();
-}
+std::unique_ptr<ControllerTape> LinearController::make_tape() const { return std::make_unique<LinearTape>(); }
 
 ControlMoments LinearController::moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
                                          ControllerTape* tape) const {
@@ -55,9 +52,8 @@ ControlMoments LinearController::moments(const Eigen::VectorXd& m, const Eigen::
   return out;
 }
 
-void LinearController::backward(const ControllerTape& tape, const ControlMoments& adj,
-                                Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
-                                Eigen::Ref<Eigen::VectorXd> dparams) const {
+void LinearController::backward(const ControllerTape& tape, const ControlMoments& adj, Eigen::Ref<Eigen::VectorXd> dm,
+                                Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const {
   const auto& t = static_cast<const LinearTape&>(tape);
   const Eigen::Index U = control_dim();
   Eigen::MatrixXd dW = Eigen::MatrixXd::Zero(W_.rows(), W_.cols());
@@ -75,8 +71,6 @@ void LinearController::backward(const ControllerTape& tape, const ControlMoments
   dparams.tail(W_.size()) += dW.reshaped();
 }
 
-std::unique_ptr<Controller> LinearController::clone() const {
-  return std::make_unique<LinearController>(*this);
-}
+std::unique_ptr<Controller> LinearController::clone() const { return std::make_unique<LinearController>(*this); }
 
 }  // namespace safepilco::core

@@ -36,8 +36,7 @@ GpMomentMatcher::GpMomentMatcher(const GpPosterior& gp, GpMomentKind kind) : gp_
     throw std::invalid_argument("GpMomentMatcher: inconsistent GpPosterior (inputs/hyp/beta sizes)");
   }
   if (kind == GpMomentKind::kFull &&
-      (static_cast<Eigen::Index>(gp.iK.size()) != E ||
-       (E > 0 && (gp.iK[0].rows() != n || gp.iK[0].cols() != n)))) {
+      (static_cast<Eigen::Index>(gp.iK.size()) != E || (E > 0 && (gp.iK[0].rows() != n || gp.iK[0].cols() != n)))) {
     throw std::invalid_argument("GpMomentMatcher: gp0 needs one n x n iK per output");
   }
   if (gp.target_offset.size() != 0 && gp.target_offset.size() != E) {
@@ -49,8 +48,7 @@ GpMomentMatcher::GpMomentMatcher(const GpPosterior& gp, GpMomentKind kind) : gp_
   }
 }
 
-GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
-                                   GpMomentTape* tape) const {
+GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, GpMomentTape* tape) const {
   const GpPosterior& gp = *gp_;
   const Eigen::Index n = gp.size(), D = gp.input_dim(), E = gp.output_dim();
   if (m.size() != D || s.rows() != D || s.cols() != D) {
@@ -146,10 +144,9 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
   return out;
 }
 
-void GpMomentMatcher::backward(const GpMomentTape& tp, const Eigen::VectorXd& dM,
-                               const Eigen::MatrixXd& dS, const Eigen::MatrixXd& dV,
-                               Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
-                               GpModelAdjoint* model) const {
+void GpMomentMatcher::backward(const GpMomentTape& tp, const Eigen::VectorXd& dM, const Eigen::MatrixXd& dS,
+                               const Eigen::MatrixXd& dV, Eigen::Ref<Eigen::VectorXd> dm,
+                               Eigen::Ref<Eigen::MatrixXd> ds, GpModelAdjoint* model) const {
   const GpPosterior& gp = *gp_;
   const Eigen::Index n = gp.size(), D = gp.input_dim(), E = gp.output_dim();
   const bool full = kind_ == GpMomentKind::kFull;

@@ -45,8 +45,7 @@ Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m) {
 }
 
 void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws,
-                  GpMomentTape::Pair* pr) {
+                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pr) {
   const Eigen::Index n = gp.size();
   const Eigen::Index n_pad = padded_rows(n);
   const Eigen::MatrixXd& ii = tape.scaled_nu[static_cast<size_t>(a)];  // nu Lambda_a^-1
@@ -120,8 +119,8 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   const Eigen::VectorXd r = t * ws->r.head(n), cc = t * ws->c;
   const Eigen::MatrixXd P1 = t * ws->P1.topRows(n);
   const Eigen::MatrixXd cross = ii.transpose() * P1;
-  const Eigen::MatrixXd dQ = ii.transpose() * r.asDiagonal() * ii + ij.transpose() * cc.asDiagonal() * ij +
-                             cross + cross.transpose();
+  const Eigen::MatrixXd dQ =
+      ii.transpose() * r.asDiagonal() * ii + ij.transpose() * cc.asDiagonal() * ij + cross + cross.transpose();
   const Eigen::VectorXd ila = tape.inv_lambda.col(a), ilb = tape.inv_lambda.col(b);
   const Eigen::VectorXd g = 2.0 * Q * (ii.transpose() * r + ij.transpose() * cc);
   GpMomentTape::PairGradient& u = pr->unit;

@@ -14,13 +14,13 @@ namespace safepilco::core {
 
 // Per-thread scratch, reused across pairs. Rows padded to kPairRowAlign for the vector kernel.
 struct PairWorkspace {
-  Eigen::MatrixXd G, L;        // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
-  Eigen::MatrixXd iiQ2;        // 2 nu Lambda_a^-1 Q (n_pad x D)
-  Eigen::VectorXd ea, ba;      // row part of the exponent, beta_a (padding: -inf, 0)
-  Eigen::VectorXd eb;          // column part of the exponent
-  Eigen::VectorXd r, c;        // row (n_pad) and column sums of G
-  Eigen::MatrixXd P1, P2;      // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
-  Eigen::VectorXd Lb, La;      // L beta_b, L' beta_a
+  Eigen::MatrixXd G, L;    // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
+  Eigen::MatrixXd iiQ2;    // 2 nu Lambda_a^-1 Q (n_pad x D)
+  Eigen::VectorXd ea, ba;  // row part of the exponent, beta_a (padding: -inf, 0)
+  Eigen::VectorXd eb;      // column part of the exponent
+  Eigen::VectorXd r, c;    // row (n_pad) and column sums of G
+  Eigen::MatrixXd P1, P2;  // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
+  Eigen::VectorXd Lb, La;  // L beta_b, L' beta_a
 };
 
 // R, R^-1, Xi = R^-1 s (symmetrised), t = det(R)^-1/2.
@@ -34,8 +34,7 @@ Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m);
 // adjoint; with model, its model part too (beta, inputs, hyperparameters). ik_blocks: iK_a
 // packed by pack_row_blocks for gp0's trace term (a == b), else null.
 void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws,
-                  GpMomentTape::Pair* pair);
+                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pair);
 
 }  // namespace safepilco::core
 

@@ -13,9 +13,7 @@ Objective::Objective(const Propagator& propagator, const StateCost& cost, Object
   }
 }
 
-int scored_time(const ObjectiveOptions& options, int k) {
-  return options.scored == ScoredSteps::kMatlab ? k + 1 : k;
-}
+int scored_time(const ObjectiveOptions& options, int k) { return options.scored == ScoredSteps::kMatlab ? k + 1 : k; }
 
 ObjectiveValue score_rollout(const Rollout& rollout, const StateCost& cost, const ObjectiveOptions& options,
                              double scale, std::vector<Eigen::VectorXd>* dm, std::vector<Eigen::MatrixXd>* dS) {
@@ -29,14 +27,14 @@ ObjectiveValue score_rollout(const Rollout& rollout, const StateCost& cost, cons
     out.step_variance.push_back(c.variance);
     if (dm && dS) {
       const auto ut = static_cast<std::size_t>(t);
-      cost.backward(rollout.mean(t), rollout.covariance(t), scale * weight, 0.0, Eigen::VectorXd(), (*dm)[ut], (*dS)[ut]);
+      cost.backward(rollout.mean(t), rollout.covariance(t), scale * weight, 0.0, Eigen::VectorXd(), (*dm)[ut],
+                    (*dS)[ut]);
     }
   }
   return out;
 }
 
-ObjectiveValue Objective::evaluate(const Eigen::VectorXd& m0, const Eigen::MatrixXd& S0,
-                                   bool with_gradient) {
+ObjectiveValue Objective::evaluate(const Eigen::VectorXd& m0, const Eigen::MatrixXd& S0, bool with_gradient) {
   rollout_.forward(m0, S0, scored_time(options_, options_.horizon - 1));
   if (!with_gradient) return score_rollout(rollout_, *cost_, options_);
   const auto n = static_cast<size_t>(rollout_.steps()) + 1;

@@ -30,8 +30,8 @@ HWY_INLINE V ExpLikeStd(D d, V e) {
 // For each column j: v = e(j) + sum over the K columns k0 .. k0 + K of X (the chunk's rows at x)
 // times Y(j, k), handed to sink(j, v).
 template <int K, class Sink>
-HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const double* HWY_RESTRICT y,
-                            size_t ldy, size_t cols, const double* e, size_t lde, const Sink& sink) {
+HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const double* HWY_RESTRICT y, size_t ldy,
+                            size_t cols, const double* e, size_t lde, const Sink& sink) {
   static_assert(K == 1 || K == 2 || K == 4, "groups of 4, 2 and 1 columns");
   const V x0 = hn::LoadU(d, x);
   const V x1 = K > 1 ? hn::LoadU(d, x + ldx) : hn::Zero(d);
@@ -50,8 +50,8 @@ HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const
 
 // P(chunk, k0 .. k0 + K) = sum_j G(chunk, j) Y(j, k).
 template <int K>
-HWY_INLINE void StoreProducts(D d, const double* HWY_RESTRICT g, size_t ldg, const double* HWY_RESTRICT y,
-                              size_t ldy, size_t cols, double* HWY_RESTRICT p, size_t ldp) {
+HWY_INLINE void StoreProducts(D d, const double* HWY_RESTRICT g, size_t ldg, const double* HWY_RESTRICT y, size_t ldy,
+                              size_t cols, double* HWY_RESTRICT p, size_t ldp) {
   static_assert(K == 1 || K == 2 || K == 4, "groups of 4, 2 and 1 columns");
   V p0 = hn::Zero(d), p1 = hn::Zero(d), p2 = hn::Zero(d), p3 = hn::Zero(d);
   for (size_t j = 0; j < cols; ++j) {
@@ -123,7 +123,8 @@ void PairBlockKernel(const PairBlockArgs& args) {
 
     if (!a.p) continue;
     size_t k = 0;
-    for (; k + 4 <= a.dims; k += 4) StoreProducts<4>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
+    for (; k + 4 <= a.dims; k += 4)
+      StoreProducts<4>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
     if (k + 2 <= a.dims) {
       StoreProducts<2>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
       k += 2;

@@ -36,10 +36,10 @@ struct PairBlockArgs {
   const double* bb = nullptr;  // cols
   const double* t = nullptr;   // rows x cols, ld = ldt, or null
   std::size_t ldt = 0;
-  double* g = nullptr;         // rows x cols
-  double* l = nullptr;         // rows x cols, or null
-  double* row_sum = nullptr;   // rows
-  double* p = nullptr;         // rows x dims, ld = ldp, or null
+  double* g = nullptr;        // rows x cols
+  double* l = nullptr;        // rows x cols, or null
+  double* row_sum = nullptr;  // rows
+  double* p = nullptr;        // rows x dims, ld = ldp, or null
   std::size_t ldp = 0;
 };
 

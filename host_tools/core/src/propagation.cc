@@ -66,8 +66,8 @@ std::unique_ptr<StepTape> Propagator::make_tape() const {
   return t;
 }
 
-void Propagator::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, StepTape* tape,
-                         Eigen::VectorXd* m_next, Eigen::MatrixXd* s_next) const {
+void Propagator::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, StepTape* tape, Eigen::VectorXd* m_next,
+                         Eigen::MatrixXd* s_next) const {
   const Index D0 = state_dim_, A2 = 2 * static_cast<Index>(plant_.angi.size());
   const Index D1 = D0 + A2, U = controller_->control_dim(), D2 = D1 + U, D3 = D2 + D0;
   if (m.size() != D0 || s.rows() != D0 || s.cols() != D0) {
@@ -108,9 +108,9 @@ void Propagator::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, Ste
   s_next->diagonal() += noise_variance_;
 }
 
-void Propagator::backward(const StepTape& t, const Eigen::VectorXd& dm_next,
-                          const Eigen::MatrixXd& ds_next, Eigen::Ref<Eigen::VectorXd> dm,
-                          Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const {
+void Propagator::backward(const StepTape& t, const Eigen::VectorXd& dm_next, const Eigen::MatrixXd& ds_next,
+                          Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
+                          Eigen::Ref<Eigen::VectorXd> dparams) const {
   const Index D0 = state_dim_, A2 = 2 * static_cast<Index>(plant_.angi.size());
   const Index D1 = D0 + A2, U = controller_->control_dim(), D2 = D1 + U, D3 = D2 + D0;
   // Adjoint of x_next = P z, S_next = sym(P S_z P').

@@ -28,8 +28,7 @@ Eigen::MatrixXd policy_hyp(const Eigen::MatrixXd& log_lengthscales) {
 
 }  // namespace
 
-RbfController::RbfController(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets,
-                             Eigen::MatrixXd log_lengthscales)
+RbfController::RbfController(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets, Eigen::MatrixXd log_lengthscales)
     : targets_(std::move(pseudo_targets)),
       gp_(full_gp_posterior(centres, targets_, policy_hyp(log_lengthscales))),
       matcher_(gp_, GpMomentKind::kMeanOnly) {}
@@ -48,9 +47,7 @@ void RbfController::refactorise() {
   gp_ = full_gp_posterior(gp_.inputs, targets_, gp_.hyp);  // matcher_ keeps pointing at gp_
 }
 
-Eigen::Index RbfController::num_params() const {
-  return gp_.hyp.size() + gp_.inputs.size() + targets_.size();
-}
+Eigen::Index RbfController::num_params() const { return gp_.hyp.size() + gp_.inputs.size() + targets_.size(); }
 
 Eigen::VectorXd RbfController::params() const {
   Eigen::VectorXd p(num_params());
@@ -60,8 +57,8 @@ Eigen::VectorXd RbfController::params() const {
 
 void RbfController::set_params(const Eigen::VectorXd& p) {
   if (p.size() != num_params() || !p.allFinite()) {
-    throw std::invalid_argument("RbfController::set_params: expected " +
-                                std::to_string(num_params()) + " finite values");
+    throw std::invalid_argument("RbfController::set_params: expected " + std::to_string(num_params()) +
+                                " finite values");
   }
   const Eigen::Index nh = gp_.hyp.size(), ni = gp_.inputs.size();
   Eigen::MatrixXd hyp = p.head(nh).reshaped(gp_.hyp.rows(), gp_.hyp.cols());
@@ -86,15 +83,13 @@ Eigen::VectorXd RbfController::action(const Eigen::VectorXd& x) const {
 
 std::unique_ptr<ControllerTape> RbfController::make_tape() const { return std::make_unique<RbfTape>(); }
 
-ControlMoments RbfController::moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
-                                      ControllerTape* tape) const {
+ControlMoments RbfController::moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, ControllerTape* tape) const {
   GpMoments g = matcher_.forward(m, s, tape ? &static_cast<RbfTape*>(tape)->gp : nullptr);
   return ControlMoments{std::move(g.M), std::move(g.S), std::move(g.V)};
 }
 
-void RbfController::backward(const ControllerTape& tape, const ControlMoments& adj,
-                             Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
-                             Eigen::Ref<Eigen::VectorXd> dparams) const {
+void RbfController::backward(const ControllerTape& tape, const ControlMoments& adj, Eigen::Ref<Eigen::VectorXd> dm,
+                             Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const {
   GpModelAdjoint model;
   matcher_.backward(static_cast<const RbfTape&>(tape).gp, adj.M, adj.S, adj.C, dm, ds, &model);
   Eigen::MatrixXd d_targets = Eigen::MatrixXd::Zero(targets_.rows(), targets_.cols());

@@ -34,8 +34,8 @@ RolloutGradient Rollout::backward(const std::vector<Eigen::VectorXd>& dm,
   Eigen::MatrixXd aS = dS[n].size() != 0 ? dS[n] : Eigen::MatrixXd::Zero(D, D);
   for (size_t t = n; t-- > 0;) {
     Eigen::VectorXd pm = dm[t].size() != 0 ? dm[t] : Eigen::VectorXd::Zero(D);
-    Eigen::MatrixXd pS = dS[t].size() != 0 ? Eigen::MatrixXd(0.5 * (dS[t] + dS[t].transpose()))
-                                           : Eigen::MatrixXd::Zero(D, D);
+    Eigen::MatrixXd pS =
+        dS[t].size() != 0 ? Eigen::MatrixXd(0.5 * (dS[t] + dS[t].transpose())) : Eigen::MatrixXd::Zero(D, D);
     propagator_->backward(*tapes_[t], am, aS, pm, pS, g.dparams);
     am = std::move(pm);
     aS = std::move(pS);

@@ -55,9 +55,8 @@ ControlMoments SquashedController::moments(const Eigen::VectorXd& m, const Eigen
   return out;
 }
 
-void SquashedController::backward(const ControllerTape& tape, const ControlMoments& adj,
-                                  Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
-                                  Eigen::Ref<Eigen::VectorXd> dparams) const {
+void SquashedController::backward(const ControllerTape& tape, const ControlMoments& adj, Eigen::Ref<Eigen::VectorXd> dm,
+                                  Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const {
   const auto& t = static_cast<const SquashedTape&>(tape);
   const Eigen::Index U = control_dim();
   ControlMoments dv;
@@ -68,8 +67,7 @@ void SquashedController::backward(const ControllerTape& tape, const ControlMomen
     dv.C = adj.C * t.C_sin.transpose();
     dC_sin = t.unsquashed.C.transpose() * adj.C;
   }
-  trig_moments_backward(t.unsquashed.M, t.unsquashed.S, squash_terms(max_u_), adj.M, adj.S, dC_sin,
-                        dv.M, dv.S);
+  trig_moments_backward(t.unsquashed.M, t.unsquashed.S, squash_terms(max_u_), adj.M, adj.S, dC_sin, dv.M, dv.S);
   inner_->backward(*t.inner, dv, dm, ds, dparams);
 }
 

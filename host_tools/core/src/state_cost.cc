@@ -62,9 +62,9 @@ CostMoments ExponentialReward::moments(const Eigen::VectorXd& m, const Eigen::Ma
   return out;
 }
 
-void ExponentialReward::backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, double dmean,
-                                 double dvar, const Eigen::VectorXd& dC,
-                                 Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds) const {
+void ExponentialReward::backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, double dmean, double dvar,
+                                 const Eigen::VectorXd& dC, Eigen::Ref<Eigen::VectorXd> dm,
+                                 Eigen::Ref<Eigen::MatrixXd> ds) const {
   const ExpMoment e1 = exp_moment(W_, m, s, target_);
   double d1 = dmean;
   if (dvar != 0.0) {
@@ -87,9 +87,7 @@ void ExponentialReward::backward(const Eigen::VectorXd& m, const Eigen::MatrixXd
   exp_moment_backward(e1, d1, dm, ds);
 }
 
-std::unique_ptr<StateCost> ExponentialReward::clone() const {
-  return std::make_unique<ExponentialReward>(*this);
-}
+std::unique_ptr<StateCost> ExponentialReward::clone() const { return std::make_unique<ExponentialReward>(*this); }
 
 SaturatingCost::SaturatingCost(Eigen::MatrixXd W, Eigen::VectorXd target)
     : reward_(std::move(W), std::move(target), true) {}
@@ -101,8 +99,8 @@ CostMoments SaturatingCost::moments(const Eigen::VectorXd& m, const Eigen::Matri
   return r;
 }
 
-void SaturatingCost::backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, double dmean,
-                              double dvar, const Eigen::VectorXd& dC, Eigen::Ref<Eigen::VectorXd> dm,
+void SaturatingCost::backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, double dmean, double dvar,
+                              const Eigen::VectorXd& dC, Eigen::Ref<Eigen::VectorXd> dm,
                               Eigen::Ref<Eigen::MatrixXd> ds) const {
   const Eigen::VectorXd neg_dC = -dC;
   reward_.backward(m, s, -dmean, dvar, neg_dC, dm, ds);
@@ -119,8 +117,8 @@ CostMoments LinearReward::moments(const Eigen::VectorXd& m, const Eigen::MatrixX
   return CostMoments{w_.dot(m), w_.dot(s * w_), w_};
 }
 
-void LinearReward::backward(const Eigen::VectorXd&, const Eigen::MatrixXd&, double dmean,
-                            double dvar, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> dm,
+void LinearReward::backward(const Eigen::VectorXd&, const Eigen::MatrixXd&, double dmean, double dvar,
+                            const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> dm,
                             Eigen::Ref<Eigen::MatrixXd> ds) const {
   dm += dmean * w_;
   ds += dvar * w_ * w_.transpose();
@@ -128,8 +126,7 @@ void LinearReward::backward(const Eigen::VectorXd&, const Eigen::MatrixXd&, doub
 
 std::unique_ptr<StateCost> LinearReward::clone() const { return std::make_unique<LinearReward>(*this); }
 
-CombinedReward::CombinedReward(std::vector<std::unique_ptr<StateCost>> parts,
-                               std::vector<double> coefficients)
+CombinedReward::CombinedReward(std::vector<std::unique_ptr<StateCost>> parts, std::vector<double> coefficients)
     : parts_(std::move(parts)), coefficients_(std::move(coefficients)) {
   if (parts_.empty() || parts_.size() != coefficients_.size()) {
     throw std::invalid_argument("CombinedReward: one coefficient per part, at least one part");
@@ -141,8 +138,7 @@ CombinedReward::CombinedReward(std::vector<std::unique_ptr<StateCost>> parts,
   }
 }
 
-CombinedReward::CombinedReward(const CombinedReward& other)
-    : StateCost(other), coefficients_(other.coefficients_) {
+CombinedReward::CombinedReward(const CombinedReward& other) : StateCost(other), coefficients_(other.coefficients_) {
   for (const auto& p : other.parts_) parts_.push_back(p->clone());
 }
 
@@ -161,8 +157,8 @@ CostMoments CombinedReward::moments(const Eigen::VectorXd& m, const Eigen::Matri
   return out;
 }
 
-void CombinedReward::backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, double dmean,
-                              double dvar, const Eigen::VectorXd& dC, Eigen::Ref<Eigen::VectorXd> dm,
+void CombinedReward::backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, double dmean, double dvar,
+                              const Eigen::VectorXd& dC, Eigen::Ref<Eigen::VectorXd> dm,
                               Eigen::Ref<Eigen::MatrixXd> ds) const {
   for (size_t k = 0; k < parts_.size(); ++k) {
     const double c = coefficients_[k];

@@ -26,8 +26,7 @@ struct PairTerms {
   double h, e0, e1, e2, cm, cp, sm, sp;
 };
 
-PairTerms pair_terms(const Eigen::VectorXd& m, const Eigen::MatrixXd& v, const TrigTerm& tj,
-                     const TrigTerm& tl) {
+PairTerms pair_terms(const Eigen::VectorXd& m, const Eigen::MatrixXd& v, const TrigTerm& tj, const TrigTerm& tl) {
   const Eigen::Index i = tj.index, k = tl.index;
   const double lambda = -0.5 * (v(i, i) + v(k, k));
   PairTerms p;
@@ -53,8 +52,7 @@ void check(const Eigen::VectorXd& m, const Eigen::MatrixXd& v, const std::vector
 
 }  // namespace
 
-std::vector<TrigTerm> gsin_terms(const std::vector<Eigen::Index>& indices,
-                                 const Eigen::VectorXd& amplitudes) {
+std::vector<TrigTerm> gsin_terms(const std::vector<Eigen::Index>& indices, const Eigen::VectorXd& amplitudes) {
   if (static_cast<Eigen::Index>(indices.size()) != amplitudes.size()) {
     throw std::invalid_argument("gsin_terms: one amplitude per index");
   }
@@ -65,8 +63,7 @@ std::vector<TrigTerm> gsin_terms(const std::vector<Eigen::Index>& indices,
   return terms;
 }
 
-std::vector<TrigTerm> gtrig_terms(const std::vector<Eigen::Index>& indices,
-                                  const Eigen::VectorXd& amplitudes) {
+std::vector<TrigTerm> gtrig_terms(const std::vector<Eigen::Index>& indices, const Eigen::VectorXd& amplitudes) {
   std::vector<TrigTerm> terms;
   for (const TrigTerm& t : gsin_terms(indices, amplitudes)) {
     terms.push_back({t.index, t.amplitude, 0});
@@ -75,8 +72,7 @@ std::vector<TrigTerm> gtrig_terms(const std::vector<Eigen::Index>& indices,
   return terms;
 }
 
-TrigMoments trig_moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& v,
-                         const std::vector<TrigTerm>& terms) {
+TrigMoments trig_moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& v, const std::vector<TrigTerm>& terms) {
   check(m, v, terms);
   const Eigen::Index k = static_cast<Eigen::Index>(terms.size());
   TrigMoments out;
@@ -97,9 +93,8 @@ TrigMoments trig_moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& v,
   return out;
 }
 
-void trig_moments_backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& v,
-                           const std::vector<TrigTerm>& terms, const Eigen::VectorXd& dM,
-                           const Eigen::MatrixXd& dS, const Eigen::MatrixXd& dC,
+void trig_moments_backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& v, const std::vector<TrigTerm>& terms,
+                           const Eigen::VectorXd& dM, const Eigen::MatrixXd& dS, const Eigen::MatrixXd& dC,
                            Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> dv) {
   check(m, v, terms);
   const Eigen::Index k = static_cast<Eigen::Index>(terms.size());

@@ -17,8 +17,7 @@
 namespace safepilco::envs {
 namespace {
 
-std::string error_message(const std::string& file, long line, const std::string& column,
-                          const std::string& what) {
+std::string error_message(const std::string& file, long line, const std::string& column, const std::string& what) {
   std::string message = file;
   if (line > 0) message += ":" + std::to_string(line);
   message += ": ";
@@ -64,8 +63,7 @@ std::optional<std::size_t> role_index(const std::string& name, const std::string
 
 class Parser {
  public:
-  Parser(std::string file, const CsvReadOptions& options)
-      : file_(std::move(file)), options_(options) {}
+  Parser(std::string file, const CsvReadOptions& options) : file_(std::move(file)), options_(options) {}
 
   [[noreturn]] void fail(long line, const std::string& column, const std::string& what) const {
     throw DataError(file_, line, column, what);
@@ -104,8 +102,8 @@ class Parser {
         layout.next_state[*i] = pos;
       } else if (!options_.ignore_unknown_columns) {
         fail(line_number, name,
-             "unknown column (expected " + c.episode + ", " + c.state + "<i>, " + c.action +
-                 "<i>, " + c.next_state + "<i>)");
+             "unknown column (expected " + c.episode + ", " + c.state + "<i>, " + c.action + "<i>, " + c.next_state +
+                 "<i>)");
       }
     }
     if (!has_episode) fail(line_number, c.episode, "missing column");
@@ -160,12 +158,12 @@ class Parser {
     if (role.empty()) fail(line, prefix + "0", "missing column");
   }
 
-  void check_dim(std::size_t got, const std::optional<Eigen::Index>& want, const char* what,
-                 const std::string& prefix, long line) const {
+  void check_dim(std::size_t got, const std::optional<Eigen::Index>& want, const char* what, const std::string& prefix,
+                 long line) const {
     if (want && static_cast<Eigen::Index>(got) != *want) {
       fail(line, "",
-           std::string("the header has ") + std::to_string(got) + " " + what + " columns (" +
-               prefix + "0..), expected " + std::to_string(*want));
+           std::string("the header has ") + std::to_string(got) + " " + what + " columns (" + prefix +
+               "0..), expected " + std::to_string(*want));
     }
   }
 
@@ -206,15 +204,13 @@ TransitionDataset parse_transitions_csv(std::istream& in, const std::string& sou
     if (!layout) {
       layout = parser.parse_header(content, line_number);
       names = split(content);
-      data.emplace(static_cast<Eigen::Index>(layout->state.size()),
-                   static_cast<Eigen::Index>(layout->action.size()));
+      data.emplace(static_cast<Eigen::Index>(layout->state.size()), static_cast<Eigen::Index>(layout->action.size()));
       continue;
     }
     const std::vector<std::string> fields = split(content);
     if (fields.size() != layout->fields) {
       parser.fail(line_number, "",
-                  std::to_string(fields.size()) + " fields, the header has " +
-                      std::to_string(layout->fields));
+                  std::to_string(fields.size()) + " fields, the header has " + std::to_string(layout->fields));
     }
     std::vector<double> values(fields.size(), 0.0);
     const auto parse_role = [&](const RoleColumns& role) {
@@ -226,8 +222,7 @@ TransitionDataset parse_transitions_csv(std::istream& in, const std::string& sou
     parse_role(layout->action);
     parse_role(layout->next_state);
     const std::string& episode_column = header_name(names, layout->episode);
-    const std::int64_t episode =
-        parser.parse_episode(fields[layout->episode], line_number, episode_column);
+    const std::int64_t episode = parser.parse_episode(fields[layout->episode], line_number, episode_column);
     if (!data->empty() && episode < data->transitions().back().episode) {
       parser.fail(line_number, episode_column,
                   "episode " + std::to_string(episode) + " after episode " +
@@ -254,8 +249,7 @@ TransitionDataset read_transitions_csv(const std::string& path, const CsvReadOpt
   return parse_transitions_csv(in, path, options);
 }
 
-void write_transitions_csv(std::ostream& out, const TransitionDataset& data,
-                           const CsvColumns& columns) {
+void write_transitions_csv(std::ostream& out, const TransitionDataset& data, const CsvColumns& columns) {
   std::string text = columns.episode;
   const auto header = [&](const std::string& prefix, Eigen::Index n) {
     for (Eigen::Index i = 0; i < n; ++i) text += "," + prefix + std::to_string(i);
@@ -277,8 +271,7 @@ void write_transitions_csv(std::ostream& out, const TransitionDataset& data,
   out << text;
 }
 
-void write_transitions_csv(const std::string& path, const TransitionDataset& data,
-                           const CsvColumns& columns) {
+void write_transitions_csv(const std::string& path, const TransitionDataset& data, const CsvColumns& columns) {
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(temporary, std::ios::trunc);

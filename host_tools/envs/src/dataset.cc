@@ -8,13 +8,11 @@ namespace {
 
 void check_vector(const char* what, const Eigen::VectorXd& v, Eigen::Index expected) {
   if (v.size() != expected) {
-    throw std::invalid_argument(std::string("TransitionDataset: ") + what + " has " +
-                                std::to_string(v.size()) + " entries, expected " +
-                                std::to_string(expected));
+    throw std::invalid_argument(std::string("TransitionDataset: ") + what + " has " + std::to_string(v.size()) +
+                                " entries, expected " + std::to_string(expected));
   }
   if (!v.allFinite()) {
-    throw std::invalid_argument(std::string("TransitionDataset: ") + what +
-                                " has a NaN or infinite entry");
+    throw std::invalid_argument(std::string("TransitionDataset: ") + what + " has a NaN or infinite entry");
   }
 }
 
@@ -27,16 +25,14 @@ TransitionDataset::TransitionDataset(Eigen::Index state_dim, Eigen::Index action
   }
 }
 
-void TransitionDataset::add(std::int64_t episode, const Eigen::VectorXd& x,
-                            const Eigen::VectorXd& u, const Eigen::VectorXd& x_next) {
+void TransitionDataset::add(std::int64_t episode, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                            const Eigen::VectorXd& x_next) {
   if (episode < 0) {
-    throw std::invalid_argument("TransitionDataset: negative episode id " +
-                                std::to_string(episode));
+    throw std::invalid_argument("TransitionDataset: negative episode id " + std::to_string(episode));
   }
   if (!rows_.empty() && episode < rows_.back().episode) {
-    throw std::invalid_argument("TransitionDataset: episode " + std::to_string(episode) +
-                                " after episode " + std::to_string(rows_.back().episode) +
-                                " (episode ids must not decrease)");
+    throw std::invalid_argument("TransitionDataset: episode " + std::to_string(episode) + " after episode " +
+                                std::to_string(rows_.back().episode) + " (episode ids must not decrease)");
   }
   check_vector("x", x, state_dim_);
   check_vector("u", u, action_dim_);

@@ -21,8 +21,8 @@ Eigen::Vector3d InvertedDoublePendulum::tip() const { return sim().site_position
 Eigen::VectorXd InvertedDoublePendulum::observation() const {
   const Eigen::VectorXd q = qpos();
   Eigen::VectorXd obs(11);
-  obs << q[0], std::sin(q[1]), std::sin(q[2]), std::cos(q[1]), std::cos(q[2]),
-      qvel().cwiseMax(-10.0).cwiseMin(10.0), sim().qfrc_constraint().cwiseMax(-10.0).cwiseMin(10.0);
+  obs << q[0], std::sin(q[1]), std::sin(q[2]), std::cos(q[1]), std::cos(q[2]), qvel().cwiseMax(-10.0).cwiseMin(10.0),
+      sim().qfrc_constraint().cwiseMax(-10.0).cwiseMin(10.0);
   return obs;
 }
 
@@ -30,8 +30,8 @@ StepResult InvertedDoublePendulum::step(const Eigen::VectorXd& action) {
   simulate(action);
   const Eigen::Vector3d tip_position = tip();
   const Eigen::VectorXd v = qvel();
-  const double distance_penalty = 0.01 * tip_position.x() * tip_position.x() +
-                                  (tip_position.z() - 2.0) * (tip_position.z() - 2.0);
+  const double distance_penalty =
+      0.01 * tip_position.x() * tip_position.x() + (tip_position.z() - 2.0) * (tip_position.z() - 2.0);
   const double velocity_penalty = 1e-3 * v[1] * v[1] + 5e-3 * v[2] * v[2];
   StepResult result;
   result.observation = observation();

@@ -57,12 +57,12 @@ std::optional<int> wait_for_exit(pid_t pid, std::chrono::milliseconds timeout) {
   }
 }
 
-Eigen::VectorXd numbers(const Json& value, const std::string& field, Eigen::Index expected_size,
-                        bool null_is_infinite, double infinity_sign) {
+Eigen::VectorXd numbers(const Json& value, const std::string& field, Eigen::Index expected_size, bool null_is_infinite,
+                        double infinity_sign) {
   if (!value.is_array()) throw std::runtime_error("'" + field + "' is not an array");
   if (expected_size >= 0 && static_cast<Eigen::Index>(value.size()) != expected_size) {
-    throw std::runtime_error("'" + field + "' has " + std::to_string(value.size()) +
-                             " entries, expected " + std::to_string(expected_size));
+    throw std::runtime_error("'" + field + "' has " + std::to_string(value.size()) + " entries, expected " +
+                             std::to_string(expected_size));
   }
   Eigen::VectorXd out(static_cast<Eigen::Index>(value.size()));
   for (std::size_t i = 0; i < value.size(); ++i) {
@@ -146,7 +146,8 @@ StepResult parse_step(const Json& reply, Eigen::Index state_dim) {
   StepResult result;
   result.observation = numbers(member(reply, "observation"), "observation", state_dim, false, 0.0);
   const Json& reward = member(reply, "reward");
-  if (!reward.is_number() || !std::isfinite(reward.get<double>())) throw std::runtime_error("'reward' is not a finite number");
+  if (!reward.is_number() || !std::isfinite(reward.get<double>()))
+    throw std::runtime_error("'reward' is not a finite number");
   result.reward = reward.get<double>();
   result.terminated = boolean(reply, "terminated");
   result.truncated = boolean(reply, "truncated");
@@ -235,8 +236,7 @@ void ExternalEnv::fail(const std::string& message) {
 }
 
 // Sends one line and returns the parsed reply (an error reply is turned into an exception).
-nlohmann::json ExternalEnv::request(const std::string& line, const std::string& what,
-                                    double timeout_s) {
+nlohmann::json ExternalEnv::request(const std::string& line, const std::string& what, double timeout_s) {
   if (pid_ < 0) {
     throw ExternalEnvError("external env '" + joined(config_.command) +
                            "': the child process is gone (an earlier error ended it)");
@@ -245,8 +245,8 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
     ::shutdown(fd_, SHUT_RDWR);
     const std::optional<int> status = wait_for_exit(pid_, std::chrono::milliseconds(1000));
     if (status) pid_ = -1;  // reaped
-    fail(std::string("the child ") + (status ? describe_exit(*status) : "closed its stdout") + " " +
-         while_doing + " '" + what + "'");
+    fail(std::string("the child ") + (status ? describe_exit(*status) : "closed its stdout") + " " + while_doing +
+         " '" + what + "'");
   };
 
   const std::string framed = line + "\n";
@@ -258,8 +258,8 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
     sent += static_cast<std::size_t>(n);
   }
 
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(timeout_s));
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   while (true) {
     const std::size_t newline = buffer_.find('\n');
     if (newline != std::string::npos) {
@@ -272,11 +272,9 @@ nlohmann::json ExternalEnv::request(const std::string& line, const std::string& 
       }
     }
     if (buffer_.size() > kMaxLineBytes) fail("reply to '" + what + "' exceeds 64 MiB");
-    const auto remaining =
-        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    const auto remaining = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
     if (remaining <= 0) {
-      fail("no reply to '" + what + "' within " + fmt::format("{} s", timeout_s) +
-           " (the child hangs?)");
+      fail("no reply to '" + what + "' within " + fmt::format("{} s", timeout_s) + " (the child hangs?)");
     }
     pollfd pfd{fd_, POLLIN, 0};
     const int ready = ::poll(&pfd, 1, static_cast<int>(std::min<long long>(remaining, 1000)));
@@ -307,8 +305,7 @@ Eigen::VectorXd ExternalEnv::reset(std::optional<std::uint64_t> seed) {
 StepResult ExternalEnv::step(const Eigen::VectorXd& action) {
   check_action(name_, action_space_, action);
   check_started(name_, started_);
-  const Json message{{"cmd", "step"},
-                     {"action", std::vector<double>(action.data(), action.data() + action.size())}};
+  const Json message{{"cmd", "step"}, {"action", std::vector<double>(action.data(), action.data() + action.size())}};
   const Json reply = request(message.dump(), "step", config_.timeout_s);
   StepResult result;
   try {

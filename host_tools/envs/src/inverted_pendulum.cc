@@ -6,8 +6,7 @@
 
 namespace safepilco::envs {
 
-InvertedPendulum::InvertedPendulum()
-    : MujocoEnv("inverted_pendulum.xml", models::kInvertedPendulumXml, 2, 4) {}
+InvertedPendulum::InvertedPendulum() : MujocoEnv("inverted_pendulum.xml", models::kInvertedPendulumXml, 2, 4) {}
 
 void InvertedPendulum::reset_model() {
   const Eigen::VectorXd qpos = uniform_noise(nq(), 0.01);

@@ -5,11 +5,8 @@
 
 namespace safepilco::envs {
 
-MujocoEnv::MujocoEnv(const char* file_name, const char* xml, int frame_skip,
-                     Eigen::Index observation_dim)
-    : sim_(std::make_unique<MujocoModel>(file_name, xml)),
-      frame_skip_(frame_skip),
-      observation_dim_(observation_dim) {}
+MujocoEnv::MujocoEnv(const char* file_name, const char* xml, int frame_skip, Eigen::Index observation_dim)
+    : sim_(std::make_unique<MujocoModel>(file_name, xml)), frame_skip_(frame_skip), observation_dim_(observation_dim) {}
 
 MujocoEnv::~MujocoEnv() = default;
 
@@ -35,8 +32,7 @@ void MujocoEnv::simulate(const Eigen::VectorXd& action) {
 }
 
 Eigen::VectorXd MujocoEnv::uniform_noise(Eigen::Index n, double scale) {
-  return rng_.uniform_vector(Eigen::VectorXd::Constant(n, -scale),
-                             Eigen::VectorXd::Constant(n, scale));
+  return rng_.uniform_vector(Eigen::VectorXd::Constant(n, -scale), Eigen::VectorXd::Constant(n, scale));
 }
 
 Eigen::VectorXd MujocoEnv::qpos() const { return sim_->qpos(); }
@@ -47,8 +43,7 @@ double MujocoEnv::dt() const { return sim_->model()->opt.timestep * frame_skip_;
 
 Box MujocoEnv::observation_space() const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  return {Eigen::VectorXd::Constant(observation_dim_, -kInf),
-          Eigen::VectorXd::Constant(observation_dim_, kInf)};
+  return {Eigen::VectorXd::Constant(observation_dim_, -kInf), Eigen::VectorXd::Constant(observation_dim_, kInf)};
 }
 
 Box MujocoEnv::action_space() const { return {sim_->ctrl_low(), sim_->ctrl_high()}; }

@@ -58,13 +58,9 @@ void MujocoModel::simulate(const Eigen::VectorXd& ctrl, int frame_skip) {
   for (int i = 0; i < frame_skip; ++i) mj_step(model_, data_);
 }
 
-Eigen::VectorXd MujocoModel::qpos() const {
-  return Eigen::Map<const Eigen::VectorXd>(data_->qpos, model_->nq);
-}
+Eigen::VectorXd MujocoModel::qpos() const { return Eigen::Map<const Eigen::VectorXd>(data_->qpos, model_->nq); }
 
-Eigen::VectorXd MujocoModel::qvel() const {
-  return Eigen::Map<const Eigen::VectorXd>(data_->qvel, model_->nv);
-}
+Eigen::VectorXd MujocoModel::qvel() const { return Eigen::Map<const Eigen::VectorXd>(data_->qvel, model_->nv); }
 
 Eigen::VectorXd MujocoModel::qfrc_constraint() const {
   return Eigen::Map<const Eigen::VectorXd>(data_->qfrc_constraint, model_->nv);

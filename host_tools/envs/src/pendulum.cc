@@ -46,9 +46,9 @@ StepResult Pendulum::step(const Eigen::VectorXd& action) {
   const double cost = wrapped * wrapped + 0.1 * theta_dot * theta_dot + 0.001 * u * u;
 
   // v0 order: the position update uses the unclipped velocity, then the velocity is clipped.
-  double new_theta_dot = theta_dot + (-3.0 * kGravity / (2.0 * kLength) * std::sin(theta + M_PI) +
-                                      3.0 / (kMass * kLength * kLength) * u) *
-                                         kDt;
+  double new_theta_dot =
+      theta_dot +
+      (-3.0 * kGravity / (2.0 * kLength) * std::sin(theta + M_PI) + 3.0 / (kMass * kLength * kLength) * u) * kDt;
   const double new_theta = theta + new_theta_dot * kDt;
   new_theta_dot = std::clamp(new_theta_dot, -kMaxSpeed, kMaxSpeed);
   state_ = {new_theta, new_theta_dot};

@@ -17,8 +17,7 @@ namespace {
 
 using Params = std::map<std::string, std::string>;
 
-void reject_unknown_params(const std::string& task, const Params& params,
-                           const std::vector<std::string>& known) {
+void reject_unknown_params(const std::string& task, const Params& params, const std::vector<std::string>& known) {
   for (const auto& [key, value] : params) {
     if (std::find(known.begin(), known.end(), key) == known.end()) {
       throw std::invalid_argument("env '" + task + "': unknown parameter '" + key + "'");
@@ -33,8 +32,8 @@ std::unique_ptr<Env> make_bas(const EnvOptions& options) {
     return std::make_unique<Bas>(Bas::Exploration::kPolicy);
   }
   if (it->second == "reference") return std::make_unique<Bas>(Bas::Exploration::kReference);
-  throw std::invalid_argument(
-      "env 'bas': parameter exploration must be 'policy' or 'reference', not '" + it->second + "'");
+  throw std::invalid_argument("env 'bas': parameter exploration must be 'policy' or 'reference', not '" + it->second +
+                              "'");
 }
 
 std::unique_ptr<Env> make_external(const EnvOptions& options) {
@@ -88,10 +87,7 @@ const std::vector<Entry>& entries() {
         "termination (6 states, 1 action)",
         ""},
        plain<DoublePendulumTask>("double-pendulum")},
-      {{"swimmer",
-        {"Swimmer-v2"},
-        "MuJoCo Swimmer: three links swimming in a viscous fluid (8 states, 2 actions)",
-        ""},
+      {{"swimmer", {"Swimmer-v2"}, "MuJoCo Swimmer: three links swimming in a viscous fluid (8 states, 2 actions)", ""},
        plain<Swimmer>("swimmer")},
       {{"safe-cars",
         {"LinearCars", "SafeCars"},
@@ -126,8 +122,7 @@ const std::vector<Entry>& entries() {
 }
 
 bool matches(const TaskInfo& info, const std::string& name) {
-  return info.name == name ||
-         std::find(info.aliases.begin(), info.aliases.end(), name) != info.aliases.end();
+  return info.name == name || std::find(info.aliases.begin(), info.aliases.end(), name) != info.aliases.end();
 }
 
 }  // namespace

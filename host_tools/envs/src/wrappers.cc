@@ -14,13 +14,11 @@ std::unique_ptr<Env> require(std::unique_ptr<Env> inner, const char* wrapper) {
 }  // namespace
 
 NormalisedEnv::NormalisedEnv(std::unique_ptr<Env> inner, Eigen::VectorXd mean, Eigen::VectorXd std)
-    : inner_(require(std::move(inner), "NormalisedEnv")),
-      mean_(std::move(mean)),
-      std_(std::move(std)) {
+    : inner_(require(std::move(inner), "NormalisedEnv")), mean_(std::move(mean)), std_(std::move(std)) {
   const Eigen::Index dim = inner_->observation_space().dim();
   if (mean_.size() != dim || std_.size() != dim) {
-    throw std::invalid_argument("NormalisedEnv: mean and std need " + std::to_string(dim) +
-                                " entries for " + inner_->name());
+    throw std::invalid_argument("NormalisedEnv: mean and std need " + std::to_string(dim) + " entries for " +
+                                inner_->name());
   }
   if (!mean_.allFinite() || !std_.allFinite() || (std_.array() <= 0.0).any()) {
     throw std::invalid_argument("NormalisedEnv: mean must be finite and std positive and finite");
@@ -35,9 +33,7 @@ Eigen::VectorXd NormalisedEnv::denormalise(const Eigen::VectorXd& z) const {
   return (z.array() * std_.array()).matrix() + mean_;
 }
 
-Eigen::VectorXd NormalisedEnv::reset(std::optional<std::uint64_t> seed) {
-  return normalise(inner_->reset(seed));
-}
+Eigen::VectorXd NormalisedEnv::reset(std::optional<std::uint64_t> seed) { return normalise(inner_->reset(seed)); }
 
 StepResult NormalisedEnv::step(const Eigen::VectorXd& action) {
   StepResult result = inner_->step(action);

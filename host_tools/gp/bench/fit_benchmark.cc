@@ -69,7 +69,13 @@ void BM_FitFullGp(benchmark::State& state) {
     state.counters["evaluations"] = evaluations;
   }
 }
-BENCHMARK(BM_FitFullGp)->Arg(300)->Arg(1000)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FitFullGp)
+    ->Arg(300)
+    ->Arg(1000)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_FitSparseGp(benchmark::State& state) {
   const Eigen::MatrixXd X = uniform(state.range(0), kInputs, 1);

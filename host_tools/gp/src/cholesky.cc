@@ -60,8 +60,8 @@ void lower_gram(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::Ref<Eigen::Ma
 
 }  // namespace
 
-CholeskyOutcome shifted_cholesky(const Eigen::MatrixXd& K, double shift,
-                                 const JitterPolicy* policy, Eigen::MatrixXd& factor) {
+CholeskyOutcome shifted_cholesky(const Eigen::MatrixXd& K, double shift, const JitterPolicy* policy,
+                                 Eigen::MatrixXd& factor) {
   CholeskyOutcome out;
   if (!K.allFinite() || !std::isfinite(shift)) {
     out.failures = 1;
@@ -85,9 +85,7 @@ CholeskyOutcome shifted_cholesky(const Eigen::MatrixXd& K, double shift,
   return out;
 }
 
-double log_det_from_factor(const Eigen::MatrixXd& factor) {
-  return 2.0 * factor.diagonal().array().log().sum();
-}
+double log_det_from_factor(const Eigen::MatrixXd& factor) { return 2.0 * factor.diagonal().array().log().sum(); }
 
 void inverse_from_factor(Eigen::MatrixXd& factor, Eigen::MatrixXd& inv) {
   const Eigen::Index n = factor.rows();

@@ -20,8 +20,8 @@ struct CholeskyOutcome {
 // jitter = 0 is tried (MATLAB parity). With one, jitter = initial * mean(diag) * factor^k,
 // k = 0..max_attempts-1, follows a failure. A non-finite K fails at once; a pivot counts only if
 // positive and finite.
-CholeskyOutcome shifted_cholesky(const Eigen::MatrixXd& K, double shift,
-                                 const JitterPolicy* policy, Eigen::MatrixXd& factor);
+CholeskyOutcome shifted_cholesky(const Eigen::MatrixXd& K, double shift, const JitterPolicy* policy,
+                                 Eigen::MatrixXd& factor);
 
 // log det (L L') = 2 sum log diag L.
 double log_det_from_factor(const Eigen::MatrixXd& factor);

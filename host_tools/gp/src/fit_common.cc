@@ -28,18 +28,16 @@ void validate_fit_options(const FitOptions& o, Eigen::Index input_dim, Eigen::In
           "FitOptions.noise_variance_floor must be finite and >= 0");
   require(std::isfinite(o.restart_spread) && o.restart_spread >= 0,
           "FitOptions.restart_spread must be finite and >= 0");
-  require(o.gradient_tolerance >= 0 && o.relative_ftol >= 0,
-          "FitOptions tolerances must be >= 0");
+  require(o.gradient_tolerance >= 0 && o.relative_ftol >= 0, "FitOptions tolerances must be >= 0");
   require(o.jitter.initial > 0 && o.jitter.factor > 1 && o.jitter.max_attempts >= 0,
           "FitOptions.jitter needs initial > 0, factor > 1, max_attempts >= 0");
   const HyperPriors& p = o.priors;
   for (const GammaPrior& g : {p.lengthscale, p.signal_variance, p.noise_variance}) {
     require(g.shape > 0 && g.rate > 0, "Gamma priors need shape > 0 and rate > 0");
   }
-  require(o.fixed_noise_variance.empty() ||
-              static_cast<Eigen::Index>(o.fixed_noise_variance.size()) == outputs,
-          "FitOptions.fixed_noise_variance must be empty or have one entry per output (" +
-              std::to_string(outputs) + ")");
+  require(
+      o.fixed_noise_variance.empty() || static_cast<Eigen::Index>(o.fixed_noise_variance.size()) == outputs,
+      "FitOptions.fixed_noise_variance must be empty or have one entry per output (" + std::to_string(outputs) + ")");
   for (std::size_t a = 0; a < o.fixed_noise_variance.size(); ++a) {
     const auto& v = o.fixed_noise_variance[a];
     require(!v || (std::isfinite(*v) && *v > 0),
@@ -50,14 +48,13 @@ void validate_fit_options(const FitOptions& o, Eigen::Index input_dim, Eigen::In
   for (std::size_t k = 0; k < o.start_hyp.size(); ++k) {
     const Eigen::MatrixXd& h = o.start_hyp[k];
     std::ostringstream s;
-    s << "FitOptions.start_hyp[" << k << "] must be finite with shape " << input_dim + 2 << "x"
-      << outputs << " (is " << h.rows() << "x" << h.cols() << ")";
+    s << "FitOptions.start_hyp[" << k << "] must be finite with shape " << input_dim + 2 << "x" << outputs << " (is "
+      << h.rows() << "x" << h.cols() << ")";
     require(h.rows() == input_dim + 2 && h.cols() == outputs && h.allFinite(), s.str());
   }
 }
 
-HyperTransform make_transform(const FitOptions& options, Eigen::Index input_dim, Eigen::Index a,
-                              double target_scale) {
+HyperTransform make_transform(const FitOptions& options, Eigen::Index input_dim, Eigen::Index a, double target_scale) {
   double fixed = -1.0;
   if (!options.fixed_noise_variance.empty()) {
     const auto& v = options.fixed_noise_variance[static_cast<std::size_t>(a)];
@@ -76,9 +73,8 @@ Eigen::VectorXd default_log_hyp(const Eigen::MatrixXd& X, const Eigen::VectorXd&
   return h;
 }
 
-Eigen::VectorXd run_start_log_hyp(const FitOptions& options, int run, Eigen::Index a,
-                                  const Eigen::VectorXd& default_h, const Standardiser& in,
-                                  const Standardiser& out) {
+Eigen::VectorXd run_start_log_hyp(const FitOptions& options, int run, Eigen::Index a, const Eigen::VectorXd& default_h,
+                                  const Standardiser& in, const Standardiser& out) {
   const auto start_of = [&](int k) -> Eigen::VectorXd {
     if (k < static_cast<int>(options.start_hyp.size())) {
       return log_hyp_to_fit(in, out, a, options.start_hyp[static_cast<std::size_t>(k)].col(a));
@@ -113,8 +109,8 @@ int thread_count(const FitOptions& options) {
 #endif
 }
 
-double penalised_objective(const HyperTransform& transform, const NlmlAtHyp& eval,
-                           const Eigen::VectorXd& u, Eigen::Ref<Eigen::VectorXd> grad_u) {
+double penalised_objective(const HyperTransform& transform, const NlmlAtHyp& eval, const Eigen::VectorXd& u,
+                           Eigen::Ref<Eigen::VectorXd> grad_u) {
   grad_u.setZero();
   if (!eval.ok) return std::numeric_limits<double>::infinity();
   transform.pull_back(u, eval.dnlml_dh, grad_u);
@@ -122,8 +118,7 @@ double penalised_objective(const HyperTransform& transform, const NlmlAtHyp& eva
 }
 
 OutputResult fit_output(const FitOptions& options, Eigen::Index a, const HyperTransform& transform,
-                        const Eigen::VectorXd& default_h, const Standardiser& in,
-                        const Standardiser& out,
+                        const Eigen::VectorXd& default_h, const Standardiser& in, const Standardiser& out,
                         const std::function<NlmlAtHyp(const Eigen::VectorXd&)>& nlml_at) {
   OutputResult result;
   const optimiser::LossFunction f = [&](const Eigen::VectorXd& u, Eigen::VectorXd& grad) {
@@ -162,8 +157,7 @@ void report_runs(const optimiser::Result& runs, OutputFitReport* report) {
   }
 }
 
-void parallel_for_outputs(Eigen::Index count, int threads,
-                          const std::function<void(Eigen::Index)>& fn) {
+void parallel_for_outputs(Eigen::Index count, int threads, const std::function<void(Eigen::Index)>& fn) {
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static, 1) num_threads(threads)

@@ -10,8 +10,7 @@
 
 namespace safepilco::gp {
 
-FittedGp fit_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                const FitOptions& options) {
+FittedGp fit_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets, const FitOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   validate_training_data(inputs, targets);
   const Eigen::Index n = inputs.rows();
@@ -39,8 +38,8 @@ FittedGp fit_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
       const detail::FullGpEval e = detail::full_gp_nlml(X, y, h, &options.jitter, true, ws);
       return detail::NlmlAtHyp{e.ok, e.nlml, e.dnlml, e.failures};
     };
-    detail::OutputResult fit = detail::fit_output(options, a, transform, detail::default_log_hyp(X, y),
-                                                  in, out, nlml_at);
+    detail::OutputResult fit =
+        detail::fit_output(options, a, transform, detail::default_log_hyp(X, y), in, out, nlml_at);
     const detail::FullGpFactor factor = detail::full_gp_factorise(X, y, fit.h, &options.jitter);
     if (!factor.ok) {
       throw FactorisationError("output " + std::to_string(a) +
@@ -59,8 +58,7 @@ FittedGp fit_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
     post.iK[static_cast<std::size_t>(a)] = factor.iK;
   });
   detail::fold_to_raw(in, out, &post);
-  fitted.report.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fitted.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return fitted;
 }
 

@@ -20,8 +20,7 @@ constexpr std::uint64_t kInducingStream = 0x1d0ce5ULL;
 void validate_sparse_options(const SparseFitOptions& o, Eigen::Index input_dim) {
   if (o.inducing) {
     if (o.inducing->rows() < 1 || o.inducing->cols() != input_dim) {
-      throw InvalidOptionError("SparseFitOptions.inducing must be M x " +
-                               std::to_string(input_dim) + " with M >= 1");
+      throw InvalidOptionError("SparseFitOptions.inducing must be M x " + std::to_string(input_dim) + " with M >= 1");
     }
     require_finite(*o.inducing, "inducing inputs");
   } else if (o.num_inducing < 1) {
@@ -37,17 +36,15 @@ void validate_sparse_options(const SparseFitOptions& o, Eigen::Index input_dim) 
 
 // Initial inducing inputs in fitting coordinates. Clustering runs on standardised inputs so that
 // no input dimension dominates the distances.
-Eigen::MatrixXd initial_inducing(const Eigen::MatrixXd& X, const SparseFitOptions& o,
-                                 const detail::Standardiser& in) {
+Eigen::MatrixXd initial_inducing(const Eigen::MatrixXd& X, const SparseFitOptions& o, const detail::Standardiser& in) {
   if (o.inducing) return in.to_fit(*o.inducing);
   const Eigen::Index M = o.num_inducing;
   if (M >= X.rows()) return X;
   const detail::Standardiser cluster = detail::make_standardiser(X, true);
   const Eigen::MatrixXd Xc = cluster.to_fit(X);
   envs::Rng rng(envs::derive_seed(o.base.seed, kInducingStream, 0));
-  const Eigen::MatrixXd C = o.init == InducingInit::kKMeans
-                                ? detail::kmeans_centres(Xc, M, o.kmeans_iterations, rng)
-                                : detail::random_rows(Xc, M, rng);
+  const Eigen::MatrixXd C = o.init == InducingInit::kKMeans ? detail::kmeans_centres(Xc, M, o.kmeans_iterations, rng)
+                                                            : detail::random_rows(Xc, M, rng);
   return cluster.to_raw(C);
 }
 
@@ -101,9 +98,8 @@ JointResult fit_joint(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const 
         term[static_cast<std::size_t>(a)] = std::numeric_limits<double>::infinity();
         return;
       }
-      const detail::FitcEval e =
-          detail::fitc_nlml(X, Y.col(a), Z, h, so.ridge, &options.jitter, true, true,
-                            workspaces[static_cast<std::size_t>(a)]);
+      const detail::FitcEval e = detail::fitc_nlml(X, Y.col(a), Z, h, so.ridge, &options.jitter, true, true,
+                                                   workspaces[static_cast<std::size_t>(a)]);
       result.failures[static_cast<std::size_t>(a)] += e.failures;
       term[static_cast<std::size_t>(a)] =
           detail::penalised_objective(transform, {e.ok, e.nlml, e.dnlml_dh, e.failures}, u, g);
@@ -126,8 +122,8 @@ JointResult fit_joint(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const 
     for (Eigen::Index a = 0; a < E; ++a) {
       const auto [begin, size] = block(a);
       const Eigen::VectorXd h0 = detail::default_log_hyp(X, Y.col(a));
-      theta.segment(begin, size) = transforms[static_cast<std::size_t>(a)].from_log_hyp(
-          detail::run_start_log_hyp(options, run, a, h0, in, out));
+      theta.segment(begin, size) =
+          transforms[static_cast<std::size_t>(a)].from_log_hyp(detail::run_start_log_hyp(options, run, a, h0, in, out));
     }
     Eigen::Map<Eigen::MatrixXd>(theta.data() + nz, M, F) = Z0;
     return theta;
@@ -149,8 +145,7 @@ JointResult fit_joint(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const 
 
 }  // namespace
 
-FittedGp fit_sparse_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                       const SparseFitOptions& so) {
+FittedGp fit_sparse_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets, const SparseFitOptions& so) {
   const auto t0 = std::chrono::steady_clock::now();
   const FitOptions& options = so.base;
   validate_training_data(inputs, targets);
@@ -186,8 +181,7 @@ FittedGp fit_sparse_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& tar
       const Eigen::VectorXd y = Y.col(a);
       detail::FitcWorkspace ws;
       const auto nlml_at = [&](const Eigen::VectorXd& hh) {
-        const detail::FitcEval e =
-            detail::fitc_nlml(X, y, Z0, hh, so.ridge, &options.jitter, true, false, ws);
+        const detail::FitcEval e = detail::fitc_nlml(X, y, Z0, hh, so.ridge, &options.jitter, true, false, ws);
         return detail::NlmlAtHyp{e.ok, e.nlml, e.dnlml_dh, e.failures};
       };
       detail::OutputResult fit = detail::fit_output(options, a, transforms[static_cast<std::size_t>(a)],
@@ -213,8 +207,7 @@ FittedGp fit_sparse_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& tar
     }
     OutputFitReport& report = fitted.report.outputs[i];
     detail::FitcWorkspace ws;
-    report.nlml =
-        detail::fitc_nlml(X, Y.col(a), Z, h[i], so.ridge, &options.jitter, false, false, ws).nlml;
+    report.nlml = detail::fitc_nlml(X, Y.col(a), Z, h[i], so.ridge, &options.jitter, false, false, ws).nlml;
     report.jitter = factor.jitter;
     report.cholesky_failures = failures[i] + factor.failures;
     post.hyp.col(a) = h[i];
@@ -222,8 +215,7 @@ FittedGp fit_sparse_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& tar
     post.iK[i] = factor.iK;
   });
   detail::fold_to_raw(in, out, &post);
-  fitted.report.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fitted.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return fitted;
 }
 

@@ -23,8 +23,7 @@ struct FitcCore {
 };
 
 FitcCore fitc_core(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
-                   const Eigen::VectorXd& h, double ridge, const JitterPolicy* jitter,
-                   FitcWorkspace& ws) {
+                   const Eigen::VectorXd& h, double ridge, const JitterPolicy* jitter, FitcWorkspace& ws) {
   const Eigen::Index D = X.cols();
   const Eigen::Index M = Z.rows();
   FitcCore f;
@@ -54,8 +53,8 @@ FitcCore fitc_core(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
 }  // namespace
 
 FitcEval fitc_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
-                   const Eigen::VectorXd& h, double ridge, const JitterPolicy* jitter,
-                   bool gradient, bool gradient_inducing, FitcWorkspace& ws) {
+                   const Eigen::VectorXd& h, double ridge, const JitterPolicy* jitter, bool gradient,
+                   bool gradient_inducing, FitcWorkspace& ws) {
   const Eigen::Index n = X.rows();
   const Eigen::Index D = X.cols();
   const FitcCore f = fitc_core(X, y, Z, h, ridge, jitter, ws);
@@ -76,9 +75,7 @@ FitcEval fitc_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
   La.solveInPlace(U);
   const Eigen::VectorXd alpha = f.s.cwiseProduct(f.y_s - U.transpose() * f.c);
   const Eigen::VectorXd w =
-      (f.s.array().square() * (1.0 - U.colwise().squaredNorm().transpose().array()) -
-       alpha.array().square())
-          .matrix();
+      (f.s.array().square() * (1.0 - U.colwise().squaredNorm().transpose().array()) - alpha.array().square()).matrix();
   La.transpose().solveInPlace(U);
   U.array().rowwise() *= f.s.transpose().array();
   U.noalias() -= (ws.V0 * alpha) * alpha.transpose();
@@ -114,16 +111,14 @@ FitcEval fitc_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
   out.ok = out.dnlml_dh.allFinite();
   if (gradient_inducing) {
     const Eigen::VectorXd inv_l = (-h.head(D).array()).exp();
-    out.dnlml_dZ = ((ws.RX - r.asDiagonal() * ws.Zs) - (ws.TZ - t.asDiagonal() * ws.Zs)) *
-                   inv_l.asDiagonal();
+    out.dnlml_dZ = ((ws.RX - r.asDiagonal() * ws.Zs) - (ws.TZ - t.asDiagonal() * ws.Zs)) * inv_l.asDiagonal();
     out.ok = out.ok && out.dnlml_dZ.allFinite();
   }
   return out;
 }
 
-FitcFactor fitc_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                          const Eigen::MatrixXd& Z, const Eigen::VectorXd& h, double ridge,
-                          const JitterPolicy* jitter) {
+FitcFactor fitc_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
+                          const Eigen::VectorXd& h, double ridge, const JitterPolicy* jitter) {
   FitcWorkspace ws;
   const FitcCore f = fitc_core(X, y, Z, h, ridge, jitter, ws);
   FitcFactor out;

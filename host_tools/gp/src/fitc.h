@@ -28,8 +28,8 @@ struct FitcEval {
 // jitter == nullptr: exact (MATLAB). Gradients are computed when `gradient` is true; dnlml_dZ
 // only when also `gradient_inducing`.
 FitcEval fitc_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
-                   const Eigen::VectorXd& h, double ridge, const JitterPolicy* jitter,
-                   bool gradient, bool gradient_inducing, FitcWorkspace& ws);
+                   const Eigen::VectorXd& h, double ridge, const JitterPolicy* jitter, bool gradient,
+                   bool gradient_inducing, FitcWorkspace& ws);
 
 struct FitcFactor {
   bool ok = false;
@@ -38,9 +38,8 @@ struct FitcFactor {
   double jitter = 0;
   int failures = 0;
 };
-FitcFactor fitc_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                          const Eigen::MatrixXd& Z, const Eigen::VectorXd& h, double ridge,
-                          const JitterPolicy* jitter);
+FitcFactor fitc_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Z,
+                          const Eigen::VectorXd& h, double ridge, const JitterPolicy* jitter);
 
 }  // namespace safepilco::gp::detail
 

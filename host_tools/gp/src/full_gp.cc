@@ -11,8 +11,8 @@ namespace {
 constexpr double kLog2Pi = 1.8378770664093454835606594728112;
 
 // Kernel matrix and the Cholesky factor of K + sn^2 I (+ jitter) into the workspace.
-CholeskyOutcome factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& h,
-                          const JitterPolicy* jitter, FullGpWorkspace& ws) {
+CholeskyOutcome factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& h, const JitterPolicy* jitter,
+                          FullGpWorkspace& ws) {
   const Eigen::Index D = X.cols();
   scale_inputs(X, h.head(D), ws.Xs);
   se_kernel(ws.Xs, ws.Xs, std::exp(2.0 * h(D)), ws.K);
@@ -27,9 +27,8 @@ Eigen::VectorXd solve(const Eigen::MatrixXd& L, const Eigen::VectorXd& y) {
 
 }  // namespace
 
-FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                        const Eigen::VectorXd& h, const JitterPolicy* jitter, bool gradient,
-                        FullGpWorkspace& ws) {
+FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& h,
+                        const JitterPolicy* jitter, bool gradient, FullGpWorkspace& ws) {
   const Eigen::Index n = X.rows();
   const Eigen::Index D = X.cols();
   const CholeskyOutcome chol = factorise(X, h, jitter, ws);
@@ -38,8 +37,7 @@ FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
   out.failures = chol.failures;
   if (!chol.ok) return out;
   const Eigen::VectorXd alpha = solve(ws.L, y);
-  out.nlml = 0.5 * y.dot(alpha) + 0.5 * log_det_from_factor(ws.L) +
-             0.5 * static_cast<double>(n) * kLog2Pi;
+  out.nlml = 0.5 * y.dot(alpha) + 0.5 * log_det_from_factor(ws.L) + 0.5 * static_cast<double>(n) * kLog2Pi;
   out.ok = std::isfinite(out.nlml);
   if (!gradient || !out.ok) return out;
 
@@ -57,14 +55,14 @@ FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
     const auto a = ws.Xs.col(d);
     out.dnlml(d) = a.cwiseAbs2().dot(g) - a.dot(ws.GX.col(d));
   }
-  out.dnlml(D) = g.sum();                                      // dK/dlog sf = 2K
-  out.dnlml(D + 1) = std::exp(2.0 * h(D + 1)) * trace_w;       // d/dlog sn = 2 sn^2 I
+  out.dnlml(D) = g.sum();                                 // dK/dlog sf = 2K
+  out.dnlml(D + 1) = std::exp(2.0 * h(D + 1)) * trace_w;  // d/dlog sn = 2 sn^2 I
   out.ok = out.dnlml.allFinite();
   return out;
 }
 
-FullGpFactor full_gp_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                               const Eigen::VectorXd& h, const JitterPolicy* jitter) {
+FullGpFactor full_gp_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& h,
+                               const JitterPolicy* jitter) {
   FullGpWorkspace ws;
   const CholeskyOutcome chol = factorise(X, h, jitter, ws);
   FullGpFactor out;

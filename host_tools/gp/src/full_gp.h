@@ -16,7 +16,7 @@ struct FullGpWorkspace {
 };
 
 struct FullGpEval {
-  bool ok = false;        // false: K + sn^2 I could not be factorised
+  bool ok = false;  // false: K + sn^2 I could not be factorised
   double nlml = 0;
   Eigen::VectorXd dnlml;  // D+2, with respect to h (jitter treated as a constant)
   double jitter = 0;
@@ -24,9 +24,8 @@ struct FullGpEval {
 };
 
 // jitter == nullptr: no jitter (MATLAB gpr.m). gradient == false leaves dnlml empty.
-FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                        const Eigen::VectorXd& h, const JitterPolicy* jitter, bool gradient,
-                        FullGpWorkspace& ws);
+FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& h,
+                        const JitterPolicy* jitter, bool gradient, FullGpWorkspace& ws);
 
 struct FullGpFactor {
   bool ok = false;
@@ -35,8 +34,8 @@ struct FullGpFactor {
   double jitter = 0;
   int failures = 0;
 };
-FullGpFactor full_gp_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                               const Eigen::VectorXd& h, const JitterPolicy* jitter);
+FullGpFactor full_gp_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& h,
+                               const JitterPolicy* jitter);
 
 }  // namespace safepilco::gp::detail
 

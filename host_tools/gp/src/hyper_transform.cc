@@ -10,8 +10,7 @@ double sigmoid(double u) { return 1.0 / (1.0 + std::exp(-u)); }
 // -log Gamma(x; shape, rate) and its derivative in x.
 double negative_log_gamma(const GammaPrior& p, double x, double* d_dx) {
   *d_dx = -((p.shape - 1.0) / x - p.rate);
-  return -(p.shape * std::log(p.rate) - std::lgamma(p.shape) + (p.shape - 1.0) * std::log(x) -
-           p.rate * x);
+  return -(p.shape * std::log(p.rate) - std::lgamma(p.shape) + (p.shape - 1.0) * std::log(x) - p.rate * x);
 }
 
 }  // namespace
@@ -22,8 +21,8 @@ double softplus_inverse(double theta) {
   return theta > 30.0 ? theta + std::log(-std::expm1(-theta)) : std::log(std::expm1(theta));
 }
 
-HyperTransform::HyperTransform(Eigen::Index input_dim, double fixed_noise_variance,
-                               double noise_floor, const HyperPriors& priors)
+HyperTransform::HyperTransform(Eigen::Index input_dim, double fixed_noise_variance, double noise_floor,
+                               const HyperPriors& priors)
     : input_dim_(input_dim),
       train_noise_(fixed_noise_variance < 0),
       fixed_noise_variance_(fixed_noise_variance),
@@ -52,8 +51,7 @@ Eigen::VectorXd HyperTransform::from_log_hyp(const Eigen::VectorXd& h) const {
   return u;
 }
 
-double HyperTransform::negative_log_prior(const Eigen::VectorXd& u,
-                                          Eigen::Ref<Eigen::VectorXd> grad_u) const {
+double HyperTransform::negative_log_prior(const Eigen::VectorXd& u, Eigen::Ref<Eigen::VectorXd> grad_u) const {
   if (!priors_.enabled) return 0.0;
   const Eigen::Index D = input_dim_;
   double value = 0.0;
@@ -78,8 +76,7 @@ void HyperTransform::pull_back(const Eigen::VectorXd& u, const Eigen::VectorXd& 
   for (Eigen::Index d = 0; d < D; ++d) grad_u(d) += dnlml_dh(d) * sigmoid(u(d)) / softplus(u(d));
   grad_u(D) += dnlml_dh(D) * 0.5 * sigmoid(u(D)) / softplus(u(D));
   if (train_noise_) {
-    grad_u(D + 1) +=
-        dnlml_dh(D + 1) * 0.5 * sigmoid(u(D + 1)) / (softplus(u(D + 1)) + noise_floor_);
+    grad_u(D + 1) += dnlml_dh(D + 1) * 0.5 * sigmoid(u(D + 1)) / (softplus(u(D + 1)) + noise_floor_);
   }
 }
 

@@ -16,8 +16,7 @@ double softplus_inverse(double theta);  // theta > 0
 class HyperTransform {
  public:
   // fixed_noise_variance < 0 means the noise is trained.
-  HyperTransform(Eigen::Index input_dim, double fixed_noise_variance, double noise_floor,
-                 const HyperPriors& priors);
+  HyperTransform(Eigen::Index input_dim, double fixed_noise_variance, double noise_floor, const HyperPriors& priors);
 
   Eigen::Index size() const { return input_dim_ + (train_noise_ ? 2 : 1); }
   bool trains_noise() const { return train_noise_; }
@@ -30,8 +29,7 @@ class HyperTransform {
   // -log prior(theta(u)) (0 when priors are disabled); adds its u-gradient to grad_u.
   double negative_log_prior(const Eigen::VectorXd& u, Eigen::Ref<Eigen::VectorXd> grad_u) const;
   // Chain rule: adds (d h / d u)' dnlml_dh to grad_u.
-  void pull_back(const Eigen::VectorXd& u, const Eigen::VectorXd& dnlml_dh,
-                 Eigen::Ref<Eigen::VectorXd> grad_u) const;
+  void pull_back(const Eigen::VectorXd& u, const Eigen::VectorXd& dnlml_dh, Eigen::Ref<Eigen::VectorXd> grad_u) const;
 
  private:
   Eigen::Index input_dim_;

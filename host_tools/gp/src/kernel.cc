@@ -2,8 +2,7 @@
 
 namespace safepilco::gp::detail {
 
-void scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& log_lengthscales,
-                  Eigen::MatrixXd& Xs) {
+void scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& log_lengthscales, Eigen::MatrixXd& Xs) {
   Xs.resize(X.rows(), X.cols());
   Xs.noalias() = X * (-log_lengthscales.array()).exp().matrix().asDiagonal();
 }

@@ -7,8 +7,7 @@
 namespace safepilco::gp::detail {
 
 // X with column d divided by lengthscale exp(log_lengthscales(d)), written into Xs.
-void scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& log_lengthscales,
-                  Eigen::MatrixXd& Xs);
+void scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& log_lengthscales, Eigen::MatrixXd& Xs);
 Eigen::MatrixXd scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& log_lengthscales);
 
 // K = sf2 * exp(-|a_i - b_j|^2 / 2) for rows a_i of A and b_j of B (both already scaled). The

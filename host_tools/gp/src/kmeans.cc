@@ -22,8 +22,7 @@ Eigen::Index draw_index(envs::Rng& rng, Eigen::Index n) {
 
 }  // namespace
 
-Eigen::MatrixXd kmeans_centres(const Eigen::MatrixXd& X, Eigen::Index M, int iterations,
-                               envs::Rng& rng) {
+Eigen::MatrixXd kmeans_centres(const Eigen::MatrixXd& X, Eigen::Index M, int iterations, envs::Rng& rng) {
   const Eigen::Index n = X.rows();
   Eigen::MatrixXd C(M, X.cols());
   // k-means++: each next centre is drawn with probability proportional to D^2.

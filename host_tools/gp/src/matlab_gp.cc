@@ -17,24 +17,22 @@ namespace {
 
 constexpr int kCurbPower = 30;  // hypCurb.m's penalty power
 
-void validate_hyp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                  const Eigen::MatrixXd& hyp) {
+void validate_hyp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets, const Eigen::MatrixXd& hyp) {
   validate_training_data(inputs, targets);
   if (hyp.rows() != inputs.cols() + 2 || hyp.cols() != targets.cols()) {
     throw InvalidOptionError("hyp must be (D+2) x E = " + std::to_string(inputs.cols() + 2) + "x" +
-                             std::to_string(targets.cols()) + ", is " + std::to_string(hyp.rows()) +
-                             "x" + std::to_string(hyp.cols()));
+                             std::to_string(targets.cols()) + ", is " + std::to_string(hyp.rows()) + "x" +
+                             std::to_string(hyp.cols()));
   }
   require_finite(hyp, "hyperparameters");
 }
 
-detail::FullGpEval gpr_column(const Eigen::MatrixXd& inputs, const Eigen::VectorXd& y,
-                              const Eigen::VectorXd& h, Eigen::Index a) {
+detail::FullGpEval gpr_column(const Eigen::MatrixXd& inputs, const Eigen::VectorXd& y, const Eigen::VectorXd& h,
+                              Eigen::Index a) {
   detail::FullGpWorkspace ws;
   detail::FullGpEval e = detail::full_gp_nlml(inputs, y, h, nullptr, true, ws);
   if (!e.ok) {
-    throw FactorisationError("gpr: K + sn^2 I of output " + std::to_string(a) +
-                             " is not positive definite");
+    throw FactorisationError("gpr: K + sn^2 I of output " + std::to_string(a) + " is not positive definite");
   }
   return e;
 }
@@ -60,8 +58,7 @@ double curb_penalty(const Eigen::VectorXd& h, const CurbSettings& curb, Eigen::R
 
 }  // namespace
 
-MatlabNlml matlab_gpr(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                      const Eigen::MatrixXd& hyp) {
+MatlabNlml matlab_gpr(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets, const Eigen::MatrixXd& hyp) {
   validate_hyp(inputs, targets, hyp);
   MatlabNlml out{Eigen::RowVectorXd(targets.cols()), Eigen::MatrixXd(hyp.rows(), hyp.cols())};
   for (Eigen::Index a = 0; a < targets.cols(); ++a) {
@@ -78,10 +75,9 @@ CurbSettings train_curb_settings(const Eigen::MatrixXd& inputs) {
   return curb;
 }
 
-MatlabNlml matlab_hyp_curb(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                           const Eigen::MatrixXd& hyp, const CurbSettings& curb) {
-  if (curb.std.size() != inputs.cols() || !(curb.std.array() > 0).all() || !(curb.ls > 1) ||
-      !(curb.snr > 1)) {
+MatlabNlml matlab_hyp_curb(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets, const Eigen::MatrixXd& hyp,
+                           const CurbSettings& curb) {
+  if (curb.std.size() != inputs.cols() || !(curb.std.array() > 0).all() || !(curb.ls > 1) || !(curb.snr > 1)) {
     throw InvalidOptionError("hypCurb settings need std (1 x D, > 0), ls > 1 and snr > 1");
   }
   MatlabNlml out = matlab_gpr(inputs, targets, hyp);
@@ -107,8 +103,7 @@ MatlabTrainResult matlab_train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   validate_hyp(inputs, targets, hyp_init);
   if (max_evaluations < 1) throw InvalidOptionError("matlab_train: max_evaluations must be >= 1");
   const CurbSettings curb = train_curb_settings(inputs);
-  MatlabTrainResult result{hyp_init, Eigen::RowVectorXd(targets.cols()),
-                           Eigen::RowVectorXi(targets.cols())};
+  MatlabTrainResult result{hyp_init, Eigen::RowVectorXd(targets.cols()), Eigen::RowVectorXi(targets.cols())};
   optimiser::Options settings;
   settings.max_iterations = max_evaluations;
   settings.max_evaluations = max_evaluations;
@@ -126,8 +121,7 @@ MatlabTrainResult matlab_train(const Eigen::MatrixXd& inputs, const Eigen::Matri
     };
     const optimiser::Result r = optimiser::minimise(f, hyp_init.col(a), {}, settings);
     if (!std::isfinite(r.loss)) {
-      throw FactorisationError("matlab_train: hypCurb not finite at hyp_init of output " +
-                               std::to_string(a));
+      throw FactorisationError("matlab_train: hypCurb not finite at hyp_init of output " + std::to_string(a));
     }
     result.hyp.col(a) = r.x;
     result.nlml(a) = r.loss;
@@ -136,10 +130,8 @@ MatlabTrainResult matlab_train(const Eigen::MatrixXd& inputs, const Eigen::Matri
   return result;
 }
 
-core::GpPosterior matlab_fitc_posterior(const Eigen::MatrixXd& inputs,
-                                        const Eigen::MatrixXd& targets,
-                                        const Eigen::MatrixXd& hyp, const Eigen::MatrixXd& induce,
-                                        double ridge) {
+core::GpPosterior matlab_fitc_posterior(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                                        const Eigen::MatrixXd& hyp, const Eigen::MatrixXd& induce, double ridge) {
   validate_hyp(inputs, targets, hyp);
   if (induce.rows() < 1 || induce.cols() != inputs.cols()) {
     throw InvalidOptionError("induce must be M x " + std::to_string(inputs.cols()) + " with M >= 1");
@@ -147,11 +139,9 @@ core::GpPosterior matlab_fitc_posterior(const Eigen::MatrixXd& inputs,
   require_finite(induce, "inducing inputs");
   if (!(std::isfinite(ridge) && ridge >= 0)) throw InvalidOptionError("ridge must be finite and >= 0");
   const Eigen::Index E = targets.cols();
-  core::GpPosterior post{induce, hyp, Eigen::MatrixXd(induce.rows(), E), {},
-                         Eigen::VectorXd::Zero(E)};
+  core::GpPosterior post{induce, hyp, Eigen::MatrixXd(induce.rows(), E), {}, Eigen::VectorXd::Zero(E)};
   for (Eigen::Index a = 0; a < E; ++a) {
-    detail::FitcFactor f =
-        detail::fitc_factorise(inputs, targets.col(a), induce, hyp.col(a), ridge, nullptr);
+    detail::FitcFactor f = detail::fitc_factorise(inputs, targets.col(a), induce, hyp.col(a), ridge, nullptr);
     if (!f.ok) {
       throw FactorisationError("gp1: FITC factorisation of output " + std::to_string(a) + " failed");
     }

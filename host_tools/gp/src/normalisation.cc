@@ -17,8 +17,7 @@ Eigen::RowVectorXd column_std(const Eigen::MatrixXd& A) {
   if (A.rows() < 2) return sd;
   const Eigen::RowVectorXd mean = A.colwise().mean();
   for (Eigen::Index j = 0; j < A.cols(); ++j) {
-    const double v = std::sqrt((A.col(j).array() - mean(j)).square().sum() /
-                               static_cast<double>(A.rows() - 1));
+    const double v = std::sqrt((A.col(j).array() - mean(j)).square().sum() / static_cast<double>(A.rows() - 1));
     if (std::isfinite(v) && v > 0) sd(j) = v;
   }
   return sd;

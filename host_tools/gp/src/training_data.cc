@@ -22,8 +22,7 @@ void require_finite(const Eigen::MatrixXd& m, const std::string& what) {
       const double v = m(i, j);
       if (!std::isfinite(v)) {
         std::ostringstream s;
-        s << what << " contain " << (std::isnan(v) ? "NaN" : "Inf") << " at row " << i
-          << ", column " << j;
+        s << what << " contain " << (std::isnan(v) ? "NaN" : "Inf") << " at row " << i << ", column " << j;
         throw InvalidDataError(s.str());
       }
     }
@@ -32,8 +31,7 @@ void require_finite(const Eigen::MatrixXd& m, const std::string& what) {
 
 void validate_training_data(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets) {
   if (inputs.rows() == 0 || inputs.cols() == 0 || targets.cols() == 0) {
-    throw InvalidDataError("GP training data is empty (inputs " + shape(inputs) + ", targets " +
-                           shape(targets) + ")");
+    throw InvalidDataError("GP training data is empty (inputs " + shape(inputs) + ", targets " + shape(targets) + ")");
   }
   if (inputs.rows() != targets.rows()) {
     throw InvalidDataError("GP inputs (" + shape(inputs) + ") and targets (" + shape(targets) +
@@ -45,11 +43,9 @@ void validate_training_data(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd
 
 TrainingData make_dynamics_data(const Eigen::MatrixXd& states, const Eigen::MatrixXd& controls,
                                 const Eigen::MatrixXd& next_states) {
-  if (states.rows() != controls.rows() || states.rows() != next_states.rows() ||
-      states.cols() != next_states.cols()) {
-    throw InvalidDataError("dynamics data shapes do not match: states " + shape(states) +
-                           ", controls " + shape(controls) + ", next states " +
-                           shape(next_states));
+  if (states.rows() != controls.rows() || states.rows() != next_states.rows() || states.cols() != next_states.cols()) {
+    throw InvalidDataError("dynamics data shapes do not match: states " + shape(states) + ", controls " +
+                           shape(controls) + ", next states " + shape(next_states));
   }
   require_finite(states, "states");
   require_finite(controls, "controls");

@@ -99,10 +99,10 @@ ExportedPolicy TrainableController::export_common(blob::PolicyKind kind, const E
 // ---- linear ----
 
 LinearController::LinearController(Eigen::MatrixXd W, Eigen::VectorXd b, Eigen::VectorXd max_action)
-    : TrainableController(std::make_unique<core::LinearController>(std::move(W), std::move(b)), std::move(max_action)) {}
+    : TrainableController(std::make_unique<core::LinearController>(std::move(W), std::move(b)), std::move(max_action)) {
+}
 
-LinearController LinearController::reference_init(Eigen::Index state_dim, Eigen::VectorXd max_action,
-                                                   envs::Rng& rng) {
+LinearController LinearController::reference_init(Eigen::Index state_dim, Eigen::VectorXd max_action, envs::Rng& rng) {
   const Eigen::Index U = max_action.size();
   Eigen::MatrixXd W(U, state_dim);
   Eigen::VectorXd b(U);
@@ -139,15 +139,14 @@ std::unique_ptr<TrainableController> LinearController::clone() const {
 RbfController::RbfController(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets,
                              const Eigen::MatrixXd& lengthscales, Eigen::VectorXd max_action,
                              CentreDistribution centre_distribution)
-    : TrainableController(
-          std::make_unique<core::RbfController>(
-              std::move(centres), std::move(pseudo_targets),
-              [&] {
-                if (!(lengthscales.array() > 0.0).all())
-                  throw std::invalid_argument("RBF controller: lengthscales must be positive");
-                return Eigen::MatrixXd(lengthscales.transpose().array().log());
-              }()),
-          std::move(max_action)),
+    : TrainableController(std::make_unique<core::RbfController>(
+                              std::move(centres), std::move(pseudo_targets),
+                              [&] {
+                                if (!(lengthscales.array() > 0.0).all())
+                                  throw std::invalid_argument("RBF controller: lengthscales must be positive");
+                                return Eigen::MatrixXd(lengthscales.transpose().array().log());
+                              }()),
+                          std::move(max_action)),
       centre_distribution_(std::move(centre_distribution)) {}
 
 RbfController RbfController::reference_init(Eigen::Index state_dim, Eigen::Index basis_count,

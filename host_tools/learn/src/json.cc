@@ -21,7 +21,8 @@ json matrix_json(const Eigen::MatrixXd& m) {
 }
 
 const json& at(const json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key)) throw std::invalid_argument(std::string("checkpoint: missing key '") + key + "'");
+  if (!j.is_object() || !j.contains(key))
+    throw std::invalid_argument(std::string("checkpoint: missing key '") + key + "'");
   return j.at(key);
 }
 
@@ -32,7 +33,8 @@ const json& at(const json& j, const char* key) {
 // An integer of T's range written as an integer: JSON's -1, 1.5 or 2^64 never become another T.
 template <typename T>
 void check_integer(const json& v, const char* key) {
-  if (!v.is_number_integer()) bad_value(key, std::string("expected an integer, got ") + (v.is_number() ? "a fraction" : v.type_name()));
+  if (!v.is_number_integer())
+    bad_value(key, std::string("expected an integer, got ") + (v.is_number() ? "a fraction" : v.type_name()));
   const auto max = static_cast<std::uint64_t>(std::numeric_limits<T>::max());
   bool fits = false;
   if (v.is_number_unsigned()) {
@@ -151,9 +153,14 @@ IterationLog iteration_from(const json& j) {
 }  // namespace
 
 json to_json(const ModelFitLog& m) {
-  return {{"refitted", m.refitted},         {"data_points", m.data_points}, {"nlml", m.nlml},
-          {"noise_std", m.noise_std},       {"signal_std", m.signal_std},   {"jitter", m.jitter},
-          {"cholesky_failures", m.cholesky_failures}, {"new_data_rmse", m.new_data_rmse},
+  return {{"refitted", m.refitted},
+          {"data_points", m.data_points},
+          {"nlml", m.nlml},
+          {"noise_std", m.noise_std},
+          {"signal_std", m.signal_std},
+          {"jitter", m.jitter},
+          {"cholesky_failures", m.cholesky_failures},
+          {"new_data_rmse", m.new_data_rmse},
           {"seconds", m.seconds}};
 }
 
@@ -170,7 +177,9 @@ json to_json(const PolicyOptimisationLog& p) {
 }
 
 json to_json(const EpisodeLog& e) {
-  return {{"return", e.return_full}, {"steps", e.steps}, {"violation_steps", e.violation_steps},
+  return {{"return", e.return_full},
+          {"steps", e.steps},
+          {"violation_steps", e.violation_steps},
           {"terminated", e.terminated}};
 }
 
@@ -210,7 +219,8 @@ json to_json(const PlannedRollout& r) {
 json to_json(const TrainingState& s) {
   json data = json::array();
   for (const envs::Transition& t : s.data.transitions())
-    data.push_back({{"episode", t.episode}, {"x", vector_json(t.x)}, {"u", vector_json(t.u)}, {"x_next", vector_json(t.x_next)}});
+    data.push_back(
+        {{"episode", t.episode}, {"x", vector_json(t.x)}, {"u", vector_json(t.u)}, {"x_next", vector_json(t.x_next)}});
   json random = json::array();
   for (const EpisodeLog& e : s.random_rollouts) random.push_back(to_json(e));
   return {{"format", "safepilco-checkpoint-1"},

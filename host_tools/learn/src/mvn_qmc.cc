@@ -143,16 +143,14 @@ MvnBox mvn_box_qmc(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const E
   MvnBox out;
   const double m = options.shifts;
   out.value = sum_of_means / m;
-  out.error = options.shifts > 1
-                  ? std::sqrt(std::max(0.0, (sum_of_squares / m - out.value * out.value) / (m - 1.0)))
-                  : 0.0;
+  out.error =
+      options.shifts > 1 ? std::sqrt(std::max(0.0, (sum_of_squares / m - out.value * out.value) / (m - 1.0))) : 0.0;
   if (with_gradient) {
     derivative_sum /= m;
     out.d_mean = derivative_sum.head(k);
     out.d_cov.resize(k, k);
     for (int i = 0; i < k; ++i)
-      for (int j = 0; j < k; ++j)
-        out.d_cov(i, j) = (i == j ? 1.0 : 0.5) * derivative_sum(cov_direction(i, j));
+      for (int j = 0; j < k; ++j) out.d_cov(i, j) = (i == j ? 1.0 : 0.5) * derivative_sum(cov_direction(i, j));
   }
   return out;
 }

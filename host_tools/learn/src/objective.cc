@@ -20,10 +20,11 @@ std::unique_ptr<core::StateCost> make_planning_reward(const RewardSpec& spec, Ei
       if (spec.weights.rows() != D || spec.weights.cols() != D)
         throw std::invalid_argument("reward: exponential weights must be a D x D matrix");
       // (x - t)' W (x - t) with x = shift + scale x~: target (t - shift) / scale, W scaled both sides.
-      Eigen::MatrixXd W = spec.weights_normalised ? spec.weights : scale.asDiagonal() * spec.weights * scale.asDiagonal();
+      Eigen::MatrixXd W =
+          spec.weights_normalised ? spec.weights : scale.asDiagonal() * spec.weights * scale.asDiagonal();
       W = 0.5 * (W + W.transpose());
-      return std::make_unique<core::ExponentialReward>(
-          W, ((spec.target - shift).array() / scale.array()).matrix(), /*clamp_variance=*/true);
+      return std::make_unique<core::ExponentialReward>(W, ((spec.target - shift).array() / scale.array()).matrix(),
+                                                       /*clamp_variance=*/true);
     }
     case RewardKind::kLinear: {
       if (spec.weights.size() != D) throw std::invalid_argument("reward: linear weights must have D entries");
@@ -120,7 +121,8 @@ Prediction PlanningObjective::evaluate(const Eigen::VectorXd& theta, bool with_g
         // dQ/dq_t = prod_{s != t} q_s, from prefix and suffix products (no division by q_t).
         std::vector<double> suffix(static_cast<std::size_t>(H + 2), 1.0);
         for (int t = H; t >= 0; --t)
-          suffix[static_cast<std::size_t>(t)] = suffix[static_cast<std::size_t>(t + 1)] * q[static_cast<std::size_t>(t)];
+          suffix[static_cast<std::size_t>(t)] =
+              suffix[static_cast<std::size_t>(t + 1)] * q[static_cast<std::size_t>(t)];
         double prefix = 1.0;
         for (int t = 0; t <= H; ++t) {
           const auto ut = static_cast<std::size_t>(t);

@@ -43,14 +43,15 @@ bool symmetric_psd(const Eigen::MatrixXd& S) {
 int or_default(int value, int fallback) { return value > 0 ? value : fallback; }
 
 bool uses_normalised_weights(const RewardSpec& reward) {
-  return reward.weights_normalised ||
-         std::any_of(reward.parts.begin(), reward.parts.end(), [](const RewardSpec& p) { return uses_normalised_weights(p); });
+  return reward.weights_normalised || std::any_of(reward.parts.begin(), reward.parts.end(),
+                                                  [](const RewardSpec& p) { return uses_normalised_weights(p); });
 }
 
 // The transitions of one episode, the first `keep` of them (0 = all), appended under `episode`.
 void append(envs::TransitionDataset& data, std::int64_t episode, const detail::EpisodeTransitions& t, int keep) {
   const Eigen::Index n = keep > 0 ? std::min<Eigen::Index>(keep, t.x.rows()) : t.x.rows();
-  for (Eigen::Index i = 0; i < n; ++i) data.add(episode, t.x.row(i).transpose(), t.u.row(i).transpose(), t.x_next.row(i).transpose());
+  for (Eigen::Index i = 0; i < n; ++i)
+    data.add(episode, t.x.row(i).transpose(), t.u.row(i).transpose(), t.x_next.row(i).transpose());
 }
 
 // Mean and std of every state the random rollouts visited (std 0 counts as 1).
@@ -104,8 +105,10 @@ void validate_task(const TaskConfig& task, Eigen::Index D, Eigen::Index U) {
   require(D <= static_cast<Eigen::Index>(kMaxStateDim), "env", "state dimension exceeds the device capacity");
   require(task.m_init.size() == 0 || (task.m_init.size() == D && task.m_init.allFinite()), "m_init",
           "must be empty or have " + std::to_string(D) + " finite entries");
-  require(task.S_init.size() == 0 || (task.S_init.rows() == D && task.S_init.cols() == D && symmetric_psd(task.S_init)),
-          "S_init", "must be empty or a symmetric positive semi-definite " + std::to_string(D) + "x" + std::to_string(D) + " matrix");
+  require(
+      task.S_init.size() == 0 || (task.S_init.rows() == D && task.S_init.cols() == D && symmetric_psd(task.S_init)),
+      "S_init",
+      "must be empty or a symmetric positive semi-definite " + std::to_string(D) + "x" + std::to_string(D) + " matrix");
   for (const InitialState& s : task.extra_initial_states)
     require(s.mean.size() == D && s.mean.allFinite() && s.cov.rows() == D && s.cov.cols() == D && symmetric_psd(s.cov),
             "extra_initial_states", "need a finite mean and a symmetric PSD covariance of the state dimension");
@@ -123,7 +126,7 @@ void validate_task(const TaskConfig& task, Eigen::Index D, Eigen::Index U) {
           "must be a non-negative variance");
   require(task.inducing_points >= 0, "inducing_points", "must not be negative");
   require(task.eval_runs >= 0, "eval_runs", "must not be negative");
-  make_planning_reward(task.reward, D);           // throws naming the reward field
+  make_planning_reward(task.reward, D);  // throws naming the reward field
   require(!task.initial_cov_normalised || task.normalise_states, "initial_state.scales",
           "\"normalised\" needs normalise_states (without it the planning units are the raw ones)");
   require(!uses_normalised_weights(task.reward) || task.normalise_states, "reward.scales",
@@ -134,7 +137,8 @@ void validate_task(const TaskConfig& task, Eigen::Index D, Eigen::Index U) {
 namespace {
 
 // The raw transitions of a dataset grouped by episode (in file order), with the episode ids.
-std::vector<detail::EpisodeTransitions> split_episodes(const envs::TransitionDataset& data, std::vector<std::int64_t>& ids) {
+std::vector<detail::EpisodeTransitions> split_episodes(const envs::TransitionDataset& data,
+                                                       std::vector<std::int64_t>& ids) {
   std::vector<detail::EpisodeTransitions> episodes;
   Eigen::Index first = 0;
   while (first < data.size()) {
@@ -191,8 +195,10 @@ class Trainer {
       IterationLog& log = plan_and_check(attempt, max_attempts);
       log.seconds = seconds_since(start);
       state_.iterations_done = attempt;
-      if (log.verdict == "blocked") ++state_.blocked_episodes;
-      else break;  // certified for the system, though it has not run there (accepted_params stays empty)
+      if (log.verdict == "blocked")
+        ++state_.blocked_episodes;
+      else
+        break;  // certified for the system, though it has not run there (accepted_params stays empty)
     }
     progress({Phase::kDone, state_.iterations_done, max_attempts, 0, 0, 0.0, 0});
     return result();
@@ -222,10 +228,13 @@ class Trainer {
   void checkpoint() const {
     if (options_.hooks.on_checkpoint) options_.hooks.on_checkpoint(state_);
   }
-  std::uint64_t seed(Stream stream, std::uint64_t counter) const { return envs::derive_seed(options_.seed, stream, counter); }
+  std::uint64_t seed(Stream stream, std::uint64_t counter) const {
+    return envs::derive_seed(options_.seed, stream, counter);
+  }
 
   void check_resume_state() const {
-    if (state_.task_name != task_.name) throw std::invalid_argument("resume: the checkpoint is for task '" + state_.task_name + "'");
+    if (state_.task_name != task_.name)
+      throw std::invalid_argument("resume: the checkpoint is for task '" + state_.task_name + "'");
     if (state_.seed != options_.seed) throw std::invalid_argument("resume: the checkpoint was made with another seed");
     if (state_.data.state_dim() != D_ || state_.data.action_dim() != U_ || state_.data.empty())
       throw std::invalid_argument("resume: the checkpoint's data does not match the environment");
@@ -248,7 +257,8 @@ class Trainer {
       const std::int64_t id = next_episode();
       ids.push_back(id);
       envs::Rng rng(seed(kRandomActions, static_cast<std::uint64_t>(id)));
-      const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &task_.constraints};
+      const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)),
+                                     &task_.constraints};
       const EpisodeLog log = detail::run_episode(
           *env_, raw, spec, [&](const Eigen::VectorXd&) { return rng.sample(exploration_); },
           &episodes[static_cast<std::size_t>(j)]);
@@ -289,14 +299,16 @@ class Trainer {
   void prepare_planning() {
     coordinates_ = {state_.norm_mean, state_.norm_std};
     const Eigen::VectorXd& mean = state_.norm_mean;
-    const Eigen::VectorXd inv = mean.size() ? Eigen::VectorXd(state_.norm_std.cwiseInverse()) : Eigen::VectorXd::Ones(D_);
+    const Eigen::VectorXd inv =
+        mean.size() ? Eigen::VectorXd(state_.norm_std.cwiseInverse()) : Eigen::VectorXd::Ones(D_);
     auto planning_cov = [&](const Eigen::MatrixXd& S) {
       return task_.initial_cov_normalised ? S : Eigen::MatrixXd(inv.asDiagonal() * S * inv.asDiagonal());
     };
     initial_states_.clear();
     InitialState first;
     first.mean = task_.m_init.size() ? coordinates_.to_planning(task_.m_init) : state_.data[0].x;
-    first.cov = task_.S_init.size() ? planning_cov(task_.S_init) : Eigen::MatrixXd(0.1 * Eigen::MatrixXd::Identity(D_, D_));
+    first.cov =
+        task_.S_init.size() ? planning_cov(task_.S_init) : Eigen::MatrixXd(0.1 * Eigen::MatrixXd::Identity(D_, D_));
     initial_states_.push_back(first);
     for (const InitialState& s : task_.extra_initial_states)
       initial_states_.push_back({coordinates_.to_planning(s.mean), planning_cov(s.cov)});
@@ -304,7 +316,8 @@ class Trainer {
     reward_offset_ = reward_offset(task_.reward, state_.norm_mean, state_.norm_std);
     planning_region_ = make_safe_region(task_.constraints, static_cast<int>(D_), state_.norm_mean, state_.norm_std);
     if (state_.model_hyp.size() > 0 && !model_)
-      model_ = std::make_unique<core::GpPosterior>(detail::rebuild_dynamics(state_.data, state_.model_hyp, state_.model_inducing));
+      model_ = std::make_unique<core::GpPosterior>(
+          detail::rebuild_dynamics(state_.data, state_.model_hyp, state_.model_inducing));
   }
 
   // No policy changes the first factor q(x_0) of Q: an initial distribution whose risk alone
@@ -320,8 +333,8 @@ class Trainer {
   void fit_model(IterationLog& log) {
     if (!state_.new_data && model_) return;
     progress({Phase::kModelFit, log.iteration, task_.N, 0, 0, 0.0, 0});
-    detail::FittedModel fitted =
-        detail::fit_dynamics(state_.data, task_, state_.model_hyp, seed(kModelFit, static_cast<std::uint64_t>(log.iteration)));
+    detail::FittedModel fitted = detail::fit_dynamics(state_.data, task_, state_.model_hyp,
+                                                      seed(kModelFit, static_cast<std::uint64_t>(log.iteration)));
     model_ = std::make_unique<core::GpPosterior>(std::move(fitted.posterior));
     state_.model_hyp = model_->hyp;
     state_.model_inducing = fitted.inducing;
@@ -356,9 +369,10 @@ class Trainer {
     options.max_iterations = task_.policy_maxiter;
     options.runs = task_.policy_restarts;
     options.time_budget_s = task_.policy_time_budget_s;
-    const optimiser::Result r = optimiser::minimise(loss, state_.policy_params, restart, options, [&](const optimiser::Progress& p) {
-      progress({Phase::kPolicyOptimisation, it, task_.N, p.run, p.evaluation, -p.best_loss, 0});
-    });
+    const optimiser::Result r =
+        optimiser::minimise(loss, state_.policy_params, restart, options, [&](const optimiser::Progress& p) {
+          progress({Phase::kPolicyOptimisation, it, task_.N, p.run, p.evaluation, -p.best_loss, 0});
+        });
     state_.policy_params = r.x;
     PolicyOptimisationLog& pl = log.policy;
     pl.runs = static_cast<int>(r.runs.size());
@@ -386,9 +400,10 @@ class Trainer {
   }
 
   EpisodeLog run_policy_episode(int length, std::int64_t id, detail::EpisodeTransitions* transitions) {
-    const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)), &task_.constraints};
-    return detail::run_episode(*env_, coordinates_, spec,
-                               [&](const Eigen::VectorXd& x) { return controller_->action(x); }, transitions);
+    const detail::EpisodeSpec spec{length, task_.subs, seed(kEnvReset, static_cast<std::uint64_t>(id)),
+                                   &task_.constraints};
+    return detail::run_episode(
+        *env_, coordinates_, spec, [&](const Eigen::VectorXd& x) { return controller_->action(x); }, transitions);
   }
 
   // The marginals of a prediction in raw coordinates (mean and variance per dimension).
@@ -459,7 +474,8 @@ class Trainer {
         PlannedRollout& planned = state_.planned_rollout.emplace(*prediction_);
         planned.iteration = it;
         planned.executed.resize(t.x.rows() + 1, D_);
-        for (Eigen::Index i = 0; i < t.x.rows(); ++i) planned.executed.row(i) = coordinates_.to_raw(t.x.row(i).transpose()).transpose();
+        for (Eigen::Index i = 0; i < t.x.rows(); ++i)
+          planned.executed.row(i) = coordinates_.to_raw(t.x.row(i).transpose()).transpose();
         planned.executed.row(t.x.rows()) = coordinates_.to_raw(t.x_next.row(t.x.rows() - 1).transpose()).transpose();
       }
       log.model.new_data_rmse = detail::prediction_rmse(*model_, t.x, t.u, t.x_next);

@@ -23,7 +23,12 @@ class GuardedLoss {
  public:
   GuardedLoss(const LossFunction& loss, int run, const Options& options, std::optional<Clock::time_point> deadline,
               const std::function<void(const Progress&)>& on_evaluation, Result& result)
-      : loss_(loss), run_(run), options_(options), deadline_(deadline), on_evaluation_(on_evaluation), result_(result) {}
+      : loss_(loss),
+        run_(run),
+        options_(options),
+        deadline_(deadline),
+        on_evaluation_(on_evaluation),
+        result_(result) {}
 
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     if (deadline_ && Clock::now() >= *deadline_) throw Stop{"time_budget"};
@@ -85,7 +90,8 @@ Result minimise(const LossFunction& loss, const Eigen::VectorXd& x0, const Resta
   result.loss = std::numeric_limits<double>::infinity();
   std::optional<Clock::time_point> deadline;
   if (options.time_budget_s)
-    deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*options.time_budget_s));
+    deadline = Clock::now() +
+               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*options.time_budget_s));
 
   LBFGSpp::LBFGSParam<double> param;
   param.m = options.memory;
@@ -103,8 +109,7 @@ Result minimise(const LossFunction& loss, const Eigen::VectorXd& x0, const Resta
       LBFGSpp::LBFGSSolver<double> solver(param);
       double fx = 0.0;
       guarded.report.iterations = solver.minimize(guarded, x, fx);
-      guarded.report.stop_reason =
-          guarded.report.iterations >= options.max_iterations ? "max_iterations" : "converged";
+      guarded.report.stop_reason = guarded.report.iterations >= options.max_iterations ? "max_iterations" : "converged";
     } catch (const Stop& stop) {
       guarded.report.stop_reason = stop.reason;
       result.budget_exhausted = guarded.report.stop_reason == "time_budget";

@@ -8,8 +8,10 @@ namespace {
 constexpr auto kPtyWait = std::chrono::milliseconds(10000);
 }  // namespace
 
-EmulatedDevice::EmulatedDevice(const std::string& board, const std::filesystem::path& firmware, const std::string& qemu) {
-  if (!std::filesystem::is_regular_file(firmware)) throw PilError("pil: firmware image not found: " + firmware.string());
+EmulatedDevice::EmulatedDevice(const std::string& board, const std::filesystem::path& firmware,
+                               const std::string& qemu) {
+  if (!std::filesystem::is_regular_file(firmware))
+    throw PilError("pil: firmware image not found: " + firmware.string());
   qemu_ = std::make_unique<QemuProcess>(qemu, board, firmware, QemuLink::kPty);
   port_ = qemu_->pty_path(kPtyWait);
 }

@@ -16,10 +16,9 @@ struct BoardBuild {
   const char* description;
 };
 // netduinoplus2 (STM32F405, ports/stm32f4) is built by the cortex-m4f preset beside mps2-an386.
-constexpr BoardBuild kBoards[] = {
-    {"mps2-an386", "cortex-m4f", "", "Arm MPS2 AN386, Cortex-M4F"},
-    {"mps2-an385", "cortex-m3", "", "Arm MPS2 AN385, Cortex-M3"},
-    {"netduinoplus2", "cortex-m4f", "netduinoplus2", "STM32F405, Cortex-M4F"}};
+constexpr BoardBuild kBoards[] = {{"mps2-an386", "cortex-m4f", "", "Arm MPS2 AN386, Cortex-M4F"},
+                                  {"mps2-an385", "cortex-m3", "", "Arm MPS2 AN385, Cortex-M3"},
+                                  {"netduinoplus2", "cortex-m4f", "netduinoplus2", "STM32F405, Cortex-M4F"}};
 
 }  // namespace
 

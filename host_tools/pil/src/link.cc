@@ -31,7 +31,9 @@ std::optional<std::size_t> read_fd(int fd, std::uint8_t* out, std::size_t capaci
   return std::nullopt;  // 0: the other end closed; EIO: a serial adapter went away
 }
 
-void FrameReader::append(const std::uint8_t* data, std::size_t size) { pending_.insert(pending_.end(), data, data + size); }
+void FrameReader::append(const std::uint8_t* data, std::size_t size) {
+  pending_.insert(pending_.end(), data, data + size);
+}
 
 FrameReader::Status FrameReader::take(const std::optional<std::uint8_t>& sequence, Reply& reply) {
   while (!pending_.empty()) {

@@ -33,20 +33,20 @@ constexpr int kChildLinkFd = 3;
 
 }  // namespace
 
-QemuProcess::QemuProcess(const std::string& qemu, const std::string& machine,
-                         const std::filesystem::path& firmware, QemuLink link)
+QemuProcess::QemuProcess(const std::string& qemu, const std::string& machine, const std::filesystem::path& firmware,
+                         QemuLink link)
     : link_(link) {
   const std::string socket = "socket,id=link,fd=" + std::to_string(kChildLinkFd);
   argv_ = {qemu, "-M", machine, "-nographic", "-monitor", "none"};
   if (link_ == QemuLink::kSocketPair) {
     argv_.insert(argv_.end(), {"-chardev", socket, "-serial", "chardev:link"});
   } else {
-    argv_.insert(argv_.end(), {"-chardev", "pty,id=link", "-serial", "chardev:link",
-                               "-chardev", "socket,id=mon,fd=" + std::to_string(kChildLinkFd),
-                               "-mon", "chardev=mon,mode=readline"});
+    argv_.insert(argv_.end(),
+                 {"-chardev", "pty,id=link", "-serial", "chardev:link", "-chardev",
+                  "socket,id=mon,fd=" + std::to_string(kChildLinkFd), "-mon", "chardev=mon,mode=readline"});
   }
-  argv_.insert(argv_.end(), {"-semihosting-config", "enable=on,target=native", "-icount", "shift=0",
-                             "-kernel", firmware.string()});
+  argv_.insert(argv_.end(),
+               {"-semihosting-config", "enable=on,target=native", "-icount", "shift=0", "-kernel", firmware.string()});
 
   int sockets[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sockets) != 0) {
@@ -57,8 +57,8 @@ QemuProcess::QemuProcess(const std::string& qemu, const std::string& machine,
   if (log_fd < 0) {
     ::close(sockets[0]);
     ::close(sockets[1]);
-    throw PilError("pil: cannot create a QEMU log file in " +
-                   std::filesystem::temp_directory_path().string() + ": " + errno_text());
+    throw PilError("pil: cannot create a QEMU log file in " + std::filesystem::temp_directory_path().string() + ": " +
+                   errno_text());
   }
   log_path_ = log_template;
 

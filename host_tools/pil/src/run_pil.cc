@@ -129,7 +129,8 @@ PilReport run_pil(envs::Env& plant, const std::vector<std::uint8_t>& blob, const
   report.content_id = commit.content_id;
   std::vector<std::uint32_t> counts;
   for (int e = 0; e < options.episodes; ++e) {
-    report.episodes.push_back(run_episode(session, plant, options, options.seed + static_cast<std::uint64_t>(e), counts));
+    report.episodes.push_back(
+        run_episode(session, plant, options, options.seed + static_cast<std::uint64_t>(e), counts));
     const EpisodeReport& episode = report.episodes.back();
     report.mean_return += episode.episode_return / options.episodes;
     report.violations += episode.violations;

@@ -21,8 +21,8 @@ constexpr auto kBootHelloRetry = std::chrono::milliseconds(250);
 
 PilSession::PilSession(const SessionOptions& options) : options_(options) {
   if (!std::filesystem::is_regular_file(options_.firmware)) {
-    throw PilError("pil: firmware image not found: " + options_.firmware.string() +
-                   " (build the " + options_.board + " preset first, see docs/pil.md)");
+    throw PilError("pil: firmware image not found: " + options_.firmware.string() + " (build the " + options_.board +
+                   " preset first, see docs/pil.md)");
   }
   qemu_ = std::make_unique<QemuProcess>(options_.qemu, options_.board, options_.firmware);
   // Hello at boot, repeated every kBootHelloRetry until boot_timeout: a UART may drop what
@@ -43,7 +43,8 @@ PilSession::PilSession(const SessionOptions& options) : options_(options) {
     const auto retry_at = std::min(boot_deadline, now + kBootHelloRetry);
     std::uint8_t buffer[256];
     while (!(boot_reply = take_frame(sequence)) && std::chrono::steady_clock::now() < retry_at) {
-      const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(retry_at - std::chrono::steady_clock::now());
+      const auto wait =
+          std::chrono::duration_cast<std::chrono::milliseconds>(retry_at - std::chrono::steady_clock::now());
       const std::optional<std::size_t> got =
           qemu_->read_some(buffer, sizeof buffer, std::max(wait, std::chrono::milliseconds(1)));
       if (!got) fail("the serial link closed while waiting for the reply to hello at boot");
@@ -54,12 +55,11 @@ PilSession::PilSession(const SessionOptions& options) : options_(options) {
   const Reply reply = *boot_reply;
   if (reply.type != (type_of(MessageType::kHello) | kReplyBit) ||
       !decode_hello_reply(reply.payload.data(), reply.payload.size(), boot_hello_)) {
-    fail("the firmware's boot reply is not a hello reply: is " + options_.firmware.string() +
-         " the PIL firmware?");
+    fail("the firmware's boot reply is not a hello reply: is " + options_.firmware.string() + " the PIL firmware?");
   }
   if (boot_hello_.protocol_version != kProtocolVersion) {
-    fail("the firmware speaks PIL protocol version " + std::to_string(boot_hello_.protocol_version) +
-         ", this host " + std::to_string(kProtocolVersion));
+    fail("the firmware speaks PIL protocol version " + std::to_string(boot_hello_.protocol_version) + ", this host " +
+         std::to_string(kProtocolVersion));
   }
   if (options_.board != boot_hello_.board) {
     fail("the firmware was built for " + std::string(boot_hello_.board) + ", not " + options_.board);
@@ -109,8 +109,8 @@ Reply PilSession::await_reply(const std::optional<std::uint8_t>& sequence, std::
       fail(std::string("no reply to ") + what + " within " + std::to_string(timeout.count()) +
            " ms: the firmware stalled");
     }
-    const auto wait = std::min(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now),
-                               std::chrono::milliseconds(50));
+    const auto wait =
+        std::min(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now), std::chrono::milliseconds(50));
     const std::optional<std::size_t> got = qemu_->read_some(buffer, sizeof buffer, wait);
     if (!got) fail(std::string("the serial link closed while waiting for the reply to ") + what);
     if (*got == 0 && qemu_->exit_status()) fail(std::string("QEMU ended while waiting for the reply to ") + what);
@@ -152,7 +152,8 @@ void PilSession::expect_empty_reply(const Reply& reply, MessageType type) {
 template <typename Payload>
 Payload PilSession::decode(const Reply& reply, MessageType type,
                            bool (*decoder)(const std::uint8_t*, std::size_t, Payload&)) {
-  if (reply.is_error()) fail(std::string("the firmware refused ") + name_of(type) + ": " + to_string(reply.error().error));
+  if (reply.is_error())
+    fail(std::string("the firmware refused ") + name_of(type) + ": " + to_string(reply.error().error));
   Payload payload;
   if (reply.type != (type_of(type) | kReplyBit) || !decoder(reply.payload.data(), reply.payload.size(), payload)) {
     fail(std::string("malformed reply to ") + name_of(type));
@@ -166,8 +167,8 @@ HelloReply PilSession::configure(const PlantConfig& config) {
   std::vector<std::uint8_t> payload(kMaxPayload);
   const std::size_t size = encode_plant_config(config, payload.data());
   if (size == 0) {
-    throw PilError("pil: plant dims " + std::to_string(config.state_dim) + "/" +
-                   std::to_string(config.action_dim) + " exceed the protocol's capacity");
+    throw PilError("pil: plant dims " + std::to_string(config.state_dim) + "/" + std::to_string(config.action_dim) +
+                   " exceed the protocol's capacity");
   }
   payload.resize(size);
   return decode(request(MessageType::kConfigure, payload), MessageType::kConfigure, decode_hello_reply);

@@ -10,14 +10,17 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::uint8_t reply_type(MessageType type) { return static_cast<std::uint8_t>(static_cast<std::uint8_t>(type) | kReplyBit); }
+std::uint8_t reply_type(MessageType type) {
+  return static_cast<std::uint8_t>(static_cast<std::uint8_t>(type) | kReplyBit);
+}
 
 std::string ms(std::chrono::milliseconds t) { return std::to_string(t.count()) + " ms"; }
 
 [[noreturn]] void fail(const std::string& message) { throw PilError("upload: " + message); }
 
 void check_not_refused(const Reply& reply, MessageType type) {
-  if (reply.is_error()) fail(std::string("the device refused ") + name_of(type) + ": " + to_string(reply.error().error));
+  if (reply.is_error())
+    fail(std::string("the device refused ") + name_of(type) + ": " + to_string(reply.error().error));
   if (reply.type != reply_type(type)) {
     fail(std::string("the device answered ") + name_of(type) + " with a frame of type " + std::to_string(reply.type) +
          ": is it running the SafePILCO firmware?");
@@ -39,9 +42,10 @@ bool UploadClient::await(std::uint8_t sequence, Clock::time_point deadline, Mess
     }
     const auto now = Clock::now();
     if (now >= deadline) return false;
-    const auto wait = std::min(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now),
-                               std::chrono::milliseconds(50));
-    const std::optional<std::size_t> got = link_.read_some(buffer, sizeof buffer, std::max(wait, std::chrono::milliseconds(1)));
+    const auto wait =
+        std::min(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now), std::chrono::milliseconds(50));
+    const std::optional<std::size_t> got =
+        link_.read_some(buffer, sizeof buffer, std::max(wait, std::chrono::milliseconds(1)));
     if (!got) fail(std::string("the serial link closed while waiting for the reply to ") + name_of(type));
     reader_.append(buffer, *got);
   }
@@ -51,7 +55,8 @@ Reply UploadClient::exchange(MessageType type, const std::vector<std::uint8_t>& 
                              std::chrono::milliseconds timeout) {
   const std::uint8_t sequence = ++sequence_;
   const std::vector<std::uint8_t> bytes = request_frame(type, sequence, payload);
-  if (!link_.write_all(bytes.data(), bytes.size())) fail(std::string("cannot write ") + name_of(type) + " to the serial link");
+  if (!link_.write_all(bytes.data(), bytes.size()))
+    fail(std::string("cannot write ") + name_of(type) + " to the serial link");
   Reply reply;
   if (!await(sequence, Clock::now() + timeout, type, reply)) {
     fail(std::string("no reply to ") + name_of(type) + " within " + ms(timeout));
@@ -95,7 +100,8 @@ std::optional<LinkError> UploadClient::transfer(const std::vector<std::uint8_t>&
   const auto damaged = [](const Reply& reply) -> std::optional<LinkError> {
     if (!reply.is_error()) return std::nullopt;
     const LinkError error = reply.error().error;
-    if (error == LinkError::kBadCrc || error == LinkError::kBadLength || error == LinkError::kFrameTimeout) return error;
+    if (error == LinkError::kBadCrc || error == LinkError::kBadLength || error == LinkError::kFrameTimeout)
+      return error;
     return std::nullopt;
   };
   Reply reply = exchange(MessageType::kBlobBegin, blob_begin_payload(blob), options_.reply_timeout);

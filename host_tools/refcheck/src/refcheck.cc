@@ -47,13 +47,11 @@ class Checker {
  public:
   Checker(FileReport* report, double tol) : report_(report), tol_(tol) {}
 
-  void compare(const std::string& name, const MatrixXd& actual, const MatrixXd& expected,
-               Sym sym = Sym::kNone) {
+  void compare(const std::string& name, const MatrixXd& actual, const MatrixXd& expected, Sym sym = Sym::kNone) {
     QuantityResult q{name, 0.0, tol_, ""};
     if (actual.rows() != expected.rows() || actual.cols() != expected.cols()) {
-      q.error = "shape mismatch: computed " + std::to_string(actual.rows()) + "x" +
-                std::to_string(actual.cols()) + ", reference " + std::to_string(expected.rows()) +
-                "x" + std::to_string(expected.cols());
+      q.error = "shape mismatch: computed " + std::to_string(actual.rows()) + "x" + std::to_string(actual.cols()) +
+                ", reference " + std::to_string(expected.rows()) + "x" + std::to_string(expected.cols());
     } else if (!actual.allFinite()) {
       q.error = "computed value is not finite";
     } else {
@@ -95,9 +93,9 @@ MatrixXd scalar(double v) { return MatrixXd::Constant(1, 1, v); }
 VectorXd as_vector(const MatrixXd& m) { return m.reshaped(); }
 
 // Compares the values and all Jacobians of a block with outputs `names` (e.g. M, S, C).
-void compare_block(Checker& c, const RefNode& node, const std::string& prefix,
-                   const std::vector<std::string>& names, const std::vector<MatrixXd>& values,
-                   const BlockJacobians* J, const std::string& cov_name, const std::string& param_name) {
+void compare_block(Checker& c, const RefNode& node, const std::string& prefix, const std::vector<std::string>& names,
+                   const std::vector<MatrixXd>& values, const BlockJacobians* J, const std::string& cov_name,
+                   const std::string& param_name) {
   for (size_t k = 0; k < names.size(); ++k) {
     if (node.has(names[k])) c.compare(prefix + names[k], values[k], node[names[k]]);
     if (!J) continue;
@@ -116,8 +114,8 @@ struct GpBlock {
   BlockJacobians J;  // dp = [vec(inputs); vec(targets); vec(hyp)] for gp2 with model derivatives
 };
 
-GpBlock gp_block(const core::GpPosterior& gp, core::GpMomentKind kind, const VectorXd& m,
-                 const MatrixXd& s, bool jacobians, bool model_derivatives) {
+GpBlock gp_block(const core::GpPosterior& gp, core::GpMomentKind kind, const VectorXd& m, const MatrixXd& s,
+                 bool jacobians, bool model_derivatives) {
   const core::GpMomentMatcher matcher(gp, kind);
   core::GpMomentTape tape;
   GpBlock out{matcher.forward(m, s, &tape), {}};
@@ -126,8 +124,7 @@ GpBlock gp_block(const core::GpPosterior& gp, core::GpMomentKind kind, const Vec
   out.J = core::block_jacobians({{E, 1}, {E, E}, {D, E}}, [&](const std::vector<MatrixXd>& adj) {
     BlockGradient g{VectorXd::Zero(D), MatrixXd::Zero(D, D), VectorXd()};
     core::GpModelAdjoint model;
-    matcher.backward(tape, as_vector(adj[0]), adj[1], adj[2], g.dm, g.ds,
-                     model_derivatives ? &model : nullptr);
+    matcher.backward(tape, as_vector(adj[0]), adj[1], adj[2], g.dm, g.ds, model_derivatives ? &model : nullptr);
     if (model_derivatives) {
       MatrixXd d_targets = MatrixXd::Zero(n, E);
       core::full_gp_beta_backward(gp, model.beta, model.inputs, d_targets, model.hyp);
@@ -139,9 +136,8 @@ GpBlock gp_block(const core::GpPosterior& gp, core::GpMomentKind kind, const Vec
   return out;
 }
 
-void check_gp_moments(Checker& c, const RefNode& d, const std::string& name,
-                      const core::GpPosterior& gp, core::GpMomentKind kind, const VectorXd& m,
-                      const MatrixXd& s, bool model_derivatives) {
+void check_gp_moments(Checker& c, const RefNode& d, const std::string& name, const core::GpPosterior& gp,
+                      core::GpMomentKind kind, const VectorXd& m, const MatrixXd& s, bool model_derivatives) {
   if (!d.has(name)) return;
   c.guarded(name, [&] {
     const RefNode node = d[name];
@@ -339,8 +335,8 @@ std::vector<Index> plant_indices(const RefNode& plant, const std::string& key) {
 }
 
 void build_system(System* sys, const RefNode& d, const RefNode& dynmodel, const RefNode& policy) {
-  sys->dynamics = core::full_gp_posterior(dynmodel["inputs"].matrix(), dynmodel["targets"].matrix(),
-                                          dynmodel["hyp"].matrix());
+  sys->dynamics =
+      core::full_gp_posterior(dynmodel["inputs"].matrix(), dynmodel["targets"].matrix(), dynmodel["hyp"].matrix());
   sys->policy = squashed_policy(policy);
   const RefNode plant = d["plant"];
   core::PlantStructure ps;
@@ -356,8 +352,8 @@ void build_system(System* sys, const RefNode& d, const RefNode& dynmodel, const 
   sys->H = static_cast<int>(d["H"].scalar());
 }
 
-void check_rollout(Checker& c, System& sys, const std::string& prefix, const RefNode& M_ref,
-                   const RefNode& S_ref, const RefNode* L_ref, const RefNode* sL_ref) {
+void check_rollout(Checker& c, System& sys, const std::string& prefix, const RefNode& M_ref, const RefNode& S_ref,
+                   const RefNode* L_ref, const RefNode* sL_ref) {
   core::Rollout rollout(*sys.propagator);
   rollout.forward(sys.m0, sys.S0, sys.H);
   const Index D = sys.m0.size();
@@ -368,7 +364,8 @@ void check_rollout(Checker& c, System& sys, const std::string& prefix, const Ref
   for (int t = 0; t <= sys.H; ++t) {
     M.col(t) = rollout.mean(t);
     S_all.middleCols(t * D, D) = rollout.covariance(t);
-    if (static_cast<size_t>(t) < S_ref_slices.size()) S_ref_all.middleCols(t * D, D) = S_ref_slices[static_cast<size_t>(t)];
+    if (static_cast<size_t>(t) < S_ref_slices.size())
+      S_ref_all.middleCols(t * D, D) = S_ref_slices[static_cast<size_t>(t)];
     if (t > 0) {
       const core::CostMoments cm = sys.cost->moments(rollout.mean(t), rollout.covariance(t));
       L(0, t - 1) = cm.mean;

@@ -59,8 +59,7 @@ int main(int argc, char** argv) {
       for (const auto& q : r.quantities) {
         if (!q.error.empty()) {
           std::printf("%s %s nan\n", f.c_str(), q.quantity.c_str());
-          std::fprintf(stderr, "FAIL %s %s: cannot be computed: %s\n", f.c_str(), q.quantity.c_str(),
-                       q.error.c_str());
+          std::fprintf(stderr, "FAIL %s %s: cannot be computed: %s\n", f.c_str(), q.quantity.c_str(), q.error.c_str());
         } else {
           std::printf("%s %s %.3e\n", f.c_str(), q.quantity.c_str(), q.max_rel_err);
           if (verbose && q.worst_index >= 0) {

@@ -13,9 +13,9 @@ namespace safepilco {
 
 struct PolicyDescription {
   blob::PolicyKind kind = blob::PolicyKind::kLinear;
-  std::uint8_t state_dim = 0;     // D
-  std::uint8_t action_dim = 0;    // U
-  std::uint16_t basis_count = 0;  // N (rbf), 0 for linear
+  std::uint8_t state_dim = 0;          // D
+  std::uint8_t action_dim = 0;         // U
+  std::uint16_t basis_count = 0;       // N (rbf), 0 for linear
   const float* input_mean = nullptr;   // [D]   mu
   const float* input_scale = nullptr;  // [D]   sigma > 0; x~ = (x - mu) / sigma
   const float* amplitude = nullptr;    // [U]   e > 0 (max_action): u = e .* sin(.)

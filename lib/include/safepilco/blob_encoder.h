@@ -23,8 +23,8 @@ enum class EncodeError : std::uint8_t {
 
 struct EncodeResult {
   EncodeError error = EncodeError::kOk;
-  std::size_t size = 0;    // bytes written (valid blob) when error == kOk
-  LoadResult validation;   // the loader's verdict when error == kInvalidContents
+  std::size_t size = 0;   // bytes written (valid blob) when error == kOk
+  LoadResult validation;  // the loader's verdict when error == kInvalidContents
 
   constexpr bool ok() const { return error == EncodeError::kOk; }
 };

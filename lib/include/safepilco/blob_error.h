@@ -9,36 +9,36 @@ namespace safepilco {
 
 enum class BlobError : std::uint8_t {
   kOk = 0,
-  kNullBuffer,            // data == nullptr
-  kTruncated,             // buffer shorter than the header, or than total_size
+  kNullBuffer,  // data == nullptr
+  kTruncated,   // buffer shorter than the header, or than total_size
   kBadMagic,
-  kUnsupportedVersion,    // major != 1 or minor newer than this loader
+  kUnsupportedVersion,  // major != 1 or minor newer than this loader
   kBadHeaderSize,
-  kBadTotalSize,          // total_size != sum of the parts, or above kMaxTotalSize
-  kBadSectionSize,        // a section size disagrees with what its content implies
+  kBadTotalSize,    // total_size != sum of the parts, or above kMaxTotalSize
+  kBadSectionSize,  // a section size disagrees with what its content implies
   kCrcMismatch,
-  kReservedNonZero,       // a reserved byte, unknown flag bit or unused field is not 0
+  kReservedNonZero,  // a reserved byte, unknown flag bit or unused field is not 0
   kUnknownPolicyKind,
-  kBadDims,               // zero state/action dim, basis count 0 for rbf or != 0 for linear
-  kDimsTooLarge,          // above the compile-time capacity (config.h)
-  kNonFinite,             // NaN or Inf
-  kNonPositive,           // input_scale, amplitude, lengthscale or slew limit <= 0
-  kValueOutOfRange,       // policy value with |v| > 1e9, or scale / amplitude / lengthscale < 1e-9
-  kBoundsNotOrdered,      // action_lo > action_hi, literal lo > hi
+  kBadDims,           // zero state/action dim, basis count 0 for rbf or != 0 for linear
+  kDimsTooLarge,      // above the compile-time capacity (config.h)
+  kNonFinite,         // NaN or Inf
+  kNonPositive,       // input_scale, amplitude, lengthscale or slew limit <= 0
+  kValueOutOfRange,   // policy value with |v| > 1e9, or scale / amplitude / lengthscale < 1e-9
+  kBoundsNotOrdered,  // action_lo > action_hi, literal lo > hi
   kFallbackOutsideBounds,
   kUnknownFallbackKind,
   kTooManyClauses,
-  kBadLiteralCount,       // 0 or above kMaxLiteralsPerClause
+  kBadLiteralCount,  // 0 or above kMaxLiteralsPerClause
   kLiteralDimOutOfRange,
   kUnknownRelation,
-  kBadString,             // task name / trainer version: not NUL-terminated printable ASCII
-  kRiskOutOfRange,        // predicted risk or threshold outside [0, 1]
-  kRiskAboveThreshold,    // risk > threshold but the export is not marked forced
+  kBadString,           // task name / trainer version: not NUL-terminated printable ASCII
+  kRiskOutOfRange,      // predicted risk or threshold outside [0, 1]
+  kRiskAboveThreshold,  // risk > threshold but the export is not marked forced
   kContentIdMismatch,
   // Refused by the Controller when installing an otherwise valid blob:
-  kDimsMismatch,          // blob dims differ from the firmware's plant
-  kBoundsOutsideHardware, // the blob's action bounds do not intersect the hardware bounds
-  kForcedExportRefused,   // forced export and the firmware does not accept those
+  kDimsMismatch,           // blob dims differ from the firmware's plant
+  kBoundsOutsideHardware,  // the blob's action bounds do not intersect the hardware bounds
+  kForcedExportRefused,    // forced export and the firmware does not accept those
 };
 
 // Which part of the blob an error refers to.

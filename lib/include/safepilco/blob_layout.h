@@ -112,16 +112,16 @@ constexpr std::size_t gate_clause_size(std::size_t literal_count) {
 
 // Metadata section: fixed size.
 namespace metadata {
-inline constexpr std::size_t kTaskName = 0;         // char[32], NUL-terminated printable ASCII, NUL-padded
+inline constexpr std::size_t kTaskName = 0;  // char[32], NUL-terminated printable ASCII, NUL-padded
 inline constexpr std::size_t kTaskNameSize = 32;
 inline constexpr std::size_t kTrainerVersion = 32;  // char[16], same rules
 inline constexpr std::size_t kTrainerVersionSize = 16;
-inline constexpr std::size_t kSeed = 48;            // u64
-inline constexpr std::size_t kPredictedRisk = 56;   // f32 in [0, 1]
-inline constexpr std::size_t kRiskThreshold = 60;   // f32 in [0, 1]
-inline constexpr std::size_t kFlags = 64;           // u8 kFlag* bits, others 0
-inline constexpr std::size_t kReserved = 65;        // u8[3], must be 0
-inline constexpr std::size_t kContentId = 68;       // u64 FNV-1a 64 of the policy and gate sections
+inline constexpr std::size_t kSeed = 48;           // u64
+inline constexpr std::size_t kPredictedRisk = 56;  // f32 in [0, 1]
+inline constexpr std::size_t kRiskThreshold = 60;  // f32 in [0, 1]
+inline constexpr std::size_t kFlags = 64;          // u8 kFlag* bits, others 0
+inline constexpr std::size_t kReserved = 65;       // u8[3], must be 0
+inline constexpr std::size_t kContentId = 68;      // u64 FNV-1a 64 of the policy and gate sections
 inline constexpr std::size_t kSize = 76;
 inline constexpr std::uint8_t kFlagExportForced = 0x01;  // exported although risk > threshold
 inline constexpr std::uint8_t kKnownFlags = kFlagExportForced;

@@ -26,21 +26,21 @@ struct FallbackController {
 };
 
 struct ControllerConfig {
-  std::uint8_t state_dim = 0;   // the plant's; a blob must match exactly
+  std::uint8_t state_dim = 0;  // the plant's; a blob must match exactly
   std::uint8_t action_dim = 0;
   float action_lo[kMaxActionDim] = {};  // hardware action bounds: nothing outside is ever output
   float action_hi[kMaxActionDim] = {};
   FallbackController fallback;
-  SafeSet safe_set;  // the firmware's own envelope, checked in addition to the blob's
+  SafeSet safe_set;                   // the firmware's own envelope, checked in addition to the blob's
   bool accept_forced_export = false;  // install blobs exported with risk > threshold (--force)?
 };
 
 enum class ConfigError : std::uint8_t {
   kOk = 0,
-  kBadDims,          // 0 or above capacity
-  kBadBounds,        // non-finite or lo > hi
-  kBadFallback,      // non-finite, or offset outside the bounds
-  kBadSafeSet,       // too many clauses/literals, dim out of range, unknown relation, NaN bound
+  kBadDims,      // 0 or above capacity
+  kBadBounds,    // non-finite or lo > hi
+  kBadFallback,  // non-finite, or offset outside the bounds
+  kBadSafeSet,   // too many clauses/literals, dim out of range, unknown relation, NaN bound
 };
 
 ConfigError validate(const ControllerConfig& config);
@@ -80,7 +80,7 @@ class Controller {
     float lo = 0.0f;
     float hi = 0.0f;
     std::uint8_t dim = 0;
-    std::uint8_t next_if_inside = kSetFails;   // literal index; literal_count: the set holds
+    std::uint8_t next_if_inside = kSetFails;  // literal index; literal_count: the set holds
     std::uint8_t next_if_outside = kSetFails;
   };
   static_assert(2 * kMaxClauses * kMaxLiteralsPerClause < kSetFails, "literal indices must fit below kSetFails");

@@ -25,8 +25,7 @@ using StateVector = Eigen::Matrix<float, Eigen::Dynamic, 1, Eigen::ColMajor, kMa
 using ActionVector = Eigen::Matrix<float, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxActionDim, 1>;
 using ActionStateMatrix =
     Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxActionDim, kMaxStateDim>;
-using BasisStateMatrix =
-    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxBasis, kMaxStateDim>;
+using BasisStateMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxBasis, kMaxStateDim>;
 using ActionBasisMatrix =
     Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxActionDim, kMaxBasis>;
 }  // namespace safepilco

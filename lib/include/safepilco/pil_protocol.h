@@ -173,8 +173,8 @@ struct Frame {
 
 // Writes one frame into out[0 .. capacity); returns its size, or 0 if it does not fit or
 // length > kMaxPayload.
-std::size_t encode_frame(std::uint8_t type, std::uint8_t sequence, const std::uint8_t* payload,
-                         std::size_t length, std::uint8_t* out, std::size_t capacity);
+std::size_t encode_frame(std::uint8_t type, std::uint8_t sequence, const std::uint8_t* payload, std::size_t length,
+                         std::uint8_t* out, std::size_t capacity);
 
 // Incremental frame decoder fed one byte at a time. Bytes before a sync pair are skipped, so a
 // receiver resynchronises on the next frame after any error.

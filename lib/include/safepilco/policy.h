@@ -29,8 +29,8 @@ struct LinearPolicy {
 //           = sum_i beta_ai exp(-1/2 sum_d ((x~_d - c_id) / l_ad)^2),
 // the deterministic (zero input variance) mean of PILCO's RBF controller (MATLAB gp2, the
 // reference RbfController); beta already includes (K + 1e-4 I)^-1 y.
-using ScaledCentres = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxActionDim,
-                                    kMaxBasis * kMaxStateDim>;
+using ScaledCentres =
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxActionDim, kMaxBasis * kMaxStateDim>;
 struct RbfPolicy {
   StateVector mean;               // D, mu
   ActionStateMatrix input_scale;  // U x D, s_ad / sigma_d

@@ -64,25 +64,25 @@ const char* to_string(StoreSource source);
 
 enum class StoreError : std::uint8_t {
   kOk = 0,
-  kBlobRefused,     // load_blob refused the new blob (see load); flash untouched
-  kTooLarge,        // the blob does not fit a slot
-  kBadGeometry,     // slot size, program unit or scratch buffer unusable
+  kBlobRefused,  // load_blob refused the new blob (see load); flash untouched
+  kTooLarge,     // the blob does not fit a slot
+  kBadGeometry,  // slot size, program unit or scratch buffer unusable
   kEraseFailed,
   kProgramFailed,
   kReadFailed,
-  kVerifyFailed,    // what flash holds after programming is not the blob (nothing committed)
+  kVerifyFailed,  // what flash holds after programming is not the blob (nothing committed)
 };
 const char* to_string(StoreError error);
 
 // What boot() found in a slot.
 enum class SlotStatus : std::uint8_t {
   kValid = 0,
-  kEmpty,          // no magic (erased, or never written)
-  kBadHeader,      // header CRC mismatch (torn header)
-  kNotCommitted,   // commit marker not the exact commit value (interrupted update)
-  kBadLength,      // length 0 or beyond the slot
-  kBadBlobCrc,     // the blob bytes do not match the header's CRC (torn blob)
-  kBlobRefused,    // load_blob refused the blob (e.g. a firmware of smaller capacity)
+  kEmpty,         // no magic (erased, or never written)
+  kBadHeader,     // header CRC mismatch (torn header)
+  kNotCommitted,  // commit marker not the exact commit value (interrupted update)
+  kBadLength,     // length 0 or beyond the slot
+  kBadBlobCrc,    // the blob bytes do not match the header's CRC (torn blob)
+  kBlobRefused,   // load_blob refused the blob (e.g. a firmware of smaller capacity)
   kReadFailed,
 };
 const char* to_string(SlotStatus status);
@@ -95,16 +95,16 @@ struct StoreConfig {
 // The blob the device should run, as chosen at boot (or after an update).
 struct BootChoice {
   StoreSource source = StoreSource::kNone;
-  std::uint32_t sequence = 0;    // of the chosen slot (0 for built-in / none)
+  std::uint32_t sequence = 0;          // of the chosen slot (0 for built-in / none)
   const std::uint8_t* data = nullptr;  // the caller's scratch buffer, or the built-in blob
   std::size_t size = 0;
   SlotStatus slot_status[2] = {SlotStatus::kEmpty, SlotStatus::kEmpty};
-  LoadResult slot_load[2];       // the loader's verdict where a slot got that far
+  LoadResult slot_load[2];  // the loader's verdict where a slot got that far
 };
 
 struct UpdateResult {
   StoreError error = StoreError::kOk;
-  LoadResult load;               // the loader's verdict on the new blob (kBlobRefused)
+  LoadResult load;                        // the loader's verdict on the new blob (kBlobRefused)
   StoreSource slot = StoreSource::kNone;  // the slot written
   std::uint32_t sequence = 0;
   bool ok() const { return error == StoreError::kOk; }
@@ -133,7 +133,7 @@ class PolicyStore {
   StoreConfig config_;
   std::uint8_t* scratch_;
   std::size_t scratch_size_;
-  int active_ = -1;               // the slot boot() chose (-1: none)
+  int active_ = -1;  // the slot boot() chose (-1: none)
   std::uint32_t active_sequence_ = 0;
 };
 

@@ -15,11 +15,11 @@ namespace safepilco {
 // Why the fallback ran instead of the policy (kNone: the policy ran).
 enum class FallbackReason : std::uint8_t {
   kNone = 0,
-  kNoPolicy,           // no valid blob installed
-  kNonFiniteState,     // NaN or Inf in the state
-  kOutsideSafeSet,     // the state left the safe set this step (latches)
-  kLatched,            // the safe set was left earlier and the latch was not reset
-  kNonFiniteAction,    // the policy produced NaN or Inf
+  kNoPolicy,         // no valid blob installed
+  kNonFiniteState,   // NaN or Inf in the state
+  kOutsideSafeSet,   // the state left the safe set this step (latches)
+  kLatched,          // the safe set was left earlier and the latch was not reset
+  kNonFiniteAction,  // the policy produced NaN or Inf
 };
 
 // Adjustments applied to the executed action (bit mask).

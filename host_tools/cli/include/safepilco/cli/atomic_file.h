@@ -30,7 +30,7 @@ void ensure_writable_directory(const std::string& path);
 namespace input_limit {
 inline constexpr std::size_t kBlob = blob::kMaxTotalSize;        // the blob format's maximum, 1 MiB
 inline constexpr std::size_t kTaskFile = std::size_t{1} << 20;   // task files (TOML)
-inline constexpr std::size_t kCsvLog = envs::kMaxCsvLogBytes;   // --from-log CSV plant logs (256 MiB)
+inline constexpr std::size_t kCsvLog = envs::kMaxCsvLogBytes;    // --from-log CSV plant logs (256 MiB)
 inline constexpr std::size_t kRunFile = std::size_t{256} << 20;  // run.json, checkpoint.json, policy.json
 }  // namespace input_limit
 

@@ -23,14 +23,14 @@ struct EvalOptions {
 struct EvalStep {
   std::vector<float> state;   // what the runtime received
   std::vector<float> action;  // what it answered
-  bool intervened = false;  // the gate ran the fallback or bounded the policy's action
+  bool intervened = false;    // the gate ran the fallback or bounded the policy's action
 };
 
 struct EvalEpisode {
   double episode_return = 0.0;
   int steps = 0;
-  int violations = 0;     // observed states outside the task's safe set: the reset's and every env
-                          // step's, also between decisions when SUBS > 1 (as the trainer counts)
+  int violations = 0;  // observed states outside the task's safe set: the reset's and every env
+                       // step's, also between decisions when SUBS > 1 (as the trainer counts)
   int interventions = 0;
   bool terminated = false;
   std::vector<EvalStep> trace;

@@ -1,7 +1,7 @@
 // Certified export: a trained policy plus its task's safe set and the training metadata, encoded
 // by the runtime's own encoder (lib/, which validates the result with the device loader). A policy
-// whose predicted risk is not below the task's epsilon (learn::certified, the trainer's rule) is refused unless the export is forced; the
-// risk, epsilon and the override travel in the blob's metadata.
+// whose predicted risk is not below the task's epsilon (learn::certified, the trainer's rule) is refused unless the
+// export is forced; the risk, epsilon and the override travel in the blob's metadata.
 #ifndef SAFEPILCO_CLI_EXPORTER_H_
 #define SAFEPILCO_CLI_EXPORTER_H_
 

@@ -21,12 +21,12 @@ inline constexpr double kPilActionTolerance = 1e-4;  // relative to max(1, |host
 struct PilEpisodeComparison {
   bool returns_agree = true;
   bool lengths_agree = true;
-  bool interventions_agree = true;     // same count, and the gate intervened at the same steps
-  int first_action_difference = -1;    // first step whose action differs beyond the tolerance
-  double action_difference = 0.0;      // |host - device| there
+  bool interventions_agree = true;         // same count, and the gate intervened at the same steps
+  int first_action_difference = -1;        // first step whose action differs beyond the tolerance
+  double action_difference = 0.0;          // |host - device| there
   int first_intervention_difference = -1;  // first step where one gate intervened and the other not
   bool device_intervened_there = false;    // at that step: the device's gate (else the host's)
-  int first_difference = -1;  // the earliest step where they differ (action, intervention, length)
+  int first_difference = -1;               // the earliest step where they differ (action, intervention, length)
   bool agree() const { return returns_agree && lengths_agree && interventions_agree; }
 };
 

@@ -72,7 +72,8 @@ nlohmann::json load_run_json(const std::string& directory, const char* file);
 // missing field or a wrong type: a string; a finite number in [lo, hi]; a seed, an integer in
 // 0 .. 2^64-1 written as one (never -1, 1.5 or 2^64 turned into another seed).
 std::string string_field(const nlohmann::json& object, const std::string& key, const std::string& where);
-double number_field(const nlohmann::json& object, const std::string& key, const std::string& where, double lo, double hi);
+double number_field(const nlohmann::json& object, const std::string& key, const std::string& where, double lo,
+                    double hi);
 std::uint64_t seed_field(const nlohmann::json& object, const std::string& key, const std::string& where);
 
 // The `summary` object of run.json (final_return, best_return, best_safe_return, violations,

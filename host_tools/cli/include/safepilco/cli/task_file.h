@@ -14,7 +14,7 @@ namespace safepilco::cli {
 
 struct TaskFile {
   learn::TaskConfig config;
-  int state_dim = 0;   // declared in the file, checked against the environment
+  int state_dim = 0;  // declared in the file, checked against the environment
   int action_dim = 0;
   envs::EnvOptions env_options;  // [env.params]: task-specific environment settings
   std::string description;

@@ -18,7 +18,8 @@ namespace safepilco::cli {
 // naming the source and the overrides (a run directory keeps it as its task.toml). Without
 // overrides the text comes back unchanged. A malformed override throws CliError(kUsage);
 // malformed TOML in `text` throws CliError(kInvalidTask).
-std::string apply_overrides(std::string_view text, const std::string& source, const std::vector<std::string>& overrides);
+std::string apply_overrides(std::string_view text, const std::string& source,
+                            const std::vector<std::string>& overrides);
 
 // "<source> with --set a=1 --set b=2", the source name errors in an overridden task cite.
 std::string overridden_source(const std::string& source, const std::vector<std::string>& overrides);

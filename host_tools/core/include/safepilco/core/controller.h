@@ -38,13 +38,11 @@ class Controller {
 
   virtual std::unique_ptr<ControllerTape> make_tape() const = 0;
   // tape may be null when no reverse pass follows.
-  virtual ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
-                                 ControllerTape* tape) const = 0;
+  virtual ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, ControllerTape* tape) const = 0;
   // Adds the contributions of the adjoint (dM U, dS U x U, dC d x U; empty = zero) to dm (d),
   // ds (d x d) and dparams (num_params).
-  virtual void backward(const ControllerTape& tape, const ControlMoments& adjoint,
-                        Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
-                        Eigen::Ref<Eigen::VectorXd> dparams) const = 0;
+  virtual void backward(const ControllerTape& tape, const ControlMoments& adjoint, Eigen::Ref<Eigen::VectorXd> dm,
+                        Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const = 0;
 
   virtual std::unique_ptr<Controller> clone() const = 0;
 };

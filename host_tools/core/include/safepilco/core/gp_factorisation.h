@@ -21,10 +21,8 @@ GpPosterior full_gp_posterior(const Eigen::MatrixXd& inputs, const Eigen::Matrix
 
 // Reverse pass of beta = (K(inputs, hyp) + sn^2 I)^-1 targets for the posterior gp built by
 // full_gp_posterior. Adds to d_inputs (n x D), d_targets (n x E), d_hyp ((D+2) x E).
-void full_gp_beta_backward(const GpPosterior& gp, const Eigen::MatrixXd& d_beta,
-                           Eigen::Ref<Eigen::MatrixXd> d_inputs,
-                           Eigen::Ref<Eigen::MatrixXd> d_targets,
-                           Eigen::Ref<Eigen::MatrixXd> d_hyp);
+void full_gp_beta_backward(const GpPosterior& gp, const Eigen::MatrixXd& d_beta, Eigen::Ref<Eigen::MatrixXd> d_inputs,
+                           Eigen::Ref<Eigen::MatrixXd> d_targets, Eigen::Ref<Eigen::MatrixXd> d_hyp);
 
 }  // namespace safepilco::core
 

@@ -37,32 +37,32 @@ struct GpModelAdjoint {
 struct GpMomentTape {
   Eigen::VectorXd m;
   Eigen::MatrixXd s;
-  Eigen::MatrixXd nu;                     // n x D, inputs - m'
-  Eigen::MatrixXd inv_lambda;             // D x E, 1 / l^2
-  std::vector<Eigen::MatrixXd> A;         // E, (s + Lambda_a)^-1
-  Eigen::VectorXd c;                      // E
-  Eigen::MatrixXd q;                      // n x E
-  Eigen::VectorXd M;                      // E (without target_offset)
-  std::vector<Eigen::MatrixXd> scaled_nu; // E, nu Lambda_a^-1
-  Eigen::MatrixXd log_k;                  // n x E, log sf_a^2 - nu' Lambda_a^-1 nu / 2
+  Eigen::MatrixXd nu;                      // n x D, inputs - m'
+  Eigen::MatrixXd inv_lambda;              // D x E, 1 / l^2
+  std::vector<Eigen::MatrixXd> A;          // E, (s + Lambda_a)^-1
+  Eigen::VectorXd c;                       // E
+  Eigen::MatrixXd q;                       // n x E
+  Eigen::VectorXd M;                       // E (without target_offset)
+  std::vector<Eigen::MatrixXd> scaled_nu;  // E, nu Lambda_a^-1
+  Eigen::MatrixXd log_k;                   // n x E, log sf_a^2 - nu' Lambda_a^-1 nu / 2
   // Gradient of the pair's covariance term t * sum for a unit adjoint (filled by a forward pass
   // with a tape; the reverse pass scales it by the adjoint of S(a, b)).
   struct PairGradient {
-    Eigen::VectorXd dnu_sum;              // sum_i d/dnu_i (D)
-    Eigen::MatrixXd ds;                   // D x D
-    Eigen::MatrixXd dnu;                  // gp2 model part: n x D
+    Eigen::VectorXd dnu_sum;  // sum_i d/dnu_i (D)
+    Eigen::MatrixXd ds;       // D x D
+    Eigen::MatrixXd dnu;      // gp2 model part: n x D
     Eigen::VectorXd dbeta_a, dbeta_b;
     Eigen::VectorXd dinv_lambda_a, dinv_lambda_b;
     double dlogsf_a = 0.0, dlogsf_b = 0.0;
   };
   struct Pair {
-    Eigen::MatrixXd Rinv;                 // R^-1
-    Eigen::MatrixXd Xi;                   // R^-1 s (symmetric)
-    double t = 0.0;                       // det(R)^-1/2
-    double sum = 0.0;                     // sum((beta_a beta_b' - delta iK_a) .* L)
+    Eigen::MatrixXd Rinv;  // R^-1
+    Eigen::MatrixXd Xi;    // R^-1 s (symmetric)
+    double t = 0.0;        // det(R)^-1/2
+    double sum = 0.0;      // sum((beta_a beta_b' - delta iK_a) .* L)
     PairGradient unit;
   };
-  std::vector<Pair> pairs;                // a >= b, index a*(a+1)/2 + b
+  std::vector<Pair> pairs;  // a >= b, index a*(a+1)/2 + b
 };
 
 class GpMomentMatcher {
@@ -80,8 +80,8 @@ class GpMomentMatcher {
   // Adds to dm (D) and ds (D x D, symmetric part). model may be null; if not, it is overwritten
   // (kMeanOnly only: the gp0 model is data, not a parameter; std::invalid_argument otherwise).
   void backward(const GpMomentTape& tape, const Eigen::VectorXd& dM, const Eigen::MatrixXd& dS,
-                const Eigen::MatrixXd& dV, Eigen::Ref<Eigen::VectorXd> dm,
-                Eigen::Ref<Eigen::MatrixXd> ds, GpModelAdjoint* model) const;
+                const Eigen::MatrixXd& dV, Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
+                GpModelAdjoint* model) const;
 
  private:
   const GpPosterior* gp_;

@@ -26,8 +26,8 @@ struct ObjectiveOptions {
 
 struct ObjectiveValue {
   double value = 0.0;
-  Eigen::VectorXd gradient;        // dJ/dtheta (empty when not requested)
-  std::vector<double> step_mean;   // E[c(x_t)] for the scored t, in order
+  Eigen::VectorXd gradient;       // dJ/dtheta (empty when not requested)
+  std::vector<double> step_mean;  // E[c(x_t)] for the scored t, in order
   std::vector<double> step_variance;
 };
 
@@ -46,8 +46,7 @@ class Objective {
   // Keeps references to propagator and cost.
   Objective(const Propagator& propagator, const StateCost& cost, ObjectiveOptions options);
 
-  ObjectiveValue evaluate(const Eigen::VectorXd& m0, const Eigen::MatrixXd& S0,
-                          bool with_gradient);
+  ObjectiveValue evaluate(const Eigen::VectorXd& m0, const Eigen::MatrixXd& S0, bool with_gradient);
   const Rollout& rollout() const { return rollout_; }
   const ObjectiveOptions& options() const { return options_; }
 

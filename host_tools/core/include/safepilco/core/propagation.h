@@ -36,14 +36,14 @@ struct PlantStructure {
 // the moments of [x; trig; u; Delta] (MATLAB propagate's M, S; its first D0 + 2|angi| + U
 // entries are MATLAB's aug), gp the GP output Delta.
 struct StepTape {
-  Eigen::VectorXd m;       // input state
+  Eigen::VectorXd m;  // input state
   Eigen::MatrixXd s;
   Eigen::VectorXd joint_M;
   Eigen::MatrixXd joint_S;
   Eigen::MatrixXd trig_C;  // gTrig C (D0 x 2|angi|)
   ControlMoments control;  // policy output at aug[poli]
   std::unique_ptr<ControllerTape> controller_tape;
-  GpMoments gp;            // Delta
+  GpMoments gp;  // Delta
   GpMomentTape gp_tape;
 };
 
@@ -64,14 +64,14 @@ class Propagator {
   std::unique_ptr<StepTape> make_tape() const;
 
   // tape may be null when no reverse pass follows.
-  void forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, StepTape* tape,
-               Eigen::VectorXd* m_next, Eigen::MatrixXd* s_next) const;
+  void forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, StepTape* tape, Eigen::VectorXd* m_next,
+               Eigen::MatrixXd* s_next) const;
 
   // Adds the contribution of (dm_next, ds_next) to dm, ds (symmetric part) and dparams. The
   // noise term is a constant, so the reverse pass is the same for both PredictionNoise kinds.
-  void backward(const StepTape& tape, const Eigen::VectorXd& dm_next,
-                const Eigen::MatrixXd& ds_next, Eigen::Ref<Eigen::VectorXd> dm,
-                Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const;
+  void backward(const StepTape& tape, const Eigen::VectorXd& dm_next, const Eigen::MatrixXd& ds_next,
+                Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
+                Eigen::Ref<Eigen::VectorXd> dparams) const;
 
  private:
   GpMomentMatcher dynamics_;

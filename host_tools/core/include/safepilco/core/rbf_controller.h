@@ -14,8 +14,7 @@ namespace safepilco::core {
 class RbfController final : public Controller {
  public:
   // centres N x d, pseudo_targets N x U, log_lengthscales d x U.
-  RbfController(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets,
-                Eigen::MatrixXd log_lengthscales);
+  RbfController(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets, Eigen::MatrixXd log_lengthscales);
   RbfController(const RbfController& other);
   RbfController& operator=(const RbfController& other);
 
@@ -28,11 +27,9 @@ class RbfController final : public Controller {
   void set_params(const Eigen::VectorXd& p) override;
   Eigen::VectorXd action(const Eigen::VectorXd& x) const override;
   std::unique_ptr<ControllerTape> make_tape() const override;
-  ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
-                         ControllerTape* tape) const override;
-  void backward(const ControllerTape& tape, const ControlMoments& adjoint,
-                Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
-                Eigen::Ref<Eigen::VectorXd> dparams) const override;
+  ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, ControllerTape* tape) const override;
+  void backward(const ControllerTape& tape, const ControlMoments& adjoint, Eigen::Ref<Eigen::VectorXd> dm,
+                Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const override;
   std::unique_ptr<Controller> clone() const override;
 
  private:

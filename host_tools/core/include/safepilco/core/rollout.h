@@ -33,8 +33,7 @@ class Rollout {
 
   // dm, dS: steps + 1 entries each (t = 0..steps); an empty entry means zero. The adjoints are
   // for the marginals as given (only the symmetric part of dS_t matters).
-  RolloutGradient backward(const std::vector<Eigen::VectorXd>& dm,
-                           const std::vector<Eigen::MatrixXd>& dS) const;
+  RolloutGradient backward(const std::vector<Eigen::VectorXd>& dm, const std::vector<Eigen::MatrixXd>& dS) const;
 
  private:
   const Propagator* propagator_;

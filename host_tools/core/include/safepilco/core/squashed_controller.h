@@ -23,11 +23,9 @@ class SquashedController final : public Controller {
   void set_params(const Eigen::VectorXd& p) override { inner_->set_params(p); }
   Eigen::VectorXd action(const Eigen::VectorXd& x) const override;
   std::unique_ptr<ControllerTape> make_tape() const override;
-  ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
-                         ControllerTape* tape) const override;
-  void backward(const ControllerTape& tape, const ControlMoments& adjoint,
-                Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> ds,
-                Eigen::Ref<Eigen::VectorXd> dparams) const override;
+  ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, ControllerTape* tape) const override;
+  void backward(const ControllerTape& tape, const ControlMoments& adjoint, Eigen::Ref<Eigen::VectorXd> dm,
+                Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const override;
   std::unique_ptr<Controller> clone() const override;
 
  private:

@@ -22,8 +22,8 @@ class StateCost {
   virtual Eigen::Index state_dim() const = 0;
   virtual CostMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s) const = 0;
   // Adds d(dmean*mean + dvar*variance + dC'C)/d(m, s) to dm, ds. dC empty = zero.
-  virtual void backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, double dmean,
-                        double dvar, const Eigen::VectorXd& dC, Eigen::Ref<Eigen::VectorXd> dm,
+  virtual void backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, double dmean, double dvar,
+                        const Eigen::VectorXd& dC, Eigen::Ref<Eigen::VectorXd> dm,
                         Eigen::Ref<Eigen::MatrixXd> ds) const = 0;
   virtual std::unique_ptr<StateCost> clone() const = 0;
 };

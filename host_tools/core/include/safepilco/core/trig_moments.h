@@ -27,13 +27,11 @@ struct TrigMoments {
   Eigen::MatrixXd C;
 };
 
-TrigMoments trig_moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& v,
-                         const std::vector<TrigTerm>& terms);
+TrigMoments trig_moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& v, const std::vector<TrigTerm>& terms);
 
 // Reverse pass: adds the contributions of dM, dS, dC (empty = zero) to dm and dv.
-void trig_moments_backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& v,
-                           const std::vector<TrigTerm>& terms, const Eigen::VectorXd& dM,
-                           const Eigen::MatrixXd& dS, const Eigen::MatrixXd& dC,
+void trig_moments_backward(const Eigen::VectorXd& m, const Eigen::MatrixXd& v, const std::vector<TrigTerm>& terms,
+                           const Eigen::VectorXd& dM, const Eigen::MatrixXd& dS, const Eigen::MatrixXd& dC,
                            Eigen::Ref<Eigen::VectorXd> dm, Eigen::Ref<Eigen::MatrixXd> dv);
 
 }  // namespace safepilco::core

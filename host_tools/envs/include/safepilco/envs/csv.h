@@ -56,10 +56,8 @@ TransitionDataset parse_transitions_csv(std::istream& in, const std::string& sou
 // Writes shortest round-trip decimal values (reading the file back gives the same doubles). The
 // file is written to a temporary beside `path` and renamed, so a failure never leaves a
 // half-written file; errors throw DataError.
-void write_transitions_csv(const std::string& path, const TransitionDataset& data,
-                           const CsvColumns& columns = {});
-void write_transitions_csv(std::ostream& out, const TransitionDataset& data,
-                           const CsvColumns& columns = {});
+void write_transitions_csv(const std::string& path, const TransitionDataset& data, const CsvColumns& columns = {});
+void write_transitions_csv(std::ostream& out, const TransitionDataset& data, const CsvColumns& columns = {});
 
 }  // namespace safepilco::envs
 

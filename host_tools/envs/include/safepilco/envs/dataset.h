@@ -23,8 +23,7 @@ class TransitionDataset {
   // Appends one transition. Throws std::invalid_argument for wrong sizes, non-finite values, a
   // negative episode id, or an episode id lower than the last one (episodes come in order;
   // transitions of one episode are contiguous).
-  void add(std::int64_t episode, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-           const Eigen::VectorXd& x_next);
+  void add(std::int64_t episode, const Eigen::VectorXd& x, const Eigen::VectorXd& u, const Eigen::VectorXd& x_next);
   // Appends all of `other` (same dims; its episode ids must not go below ours).
   void append(const TransitionDataset& other);
 

@@ -17,8 +17,7 @@ struct Box {
   Eigen::VectorXd high;
   Eigen::Index dim() const { return low.size(); }
   bool contains(const Eigen::VectorXd& v) const {
-    return v.size() == dim() && (v.array() >= low.array()).all() &&
-           (v.array() <= high.array()).all();
+    return v.size() == dim() && (v.array() >= low.array()).all() && (v.array() <= high.array()).all();
   }
   Eigen::VectorXd clip(const Eigen::VectorXd& v) const { return v.cwiseMax(low).cwiseMin(high); }
   bool bounded() const { return low.allFinite() && high.allFinite(); }

@@ -29,9 +29,7 @@ class Pendulum final : public Env {
   StepResult step(const Eigen::VectorXd& action) override;
   Box observation_space() const override;
   Box action_space() const override;
-  std::string name() const override {
-    return reset_mode_ == Reset::kSwingUp ? "pendulum-swingup" : "Pendulum-v0";
-  }
+  std::string name() const override { return reset_mode_ == Reset::kSwingUp ? "pendulum-swingup" : "Pendulum-v0"; }
   // State [theta, theta_dot]; theta is never wrapped (as in gym v0).
   const Eigen::Vector2d& state() const { return state_; }
   void set_state(const Eigen::Vector2d& state);

@@ -75,9 +75,9 @@ struct FitOptions {
 // inputs, the runs are those of the joint problem: run_objectives, best_run, iterations and
 // evaluations are then the same for every output, and `objective` is this output's term.
 struct OutputFitReport {
-  double nlml = 0;       // negative log marginal likelihood at the result, fitting coordinates
-  double objective = 0;  // nlml - log prior: the minimised value
-  double jitter = 0;     // extra diagonal added for the final factorisation (0 if none was needed)
+  double nlml = 0;            // negative log marginal likelihood at the result, fitting coordinates
+  double objective = 0;       // nlml - log prior: the minimised value
+  double jitter = 0;          // extra diagonal added for the final factorisation (0 if none was needed)
   int cholesky_failures = 0;  // failed Cholesky attempts over the whole fit (escalation steps)
   int iterations = 0;         // L-BFGS iterations over all runs
   int evaluations = 0;        // objective evaluations over all runs
@@ -97,18 +97,17 @@ struct FittedGp {
 };
 
 // Full GP. inputs n x F, targets n x E. Throws InvalidDataError / InvalidOptionError.
-FittedGp fit_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                const FitOptions& options = {});
+FittedGp fit_gp(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets, const FitOptions& options = {});
 
 // How FITC inducing inputs are initialised (in standardised input coordinates).
 enum class InducingInit {
-  kKMeans,          // k-means++ seeding then Lloyd iterations, seeded
-  kRandomSubset,    // M distinct training inputs drawn without replacement, seeded
+  kKMeans,        // k-means++ seeding then Lloyd iterations, seeded
+  kRandomSubset,  // M distinct training inputs drawn without replacement, seeded
 };
 
 struct SparseFitOptions {
   FitOptions base;
-  int num_inducing = 100;   // M; M >= n uses the n training inputs themselves
+  int num_inducing = 100;  // M; M >= n uses the n training inputs themselves
   InducingInit init = InducingInit::kKMeans;
   int kmeans_iterations = 30;
   // Optimise the shared inducing inputs jointly with every output's hyperparameters. When false,

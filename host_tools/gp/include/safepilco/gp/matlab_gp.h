@@ -16,8 +16,7 @@ struct MatlabNlml {
   Eigen::RowVectorXd nlml;
   Eigen::MatrixXd dnlml;
 };
-MatlabNlml matlab_gpr(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                      const Eigen::MatrixXd& hyp);
+MatlabNlml matlab_gpr(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets, const Eigen::MatrixXd& hyp);
 
 // hypCurb.m: gpr plus the curbing penalties
 //   sum_d ((log l_d - log std_d) / log ls)^30 + ((log sf - log sn) / log snr)^30.
@@ -28,8 +27,8 @@ struct CurbSettings {
   Eigen::RowVectorXd std;  // 1 x D
 };
 CurbSettings train_curb_settings(const Eigen::MatrixXd& inputs);
-MatlabNlml matlab_hyp_curb(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                           const Eigen::MatrixXd& hyp, const CurbSettings& curb);
+MatlabNlml matlab_hyp_curb(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets, const Eigen::MatrixXd& hyp,
+                           const CurbSettings& curb);
 
 // train.m's initialisation: log std(inputs), log std(targets), log(std(targets)/10).
 Eigen::MatrixXd matlab_train_init(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets);
@@ -39,8 +38,8 @@ Eigen::MatrixXd matlab_train_init(const Eigen::MatrixXd& inputs, const Eigen::Ma
 // optimiser differs from minimize.m, so the end point agrees with MATLAB only loosely; `nlml` is the
 // final penalised objective per output (train.m's second output).
 struct MatlabTrainResult {
-  Eigen::MatrixXd hyp;       // (D+2) x E
-  Eigen::RowVectorXd nlml;   // 1 x E, penalised objective at `hyp`
+  Eigen::MatrixXd hyp;      // (D+2) x E
+  Eigen::RowVectorXd nlml;  // 1 x E, penalised objective at `hyp`
   Eigen::RowVectorXi evaluations;
 };
 MatlabTrainResult matlab_train(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
@@ -54,10 +53,8 @@ MatlabTrainResult matlab_train(const Eigen::MatrixXd& inputs, const Eigen::Matri
 // on K_mm (MATLAB: 1e-6). Returns the posterior on the inducing inputs: beta (M x E) gives the
 // FITC mean, iK = K_mm^-1 - (K_mm + K_mn Lambda^-1 K_nm)^-1 the FITC predictive variance, so gp0's
 // moment matching on it equals gp1. Throws FactorisationError if a factorisation fails.
-core::GpPosterior matlab_fitc_posterior(const Eigen::MatrixXd& inputs,
-                                        const Eigen::MatrixXd& targets,
-                                        const Eigen::MatrixXd& hyp, const Eigen::MatrixXd& induce,
-                                        double ridge = 1e-6);
+core::GpPosterior matlab_fitc_posterior(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                                        const Eigen::MatrixXd& hyp, const Eigen::MatrixXd& induce, double ridge = 1e-6);
 
 }  // namespace safepilco::gp
 

@@ -35,7 +35,7 @@ struct ExportedPolicy {
   int action_dim = 0;
   int basis_count = 0;
   std::vector<float> input_mean, input_scale, amplitude;
-  std::vector<float> linear_weights, linear_bias;                  // row-major U x D, U
+  std::vector<float> linear_weights, linear_bias;                 // row-major U x D, U
   std::vector<float> rbf_centres, rbf_lengthscales, rbf_weights;  // N x D, U x D, U x N
   // Pointers into this object: valid while it lives and is not moved or modified.
   PolicyDescription description() const;
@@ -110,7 +110,7 @@ class RbfController final : public TrainableController {
 
   ControllerKind kind() const override { return ControllerKind::kRbf; }
   Eigen::Index basis_count() const;
-  Eigen::MatrixXd centres() const;        // N x D
+  Eigen::MatrixXd centres() const;         // N x D
   Eigen::MatrixXd pseudo_targets() const;  // N x U
   Eigen::MatrixXd lengthscales() const;    // U x D
   Eigen::MatrixXd weights() const;         // U x N, beta
@@ -123,8 +123,8 @@ class RbfController final : public TrainableController {
 };
 
 // The task's controller (kind, basis functions, max_action) with the reference initialisation.
-std::unique_ptr<TrainableController> make_controller(const TaskConfig& task, Eigen::Index state_dim,
-                                                     envs::Rng& rng, const CentreDistribution& centres = {});
+std::unique_ptr<TrainableController> make_controller(const TaskConfig& task, Eigen::Index state_dim, envs::Rng& rng,
+                                                     const CentreDistribution& centres = {});
 
 }  // namespace safepilco::learn
 

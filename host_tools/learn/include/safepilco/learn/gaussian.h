@@ -19,7 +19,7 @@ double normal_quantile(double p);
 // h and k may be +-infinity.
 struct BivariateCdf {
   double value = 0.0;
-  double d_h = 0.0;    // phi(h) Phi((k - rho h) / sqrt(1 - rho^2))
+  double d_h = 0.0;  // phi(h) Phi((k - rho h) / sqrt(1 - rho^2))
   double d_k = 0.0;
   double d_rho = 0.0;  // the bivariate density at (h, k)
 };

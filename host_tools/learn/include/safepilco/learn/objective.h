@@ -40,13 +40,13 @@ std::unique_ptr<core::StateCost> make_planning_reward(const RewardSpec& spec, Ei
 double reward_offset(const RewardSpec& spec, const Eigen::VectorXd& mean, const Eigen::VectorXd& std);
 
 struct Prediction {
-  double objective = 0.0;         // J
-  double predicted_return = 0.0;  // R (mean over initial distributions)
-  double safe_probability = 1.0;  // Q (worst initial distribution)
-  double risk = 0.0;              // 1 - Q
-  double risk_error = 0.0;        // quasi-Monte-Carlo standard error carried into Q (0 when exact)
+  double objective = 0.0;                     // J
+  double predicted_return = 0.0;              // R (mean over initial distributions)
+  double safe_probability = 1.0;              // Q (worst initial distribution)
+  double risk = 0.0;                          // 1 - Q
+  double risk_error = 0.0;                    // quasi-Monte-Carlo standard error carried into Q (0 when exact)
   std::vector<double> step_safe_probability;  // q(x_t), t = 0..H, worst initial distribution
-  Eigen::VectorXd gradient;       // dJ/dtheta (empty unless requested)
+  Eigen::VectorXd gradient;                   // dJ/dtheta (empty unless requested)
 };
 
 class PlanningObjective {

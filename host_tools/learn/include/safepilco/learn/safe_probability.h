@@ -58,10 +58,10 @@ struct QmcOptions {
 };
 
 struct SafeMass {
-  double value = 1.0;           // q
-  Eigen::VectorXd d_mean;       // dq/dm (D)
-  Eigen::MatrixXd d_cov;        // dq/dS (D x D, symmetric: dq = sum_ij d_cov_ij dS_ij for symmetric dS)
-  double error = 0.0;           // standard error of the quasi-Monte-Carlo part (0 when exact)
+  double value = 1.0;      // q
+  Eigen::VectorXd d_mean;  // dq/dm (D)
+  Eigen::MatrixXd d_cov;   // dq/dS (D x D, symmetric: dq = sum_ij d_cov_ij dS_ij for symmetric dS)
+  double error = 0.0;      // standard error of the quasi-Monte-Carlo part (0 when exact)
 };
 
 // Variances below this floor are raised to it (a deterministic state has a point mass; the
@@ -73,10 +73,9 @@ SafeMass safe_mass(const SafeRegion& region, const Eigen::VectorXd& mean, const 
 
 // Probability of the box {lo_i <= x_dims[i] <= hi_i} under N(mean, cov), with gradient scattered
 // into the full D-dimensional d_mean/d_cov (added to what they hold, times `weight`).
-double box_probability(const std::vector<int>& dims, const std::vector<Interval>& box,
-                       const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov, double weight,
-                       Eigen::VectorXd* d_mean, Eigen::MatrixXd* d_cov, double* error,
-                       const QmcOptions& qmc);
+double box_probability(const std::vector<int>& dims, const std::vector<Interval>& box, const Eigen::VectorXd& mean,
+                       const Eigen::MatrixXd& cov, double weight, Eigen::VectorXd* d_mean, Eigen::MatrixXd* d_cov,
+                       double* error, const QmcOptions& qmc);
 
 }  // namespace safepilco::learn
 

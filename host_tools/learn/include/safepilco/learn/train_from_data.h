@@ -23,8 +23,8 @@ namespace safepilco::learn {
 
 struct OfflineOptions {
   std::uint64_t seed = 0;
-  Hooks hooks;            // on_checkpoint is not called: an offline run has nothing to resume
-  int max_attempts = 8;   // optimisations while the safety check blocks (xi 1.5^7 xi0 at most)
+  Hooks hooks;           // on_checkpoint is not called: an offline run has nothing to resume
+  int max_attempts = 8;  // optimisations while the safety check blocks (xi 1.5^7 xi0 at most)
 };
 
 // Throws std::invalid_argument for an inconsistent task (naming the field, as validate_task),

@@ -33,12 +33,12 @@ namespace safepilco::learn {
 
 // Quality of the GP dynamics model fitted in an iteration.
 struct ModelFitLog {
-  bool refitted = false;              // false: no new data, the previous model was kept
+  bool refitted = false;  // false: no new data, the previous model was kept
   int data_points = 0;
-  std::vector<double> nlml;           // per output, at the optimum (fitting coordinates)
-  std::vector<double> noise_std;      // per output, planning coordinates
+  std::vector<double> nlml;       // per output, at the optimum (fitting coordinates)
+  std::vector<double> noise_std;  // per output, planning coordinates
   std::vector<double> signal_std;
-  std::vector<double> jitter;         // extra diagonal the final factorisation needed
+  std::vector<double> jitter;  // extra diagonal the final factorisation needed
   int cholesky_failures = 0;
   // RMSE per output of the previous model's mean prediction on the newest rollout (held-out
   // data for that model); empty on the first fit.
@@ -61,17 +61,17 @@ struct PolicyOptimisationLog {
 };
 
 struct EpisodeLog {
-  double return_full = 0.0;   // sum of every environment reward (all sub-steps)
-  int steps = 0;              // environment steps
-  int violation_steps = 0;    // environment steps whose state was outside the safe set
+  double return_full = 0.0;  // sum of every environment reward (all sub-steps)
+  int steps = 0;             // environment steps
+  int violation_steps = 0;   // environment steps whose state was outside the safe set
   bool terminated = false;
 };
 
 struct IterationLog {
-  int iteration = 0;  // 1-based
-  std::string verdict;  // "executed" (PILCO), "accepted", "accepted_relaxed" or "blocked"
-  double xi = 0.0;       // safety weight the policy was optimised with
-  double next_xi = 0.0;  // after the adaptation
+  int iteration = 0;              // 1-based
+  std::string verdict;            // "executed" (PILCO), "accepted", "accepted_relaxed" or "blocked"
+  double xi = 0.0;                // safety weight the policy was optimised with
+  double next_xi = 0.0;           // after the adaptation
   double predicted_return = 0.0;  // R, raw reward units (linear offsets restored)
   double predicted_risk = 0.0;    // 1 - Q over the horizon
   double predicted_risk_error = 0.0;
@@ -99,7 +99,7 @@ struct PlannedRollout {
 struct TrainingState {
   std::string task_name;
   std::uint64_t seed = 0;
-  int iterations_done = 0;          // completed learning iterations
+  int iterations_done = 0;            // completed learning iterations
   std::int64_t episodes_started = 0;  // every env episode so far (random, policy, evaluation)
   double xi = 1.0;
   bool new_data = true;
@@ -109,10 +109,10 @@ struct TrainingState {
   Eigen::VectorXd accepted_params;  // last policy that ran on the system (empty: none yet)
   double accepted_risk = 1.0;
   // The current dynamics model (refactorised from these on resume) and the next fit's warm start.
-  Eigen::MatrixXd model_hyp;        // (D+U+2) x D, MATLAB layout (empty: no model yet)
-  Eigen::MatrixXd model_inducing;   // FITC inducing inputs (empty for a full GP)
+  Eigen::MatrixXd model_hyp;       // (D+U+2) x D, MATLAB layout (empty: no model yet)
+  Eigen::MatrixXd model_inducing;  // FITC inducing inputs (empty for a full GP)
   int blocked_episodes = 0;
-  int violation_episodes = 0;       // training episodes with at least one violating step
+  int violation_episodes = 0;  // training episodes with at least one violating step
   int violation_steps = 0;
   int evaluation_violation_steps = 0;
   std::vector<EpisodeLog> random_rollouts;
@@ -149,10 +149,10 @@ struct RunOptions {
 struct RunResult {
   std::unique_ptr<TrainableController> policy;  // the last policy that ran (or the last optimised one)
   bool policy_was_executed = false;
-  double predicted_risk = 1.0;                  // of `policy`, under the model that produced it
-  Eigen::VectorXd norm_mean, norm_std;          // raw -> planning coordinates, for export
+  double predicted_risk = 1.0;          // of `policy`, under the model that produced it
+  Eigen::VectorXd norm_mean, norm_std;  // raw -> planning coordinates, for export
   core::GpPosterior model;
-  TrainingState state;                          // data, log, counters
+  TrainingState state;  // data, log, counters
 };
 
 // Runs the task on `env` (raw coordinates; the trainer adds the normalisation and the action

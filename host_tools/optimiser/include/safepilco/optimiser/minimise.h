@@ -21,9 +21,9 @@ using LossFunction = std::function<double(const Eigen::VectorXd& x, Eigen::Vecto
 using RestartFunction = std::function<Eigen::VectorXd(int run)>;
 
 struct Options {
-  int max_iterations = 50;   // L-BFGS iterations per run
-  int max_evaluations = 0;   // loss evaluations per run; 0: unlimited
-  int runs = 1;              // total runs
+  int max_iterations = 50;              // L-BFGS iterations per run
+  int max_evaluations = 0;              // loss evaluations per run; 0: unlimited
+  int runs = 1;                         // total runs
   std::optional<double> time_budget_s;  // over all runs
   double gradient_tolerance = 1e-6;     // on the gradient's norm
   double relative_ftol = 1e-10;         // stop when one iteration improves the loss less than this (relative)

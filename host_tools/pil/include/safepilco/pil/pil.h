@@ -42,17 +42,17 @@ std::string board_description(const std::string& board);
 std::filesystem::path default_firmware(const std::string& board);
 
 struct PilOptions {
-  std::string board = "mps2-an386";    // mps2-an386 (Cortex-M4F) or mps2-an385 (Cortex-M3)
-  std::filesystem::path firmware;      // empty: default_firmware(board)
+  std::string board = "mps2-an386";  // mps2-an386 (Cortex-M4F) or mps2-an385 (Cortex-M3)
+  std::filesystem::path firmware;    // empty: default_firmware(board)
   std::string qemu = "qemu-system-arm";
   int episodes = 1;
-  int steps_per_episode = 100;         // control decisions per episode
-  int subs = 1;                        // env steps per decision (the task's SUBS; the plant has no action repeat)
-  std::uint64_t seed = 0;              // episode e resets the plant with seed + e
-  bool stop_on_termination = true;     // end an episode when the plant reports terminated
-  SafeSet constraints;                 // safe set for counting violations (raw state); empty: none
-  std::chrono::milliseconds boot_timeout{10000};   // QEMU start until the firmware answers
-  std::chrono::milliseconds reply_timeout{5000};   // one request until its reply
+  int steps_per_episode = 100;      // control decisions per episode
+  int subs = 1;                     // env steps per decision (the task's SUBS; the plant has no action repeat)
+  std::uint64_t seed = 0;           // episode e resets the plant with seed + e
+  bool stop_on_termination = true;  // end an episode when the plant reports terminated
+  SafeSet constraints;              // safe set for counting violations (raw state); empty: none
+  std::chrono::milliseconds boot_timeout{10000};  // QEMU start until the firmware answers
+  std::chrono::milliseconds reply_timeout{5000};  // one request until its reply
   // Fallback the firmware runs when the gate intervenes: u = offset (+ gain (x - setpoint)).
   // Empty offset: 0 if it lies inside the plant's action space, else the middle of it.
   std::vector<float> fallback_offset;

@@ -62,8 +62,7 @@ class PilSession {
   Reply exchange(MessageType type, const std::vector<std::uint8_t>& payload, std::chrono::milliseconds timeout,
                  const char* what);
   // The next reply frame with this sequence number (any, when nullopt).
-  Reply await_reply(const std::optional<std::uint8_t>& sequence, std::chrono::milliseconds timeout,
-                    const char* what);
+  Reply await_reply(const std::optional<std::uint8_t>& sequence, std::chrono::milliseconds timeout, const char* what);
   std::optional<Reply> take_frame(const std::optional<std::uint8_t>& sequence);
   void expect_empty_reply(const Reply& reply, MessageType type);
   // The payload of a `type` reply; fails on an error reply or a malformed one.

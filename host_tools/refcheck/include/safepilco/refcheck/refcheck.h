@@ -15,10 +15,10 @@
 namespace safepilco::refcheck {
 
 struct QuantityResult {
-  std::string quantity;   // e.g. "gp0d.dSds"
+  std::string quantity;  // e.g. "gp0d.dSds"
   double max_rel_err = 0.0;
   double tolerance = 0.0;
-  std::string error;      // non-empty: could not be computed (then the check fails)
+  std::string error;  // non-empty: could not be computed (then the check fails)
   // Where the largest error sits (column-major element index) and the two values there.
   long worst_index = -1;
   double worst_computed = 0.0, worst_reference = 0.0;
@@ -26,9 +26,9 @@ struct QuantityResult {
 };
 
 struct FileReport {
-  std::string layout;     // which kind of reference file it was recognised as
+  std::string layout;  // which kind of reference file it was recognised as
   std::vector<QuantityResult> quantities;
-  std::string note;       // e.g. why a known file has no quantities
+  std::string note;  // e.g. why a known file has no quantities
   bool ok() const;
 };
 

@@ -25,15 +25,15 @@ class RefNode {
 
   bool has(const std::string& key) const;
   RefNode operator[](const std::string& key) const;  // throws ReferenceError when missing
-  RefNode at(size_t i) const;                         // element of a JSON array (losssat cases)
+  RefNode at(size_t i) const;                        // element of a JSON array (losssat cases)
   size_t array_size() const;
   const std::string& path() const { return path_; }
 
-  Eigen::MatrixXd matrix() const;                // scalar, vector or 2-D leaf
-  std::vector<Eigen::MatrixXd> slices() const;   // 3-D leaf A(:,:,k), one matrix per k
-  Eigen::VectorXd vector() const;                // any N x 1 or 1 x N leaf as a column
+  Eigen::MatrixXd matrix() const;               // scalar, vector or 2-D leaf
+  std::vector<Eigen::MatrixXd> slices() const;  // 3-D leaf A(:,:,k), one matrix per k
+  Eigen::VectorXd vector() const;               // any N x 1 or 1 x N leaf as a column
   double scalar() const;
-  std::vector<Eigen::Index> indices() const;     // 1-based MATLAB indices -> 0-based
+  std::vector<Eigen::Index> indices() const;  // 1-based MATLAB indices -> 0-based
 
  private:
   std::vector<Eigen::Index> shape() const;
