@@ -26,15 +26,22 @@ inline __attribute__((always_inline)) float centred_dot(const float* w, const fl
   const float* we = w + D;
   const float* xe = x + D;
   const float* me = m + D;
+// An unrolled switch, four cases a line: kept from the formatter, which would stagger it.
+// clang-format off
 #define SAFEPILCO_TERM(k) \
-  case k: acc += we[-(k)] * (xe[-(k)] - me[-(k)]); [[fallthrough]];
+  case k:                 \
+    acc += we[-(k)] * (xe[-(k)] - me[-(k)]); \
+    [[fallthrough]];
   switch (D) {
-    SAFEPILCO_TERM(16)
-    SAFEPILCO_TERM(15) SAFEPILCO_TERM(14) SAFEPILCO_TERM(13) SAFEPILCO_TERM(12) SAFEPILCO_TERM(11) SAFEPILCO_TERM(10)
-        SAFEPILCO_TERM(9) SAFEPILCO_TERM(8) SAFEPILCO_TERM(7) SAFEPILCO_TERM(6) SAFEPILCO_TERM(5) SAFEPILCO_TERM(4)
-            SAFEPILCO_TERM(3) SAFEPILCO_TERM(2) SAFEPILCO_TERM(1) default : break;
+    SAFEPILCO_TERM(16) SAFEPILCO_TERM(15) SAFEPILCO_TERM(14) SAFEPILCO_TERM(13)
+    SAFEPILCO_TERM(12) SAFEPILCO_TERM(11) SAFEPILCO_TERM(10) SAFEPILCO_TERM(9)
+    SAFEPILCO_TERM(8) SAFEPILCO_TERM(7) SAFEPILCO_TERM(6) SAFEPILCO_TERM(5)
+    SAFEPILCO_TERM(4) SAFEPILCO_TERM(3) SAFEPILCO_TERM(2) SAFEPILCO_TERM(1)
+    default:
+      break;
   }
 #undef SAFEPILCO_TERM
+  // clang-format on
   return acc;
 }
 
