@@ -57,18 +57,18 @@ const Problem& problem() {
   return p;
 }
 
-std::unique_ptr<core::Controller> rbf_policy() {
+std::unique_ptr<core::PolicyBlock> rbf_policy() {
   const refcheck::RefNode p = problem().file.data()["rbf"];
   const MatrixXd inputs = p["inputs"].matrix();
-  return std::make_unique<core::SquashedController>(
-      std::make_unique<core::RbfController>(inputs, p["targets"].matrix(), p["hyp"].matrix().topRows(inputs.cols())),
+  return std::make_unique<core::SquashedPolicyBlock>(
+      std::make_unique<core::RbfPolicyBlock>(inputs, p["targets"].matrix(), p["hyp"].matrix().topRows(inputs.cols())),
       p["maxU"].vector());
 }
 
-std::unique_ptr<core::Controller> linear_policy() {
+std::unique_ptr<core::PolicyBlock> linear_policy() {
   const refcheck::RefNode p = problem().file.data()["lin"];
-  return std::make_unique<core::SquashedController>(
-      std::make_unique<core::LinearController>(p["w"].matrix(), p["b"].vector()), p["maxU"].vector());
+  return std::make_unique<core::SquashedPolicyBlock>(
+      std::make_unique<core::LinearPolicyBlock>(p["w"].matrix(), p["b"].vector()), p["maxU"].vector());
 }
 
 void BM_Gp0(benchmark::State& state) {
@@ -120,7 +120,7 @@ void BM_Gp0dFullJacobians(benchmark::State& state) {
 }
 
 // value.m: J = sum_{t=1..H} E[lossSat(x_t)], with or without dJ/dtheta.
-void run_objective(benchmark::State& state, const core::GpPosterior& gp, core::Controller& policy, bool gradient) {
+void run_objective(benchmark::State& state, const core::GpPosterior& gp, core::PolicyBlock& policy, bool gradient) {
   const Problem& p = problem();
   const refcheck::RefNode d = p.file.data();
   const core::Propagator prop(gp, policy, core::PlantStructure::all_delta(p.m0.size()));

@@ -5,15 +5,15 @@ add_library(safepilco_core
   src/gp_factorisation.cc
   src/jacobian.cc
   src/joint_gaussian.cc
-  src/linear_controller.cc
+  src/linear_policy_block.cc
   src/moment_matching.cc
   src/moment_matching_pair.cc
   src/objective.cc
   src/pair_block_kernel.cc
   src/propagation.cc
-  src/rbf_controller.cc
+  src/rbf_policy_block.cc
   src/rollout.cc
-  src/squashed_controller.cc
+  src/squashed_policy_block.cc
   src/state_cost.cc
   src/trig_moments.cc
 )

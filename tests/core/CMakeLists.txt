@@ -3,7 +3,7 @@
 # MATLAB PILCO is tests/refcheck.
 
 add_executable(core_tests
-  controller_test.cc
+  policy_block_test.cc
   moment_matching_test.cc
   pair_block_kernel_test.cc
   propagation_test.cc

@@ -12,11 +12,11 @@
 
 #include "problems.h"
 #include "safepilco/core/gp_factorisation.h"
-#include "safepilco/core/linear_controller.h"
+#include "safepilco/core/linear_policy_block.h"
 #include "safepilco/core/objective.h"
-#include "safepilco/core/rbf_controller.h"
+#include "safepilco/core/rbf_policy_block.h"
 #include "safepilco/core/rollout.h"
-#include "safepilco/core/squashed_controller.h"
+#include "safepilco/core/squashed_policy_block.h"
 
 namespace safepilco::core::testing {
 namespace {
@@ -28,7 +28,7 @@ using Eigen::VectorXd;
 // A dynamics GP, a squashed policy and the plant structure that ties them together.
 struct System {
   GpPosterior dynamics;
-  std::unique_ptr<Controller> policy;
+  std::unique_ptr<PolicyBlock> policy;
   PlantStructure plant;
 };
 
@@ -37,8 +37,8 @@ System delta_system(std::mt19937& rng) {
   System s;
   const GpData g = random_gp_data(20, 4, 3, rng);  // 3 states + 1 control
   s.dynamics = full_gp_posterior(g.inputs, g.targets * 0.3, g.hyp);
-  s.policy = std::make_unique<SquashedController>(
-      std::make_unique<LinearController>(random_matrix(1, 3, rng, 0.5), random_matrix(1, 1, rng, 0.2)),
+  s.policy = std::make_unique<SquashedPolicyBlock>(
+      std::make_unique<LinearPolicyBlock>(random_matrix(1, 3, rng, 0.5), random_matrix(1, 1, rng, 0.2)),
       VectorXd::Constant(1, 2.0));
   s.plant = PlantStructure::all_delta(3);
   return s;
@@ -49,9 +49,9 @@ System cartpole_like_system(std::mt19937& rng) {
   System s;
   const GpData g = random_gp_data(25, 6, 4, rng);  // aug(dyni) (5) + 1 control
   s.dynamics = full_gp_posterior(g.inputs, g.targets * 0.3, g.hyp);
-  s.policy = std::make_unique<SquashedController>(
-      std::make_unique<RbfController>(random_matrix(6, 5, rng), random_matrix(6, 1, rng, 0.5),
-                                      random_matrix(5, 1, rng, 0.2)),
+  s.policy = std::make_unique<SquashedPolicyBlock>(
+      std::make_unique<RbfPolicyBlock>(random_matrix(6, 5, rng), random_matrix(6, 1, rng, 0.5),
+                                       random_matrix(5, 1, rng, 0.2)),
       VectorXd::Constant(1, 3.0));
   s.plant.angi = {3};
   s.plant.poli = {0, 1, 2, 4, 5};

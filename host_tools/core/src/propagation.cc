@@ -37,7 +37,7 @@ PlantStructure PlantStructure::all_delta(Index state_dim) {
   return p;
 }
 
-Propagator::Propagator(const GpPosterior& dynamics, const Controller& controller, PlantStructure plant,
+Propagator::Propagator(const GpPosterior& dynamics, const PolicyBlock& controller, PlantStructure plant,
                        PredictionNoise noise)
     : dynamics_(dynamics, GpMomentKind::kFull), controller_(&controller), plant_(std::move(plant)) {
   state_dim_ = dynamics.output_dim();
@@ -62,7 +62,7 @@ Propagator::Propagator(const GpPosterior& dynamics, const Controller& controller
 
 std::unique_ptr<StepTape> Propagator::make_tape() const {
   auto t = std::make_unique<StepTape>();
-  t->controller_tape = controller_->make_tape();
+  t->policy_tape = controller_->make_tape();
   return t;
 }
 
@@ -75,7 +75,7 @@ void Propagator::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, Ste
   }
   StepTape local;
   StepTape& t = tape ? *tape : local;
-  if (tape && !t.controller_tape) t.controller_tape = controller_->make_tape();
+  if (tape && !t.policy_tape) t.policy_tape = controller_->make_tape();
   t.m = m;
   t.s = s;
   t.joint_M = Eigen::VectorXd::Zero(D3);
@@ -89,7 +89,7 @@ void Propagator::forward(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, Ste
   append_block(D0, x_idx, trig.M, trig.S, trig.C, t.joint_M, t.joint_S);
 
   t.control = controller_->moments(gather(t.joint_M, plant_.poli), gather(t.joint_S, plant_.poli),
-                                   tape ? t.controller_tape.get() : nullptr);
+                                   tape ? t.policy_tape.get() : nullptr);
   append_block(D1, plant_.poli, t.control.M, t.control.S, t.control.C, t.joint_M, t.joint_S);
 
   t.gp = dynamics_.forward(gather(t.joint_M, gp_input_index_), gather(t.joint_S, gp_input_index_),
@@ -142,7 +142,7 @@ void Propagator::backward(const StepTape& t, const Eigen::VectorXd& dm_next, con
   const Index Dp = static_cast<Index>(plant_.poli.size());
   dmi = Eigen::VectorXd::Zero(Dp);
   dsi = Eigen::MatrixXd::Zero(Dp, Dp);
-  controller_->backward(*t.controller_tape, ControlMoments{dMy, dSy, dC}, dmi, dsi, dparams);
+  controller_->backward(*t.policy_tape, ControlMoments{dMy, dSy, dC}, dmi, dsi, dparams);
   scatter_add(dmi, plant_.poli, dM);
   scatter_add(dsi, plant_.poli, dS);
 

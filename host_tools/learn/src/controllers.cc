@@ -4,9 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "safepilco/core/linear_controller.h"
-#include "safepilco/core/rbf_controller.h"
-#include "safepilco/core/squashed_controller.h"
+#include "safepilco/core/linear_policy_block.h"
+#include "safepilco/core/rbf_policy_block.h"
+#include "safepilco/core/squashed_policy_block.h"
 
 namespace safepilco::learn {
 namespace {
@@ -71,13 +71,13 @@ PolicyDescription ExportedPolicy::description() const {
   return d;
 }
 
-TrainableController::TrainableController(std::unique_ptr<core::Controller> inner, Eigen::VectorXd max_action)
+TrainableController::TrainableController(std::unique_ptr<core::PolicyBlock> inner, Eigen::VectorXd max_action)
     : max_action_(checked_max_action(std::move(max_action), inner->control_dim())),
-      squashed_(std::make_unique<core::SquashedController>(std::move(inner), max_action_)) {}
+      squashed_(std::make_unique<core::SquashedPolicyBlock>(std::move(inner), max_action_)) {}
 
 TrainableController::TrainableController(const TrainableController& other)
     : max_action_(other.max_action_),
-      squashed_(static_cast<core::SquashedController*>(other.squashed_->clone().release())) {}
+      squashed_(static_cast<core::SquashedPolicyBlock*>(other.squashed_->clone().release())) {}
 
 ExportedPolicy TrainableController::export_common(blob::PolicyKind kind, const Eigen::VectorXd& input_mean,
                                                   const Eigen::VectorXd& input_scale) const {
@@ -99,8 +99,8 @@ ExportedPolicy TrainableController::export_common(blob::PolicyKind kind, const E
 // ---- linear ----
 
 LinearController::LinearController(Eigen::MatrixXd W, Eigen::VectorXd b, Eigen::VectorXd max_action)
-    : TrainableController(std::make_unique<core::LinearController>(std::move(W), std::move(b)), std::move(max_action)) {
-}
+    : TrainableController(std::make_unique<core::LinearPolicyBlock>(std::move(W), std::move(b)),
+                          std::move(max_action)) {}
 
 LinearController LinearController::reference_init(Eigen::Index state_dim, Eigen::VectorXd max_action, envs::Rng& rng) {
   const Eigen::Index U = max_action.size();
@@ -112,8 +112,8 @@ LinearController LinearController::reference_init(Eigen::Index state_dim, Eigen:
   return LinearController(std::move(W), std::move(b), std::move(max_action));
 }
 
-Eigen::MatrixXd LinearController::W() const { return static_cast<const core::LinearController&>(inner()).W(); }
-Eigen::VectorXd LinearController::b() const { return static_cast<const core::LinearController&>(inner()).b(); }
+Eigen::MatrixXd LinearController::W() const { return static_cast<const core::LinearPolicyBlock&>(inner()).W(); }
+Eigen::VectorXd LinearController::b() const { return static_cast<const core::LinearPolicyBlock&>(inner()).b(); }
 
 void LinearController::randomise(envs::Rng& rng) {
   const Eigen::Index U = action_dim(), D = state_dim();
@@ -139,7 +139,7 @@ std::unique_ptr<TrainableController> LinearController::clone() const {
 RbfController::RbfController(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets,
                              const Eigen::MatrixXd& lengthscales, Eigen::VectorXd max_action,
                              CentreDistribution centre_distribution)
-    : TrainableController(std::make_unique<core::RbfController>(
+    : TrainableController(std::make_unique<core::RbfPolicyBlock>(
                               std::move(centres), std::move(pseudo_targets),
                               [&] {
                                 if (!(lengthscales.array() > 0.0).all())
@@ -163,7 +163,7 @@ RbfController RbfController::reference_init(Eigen::Index state_dim, Eigen::Index
 Eigen::Index RbfController::basis_count() const { return centres().rows(); }
 
 Eigen::MatrixXd RbfController::centres() const {
-  return static_cast<const core::RbfController&>(inner()).posterior().inputs;
+  return static_cast<const core::RbfPolicyBlock&>(inner()).posterior().inputs;
 }
 
 Eigen::MatrixXd RbfController::pseudo_targets() const {
@@ -173,12 +173,12 @@ Eigen::MatrixXd RbfController::pseudo_targets() const {
 }
 
 Eigen::MatrixXd RbfController::lengthscales() const {
-  const auto& hyp = static_cast<const core::RbfController&>(inner()).posterior().hyp;
+  const auto& hyp = static_cast<const core::RbfPolicyBlock&>(inner()).posterior().hyp;
   return hyp.topRows(state_dim()).transpose().array().exp();
 }
 
 Eigen::MatrixXd RbfController::weights() const {
-  return static_cast<const core::RbfController&>(inner()).posterior().beta.transpose();
+  return static_cast<const core::RbfPolicyBlock&>(inner()).posterior().beta.transpose();
 }
 
 void RbfController::randomise(envs::Rng& rng) {

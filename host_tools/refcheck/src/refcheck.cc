@@ -240,21 +240,21 @@ void check_trig_file(Checker& c, const RefNode& d) {
 
 // ---- Controllers ----
 
-std::unique_ptr<core::Controller> unsquashed_policy(const RefNode& p) {
+std::unique_ptr<core::PolicyBlock> unsquashed_policy(const RefNode& p) {
   if (p.has("hyp")) {
     const MatrixXd hyp = p["hyp"].matrix();
     const MatrixXd inputs = p["inputs"].matrix();
-    return std::make_unique<core::RbfController>(inputs, p["targets"].matrix(), hyp.topRows(inputs.cols()));
+    return std::make_unique<core::RbfPolicyBlock>(inputs, p["targets"].matrix(), hyp.topRows(inputs.cols()));
   }
-  if (p.has("w")) return std::make_unique<core::LinearController>(p["w"].matrix(), p["b"].vector());
+  if (p.has("w")) return std::make_unique<core::LinearPolicyBlock>(p["w"].matrix(), p["b"].vector());
   throw ReferenceError("policy '" + p.path() + "' has neither hyp (RBF) nor w (linear)");
 }
 
-std::unique_ptr<core::Controller> squashed_policy(const RefNode& p) {
-  return std::make_unique<core::SquashedController>(unsquashed_policy(p), p["maxU"].vector());
+std::unique_ptr<core::PolicyBlock> squashed_policy(const RefNode& p) {
+  return std::make_unique<core::SquashedPolicyBlock>(unsquashed_policy(p), p["maxU"].vector());
 }
 
-void check_controller(Checker& c, const RefNode& d, const std::string& name, const core::Controller& con) {
+void check_controller(Checker& c, const RefNode& d, const std::string& name, const core::PolicyBlock& con) {
   if (!d.has(name)) return;
   c.guarded(name, [&] {
     const VectorXd m = d["m"].vector();
@@ -277,8 +277,8 @@ void check_controller(Checker& c, const RefNode& d, const std::string& name, con
 }
 
 void check_controller_file(Checker& c, const RefNode& d) {
-  const std::unique_ptr<core::Controller> inner = unsquashed_policy(d);
-  const core::SquashedController squashed(inner->clone(), d["maxU"].vector());
+  const std::unique_ptr<core::PolicyBlock> inner = unsquashed_policy(d);
+  const core::SquashedPolicyBlock squashed(inner->clone(), d["maxU"].vector());
   check_controller(c, d, "congp", *inner);
   check_controller(c, d, "congp_d", *inner);
   check_controller(c, d, "conlin", *inner);
@@ -321,7 +321,7 @@ void check_losssat_file(Checker& c, const RefNode& d) {
 
 struct System {
   core::GpPosterior dynamics;
-  std::unique_ptr<core::Controller> policy;
+  std::unique_ptr<core::PolicyBlock> policy;
   std::unique_ptr<core::Propagator> propagator;
   std::unique_ptr<core::SaturatingCost> cost;
   VectorXd m0;

@@ -15,7 +15,7 @@
 #include <memory>
 #include <vector>
 
-#include "safepilco/core/controller.h"
+#include "safepilco/core/policy_block.h"
 #include "safepilco/core/gp_posterior.h"
 #include "safepilco/core/moment_matching.h"
 
@@ -42,7 +42,7 @@ struct StepTape {
   Eigen::MatrixXd joint_S;
   Eigen::MatrixXd trig_C;  // gTrig C (D0 x 2|angi|)
   ControlMoments control;  // policy output at aug[poli]
-  std::unique_ptr<ControllerTape> controller_tape;
+  std::unique_ptr<PolicyTape> policy_tape;
   GpMoments gp;  // Delta
   GpMomentTape gp_tape;
 };
@@ -55,12 +55,12 @@ class Propagator {
   // Keeps references: dynamics and controller must outlive the propagator. The controller's
   // parameters may change between forward passes. Throws std::invalid_argument on inconsistent
   // dimensions or indices.
-  Propagator(const GpPosterior& dynamics, const Controller& controller, PlantStructure plant,
+  Propagator(const GpPosterior& dynamics, const PolicyBlock& controller, PlantStructure plant,
              PredictionNoise noise = PredictionNoise::kLatent);
 
   Eigen::Index state_dim() const { return state_dim_; }
   const PlantStructure& plant() const { return plant_; }
-  const Controller& controller() const { return *controller_; }
+  const PolicyBlock& controller() const { return *controller_; }
   std::unique_ptr<StepTape> make_tape() const;
 
   // tape may be null when no reverse pass follows.
@@ -75,7 +75,7 @@ class Propagator {
 
  private:
   GpMomentMatcher dynamics_;
-  const Controller* controller_;
+  const PolicyBlock* controller_;
   PlantStructure plant_;
   Eigen::Index state_dim_;
   std::vector<Eigen::Index> gp_input_index_;  // into [x; trig; u]

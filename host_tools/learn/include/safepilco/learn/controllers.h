@@ -1,5 +1,5 @@
 // Trainable policies: the linear and RBF controllers of the reference, squashed by e .* sin(.),
-// as moment-matching blocks for planning (core::SquashedController) and as the deterministic
+// as moment-matching blocks for planning (core::SquashedPolicyBlock) and as the deterministic
 // map the device runs (lib/ Policy). The trainable parameters are unconstrained and are the
 // core controller's own vector (MATLAB unwrap order): linear [b; W(:)], RBF [log lengthscales;
 // two fixed rows; centres(:); pseudo-targets(:)] (the fixed rows have zero gradient).
@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "safepilco/blob_contents.h"
-#include "safepilco/core/controller.h"
-#include "safepilco/core/squashed_controller.h"
+#include "safepilco/core/policy_block.h"
+#include "safepilco/core/squashed_policy_block.h"
 #include "safepilco/envs/random.h"
 #include "safepilco/learn/task.h"
 
@@ -51,7 +51,7 @@ class TrainableController {
   const Eigen::VectorXd& max_action() const { return max_action_; }
 
   // The squashed controller as a moment-matching block for core::Propagator.
-  const core::Controller& block() const { return *squashed_; }
+  const core::PolicyBlock& block() const { return *squashed_; }
 
   Eigen::Index num_params() const { return squashed_->num_params(); }
   Eigen::VectorXd params() const { return squashed_->params(); }
@@ -71,14 +71,14 @@ class TrainableController {
   virtual std::unique_ptr<TrainableController> clone() const = 0;
 
  protected:
-  TrainableController(std::unique_ptr<core::Controller> inner, Eigen::VectorXd max_action);
+  TrainableController(std::unique_ptr<core::PolicyBlock> inner, Eigen::VectorXd max_action);
   TrainableController(const TrainableController& other);
   ExportedPolicy export_common(blob::PolicyKind kind, const Eigen::VectorXd& input_mean,
                                const Eigen::VectorXd& input_scale) const;
-  const core::Controller& inner() const { return squashed_->inner(); }
+  const core::PolicyBlock& inner() const { return squashed_->inner(); }
 
   Eigen::VectorXd max_action_;
-  std::unique_ptr<core::SquashedController> squashed_;
+  std::unique_ptr<core::SquashedPolicyBlock> squashed_;
 };
 
 // u = e .* sin(W x + b). Reference initialisation W, b ~ U[0, 1); randomise: N(0, 1).

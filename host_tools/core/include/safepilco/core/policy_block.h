@@ -2,8 +2,10 @@
 // C = s^-1 cov(x, u). Reverse mode: backward() maps adjoints of (M, S, C) to adjoints of (m, s)
 // and of the parameters. Parameters are a flat vector in MATLAB unwrap(policy.p) order
 // (fields alphabetical, each column-major), so gradients compare with MATLAB's dJdp.
-#ifndef SAFEPILCO_CORE_CONTROLLER_H_
-#define SAFEPILCO_CORE_CONTROLLER_H_
+// "Block", not "Controller": lib's safepilco::Controller is the device runtime, and
+// learn::TrainableController a trained policy with its device export.
+#ifndef SAFEPILCO_CORE_POLICY_BLOCK_H_
+#define SAFEPILCO_CORE_POLICY_BLOCK_H_
 
 #include <Eigen/Dense>
 #include <memory>
@@ -17,14 +19,14 @@ struct ControlMoments {
 };
 
 // Forward intermediates of one moments() call, owned by the caller (one per time step).
-class ControllerTape {
+class PolicyTape {
  public:
-  virtual ~ControllerTape() = default;
+  virtual ~PolicyTape() = default;
 };
 
-class Controller {
+class PolicyBlock {
  public:
-  virtual ~Controller() = default;
+  virtual ~PolicyBlock() = default;
 
   virtual Eigen::Index input_dim() const = 0;
   virtual Eigen::Index control_dim() const = 0;
@@ -36,17 +38,17 @@ class Controller {
   // Deterministic control for a known state (what runs on the device).
   virtual Eigen::VectorXd action(const Eigen::VectorXd& x) const = 0;
 
-  virtual std::unique_ptr<ControllerTape> make_tape() const = 0;
+  virtual std::unique_ptr<PolicyTape> make_tape() const = 0;
   // tape may be null when no reverse pass follows.
-  virtual ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, ControllerTape* tape) const = 0;
+  virtual ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, PolicyTape* tape) const = 0;
   // Adds the contributions of the adjoint (dM U, dS U x U, dC d x U; empty = zero) to dm (d),
   // ds (d x d) and dparams (num_params).
-  virtual void backward(const ControllerTape& tape, const ControlMoments& adjoint, Eigen::Ref<Eigen::VectorXd> dm,
+  virtual void backward(const PolicyTape& tape, const ControlMoments& adjoint, Eigen::Ref<Eigen::VectorXd> dm,
                         Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const = 0;
 
-  virtual std::unique_ptr<Controller> clone() const = 0;
+  virtual std::unique_ptr<PolicyBlock> clone() const = 0;
 };
 
 }  // namespace safepilco::core
 
-#endif  // SAFEPILCO_CORE_CONTROLLER_H_
+#endif  // SAFEPILCO_CORE_POLICY_BLOCK_H_

@@ -2,21 +2,21 @@
 // 0.01 (K = exp(-maha/2) + 1e-4 I), moments by gp2 (unsquashed). Parameters in MATLAB
 // unwrap order [hyp(:); inputs(:); targets(:)], hyp (d+2) x U whose rows d+1, d+2 are fixed
 // (log 1, log 0.01): their gradient is zero and set_params ignores them.
-#ifndef SAFEPILCO_CORE_RBF_CONTROLLER_H_
-#define SAFEPILCO_CORE_RBF_CONTROLLER_H_
+#ifndef SAFEPILCO_CORE_RBF_POLICY_BLOCK_H_
+#define SAFEPILCO_CORE_RBF_POLICY_BLOCK_H_
 
-#include "safepilco/core/controller.h"
+#include "safepilco/core/policy_block.h"
 #include "safepilco/core/gp_posterior.h"
 #include "safepilco/core/moment_matching.h"
 
 namespace safepilco::core {
 
-class RbfController final : public Controller {
+class RbfPolicyBlock final : public PolicyBlock {
  public:
   // centres N x d, pseudo_targets N x U, log_lengthscales d x U.
-  RbfController(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets, Eigen::MatrixXd log_lengthscales);
-  RbfController(const RbfController& other);
-  RbfController& operator=(const RbfController& other);
+  RbfPolicyBlock(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets, Eigen::MatrixXd log_lengthscales);
+  RbfPolicyBlock(const RbfPolicyBlock& other);
+  RbfPolicyBlock& operator=(const RbfPolicyBlock& other);
 
   const GpPosterior& posterior() const { return gp_; }
 
@@ -26,11 +26,11 @@ class RbfController final : public Controller {
   Eigen::VectorXd params() const override;
   void set_params(const Eigen::VectorXd& p) override;
   Eigen::VectorXd action(const Eigen::VectorXd& x) const override;
-  std::unique_ptr<ControllerTape> make_tape() const override;
-  ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, ControllerTape* tape) const override;
-  void backward(const ControllerTape& tape, const ControlMoments& adjoint, Eigen::Ref<Eigen::VectorXd> dm,
+  std::unique_ptr<PolicyTape> make_tape() const override;
+  ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, PolicyTape* tape) const override;
+  void backward(const PolicyTape& tape, const ControlMoments& adjoint, Eigen::Ref<Eigen::VectorXd> dm,
                 Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const override;
-  std::unique_ptr<Controller> clone() const override;
+  std::unique_ptr<PolicyBlock> clone() const override;
 
  private:
   void refactorise();
@@ -42,4 +42,4 @@ class RbfController final : public Controller {
 
 }  // namespace safepilco::core
 
-#endif  // SAFEPILCO_CORE_RBF_CONTROLLER_H_
+#endif  // SAFEPILCO_CORE_RBF_POLICY_BLOCK_H_

@@ -1,14 +1,14 @@
 // MATLAB conlin: u = W x + b (unsquashed). Parameters [b; W(:)].
-#ifndef SAFEPILCO_CORE_LINEAR_CONTROLLER_H_
-#define SAFEPILCO_CORE_LINEAR_CONTROLLER_H_
+#ifndef SAFEPILCO_CORE_LINEAR_POLICY_BLOCK_H_
+#define SAFEPILCO_CORE_LINEAR_POLICY_BLOCK_H_
 
-#include "safepilco/core/controller.h"
+#include "safepilco/core/policy_block.h"
 
 namespace safepilco::core {
 
-class LinearController final : public Controller {
+class LinearPolicyBlock final : public PolicyBlock {
  public:
-  LinearController(Eigen::MatrixXd W, Eigen::VectorXd b);  // W: U x d, b: U
+  LinearPolicyBlock(Eigen::MatrixXd W, Eigen::VectorXd b);  // W: U x d, b: U
 
   const Eigen::MatrixXd& W() const { return W_; }
   const Eigen::VectorXd& b() const { return b_; }
@@ -19,11 +19,11 @@ class LinearController final : public Controller {
   Eigen::VectorXd params() const override;
   void set_params(const Eigen::VectorXd& p) override;
   Eigen::VectorXd action(const Eigen::VectorXd& x) const override;
-  std::unique_ptr<ControllerTape> make_tape() const override;
-  ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, ControllerTape* tape) const override;
-  void backward(const ControllerTape& tape, const ControlMoments& adjoint, Eigen::Ref<Eigen::VectorXd> dm,
+  std::unique_ptr<PolicyTape> make_tape() const override;
+  ControlMoments moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, PolicyTape* tape) const override;
+  void backward(const PolicyTape& tape, const ControlMoments& adjoint, Eigen::Ref<Eigen::VectorXd> dm,
                 Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const override;
-  std::unique_ptr<Controller> clone() const override;
+  std::unique_ptr<PolicyBlock> clone() const override;
 
  private:
   Eigen::MatrixXd W_;
@@ -32,4 +32,4 @@ class LinearController final : public Controller {
 
 }  // namespace safepilco::core
 
-#endif  // SAFEPILCO_CORE_LINEAR_CONTROLLER_H_
+#endif  // SAFEPILCO_CORE_LINEAR_POLICY_BLOCK_H_

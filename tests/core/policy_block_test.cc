@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "fd_check.h"
-#include "safepilco/core/linear_controller.h"
-#include "safepilco/core/rbf_controller.h"
-#include "safepilco/core/squashed_controller.h"
+#include "safepilco/core/linear_policy_block.h"
+#include "safepilco/core/rbf_policy_block.h"
+#include "safepilco/core/squashed_policy_block.h"
 
 namespace safepilco::core::testing {
 namespace {
@@ -13,19 +13,19 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-std::unique_ptr<Controller> make_rbf(std::mt19937& rng, Eigen::Index d, Eigen::Index U, Eigen::Index N) {
-  return std::make_unique<RbfController>(random_matrix(N, d, rng), random_matrix(N, U, rng, 0.5),
-                                         random_matrix(d, U, rng, 0.2));
+std::unique_ptr<PolicyBlock> make_rbf(std::mt19937& rng, Eigen::Index d, Eigen::Index U, Eigen::Index N) {
+  return std::make_unique<RbfPolicyBlock>(random_matrix(N, d, rng), random_matrix(N, U, rng, 0.5),
+                                          random_matrix(d, U, rng, 0.2));
 }
 
-std::unique_ptr<Controller> make_linear(std::mt19937& rng, Eigen::Index d, Eigen::Index U) {
-  return std::make_unique<LinearController>(random_matrix(U, d, rng, 0.5), random_matrix(U, 1, rng));
+std::unique_ptr<PolicyBlock> make_linear(std::mt19937& rng, Eigen::Index d, Eigen::Index U) {
+  return std::make_unique<LinearPolicyBlock>(random_matrix(U, d, rng, 0.5), random_matrix(U, 1, rng));
 }
 
-void check_controller(const Controller& con, std::mt19937& rng) {
+void check_controller(const PolicyBlock& con, std::mt19937& rng) {
   const Eigen::Index d = con.input_dim();
   const Point x{random_matrix(d, 1, rng, 0.5), random_spd(d, rng, 0.3), con.params()};
-  std::unique_ptr<Controller> work = con.clone();
+  std::unique_ptr<PolicyBlock> work = con.clone();
   const Forward f = [&](const Point& p) {
     work->set_params(p.p);
     const ControlMoments u = work->moments(p.m, p.s, nullptr);
@@ -54,12 +54,12 @@ TEST(Controllers, RbfReverseMatchesFiniteDifferences) {
 
 TEST(Controllers, SquashedLinearReverseMatchesFiniteDifferences) {
   std::mt19937 rng(33);
-  check_controller(SquashedController(make_linear(rng, 3, 2), (VectorXd(2) << 2.0, 3.0).finished()), rng);
+  check_controller(SquashedPolicyBlock(make_linear(rng, 3, 2), (VectorXd(2) << 2.0, 3.0).finished()), rng);
 }
 
 TEST(Controllers, SquashedRbfReverseMatchesFiniteDifferences) {
   std::mt19937 rng(34);
-  check_controller(SquashedController(make_rbf(rng, 4, 2, 10), (VectorXd(2) << 1.0, 5.0).finished()), rng);
+  check_controller(SquashedPolicyBlock(make_rbf(rng, 4, 2, 10), (VectorXd(2) << 1.0, 5.0).finished()), rng);
 }
 
 TEST(Controllers, RbfFixedHyperparameterRowsHaveZeroGradientAndAreIgnored) {
@@ -90,18 +90,18 @@ TEST(Controllers, RbfFixedHyperparameterRowsHaveZeroGradientAndAreIgnored) {
 
 TEST(Controllers, PointMomentsEqualTheDeterministicAction) {
   std::mt19937 rng(36);
-  const SquashedController con(make_rbf(rng, 3, 2, 7), (VectorXd(2) << 1.0, 2.0).finished());
+  const SquashedPolicyBlock con(make_rbf(rng, 3, 2, 7), (VectorXd(2) << 1.0, 2.0).finished());
   const VectorXd x = random_matrix(3, 1, rng);
   const ControlMoments u = con.moments(x, MatrixXd::Zero(3, 3), nullptr);
   // gp2 adds 1e-6 to the unsquashed variance, so gSin damps the mean by exp(-5e-7).
   EXPECT_TRUE(u.M.isApprox(con.action(x), 2e-6));
-  const LinearController lin(random_matrix(2, 3, rng), random_matrix(2, 1, rng));
+  const LinearPolicyBlock lin(random_matrix(2, 3, rng), random_matrix(2, 1, rng));
   EXPECT_TRUE(lin.moments(x, MatrixXd::Zero(3, 3), nullptr).M.isApprox(lin.action(x), 1e-15));
 }
 
 TEST(Controllers, LinearParameterOrderIsMatlabUnwrap) {
   const MatrixXd W = (MatrixXd(2, 2) << 1, 2, 3, 4).finished();
-  const LinearController lin(W, (VectorXd(2) << 5, 6).finished());
+  const LinearPolicyBlock lin(W, (VectorXd(2) << 5, 6).finished());
   EXPECT_EQ(lin.params(), (VectorXd(6) << 5, 6, 1, 3, 2, 4).finished());  // [b; W(:)]
 }
 
@@ -112,8 +112,8 @@ TEST(Controllers, RejectBadParameters) {
   VectorXd p = rbf->params();
   p(0) = std::nan("");
   EXPECT_THROW(rbf->set_params(p), std::invalid_argument);
-  EXPECT_THROW(LinearController(MatrixXd::Zero(2, 3), VectorXd::Zero(3)), std::invalid_argument);
-  EXPECT_THROW(SquashedController(make_linear(rng, 2, 2), VectorXd::Ones(1)), std::invalid_argument);
+  EXPECT_THROW(LinearPolicyBlock(MatrixXd::Zero(2, 3), VectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(SquashedPolicyBlock(make_linear(rng, 2, 2), VectorXd::Ones(1)), std::invalid_argument);
 }
 
 }  // namespace

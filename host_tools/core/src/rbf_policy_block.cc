@@ -1,5 +1,5 @@
 // MATLAB congp.m: gp2 on the policy's pseudo-training set with sf = 1, sn = 0.01 forced.
-#include "safepilco/core/rbf_controller.h"
+#include "safepilco/core/rbf_policy_block.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -14,7 +14,7 @@ namespace {
 const double kLogSignalStd = 0.0;            // sf = 1
 const double kLogNoiseStd = std::log(0.01);  // sn = 0.01, K + 1e-4 I
 
-struct RbfTape final : ControllerTape {
+struct RbfTape final : PolicyTape {
   GpMomentTape gp;
 };
 
@@ -28,36 +28,37 @@ Eigen::MatrixXd policy_hyp(const Eigen::MatrixXd& log_lengthscales) {
 
 }  // namespace
 
-RbfController::RbfController(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets, Eigen::MatrixXd log_lengthscales)
+RbfPolicyBlock::RbfPolicyBlock(Eigen::MatrixXd centres, Eigen::MatrixXd pseudo_targets,
+                               Eigen::MatrixXd log_lengthscales)
     : targets_(std::move(pseudo_targets)),
       gp_(full_gp_posterior(centres, targets_, policy_hyp(log_lengthscales))),
       matcher_(gp_, GpMomentKind::kMeanOnly) {}
 
-RbfController::RbfController(const RbfController& other)
-    : Controller(other), targets_(other.targets_), gp_(other.gp_), matcher_(gp_, GpMomentKind::kMeanOnly) {}
+RbfPolicyBlock::RbfPolicyBlock(const RbfPolicyBlock& other)
+    : PolicyBlock(other), targets_(other.targets_), gp_(other.gp_), matcher_(gp_, GpMomentKind::kMeanOnly) {}
 
-RbfController& RbfController::operator=(const RbfController& other) {
+RbfPolicyBlock& RbfPolicyBlock::operator=(const RbfPolicyBlock& other) {
   targets_ = other.targets_;
   gp_ = other.gp_;
   matcher_ = GpMomentMatcher(gp_, GpMomentKind::kMeanOnly);
   return *this;
 }
 
-void RbfController::refactorise() {
+void RbfPolicyBlock::refactorise() {
   gp_ = full_gp_posterior(gp_.inputs, targets_, gp_.hyp);  // matcher_ keeps pointing at gp_
 }
 
-Eigen::Index RbfController::num_params() const { return gp_.hyp.size() + gp_.inputs.size() + targets_.size(); }
+Eigen::Index RbfPolicyBlock::num_params() const { return gp_.hyp.size() + gp_.inputs.size() + targets_.size(); }
 
-Eigen::VectorXd RbfController::params() const {
+Eigen::VectorXd RbfPolicyBlock::params() const {
   Eigen::VectorXd p(num_params());
   p << gp_.hyp.reshaped(), gp_.inputs.reshaped(), targets_.reshaped();
   return p;
 }
 
-void RbfController::set_params(const Eigen::VectorXd& p) {
+void RbfPolicyBlock::set_params(const Eigen::VectorXd& p) {
   if (p.size() != num_params() || !p.allFinite()) {
-    throw std::invalid_argument("RbfController::set_params: expected " + std::to_string(num_params()) +
+    throw std::invalid_argument("RbfPolicyBlock::set_params: expected " + std::to_string(num_params()) +
                                 " finite values");
   }
   const Eigen::Index nh = gp_.hyp.size(), ni = gp_.inputs.size();
@@ -68,8 +69,8 @@ void RbfController::set_params(const Eigen::VectorXd& p) {
   refactorise();
 }
 
-Eigen::VectorXd RbfController::action(const Eigen::VectorXd& x) const {
-  if (x.size() != input_dim()) throw std::invalid_argument("RbfController::action: state size mismatch");
+Eigen::VectorXd RbfPolicyBlock::action(const Eigen::VectorXd& x) const {
+  if (x.size() != input_dim()) throw std::invalid_argument("RbfPolicyBlock::action: state size mismatch");
   const Eigen::Index D = input_dim();
   Eigen::VectorXd u(control_dim());
   const Eigen::MatrixXd nu = gp_.inputs.rowwise() - x.transpose();
@@ -81,15 +82,15 @@ Eigen::VectorXd RbfController::action(const Eigen::VectorXd& x) const {
   return u;
 }
 
-std::unique_ptr<ControllerTape> RbfController::make_tape() const { return std::make_unique<RbfTape>(); }
+std::unique_ptr<PolicyTape> RbfPolicyBlock::make_tape() const { return std::make_unique<RbfTape>(); }
 
-ControlMoments RbfController::moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, ControllerTape* tape) const {
+ControlMoments RbfPolicyBlock::moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s, PolicyTape* tape) const {
   GpMoments g = matcher_.forward(m, s, tape ? &static_cast<RbfTape*>(tape)->gp : nullptr);
   return ControlMoments{std::move(g.M), std::move(g.S), std::move(g.V)};
 }
 
-void RbfController::backward(const ControllerTape& tape, const ControlMoments& adj, Eigen::Ref<Eigen::VectorXd> dm,
-                             Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const {
+void RbfPolicyBlock::backward(const PolicyTape& tape, const ControlMoments& adj, Eigen::Ref<Eigen::VectorXd> dm,
+                              Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const {
   GpModelAdjoint model;
   matcher_.backward(static_cast<const RbfTape&>(tape).gp, adj.M, adj.S, adj.C, dm, ds, &model);
   Eigen::MatrixXd d_targets = Eigen::MatrixXd::Zero(targets_.rows(), targets_.cols());
@@ -101,6 +102,6 @@ void RbfController::backward(const ControllerTape& tape, const ControlMoments& a
   dparams.tail(targets_.size()) += d_targets.reshaped();
 }
 
-std::unique_ptr<Controller> RbfController::clone() const { return std::make_unique<RbfController>(*this); }
+std::unique_ptr<PolicyBlock> RbfPolicyBlock::clone() const { return std::make_unique<RbfPolicyBlock>(*this); }
 
 }  // namespace safepilco::core

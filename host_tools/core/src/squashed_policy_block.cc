@@ -1,6 +1,6 @@
 // MATLAB conCat(con, gSin): u = max_u .* sin(v), v from the inner controller;
 // C = s^-1 cov(x, u) = C_v * C_sin (gSin's C is non-zero only on the v block).
-#include "safepilco/core/squashed_controller.h"
+#include "safepilco/core/squashed_policy_block.h"
 
 #include <numeric>
 #include <stdexcept>
@@ -11,8 +11,8 @@ namespace safepilco::core {
 
 namespace {
 
-struct SquashedTape final : ControllerTape {
-  std::unique_ptr<ControllerTape> inner;
+struct SquashedTape final : PolicyTape {
+  std::unique_ptr<PolicyTape> inner;
   ControlMoments unsquashed;
   Eigen::MatrixXd C_sin;  // U x U
 };
@@ -25,25 +25,25 @@ std::vector<TrigTerm> squash_terms(const Eigen::VectorXd& max_u) {
 
 }  // namespace
 
-SquashedController::SquashedController(std::unique_ptr<Controller> inner, Eigen::VectorXd max_u)
+SquashedPolicyBlock::SquashedPolicyBlock(std::unique_ptr<PolicyBlock> inner, Eigen::VectorXd max_u)
     : inner_(std::move(inner)), max_u_(std::move(max_u)) {
   if (!inner_ || max_u_.size() != inner_->control_dim()) {
-    throw std::invalid_argument("SquashedController: one max_u per control of the inner controller");
+    throw std::invalid_argument("SquashedPolicyBlock: one max_u per control of the inner controller");
   }
 }
 
-Eigen::VectorXd SquashedController::action(const Eigen::VectorXd& x) const {
+Eigen::VectorXd SquashedPolicyBlock::action(const Eigen::VectorXd& x) const {
   return max_u_.cwiseProduct(inner_->action(x).array().sin().matrix());
 }
 
-std::unique_ptr<ControllerTape> SquashedController::make_tape() const {
+std::unique_ptr<PolicyTape> SquashedPolicyBlock::make_tape() const {
   auto t = std::make_unique<SquashedTape>();
   t->inner = inner_->make_tape();
   return t;
 }
 
-ControlMoments SquashedController::moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
-                                           ControllerTape* tape) const {
+ControlMoments SquashedPolicyBlock::moments(const Eigen::VectorXd& m, const Eigen::MatrixXd& s,
+                                            PolicyTape* tape) const {
   auto* t = static_cast<SquashedTape*>(tape);
   ControlMoments v = inner_->moments(m, s, t ? t->inner.get() : nullptr);
   TrigMoments sq = trig_moments(v.M, v.S, squash_terms(max_u_));
@@ -55,8 +55,8 @@ ControlMoments SquashedController::moments(const Eigen::VectorXd& m, const Eigen
   return out;
 }
 
-void SquashedController::backward(const ControllerTape& tape, const ControlMoments& adj, Eigen::Ref<Eigen::VectorXd> dm,
-                                  Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const {
+void SquashedPolicyBlock::backward(const PolicyTape& tape, const ControlMoments& adj, Eigen::Ref<Eigen::VectorXd> dm,
+                                   Eigen::Ref<Eigen::MatrixXd> ds, Eigen::Ref<Eigen::VectorXd> dparams) const {
   const auto& t = static_cast<const SquashedTape&>(tape);
   const Eigen::Index U = control_dim();
   ControlMoments dv;
@@ -71,8 +71,8 @@ void SquashedController::backward(const ControllerTape& tape, const ControlMomen
   inner_->backward(*t.inner, dv, dm, ds, dparams);
 }
 
-std::unique_ptr<Controller> SquashedController::clone() const {
-  return std::make_unique<SquashedController>(inner_->clone(), max_u_);
+std::unique_ptr<PolicyBlock> SquashedPolicyBlock::clone() const {
+  return std::make_unique<SquashedPolicyBlock>(inner_->clone(), max_u_);
 }
 
 }  // namespace safepilco::core
