@@ -6,6 +6,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -38,6 +39,15 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 json run_json(const fs::path& directory) { return json::parse(slurp(directory / "run.json")); }
+
+// The record directories ROOT/sweeps/<time>-<pid>/ that the sweeps on `root` wrote, in name order.
+std::vector<fs::path> records_of(const fs::path& root) {
+  std::vector<fs::path> records;
+  if (!fs::is_directory(root / "sweeps")) return records;
+  for (const auto& entry : fs::directory_iterator(root / "sweeps")) records.push_back(entry.path());
+  std::sort(records.begin(), records.end());
+  return records;
+}
 
 // Mean and population std, as the report computes them.
 std::pair<double, double> mean_std(const std::vector<double>& values) {
@@ -79,9 +89,12 @@ TEST_F(SweepReport, SweepRunsEveryCellThroughParallelThenSkipsThem) {
   // The override reached every train, and each run's task.toml records it.
   EXPECT_EQ(run_json(path("swept/tiny-sweep-seed1"))["config"]["eval_runs"], 2);
   EXPECT_TRUE(contains(slurp(path("swept/tiny-sweep-seed0/task.toml")), "--set evaluation.runs=2"));
-  const std::vector<std::string> joblog = lines_of(slurp(path("swept/parallel.joblog")));
-  ASSERT_EQ(joblog.size(), 3u) << slurp(path("swept/parallel.joblog"));  // header and one line per cell
-  EXPECT_EQ(lines_of(slurp(path("swept/commands.txt"))).size(), 2u);
+  const std::vector<fs::path> records = records_of(path("swept"));
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_TRUE(contains(first_.err, (records[0] / "parallel.joblog").string())) << first_.err;
+  const std::vector<std::string> joblog = lines_of(slurp(records[0] / "parallel.joblog"));
+  ASSERT_EQ(joblog.size(), 3u) << slurp(records[0] / "parallel.joblog");  // header and one line per cell
+  EXPECT_EQ(lines_of(slurp(records[0] / "commands.txt")).size(), 2u);
 
   const std::string before = slurp(path("swept/tiny-sweep-seed0/run.json"));
   const CliResult again = cli({"sweep", kTinySweep, "--seeds", "0,1", "--root", "swept", "--jobs", "2"});
@@ -127,6 +140,34 @@ TEST_F(SweepReport, InterruptedCellIsResumedAndAFailedCellIsListed) {
       << failed.err;
 }
 
+// Two sweeps on one root at once, on different cells: each runs its own cells from its own
+// command list and joblog, and each reports success (one shared list let one sweep run the
+// other's cells and report its own as failed).
+TEST_F(SweepReport, TwoSweepsOnOneRootAtOnceEachRunTheirOwnCells) {
+  testing::CliProcess a({"sweep", kTinySweep, "--seeds", "0,1", "--root", "both", "--jobs", "2"}, work_.string());
+  testing::CliProcess b({"sweep", kTinySweep, "--seeds", "2,3", "--root", "both", "--jobs", "2"}, work_.string());
+  const CliResult first = a.wait(), second = b.wait();
+  EXPECT_EXIT_CODE(first, 0);
+  EXPECT_EXIT_CODE(second, 0);
+  for (int seed = 0; seed < 4; ++seed) {
+    const fs::path cell = path("both/tiny-sweep-seed" + std::to_string(seed));
+    EXPECT_EQ(run_json(cell)["status"], "complete") << cell;
+    EXPECT_EQ(run_json(cell)["seed"], seed) << cell;
+  }
+  const std::vector<fs::path> records = records_of(path("both"));
+  ASSERT_EQ(records.size(), 2u);
+  std::vector<std::string> lists;
+  for (const fs::path& r : records) {
+    EXPECT_EQ(lines_of(slurp(r / "parallel.joblog")).size(), 3u) << slurp(r / "parallel.joblog");
+    lists.push_back(slurp(r / "commands.txt"));
+  }
+  // One list has seeds 0 and 1, the other 2 and 3.
+  const bool first_has_0 = contains(lists[0], "--seed 0 ");
+  EXPECT_TRUE(contains(lists[first_has_0 ? 0 : 1], "--seed 1 ")) << lists[0] << lists[1];
+  EXPECT_TRUE(contains(lists[first_has_0 ? 1 : 0], "--seed 2 ") && contains(lists[first_has_0 ? 1 : 0], "--seed 3 "))
+      << lists[0] << lists[1];
+}
+
 TEST_F(SweepReport, ACellLockedByAnotherProcessDoesNotRunTwice) {
   fs::create_directories(path("locked/.locks"));
   const int fd = ::open(path("locked/.locks/tiny-sweep-seed0.lock").c_str(), O_RDWR | O_CREAT, 0644);
@@ -162,14 +203,16 @@ TEST_F(SweepReport, SlurmWritesAnArrayScriptWhoseTasksRunTheirLine) {
   const CliResult slurm = cli({"sweep", kTinySweep, "--seeds", "4-6", "--root", "slurm", "--slurm", "--partition",
                                "debug", "--time", "0:10:00", "--cpus", "2"});
   EXPECT_EXIT_CODE(slurm, 0);
-  const fs::path script = path("slurm/sweep.sbatch");
+  const std::vector<fs::path> records = records_of(path("slurm"));
+  ASSERT_EQ(records.size(), 1u);
+  const fs::path script = records[0] / "sweep.sbatch";
   EXPECT_EQ(slurm.out, "sbatch " + script.string() + "\n");
   const std::string text = slurp(script);
   for (const char* line : {"#!/bin/bash\n", "\n#SBATCH --array=0-2\n", "\n#SBATCH --partition=debug\n",
                            "\n#SBATCH --time=0:10:00\n", "\n#SBATCH --cpus-per-task=2\n"}) {
     EXPECT_TRUE(contains(text, line)) << line << " in\n" << text;
   }
-  const std::vector<std::string> commands = lines_of(slurp(path("slurm/commands.txt")));
+  const std::vector<std::string> commands = lines_of(slurp(records[0] / "commands.txt"));
   ASSERT_EQ(commands.size(), 3u);
   for (int i = 0; i < 3; ++i)
     EXPECT_TRUE(contains(commands[i], "--seed " + std::to_string(4 + i) + " ")) << commands[i];
@@ -182,6 +225,13 @@ TEST_F(SweepReport, SlurmWritesAnArrayScriptWhoseTasksRunTheirLine) {
   EXPECT_EQ(run_json(path("slurm/tiny-sweep-seed5"))["status"], "complete");
   EXPECT_FALSE(fs::exists(path("slurm/tiny-sweep-seed4")));
   EXPECT_EXIT_CODE(cli({"sweep", kTinySweep, "--seeds", "4", "--slurm", "--jobs", "2"}), 2);
+
+  // A second --slurm sweep on the root, while the first array may still be pending, writes its
+  // own list and script: the first script still runs its own line 1 (seed 4), not the new list's.
+  const CliResult again = cli({"sweep", kTinySweep, "--seeds", "7", "--root", "slurm", "--slurm"});
+  EXPECT_EXIT_CODE(again, 0);
+  ASSERT_EQ(records_of(path("slurm")).size(), 2u);
+  EXPECT_EQ(lines_of(slurp(records[0] / "commands.txt")), commands);
 }
 
 TEST_F(SweepReport, SweepRejectsBadInputBeforeRunningAnything) {

@@ -17,6 +17,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fmt/format.h>
 #include <map>
@@ -43,6 +44,7 @@ constexpr const char* kCommandsFile = "commands.txt";
 constexpr const char* kJoblogFile = "parallel.joblog";
 constexpr const char* kSlurmScript = "sweep.sbatch";
 constexpr const char* kLockDirectory = ".locks";
+constexpr const char* kRecordDirectory = "sweeps";
 
 struct SweepArgs {
   std::vector<std::string> tasks;
@@ -204,15 +206,31 @@ std::string commands_text(const std::vector<const Cell*>& cells) {
   return text;
 }
 
+// ROOT/sweeps/<UTC time>-<pid>/: this invocation's command list and joblog (or Slurm script), apart
+// from every other sweep's, so that two sweeps on one root (on different cells; the cell locks
+// keep them off the same ones) never read or overwrite each other's files. A pending Slurm array
+// reads its list when each task starts, so a later sweep must not replace it either.
+fs::path make_record_directory(const fs::path& root) {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &utc);
+  const fs::path directory = root / kRecordDirectory / fmt::format("{}-{}", stamp, ::getpid());
+  ensure_writable_directory(directory.string());
+  return directory;
+}
+
 void write_slurm(const SweepArgs& args, const fs::path& root, const std::vector<const Cell*>& cells) {
-  const fs::path commands = root / kCommandsFile;
+  const fs::path record = make_record_directory(root);
+  const fs::path commands = record / kCommandsFile, script_path = record / kSlurmScript;
   std::string script = fmt::format(
       "#!/bin/bash\n"
       "# Written by `safepilco sweep --slurm`: array task i runs line i+1 of {0}\n"
       "#SBATCH --job-name=safepilco-sweep\n"
       "#SBATCH --array=0-{1}\n"
       "#SBATCH --output={2}/slurm-%A_%a.out\n",
-      shell_word(commands.string()), cells.size() - 1, root.string());
+      shell_word(commands.string()), cells.size() - 1, record.string());
   if (!args.partition.empty()) script += "#SBATCH --partition=" + args.partition + "\n";
   if (!args.time.empty()) script += "#SBATCH --time=" + args.time + "\n";
   if (args.cpus > 0) script += fmt::format("#SBATCH --cpus-per-task={}\n", args.cpus);
@@ -226,10 +244,10 @@ void write_slurm(const SweepArgs& args, const fs::path& root, const std::vector<
       "exec bash -c \"$command\"\n",
       shell_word(commands.string()));
   write_file_atomically(commands.string(), commands_text(cells));
-  write_file_atomically((root / kSlurmScript).string(), script);
-  fs::permissions(root / kSlurmScript, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+  write_file_atomically(script_path.string(), script);
+  fs::permissions(script_path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
                   fs::perm_options::add);
-  std::printf("%s\n", shell_line({"sbatch", (root / kSlurmScript).string()}).c_str());
+  std::printf("%s\n", shell_line({"sbatch", script_path.string()}).c_str());
 }
 
 volatile std::sig_atomic_t g_child = 0;
@@ -304,7 +322,8 @@ void run_local(const SweepArgs& args, const fs::path& root, const std::vector<co
     throw CliError(ExitCode::kToolMissing,
                    "flock (util-linux) is not on PATH; it keeps two sweeps from running one cell at once");
   }
-  const fs::path commands = root / kCommandsFile, joblog = root / kJoblogFile;
+  const fs::path record = make_record_directory(root);
+  const fs::path commands = record / kCommandsFile, joblog = record / kJoblogFile;
   write_file_atomically(commands.string(), commands_text(cells));
   // Each train uses OpenMP; unless told otherwise, the cells running at once share the cores.
   if (std::getenv("OMP_NUM_THREADS") == nullptr) {
@@ -385,8 +404,8 @@ void add_sweep_command(CLI::App& app) {
   CLI::Option* jobs = cmd->add_option("-j,--jobs", args->jobs, "Cells run at once by GNU parallel (default 1)")
                           ->check(CLI::PositiveNumber);
   CLI::Option* slurm = cmd->add_flag("--slurm", args->slurm,
-                                     "Write ROOT/commands.txt and ROOT/sweep.sbatch (a Slurm job array) and print the "
-                                     "sbatch command instead of running");
+                                     "Write ROOT/sweeps/<time>-<pid>/commands.txt and sweep.sbatch (a Slurm job "
+                                     "array) and print the sbatch command instead of running");
   slurm->excludes(jobs);
   cmd->add_option("--partition", args->partition, "Slurm partition (#SBATCH --partition)")->needs(slurm);
   cmd->add_option("--time", args->time, "Slurm time limit per cell, e.g. 4:00:00 (#SBATCH --time)")->needs(slurm);
