@@ -15,7 +15,7 @@ foreach(board ${boards})
 
   foreach(status 0 42)
     set(firmware board_exit_${status}${suffix})
-    add_executable(${firmware} exit_status.cc)
+    add_executable(${firmware} exit_status_test.cc)
     safepilco_use_board(${firmware} ${board})
     target_link_libraries(${firmware} PRIVATE safepilco_device_warnings)
     target_compile_definitions(${firmware} PRIVATE EXIT_STATUS=${status})
@@ -26,7 +26,7 @@ foreach(board ${boards})
   endforeach()
 
   set(firmware board_fault${suffix})
-  add_executable(${firmware} bus_fault.cc)
+  add_executable(${firmware} bus_fault_test.cc)
   safepilco_use_board(${firmware} ${board})
   target_link_libraries(${firmware} PRIVATE safepilco_device_warnings)
   add_test(NAME ${prefix}.fault_exits_101

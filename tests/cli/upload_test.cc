@@ -24,7 +24,7 @@
 #include "safepilco/pil/serial_port.h"
 #include "safepilco/pil/upload.h"
 #include "safepilco/pil_protocol.h"
-#include "test_blobs.h"
+#include "blob_fixtures.h"
 
 namespace fs = std::filesystem;
 namespace pil = safepilco::pil;

@@ -2,7 +2,7 @@
 # firmware of each board under QEMU and is skipped (exit 77, with a message) when that firmware
 # has not been built: build the cortex-m4f and cortex-m3 presets before the host preset's tests
 # (.ci/test does). SAFEPILCO_PIL_FIRMWARE_DIR (host_tools/pil) says where they are.
-add_library(safepilco_pil_test_blobs STATIC test_blobs.cc)
+add_library(safepilco_pil_test_blobs STATIC blob_fixtures.cc)
 target_link_libraries(safepilco_pil_test_blobs PUBLIC safepilco::pil_protocol safepilco_synthetic_blob
                                                PRIVATE safepilco::warnings)
 target_include_directories(safepilco_pil_test_blobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -22,7 +22,7 @@
 #include "safepilco/pil/pil.h"
 #include "safepilco/pil/session.h"
 #include "safepilco/pil_plant_config.h"
-#include "test_blobs.h"
+#include "blob_fixtures.h"
 
 namespace pil = safepilco::pil;
 

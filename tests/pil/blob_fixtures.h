@@ -1,6 +1,6 @@
 // Blobs and plant configurations for the PIL tests.
-#ifndef SAFEPILCO_TESTS_PIL_TEST_BLOBS_H_
-#define SAFEPILCO_TESTS_PIL_TEST_BLOBS_H_
+#ifndef SAFEPILCO_TESTS_PIL_BLOB_FIXTURES_H_
+#define SAFEPILCO_TESTS_PIL_BLOB_FIXTURES_H_
 
 #include <cstdint>
 #include <vector>
@@ -18,4 +18,4 @@ safepilco::pil::PlantConfig plant_config(std::uint8_t state_dim, std::uint8_t ac
 
 }  // namespace pil_test
 
-#endif  // SAFEPILCO_TESTS_PIL_TEST_BLOBS_H_
+#endif  // SAFEPILCO_TESTS_PIL_BLOB_FIXTURES_H_

@@ -1,4 +1,4 @@
-#include "test_blobs.h"
+#include "blob_fixtures.h"
 
 #include <stdexcept>
 #include <string>
