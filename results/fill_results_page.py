@@ -41,16 +41,19 @@ def status():
 
 
 def times():
-    rows = ["| Task | Runs | Wall time per run (s) | Per iteration (s) | Python reference per run |",
-            "|---|---:|---:|---:|---|"]
+    rows = ["| Task | Runs | Wall time per run (s) | Per iteration (s) | CPU time per run (s, runs that recorded it) "
+            "| Python reference per run |",
+            "|---|---:|---:|---:|---:|---|"]
     for task in TASKS:
         s = report["tasks"].get(task, {}).get("summary")
         if not s:
-            rows.append(f"| {task} | 0 | not run yet | | {REFERENCE.get(task, '–')} |")
+            rows.append(f"| {task} | 0 | not run yet | | | {REFERENCE.get(task, '–')} |")
             continue
         w, it = s["wall_time_s"], s["seconds_per_iteration"]
+        cpu = s.get("cpu_time_s")
+        cpu_text = f"{cpu['mean']:.0f} ± {cpu['std']:.0f} ({cpu['n']})" if cpu else "–"
         rows.append(f"| {task} | {w['n']} | {w['mean']:.0f} ± {w['std']:.0f} | {it['mean']:.1f} ± {it['std']:.1f} | "
-                    f"{REFERENCE.get(task, '–')} |")
+                    f"{cpu_text} | {REFERENCE.get(task, '–')} |")
     return "\n".join(rows)
 
 

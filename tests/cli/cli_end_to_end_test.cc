@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -98,6 +99,12 @@ TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
   for (const nlohmann::json& it : run["iterations"]) optimise_s += it["policy"]["seconds"].get<double>();
   EXPECT_DOUBLE_EQ(summary["seconds"]["policy_optimisation"].get<double>(), optimise_s);
   EXPECT_LE(summary["seconds"]["policy_optimisation"].get<double>(), summary["wall_time_s"].get<double>());
+  // The process's CPU time, every thread: positive, and at most the wall time on every core.
+  ASSERT_TRUE(summary["cpu_time_s"].is_number()) << summary.dump();
+  EXPECT_GT(summary["cpu_time_s"].get<double>(), 0.0);
+  EXPECT_LE(summary["cpu_time_s"].get<double>(),
+            summary["wall_time_s"].get<double>() * std::max(1u, std::thread::hardware_concurrency()) + 0.1);
+  EXPECT_TRUE(contains(slurp(path("run/train.log")), " s (CPU ")) << slurp(path("run/train.log"));
   EXPECT_NE(slurp(path("run/train.log")).find("policy optimisation"), std::string::npos);
   EXPECT_EQ(run["config"]["name"], "tiny-pendulum");
   EXPECT_TRUE(run["versions"].contains("safepilco"));
@@ -434,8 +441,24 @@ TEST_F(Cli, InterruptedRunLeavesNoBlobAndResumesToTheSameResult) {
   }
   EXPECT_EQ(nlohmann::json::parse(slurp(path("interrupted/run.json")))["status"], "interrupted");
 
+  // A copy whose run.json predates cpu_time_s: resuming it leaves the CPU time unknown (null),
+  // never a part passed off as the whole.
+  fs::copy(path("interrupted"), path("legacy"));
+  nlohmann::json legacy = nlohmann::json::parse(slurp(path("legacy/run.json")));
+  legacy["summary"].erase("cpu_time_s");
+  write(path("legacy/run.json"), legacy.dump(2));
+  const double cpu_before =
+      nlohmann::json::parse(slurp(path("interrupted/run.json")))["summary"]["cpu_time_s"].get<double>();
+
   const CliResult resumed = cli({"train", "--resume", "--out", "interrupted", "--quiet"});
   EXPECT_EXIT_CODE(resumed, 0);
+  // The resumed session adds its CPU time to the interrupted one's.
+  EXPECT_GT(nlohmann::json::parse(slurp(path("interrupted/run.json")))["summary"]["cpu_time_s"].get<double>(),
+            cpu_before);
+  EXPECT_EXIT_CODE(cli({"train", "--resume", "--out", "legacy", "--quiet"}), 0);
+  const nlohmann::json legacy_summary = nlohmann::json::parse(slurp(path("legacy/run.json")))["summary"];
+  EXPECT_TRUE(legacy_summary["cpu_time_s"].is_null()) << legacy_summary.dump();
+  EXPECT_TRUE(contains(slurp(path("legacy/train.log")), "(CPU unknown;")) << slurp(path("legacy/train.log"));
   EXPECT_EQ(nlohmann::json::parse(slurp(path("interrupted/run.json")))["iterations"].size(), 4u);
   // The trainer derives every random draw from (seed, stream, counter): resuming reproduces the
   // uninterrupted run exactly.

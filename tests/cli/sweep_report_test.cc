@@ -329,6 +329,10 @@ TEST_F(SweepReport, ReportComputesTheTable2MetricsOfTheFixtures) {
   EXPECT_EQ(summary["best_safe_return"], json::parse(R"({"mean": 1.0, "std": 6.0, "n": 2})"));
   EXPECT_EQ(summary["blocked_episodes"], json::parse(R"({"mean": 0.5, "std": 0.5, "n": 2})"));
   EXPECT_EQ(summary["wall_time_s"], json::parse(R"({"mean": 7.5, "std": 2.5, "n": 2})"));
+  // Only cars-seed0 recorded its CPU time (seed 1 is a run from before cpu_time_s).
+  EXPECT_EQ(summary["cpu_time_s"], json::parse(R"({"mean": 8.0, "std": 0.0, "n": 1})"));
+  EXPECT_EQ(cars["runs"][0]["cpu_time_s"], 8.0);
+  EXPECT_TRUE(r1["cpu_time_s"].is_null());
   EXPECT_NEAR(summary["seconds_per_iteration"]["mean"].get<double>(), (3.0 + 4.0 / 3.0) / 2, 1e-12);
   EXPECT_EQ(cars["iterations"][0]["evaluation_return"], json::parse(R"({"mean": -1.5, "std": 3.5, "n": 2})"));
   EXPECT_EQ(cars["iterations"][2]["evaluation_return"], json::parse(R"({"mean": 7.0, "std": 0.0, "n": 1})"));

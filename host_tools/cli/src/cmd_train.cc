@@ -35,7 +35,7 @@ struct TrainArgs {
 // A previous run in `directory`, to continue.
 struct Resumed {
   learn::TrainingState state;
-  double wall_time_s = 0.0;
+  RunTimes times;
   bool complete = false;
   std::uint64_t seed = 0;  // the run's seed: run.json's for a complete run, else the checkpoint's
 };
@@ -48,8 +48,15 @@ Resumed load_resumable(const std::string& directory) {
     const nlohmann::json run = load_run_json(directory, run_file::kRun);
     resumed.complete = string_field(run, "status", run_json) == "complete";
     resumed.seed = seed_field(run, "seed", run_json);
-    resumed.wall_time_s = number_field(run.value("summary", nlohmann::json::object()), "wall_time_s",
-                                       run_json + ": summary", 0.0, std::numeric_limits<double>::max());
+    const nlohmann::json summary = run.value("summary", nlohmann::json::object());
+    const double most = std::numeric_limits<double>::max();
+    resumed.times.wall_s = number_field(summary, "wall_time_s", run_json + ": summary", 0.0, most);
+    // A run.json from before cpu_time_s (or with it null): the CPU time stays unknown.
+    const auto cpu = summary.find("cpu_time_s");
+    resumed.times.cpu_s =
+        cpu != summary.end() && !cpu->is_null()
+            ? std::optional<double>(number_field(summary, "cpu_time_s", run_json + ": summary", 0.0, most))
+            : std::nullopt;
     if (resumed.complete) return resumed;
   }
   const std::string checkpoint = run_path(directory, run_file::kCheckpoint);
@@ -127,7 +134,7 @@ void run_from_log(const TrainArgs& args) {
   const auto lock = prepare_new_run(directory, task);
 
   const InterruptGuard interrupts;
-  TrainingSession session(directory, task, seed, args.quiet, 0.0);
+  TrainingSession session(directory, task, seed, args.quiet, RunTimes{});
   const auto episodes = static_cast<int>(data.episode_ids().size());
   session.set_logged_data(args.from_log, episodes);
   session.note(fmt::format("training {} (seed {}) from {} ({} transitions, {} episodes) into {}", task.config.name,
@@ -200,7 +207,7 @@ void run(const TrainArgs& args) {
   if (!args.resume) lock = prepare_new_run(directory, task);
 
   const InterruptGuard interrupts;
-  TrainingSession session(directory, task, seed, args.quiet, resumed ? resumed->wall_time_s : 0.0);
+  TrainingSession session(directory, task, seed, args.quiet, resumed ? resumed->times : RunTimes{});
   session.note(
       fmt::format("{} {} (seed {}) into {}", resumed ? "resuming" : "training", task.config.name, seed, directory));
   learn::RunOptions options;

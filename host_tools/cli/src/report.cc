@@ -290,6 +290,7 @@ TaskReport task_report(const std::string& name, std::vector<const ReportRun*> ru
   t.best_safe_return = over_runs(t.runs, [](const RunMetrics& r) { return r.best_safe_return; });
   t.comfort_rms = over_runs(t.runs, [](const RunMetrics& r) { return r.run->comfort_rms; });
   t.wall_time_s = over_runs(t.runs, [](const RunMetrics& r) { return std::optional<double>(r.run->wall_time_s); });
+  t.cpu_time_s = over_runs(t.runs, [](const RunMetrics& r) { return r.run->cpu_time_s; });
   t.seconds_per_iteration = over_runs(t.runs, [](const RunMetrics& r) { return r.seconds_per_iteration; });
   t.policy_seconds_per_iteration =
       over_runs(t.runs, [](const RunMetrics& r) { return r.policy_seconds_per_iteration; });
@@ -319,7 +320,8 @@ constexpr const char* kDefinitions[] = {
     "data.csv after the run's random rollouts, i.e. the states of the training rollouts.",
     "Wall time: summary.wall_time_s of the run (resumed runs add their parts); per iteration: the mean of the "
     "iterations' seconds (model fit, policy optimisation, safety check, rollout and evaluation), and of the policy "
-    "optimisation alone.",
+    "optimisation alone. CPU time: summary.cpu_time_s (the process, every thread, user + system; resumed runs add "
+    "their parts; - where a run did not record it), the cost that does not depend on what else ran on the machine.",
     "Mean +- std over the seeds of a task use the population std (divide by n), as numpy's default that the "
     "reference post-processing uses; the paper's 0.4 +- 0.49 for 4 violating seeds of 10 is that std.",
 };
@@ -450,18 +452,21 @@ void markdown_task(std::string& md, const TaskReport& t) {
   }
   md +=
       "\n| Run | Seed | Status | Iterations | Final return | Best return | Best safe return | Violating episodes | "
-      "Violating steps | Evaluation violating steps | Blocked | Episodes | Comfort RMS | Wall time (s) | "
+      "Violating steps | Evaluation violating steps | Blocked | Episodes | Comfort RMS | Wall time (s) | CPU time (s) "
+      "| "
       "Seconds per iteration | Policy optimisation (s per iteration) |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunMetrics& r : t.runs) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1f} | {} | {} |\n",
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1f} | {} | {} | {} |\n",
                       r.run->directory, r.run->seed, r.run->status, r.iterations, fixed(r.final_return),
                       fixed(r.best_return), fixed(r.best_safe_return), r.violation_episodes, r.violation_steps,
                       r.evaluation_violation_steps, r.blocked_episodes, r.episodes, fixed(r.run->comfort_rms),
-                      r.run->wall_time_s, fixed(r.seconds_per_iteration, 1), fixed(r.policy_seconds_per_iteration, 1));
+                      r.run->wall_time_s, fixed(r.run->cpu_time_s, 1), fixed(r.seconds_per_iteration, 1),
+                      fixed(r.policy_seconds_per_iteration, 1));
   }
-  md += fmt::format("\nWall time per run {} s, per iteration {} s (policy optimisation {} s).\n\n",
-                    pm(t.wall_time_s, 1), pm(t.seconds_per_iteration, 1), pm(t.policy_seconds_per_iteration, 1));
+  md += fmt::format("\nWall time per run {} s (CPU time {} s), per iteration {} s (policy optimisation {} s).\n\n",
+                    pm(t.wall_time_s, 1), pm(t.cpu_time_s, 1), pm(t.seconds_per_iteration, 1),
+                    pm(t.policy_seconds_per_iteration, 1));
   for (const RunMetrics& r : t.runs) {
     if (r.run->status != "complete") {
       md += fmt::format("Note: {} is not complete (status \"{}\"); its {} iterations so far are included.\n\n",
@@ -508,6 +513,9 @@ ReportRun read_report_run(const std::string& directory) {
     }
   }
   run.wall_time_s = root.at("summary").at("wall_time_s").number();
+  if (root.at("summary").has("cpu_time_s") && !root.at("summary").at("cpu_time_s").is_null()) {
+    run.cpu_time_s = root.at("summary").at("cpu_time_s").number();
+  }
   if (run.env == "bas" && !run.from_log) run.comfort_rms = comfort_rms(directory, run.random_rollouts.size());
   return run;
 }
@@ -602,6 +610,7 @@ json report_json(const std::vector<TaskReport>& report) {
                       {"episodes", r.episodes},
                       {"comfort_rms", optional_number(r.run->comfort_rms)},
                       {"wall_time_s", r.run->wall_time_s},
+                      {"cpu_time_s", optional_number(r.run->cpu_time_s)},
                       {"seconds_per_iteration", optional_number(r.seconds_per_iteration)},
                       {"policy_seconds_per_iteration", optional_number(r.policy_seconds_per_iteration)}});
     }
@@ -648,6 +657,7 @@ json report_json(const std::vector<TaskReport>& report) {
                        {"iterations", stats_json(t.iterations_run)},
                        {"comfort_rms", stats_json(t.comfort_rms)},
                        {"wall_time_s", stats_json(t.wall_time_s)},
+                       {"cpu_time_s", stats_json(t.cpu_time_s)},
                        {"seconds_per_iteration", stats_json(t.seconds_per_iteration)},
                        {"policy_seconds_per_iteration", stats_json(t.policy_seconds_per_iteration)},
                        {"final_return", stats_json(t.final_return)},

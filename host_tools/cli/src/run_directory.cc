@@ -185,7 +185,7 @@ std::uint64_t seed_field(const json& object, const std::string& key, const std::
   return value.get<std::uint64_t>();
 }
 
-json run_summary(const learn::TrainingState& state, double predicted_risk, double wall_time_s) {
+json run_summary(const learn::TrainingState& state, double predicted_risk, const RunTimes& times) {
   std::optional<double> final_return, best_return, best_safe_return;
   int executed = 0;
   double fit_s = 0, optimise_s = 0, rollouts_s = 0, evaluation_s = 0;
@@ -211,7 +211,8 @@ json run_summary(const learn::TrainingState& state, double predicted_risk, doubl
           {"episodes", static_cast<int>(state.random_rollouts.size()) + executed},
           {"iterations", state.iterations_done},
           {"predicted_risk", predicted_risk},
-          {"wall_time_s", wall_time_s},
+          {"wall_time_s", times.wall_s},
+          {"cpu_time_s", optional_number(times.cpu_s)},
           {"seconds",
            {{"model_fit", fit_s},
             {"policy_optimisation", optimise_s},

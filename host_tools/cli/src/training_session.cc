@@ -1,5 +1,7 @@
 #include "training_session.h"
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <ctime>
 #include <fmt/format.h>
@@ -74,16 +76,27 @@ std::string iteration_line(const learn::IterationLog& log, const learn::TaskConf
   return line + fmt::format(", {:.1f} s", log.seconds);
 }
 
+// CPU time of this process so far, every thread, user + system.
+double process_cpu_s() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
 }  // namespace
 
 TrainingSession::TrainingSession(std::string directory, TaskFile task, std::uint64_t seed, bool quiet,
-                                 double previous_wall_s)
+                                 RunTimes previous)
     : directory_(std::move(directory)),
       task_(std::move(task)),
       seed_(seed),
       progress_(Progress::for_stream(stderr, quiet)),
       start_(std::chrono::steady_clock::now()),
-      previous_wall_s_(previous_wall_s) {
+      start_cpu_s_(process_cpu_s()),
+      previous_(previous) {
   const std::string log_path = run_path(directory_, run_file::kLog);
   log_ = std::fopen(log_path.c_str(), "a");
   if (log_ == nullptr) throw CliError(ExitCode::kOutput, log_path + ": cannot open the log for writing");
@@ -112,8 +125,12 @@ void TrainingSession::note(const std::string& text) {
   std::fflush(log_);
 }
 
-double TrainingSession::wall_time_s() const {
-  return previous_wall_s_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+RunTimes TrainingSession::run_times() const {
+  RunTimes times;
+  times.wall_s = previous_.wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  times.cpu_s =
+      previous_.cpu_s ? std::optional<double>(*previous_.cpu_s + process_cpu_s() - start_cpu_s_) : std::nullopt;
+  return times;
 }
 
 void TrainingSession::on_progress(const learn::Progress& progress) {
@@ -166,7 +183,7 @@ void TrainingSession::write_run_files(const learn::TrainingState& state, const s
               {"config", task_config_json(task_)},
               {"random_rollouts", random_rollouts},
               {"iterations", learn::log_to_json(state.log)},
-              {"summary", run_summary(state, predicted_risk, wall_time_s())}};
+              {"summary", run_summary(state, predicted_risk, run_times())}};
   if (!stop_reason_.empty()) run["stop_reason"] = stop_reason_;
   if (!logged_data_file_.empty()) {
     run["data_source"] = {{"from_log", logged_data_file_}, {"episodes", logged_episodes_}};
@@ -218,7 +235,7 @@ void TrainingSession::finish(const learn::RunResult& result) {
                     "exports it anyway",
                     result.predicted_risk, task_.config.epsilon, directory_));
   }
-  const json summary = run_summary(result.state, result.predicted_risk, wall_time_s());
+  const json summary = run_summary(result.state, result.predicted_risk, run_times());
   const int steps = result.state.iterations_done;
   const std::string done = logged_data_file_.empty()
                                ? fmt::format("{} iterations", steps)
@@ -226,11 +243,12 @@ void TrainingSession::finish(const learn::RunResult& result) {
   const json& seconds = summary["seconds"];
   note(fmt::format(
       "done: {}, final return {}, best safe return {}, {} violating and {} blocked episodes, {:.1f} s "
-      "(model fit {:.1f} s, policy optimisation {:.1f} s, rollouts {:.1f} s, evaluation {:.1f} s)",
+      "(CPU {}; model fit {:.1f} s, policy optimisation {:.1f} s, rollouts {:.1f} s, evaluation {:.1f} s)",
       done, summary["final_return"].dump(), summary["best_safe_return"].dump(), summary["violations"].get<int>(),
-      summary["blocked_episodes"].get<int>(), summary["wall_time_s"].get<double>(), seconds["model_fit"].get<double>(),
-      seconds["policy_optimisation"].get<double>(), seconds["rollouts"].get<double>(),
-      seconds["evaluation"].get<double>()));
+      summary["blocked_episodes"].get<int>(), summary["wall_time_s"].get<double>(),
+      summary["cpu_time_s"].is_number() ? fmt::format("{:.1f} s", summary["cpu_time_s"].get<double>()) : "unknown",
+      seconds["model_fit"].get<double>(), seconds["policy_optimisation"].get<double>(),
+      seconds["rollouts"].get<double>(), seconds["evaluation"].get<double>()));
 }
 
 }  // namespace safepilco::cli

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "safepilco/cli/progress.h"
+#include "safepilco/cli/run_directory.h"
 #include "safepilco/cli/task_file.h"
 #include "safepilco/learn/trainer.h"
 
@@ -17,7 +18,8 @@ namespace safepilco::cli {
 class TrainingSession {
  public:
   // `previous_wall_s`: the wall time of the interrupted run this one resumes (0 for a new run).
-  TrainingSession(std::string directory, TaskFile task, std::uint64_t seed, bool quiet, double previous_wall_s);
+  // previous: the time of the run's earlier sessions (zero for a new run).
+  TrainingSession(std::string directory, TaskFile task, std::uint64_t seed, bool quiet, RunTimes previous);
   TrainingSession(const TrainingSession&) = delete;
   TrainingSession& operator=(const TrainingSession&) = delete;
   ~TrainingSession();
@@ -39,7 +41,7 @@ class TrainingSession {
   void on_progress(const learn::Progress& progress);
   void on_checkpoint(const learn::TrainingState& state);
   void write_run_files(const learn::TrainingState& state, const std::string& status, double predicted_risk);
-  double wall_time_s() const;
+  RunTimes run_times() const;
 
   std::string directory_;
   TaskFile task_;
@@ -47,7 +49,8 @@ class TrainingSession {
   Progress progress_;
   std::FILE* log_ = nullptr;
   std::chrono::steady_clock::time_point start_;
-  double previous_wall_s_;
+  double start_cpu_s_;
+  RunTimes previous_;
   std::size_t iterations_reported_ = 0;
   bool hinted_inducing_points_ = false;  // the hint is said once per run
   std::unique_ptr<learn::TrainingState> last_state_;

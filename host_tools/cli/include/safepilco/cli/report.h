@@ -33,6 +33,7 @@ struct ReportRun {
   // Read: iteration, verdict, rollout, evaluations, seconds and policy.seconds.
   std::vector<learn::IterationLog> iterations;
   double wall_time_s = 0.0;
+  std::optional<double> cpu_time_s;  // none: the run did not record it (older runs)
   // BAS: RMS deviation of both zone temperatures from 20 C over the non-random rows of data.csv.
   std::optional<double> comfort_rms;
 };
@@ -90,7 +91,8 @@ struct TaskReport {
   std::vector<IterationStats> iterations;
   std::vector<BandInfo> bands;
   std::optional<MeanStd> violation_episodes, violation_steps, best_safe_return, blocked_episodes, iterations_run,
-      comfort_rms, wall_time_s, seconds_per_iteration, policy_seconds_per_iteration, final_return, final_best_so_far;
+      comfort_rms, wall_time_s, cpu_time_s, seconds_per_iteration, policy_seconds_per_iteration, final_return,
+      final_best_so_far;
 };
 
 // Groups by task (sorted by name) and computes every metric. `runs` must outlive the result. Two

@@ -76,9 +76,18 @@ double number_field(const nlohmann::json& object, const std::string& key, const 
                     double hi);
 std::uint64_t seed_field(const nlohmann::json& object, const std::string& key, const std::string& where);
 
+// The time a run has taken so far over all its sessions (a resumed run adds its parts): wall
+// clock, and the CPU time of the process, every thread, user + system (unknown for a run resumed
+// from a run.json written before cpu_time_s was recorded). On a shared machine the CPU time is the
+// honest cost; the wall time depends on what else ran.
+struct RunTimes {
+  double wall_s = 0.0;
+  std::optional<double> cpu_s = 0.0;
+};
+
 // The `summary` object of run.json (final_return, best_return, best_safe_return, violations,
-// blocked_episodes, episodes, predicted_risk, wall_time_s).
-nlohmann::json run_summary(const learn::TrainingState& state, double predicted_risk, double wall_time_s);
+// blocked_episodes, episodes, predicted_risk, wall_time_s, cpu_time_s (null: unknown), seconds).
+nlohmann::json run_summary(const learn::TrainingState& state, double predicted_risk, const RunTimes& times);
 
 // Mean and population std (divide by n) of the values; none for no values.
 std::optional<std::pair<double, double>> mean_and_std(const std::vector<double>& values);
