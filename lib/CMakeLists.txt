@@ -22,6 +22,7 @@ set(SAFEPILCO_MAX_ACTION_DIM 2 CACHE STRING "Largest action dimension a blob may
 set(SAFEPILCO_MAX_BASIS 40 CACHE STRING "Largest number of RBF basis functions a blob may have")
 set(SAFEPILCO_MAX_CLAUSES 8 CACHE STRING "Largest number of safe-set clauses a blob may have")
 set(SAFEPILCO_MAX_LITERALS_PER_CLAUSE 4 CACHE STRING "Largest number of literals in one safe-set clause")
+set(SAFEPILCO_MAX_GATE_POINTS 40 CACHE STRING "Largest number of inducing inputs of a blob's gate model (v2)")
 
 # Eigen settings for M-profile targets (docs/embedded.md section 2): no 16-byte padding of
 # fixed-size members, no iostream machinery. They change Eigen's ABI, so they are PUBLIC (every
@@ -62,6 +63,7 @@ target_compile_definitions(safepilco_runtime
     SAFEPILCO_MAX_BASIS=${SAFEPILCO_MAX_BASIS}
     SAFEPILCO_MAX_CLAUSES=${SAFEPILCO_MAX_CLAUSES}
     SAFEPILCO_MAX_LITERALS_PER_CLAUSE=${SAFEPILCO_MAX_LITERALS_PER_CLAUSE}
+    SAFEPILCO_MAX_GATE_POINTS=${SAFEPILCO_MAX_GATE_POINTS}
     $<$<BOOL:${SAFEPILCO_EMBEDDED_EIGEN}>:EIGEN_MAX_STATIC_ALIGN_BYTES=0>
     $<$<BOOL:${SAFEPILCO_EMBEDDED_EIGEN}>:EIGEN_NO_IO>
   PRIVATE

@@ -77,6 +77,14 @@ EncodeError check(const BlobContents& b) {
   for (std::size_t c = 0; c < g.safe_set.count; ++c) {
     if (g.safe_set.clauses[c].count > kMaxLiteralsPerClause) return EncodeError::kInvalidContents;
   }
+  const ModelDescription& model = b.model;
+  if (model.point_count != 0 &&
+      (model.input_mean == nullptr || model.input_scale == nullptr || model.target_mean == nullptr ||
+       model.target_scale == nullptr || model.inducing == nullptr || model.lengthscales == nullptr ||
+       model.signal_variance == nullptr || model.noise_variance == nullptr || model.beta == nullptr ||
+       model.inverse == nullptr)) {
+    return EncodeError::kMissingArray;
+  }
   const MetadataDescription& m = b.metadata;
   if (m.task_name == nullptr || m.trainer_version == nullptr) return EncodeError::kMissingArray;
   if (text_length(m.task_name, layout::metadata::kTaskNameSize) >= layout::metadata::kTaskNameSize ||
@@ -93,6 +101,31 @@ std::size_t policy_size(const PolicyDescription& p) {
 std::size_t gate_size(const BlobContents& b) {
   return layout::gate_fixed_size(b.policy.action_dim) + b.gate.safe_set.count * layout::gate::clause::kSize +
          literal_total(b.gate.safe_set) * layout::gate::literal::kSize;
+}
+
+// The model section's dims follow from the policy's: F = D + U inputs, E = D outputs.
+std::size_t model_size(const BlobContents& b) {
+  if (b.model.point_count == 0) return 0;
+  return layout::model_section_size(std::size_t{b.policy.state_dim} + b.policy.action_dim, b.policy.state_dim,
+                                    b.model.point_count);
+}
+
+void write_model(Writer& w, const ModelDescription& m, std::size_t D, std::size_t U) {
+  const std::size_t F = D + U, E = D, M = m.point_count;
+  w.u8(static_cast<std::uint8_t>(F));
+  w.u8(static_cast<std::uint8_t>(E));
+  w.u16(m.point_count);
+  w.u32(0);
+  w.floats(m.input_mean, F);
+  w.floats(m.input_scale, F);
+  w.floats(m.target_mean, E);
+  w.floats(m.target_scale, E);
+  w.floats(m.inducing, M * F);
+  w.floats(m.lengthscales, E * F);
+  w.floats(m.signal_variance, E);
+  w.floats(m.noise_variance, E);
+  w.floats(m.beta, E * M);
+  w.floats(m.inverse, E * layout::model_packed_size(M));
 }
 
 void write_policy(Writer& w, const PolicyDescription& p) {
@@ -150,8 +183,12 @@ void write_gate(Writer& w, const GateDescription& g, std::size_t U) {
 
 std::size_t encoded_blob_size(const BlobContents& contents) {
   if (!dims_valid(contents.policy) || contents.gate.safe_set.count > kMaxClauses) return 0;
-  return layout::header::kSize + policy_size(contents.policy) + gate_size(contents) + layout::metadata::kSize +
-         layout::kCrcSize;
+  // F = D + U must fit the model section's u8.
+  if (contents.model.point_count != 0 && std::size_t{contents.policy.state_dim} + contents.policy.action_dim > 255) {
+    return 0;
+  }
+  return layout::header::kSize + policy_size(contents.policy) + gate_size(contents) + model_size(contents) +
+         layout::metadata::kSize + layout::kCrcSize;
 }
 
 EncodeResult encode_blob(const BlobContents& contents, std::uint8_t* out, std::size_t capacity) {
@@ -159,6 +196,10 @@ EncodeResult encode_blob(const BlobContents& contents, std::uint8_t* out, std::s
   result.error = check(contents);
   if (result.error != EncodeError::kOk) return result;
   const std::size_t total = encoded_blob_size(contents);
+  if (total == 0) {
+    result.error = EncodeError::kBadDims;
+    return result;
+  }
   if (out == nullptr || capacity < total) {
     result.error = EncodeError::kBufferTooSmall;
     return result;
@@ -168,17 +209,19 @@ EncodeResult encode_blob(const BlobContents& contents, std::uint8_t* out, std::s
   w.u8(layout::kMagic[1]);
   w.u8(layout::kMagic[2]);
   w.u8(layout::kMagic[3]);
-  w.u16(layout::kFormatMajor);
-  w.u16(layout::kFormatMinor);
+  const bool with_model = contents.model.point_count != 0;
+  w.u16(with_model ? layout::kFormatMajorModel : layout::kFormatMajor);
+  w.u16(with_model ? layout::kFormatMinorModel : layout::kFormatMinor);
   w.u32(static_cast<std::uint32_t>(total));
   w.u32(layout::header::kSize);
   w.u32(static_cast<std::uint32_t>(policy_size(contents.policy)));
   w.u32(static_cast<std::uint32_t>(gate_size(contents)));
   w.u32(layout::metadata::kSize);
-  w.u32(0);
+  w.u32(static_cast<std::uint32_t>(model_size(contents)));  // v1: the reserved 0
   const std::size_t policy_begin = w.pos();
   write_policy(w, contents.policy);
   write_gate(w, contents.gate, contents.policy.action_dim);
+  if (with_model) write_model(w, contents.model, contents.policy.state_dim, contents.policy.action_dim);
   const std::size_t metadata_begin = w.pos();
   const MetadataDescription& m = contents.metadata;
   w.text(m.task_name, layout::metadata::kTaskNameSize);

@@ -304,6 +304,52 @@ LoadResult read_gate(const std::uint8_t* data, std::size_t begin, std::size_t si
   return {};
 }
 
+LoadResult read_model(const std::uint8_t* data, std::size_t begin, std::size_t size, const Dims& dims, GateModel* m) {
+  namespace at = layout::model;
+  if (size < at::kArrays) return fail(BlobError::kBadSectionSize, BlobField::kModelSize, layout::header::kModelSize);
+  Cursor in(data, begin, begin + size);
+  const std::uint8_t input_dim = in.u8();
+  const std::uint8_t output_dim = in.u8();
+  const std::uint16_t points = in.u16();
+  const std::uint32_t reserved = in.u32();
+  if (input_dim != dims.state + dims.action) {
+    return fail(BlobError::kModelDimsMismatch, BlobField::kModelInputDim, begin + at::kInputDim);
+  }
+  if (output_dim != dims.state) {
+    return fail(BlobError::kModelDimsMismatch, BlobField::kModelOutputDim, begin + at::kOutputDim);
+  }
+  if (points == 0) return fail(BlobError::kBadDims, BlobField::kModelPointCount, begin + at::kPointCount);
+  if (points > kMaxGatePoints)
+    return fail(BlobError::kDimsTooLarge, BlobField::kModelPointCount, begin + at::kPointCount);
+  if (reserved != 0) return fail(BlobError::kReservedNonZero, BlobField::kModelReserved, begin + at::kReserved);
+  const std::size_t F = input_dim, E = output_dim, M = points;
+  if (size != layout::model_section_size(F, E, M)) {
+    return fail(BlobError::kBadSectionSize, BlobField::kModelSize, layout::header::kModelSize);
+  }
+  const bool store = m != nullptr;
+  SAFEPILCO_TRY(read_floats(in, F, BlobField::kModelInputMean, Rule::kPolicyValue, store ? m->input_mean : nullptr));
+  SAFEPILCO_TRY(read_floats(in, F, BlobField::kModelInputScale, Rule::kPolicyScale, store ? m->input_scale : nullptr));
+  SAFEPILCO_TRY(read_floats(in, E, BlobField::kModelTargetMean, Rule::kPolicyValue, store ? m->target_mean : nullptr));
+  SAFEPILCO_TRY(
+      read_floats(in, E, BlobField::kModelTargetScale, Rule::kPolicyScale, store ? m->target_scale : nullptr));
+  SAFEPILCO_TRY(read_floats(in, M * F, BlobField::kModelInducing, Rule::kPolicyValue, store ? m->inducing : nullptr));
+  SAFEPILCO_TRY(
+      read_floats(in, E * F, BlobField::kModelLengthscales, Rule::kPolicyScale, store ? m->lengthscales : nullptr));
+  SAFEPILCO_TRY(
+      read_floats(in, E, BlobField::kModelSignalVariance, Rule::kPolicyScale, store ? m->signal_variance : nullptr));
+  SAFEPILCO_TRY(
+      read_floats(in, E, BlobField::kModelNoiseVariance, Rule::kPolicyScale, store ? m->noise_variance : nullptr));
+  SAFEPILCO_TRY(read_floats(in, E * M, BlobField::kModelBeta, Rule::kPolicyValue, store ? m->beta : nullptr));
+  SAFEPILCO_TRY(read_floats(in, E * layout::model_packed_size(M), BlobField::kModelInverse, Rule::kPolicyValue,
+                            store ? m->inverse : nullptr));
+  if (store) {
+    m->input_dim = input_dim;
+    m->output_dim = output_dim;
+    m->point_count = points;
+  }
+  return {};
+}
+
 // A fixed-size text field: printable ASCII, then NUL padding to the end (at least one NUL).
 LoadResult read_string(Cursor& in, std::size_t size, BlobField field, char* dest) {
   const std::size_t begin = in.pos();
@@ -358,17 +404,20 @@ LoadResult read_metadata(const std::uint8_t* data, std::size_t begin, std::uint6
 
 }  // namespace
 
-LoadResult load_blob(const std::uint8_t* data, std::size_t size, LoadedBlob* out) {
+LoadResult load_blob(const std::uint8_t* data, std::size_t size, LoadedBlob* out, GateModel* model) {
   namespace at = layout::header;
+  if (model != nullptr) model->point_count = 0;
   if (data == nullptr) return fail(BlobError::kNullBuffer, BlobField::kNone, 0);
   if (size < at::kSize) return fail(BlobError::kTruncated, BlobField::kTotalSize, size);
   for (std::size_t i = 0; i < 4; ++i) {
     if (data[at::kMagic + i] != layout::kMagic[i]) return fail(BlobError::kBadMagic, BlobField::kMagic, at::kMagic + i);
   }
-  if (load_u16(data + at::kVersionMajor) != layout::kFormatMajor) {
+  const std::uint16_t major = load_u16(data + at::kVersionMajor);
+  const bool v2 = major == layout::kFormatMajorModel;
+  if (major != layout::kFormatMajor && !v2) {
     return fail(BlobError::kUnsupportedVersion, BlobField::kVersion, at::kVersionMajor);
   }
-  if (load_u16(data + at::kVersionMinor) > layout::kFormatMinor) {
+  if (load_u16(data + at::kVersionMinor) > (v2 ? layout::kFormatMinorModel : layout::kFormatMinor)) {
     return fail(BlobError::kUnsupportedVersion, BlobField::kVersion, at::kVersionMinor);
   }
   if (load_u32(data + at::kHeaderSize) != at::kSize)
@@ -379,26 +428,40 @@ LoadResult load_blob(const std::uint8_t* data, std::size_t size, LoadedBlob* out
   const std::uint32_t policy_size = load_u32(data + at::kPolicySize);
   const std::uint32_t gate_size = load_u32(data + at::kGateSize);
   const std::uint32_t metadata_size = load_u32(data + at::kMetadataSize);
+  // v1: the reserved u32 (checked below); v2: the model section's size.
+  const std::uint32_t model_size = v2 ? load_u32(data + at::kModelSize) : 0;
   // 64-bit sum of 32-bit sizes: cannot overflow.
-  const std::uint64_t parts = std::uint64_t{at::kSize} + policy_size + gate_size + metadata_size + layout::kCrcSize;
+  const std::uint64_t parts =
+      std::uint64_t{at::kSize} + policy_size + gate_size + model_size + metadata_size + layout::kCrcSize;
   if (parts != total) return fail(BlobError::kBadTotalSize, BlobField::kTotalSize, at::kTotalSize);
   if (metadata_size != layout::metadata::kSize) {
     return fail(BlobError::kBadSectionSize, BlobField::kMetadataSize, at::kMetadataSize);
   }
-  if (load_u32(data + at::kReserved) != 0)
+  if (!v2 && load_u32(data + at::kReserved) != 0)
     return fail(BlobError::kReservedNonZero, BlobField::kHeaderReserved, at::kReserved);
+  // A v2 blob always carries a model: one encoding per content (without a model it is v1.0).
+  if (v2 && model_size < layout::model::kArrays)
+    return fail(BlobError::kBadSectionSize, BlobField::kModelSize, at::kModelSize);
   const std::size_t crc_offset = total - layout::kCrcSize;
   if (crc32(data, crc_offset) != load_u32(data + crc_offset))
     return fail(BlobError::kCrcMismatch, BlobField::kCrc, crc_offset);
 
   const std::size_t policy_begin = at::kSize;
   const std::size_t gate_begin = policy_begin + policy_size;
-  const std::size_t metadata_begin = gate_begin + gate_size;
+  const std::size_t model_begin = gate_begin + gate_size;
+  const std::size_t metadata_begin = model_begin + model_size;
   Dims dims;
   SAFEPILCO_TRY(read_policy(data, policy_begin, policy_size, out ? &out->policy : nullptr, dims));
   SAFEPILCO_TRY(read_gate(data, gate_begin, gate_size, dims, out ? &out->gate : nullptr));
-  const std::uint64_t content_id = fnv1a64(data + policy_begin, policy_size + gate_size, layout::kFnvOffsetBasis);
-  return read_metadata(data, metadata_begin, content_id, out ? &out->metadata : nullptr);
+  if (v2) SAFEPILCO_TRY(read_model(data, model_begin, model_size, dims, model));
+  const std::uint64_t content_id =
+      fnv1a64(data + policy_begin, std::size_t{policy_size} + gate_size + model_size, layout::kFnvOffsetBasis);
+  SAFEPILCO_TRY(read_metadata(data, metadata_begin, content_id, out ? &out->metadata : nullptr));
+  if (out != nullptr) {
+    out->metadata.format_major = major;
+    out->metadata.model_points = v2 ? load_u16(data + model_begin + layout::model::kPointCount) : 0;
+  }
+  return {};
 }
 
 }  // namespace safepilco

@@ -37,6 +37,7 @@ const char* to_string(BlobError value) {
     case BlobError::kDimsMismatch: return "dims_mismatch";
     case BlobError::kBoundsOutsideHardware: return "bounds_outside_hardware";
     case BlobError::kForcedExportRefused: return "forced_export_refused";
+    case BlobError::kModelDimsMismatch: return "model_dims_mismatch";
   }
   return "unknown";
 }
@@ -88,6 +89,21 @@ const char* to_string(BlobField value) {
     case BlobField::kMetadataFlags: return "metadata_flags";
     case BlobField::kMetadataReserved: return "metadata_reserved";
     case BlobField::kContentId: return "content_id";
+    case BlobField::kModelSize: return "model_size";
+    case BlobField::kModelInputDim: return "model_input_dim";
+    case BlobField::kModelOutputDim: return "model_output_dim";
+    case BlobField::kModelPointCount: return "model_point_count";
+    case BlobField::kModelReserved: return "model_reserved";
+    case BlobField::kModelInputMean: return "model_input_mean";
+    case BlobField::kModelInputScale: return "model_input_scale";
+    case BlobField::kModelTargetMean: return "model_target_mean";
+    case BlobField::kModelTargetScale: return "model_target_scale";
+    case BlobField::kModelInducing: return "model_inducing";
+    case BlobField::kModelLengthscales: return "model_lengthscales";
+    case BlobField::kModelSignalVariance: return "model_signal_variance";
+    case BlobField::kModelNoiseVariance: return "model_noise_variance";
+    case BlobField::kModelBeta: return "model_beta";
+    case BlobField::kModelInverse: return "model_inverse";
   }
   return "unknown";
 }

@@ -1,4 +1,4 @@
-// Blob format v1: a golden blob from the independent test writer, read back field by field and
+// Blob format v1 and v2: a golden blob from the independent test writer, read back field by field and
 // byte-identical to the lib encoder's output; and rejection of every corruption class with the
 // specific error code: truncation at every length, every single-bit flip, wrong magic/version,
 // oversized dims, NaN/Inf in every float, every semantic rule, reserved bytes, sizes.
@@ -230,8 +230,11 @@ void test_header() {
   };
   patch([](std::uint8_t* b) { b[0] = 'X'; }, BlobError::kBadMagic, BlobField::kMagic, "wrong magic byte 0");
   patch([](std::uint8_t* b) { b[3] = 'b'; }, BlobError::kBadMagic, BlobField::kMagic, "wrong magic byte 3");
-  patch([](std::uint8_t* b) { put_u16(b + 4, 2); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
-        "format major 2");
+  patch([](std::uint8_t* b) { put_u16(b + 4, 3); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
+        "format major 3");
+  // Major 2 reads offset 28 as the model section's size: 0 here, and a v2 blob must have a model.
+  patch([](std::uint8_t* b) { put_u16(b + 4, 2); }, BlobError::kBadSectionSize, BlobField::kModelSize,
+        "v1 bytes labelled major 2 (model size 0)");
   patch([](std::uint8_t* b) { put_u16(b + 4, 0); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
         "format major 0");
   patch([](std::uint8_t* b) { put_u16(b + 6, 1); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
@@ -462,6 +465,258 @@ void test_encoder_errors() {
                  "encoder: negative scale refused with the loader's verdict (input_scale[1])");
 }
 
+// ---- Blob v2: the model section (docs/blob-format.md, "Model section") ----
+
+ModelSpec model_storage;  // large: static, never on a board's stack
+safepilco::GateModel loaded_model;
+
+// Offsets of the model section's arrays from docs/blob-format.md (not from blob_layout.h).
+struct ModelOffsets {
+  ModelOffsets(const Spec& s, std::size_t M) {
+    const std::size_t F = s.D + s.U, E = s.D;
+    const Offsets v1(s);
+    head = v1.metadata;  // the model section sits between the gate and the metadata
+    input_mean = head + 8;
+    input_scale = input_mean + 4 * F;
+    target_mean = input_scale + 4 * F;
+    target_scale = target_mean + 4 * E;
+    inducing = target_scale + 4 * E;
+    lengthscales = inducing + 4 * M * F;
+    signal_variance = lengthscales + 4 * E * F;
+    noise_variance = signal_variance + 4 * E;
+    beta = noise_variance + 4 * E;
+    inverse = beta + 4 * E * M;
+    end = inverse + 4 * E * (M * (M + 1) / 2);
+    metadata = end;
+    total = metadata + 76 + 4;
+  }
+  std::size_t head, input_mean, input_scale, target_mean, target_scale, inducing, lengthscales, signal_variance,
+      noise_variance, beta, inverse, end, metadata, total;
+};
+
+// The v2 example of docs/blob-format.md: the v1 example with a 2-point model (F = 3, E = 2).
+Spec example_v2_spec() {
+  Spec s = example_spec();
+  ModelSpec& m = model_storage;
+  m = ModelSpec{};
+  m.M = 2;
+  const float input_mean[] = {0.5f, -1.0f, 0.0f}, input_scale[] = {2.0f, 0.25f, 1.0f};
+  const float inducing[] = {-1.0f, 0.5f, 0.0f, 1.0f, -0.5f, 0.25f};
+  const float lengthscales[] = {1.0f, 2.0f, 0.5f, 1.5f, 1.0f, 4.0f};
+  const float beta[] = {0.5f, -0.25f, 1.0f, 0.125f};
+  const float inverse[] = {0.75f, -0.125f, 0.5f, 1.0f, 0.0f, 0.25f};
+  std::memcpy(m.input_mean, input_mean, sizeof input_mean);
+  std::memcpy(m.input_scale, input_scale, sizeof input_scale);
+  m.target_mean[0] = 0.0f, m.target_mean[1] = 0.0625f;
+  m.target_scale[0] = 0.5f, m.target_scale[1] = 2.0f;
+  std::memcpy(m.inducing, inducing, sizeof inducing);
+  std::memcpy(m.lengthscales, lengthscales, sizeof lengthscales);
+  m.signal_variance[0] = 1.0f, m.signal_variance[1] = 0.5f;
+  m.noise_variance[0] = 0.015625f, m.noise_variance[1] = 0.0078125f;
+  std::memcpy(m.beta, beta, sizeof beta);
+  std::memcpy(m.inverse, inverse, sizeof inverse);
+  s.model = &m;
+  return s;
+}
+
+void test_model_golden() {
+  const Spec spec = example_v2_spec();
+  const std::size_t size = independent_writer::write(spec, golden, kCapacity);
+  const ModelOffsets at(spec, 2);
+  if (std::getenv("SAFEPILCO_DUMP_EXAMPLE") != nullptr) {
+    for (std::size_t i = 0; i < size; ++i) std::printf("%02x%s", golden[i], i % 16 == 15 ? "\n" : " ");
+    std::printf("\n");
+  }
+  // 216 + 8 + 4 (2*3 + 2*2 + 2*3 + 2*3 + 2*2 + 2*2 + 2*3) = 216 + 8 + 144 = 368.
+  harness::check(size == at.total && size == 368, "v2 example blob is 368 bytes (got %u)", static_cast<unsigned>(size));
+  harness::check(golden[4] == 2 && golden[5] == 0 && independent_writer::get_u32(golden + 28) == 152,
+                 "v2 example: version 2.0, model size 152 at offset 28");
+  // Pinned: docs/blob-format.md shows this blob.
+  harness::check(independent_writer::get_u32(golden + size - 4) == 0x1e50e9cdu,
+                 "v2 example blob CRC == 0x1e50e9cd (zlib.crc32) (got 0x%08x)",
+                 static_cast<unsigned>(independent_writer::get_u32(golden + size - 4)));
+  std::uint8_t encoded[kCapacity];
+  const safepilco::EncodeResult e = safepilco::encode_blob(contents_of(spec), encoded, kCapacity);
+  harness::check(e.ok() && e.size == size && std::memcmp(encoded, golden, size) == 0,
+                 "v2: lib encoder output is byte-identical to the test writer's (%s)", safepilco::to_string(e.error));
+  harness::check(safepilco::encoded_blob_size(contents_of(spec)) == size, "v2: encoded_blob_size == written size");
+  const LoadResult r = safepilco::load_blob(golden, size, &loaded, &loaded_model);
+  if (!harness::check(r.ok(), "v2 example loads (%s/%s at %u)", safepilco::to_string(r.error),
+                      safepilco::to_string(r.field), static_cast<unsigned>(r.offset)))
+    return;
+  const safepilco::GateModel& m = loaded_model;
+  const ModelSpec& want = *spec.model;
+  harness::check(m.present() && m.input_dim == 3 && m.output_dim == 2 && m.point_count == 2, "v2: model dims");
+  bool same = std::memcmp(m.input_mean, want.input_mean, 3 * 4) == 0 &&
+              std::memcmp(m.input_scale, want.input_scale, 3 * 4) == 0 &&
+              std::memcmp(m.target_mean, want.target_mean, 2 * 4) == 0 &&
+              std::memcmp(m.target_scale, want.target_scale, 2 * 4) == 0 &&
+              std::memcmp(m.inducing, want.inducing, 6 * 4) == 0 &&
+              std::memcmp(m.lengthscales, want.lengthscales, 6 * 4) == 0 &&
+              std::memcmp(m.signal_variance, want.signal_variance, 2 * 4) == 0 &&
+              std::memcmp(m.noise_variance, want.noise_variance, 2 * 4) == 0 &&
+              std::memcmp(m.beta, want.beta, 4 * 4) == 0 && std::memcmp(m.inverse, want.inverse, 6 * 4) == 0;
+  harness::check(same, "v2: every model array read back exactly");
+  harness::check(loaded.metadata.format_major == 2 && loaded.metadata.model_points == 2 &&
+                     std::strcmp(loaded.metadata.task_name, "example") == 0,
+                 "v2: metadata (format 2, 2 model points, task)");
+  // The content id covers the model section: a model float changed with the CRC resealed by hand
+  // (content id left as it was) is refused.
+  std::memcpy(work, golden, size);
+  put_f32(work + at.beta, 0.75f);
+  put_u32(work + size - 4, independent_writer::crc32_bitwise(work, size - 4));
+  expect(work, size, BlobError::kContentIdMismatch, BlobField::kContentId, "v2: model changed, content id not");
+  // Without the model output the blob still validates completely; a v1 blob leaves no model.
+  expect(golden, size, BlobError::kOk, BlobField::kNone, "v2 example loads without a model destination");
+  const std::size_t v1_size = independent_writer::write(example_spec(), work, kCapacity);
+  const LoadResult r1 = safepilco::load_blob(work, v1_size, &loaded, &loaded_model);
+  harness::check(
+      r1.ok() && !loaded_model.present() && loaded.metadata.format_major == 1 && loaded.metadata.model_points == 0,
+      "v1 example with a model destination: loads, no model, format 1");
+  std::memcpy(work + 1, golden, size);
+  expect(work + 1, size, BlobError::kOk, BlobField::kNone, "v2 example at an odd address");
+}
+
+void test_model_rules() {
+  const Spec spec = example_v2_spec();
+  const std::size_t size = independent_writer::write(spec, golden, kCapacity);
+  const ModelOffsets at(spec, 2);
+  auto patch = [&](auto f, BlobError e, BlobField field, const char* what) {
+    expect_patched(golden, size, f, e, field, what);
+  };
+  auto f32 = [&](std::size_t offset, float v, BlobError e, BlobField field, const char* what) {
+    patch([&](std::uint8_t* b) { put_f32(b + offset, v); }, e, field, what);
+  };
+  auto u8 = [&](std::size_t offset, std::uint8_t v, BlobError e, BlobField field, const char* what) {
+    patch([&](std::uint8_t* b) { b[offset] = v; }, e, field, what);
+  };
+  patch([](std::uint8_t* b) { put_u16(b + 6, 1); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
+        "v2: minor 1 (newer)");
+  // Major 1 does not count offset 28 as a section: the parts no longer add up to the total.
+  patch([](std::uint8_t* b) { put_u16(b + 4, 1); }, BlobError::kBadTotalSize, BlobField::kTotalSize,
+        "v2 bytes labelled major 1 (parts != total)");
+  patch(
+      [](std::uint8_t* b) {
+        put_u32(b + 28, 4);
+        put_u32(b + 20, independent_writer::get_u32(b + 20) + 148);
+      },
+      BlobError::kBadSectionSize, BlobField::kModelSize, "v2: model size 4 (below its head)");
+  patch(
+      [](std::uint8_t* b) {
+        put_u32(b + 28, independent_writer::get_u32(b + 28) - 4);
+        put_u32(b + 20, independent_writer::get_u32(b + 20) + 4);
+      },
+      BlobError::kBadSectionSize, BlobField::kGateSize, "v2: gate/model boundary moved by 4 bytes");
+  patch([](std::uint8_t* b) { put_u32(b + 28, independent_writer::get_u32(b + 28) + 4); }, BlobError::kBadTotalSize,
+        BlobField::kTotalSize, "v2: model size + 4 (parts != total)");
+  u8(at.head + 0, 4, BlobError::kModelDimsMismatch, BlobField::kModelInputDim, "model input dim != D + U");
+  u8(at.head + 1, 3, BlobError::kModelDimsMismatch, BlobField::kModelOutputDim, "model output dim != D");
+  patch([&](std::uint8_t* b) { put_u16(b + at.head + 2, 0); }, BlobError::kBadDims, BlobField::kModelPointCount,
+        "model with 0 points");
+  patch([&](std::uint8_t* b) { put_u16(b + at.head + 2, safepilco::kMaxGatePoints + 1); }, BlobError::kDimsTooLarge,
+        BlobField::kModelPointCount, "model points above capacity");
+  patch([&](std::uint8_t* b) { put_u16(b + at.head + 2, 3); }, BlobError::kBadSectionSize, BlobField::kModelSize,
+        "model points 3 (size disagrees)");
+  u8(at.head + 4, 1, BlobError::kReservedNonZero, BlobField::kModelReserved, "model reserved byte 4");
+  u8(at.head + 7, 1, BlobError::kReservedNonZero, BlobField::kModelReserved, "model reserved byte 7");
+  f32(at.input_scale + 4, 0.0f, BlobError::kNonPositive, BlobField::kModelInputScale, "model input scale 0");
+  f32(at.target_scale, -1.0f, BlobError::kNonPositive, BlobField::kModelTargetScale, "model target scale -1");
+  f32(at.lengthscales + 8, 0.0f, BlobError::kNonPositive, BlobField::kModelLengthscales, "model lengthscale 0");
+  f32(at.lengthscales, 1e-20f, BlobError::kValueOutOfRange, BlobField::kModelLengthscales,
+      "model lengthscale 1e-20 (below 1e-9)");
+  f32(at.signal_variance + 4, -0.5f, BlobError::kNonPositive, BlobField::kModelSignalVariance,
+      "model signal variance -0.5");
+  f32(at.noise_variance, 0.0f, BlobError::kNonPositive, BlobField::kModelNoiseVariance, "model noise variance 0");
+  f32(at.noise_variance, 2e9f, BlobError::kValueOutOfRange, BlobField::kModelNoiseVariance,
+      "model noise variance 2e9 (above 1e9)");
+  f32(at.input_mean, -2e9f, BlobError::kValueOutOfRange, BlobField::kModelInputMean, "model input mean -2e9");
+  f32(at.target_mean + 4, 2e9f, BlobError::kValueOutOfRange, BlobField::kModelTargetMean, "model target mean 2e9");
+  f32(at.inducing + 20, 2e9f, BlobError::kValueOutOfRange, BlobField::kModelInducing, "last inducing value 2e9");
+  f32(at.beta, -2e9f, BlobError::kValueOutOfRange, BlobField::kModelBeta, "model beta -2e9");
+  f32(at.end - 4, 2e9f, BlobError::kValueOutOfRange, BlobField::kModelInverse, "last model inverse value 2e9");
+  // Negative values where they are allowed: the inverse is indefinite by construction.
+  f32(at.inverse, -0.5f, BlobError::kOk, BlobField::kNone, "model inverse diagonal -0.5 accepted");
+  // NaN, +Inf, -Inf in every model float: non_finite, naming the array.
+  const float bad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                       -std::numeric_limits<float>::infinity()};
+  const struct {
+    std::size_t begin, end;
+    BlobField field;
+  } arrays[] = {
+      {at.input_mean, at.input_scale, BlobField::kModelInputMean},
+      {at.input_scale, at.target_mean, BlobField::kModelInputScale},
+      {at.target_mean, at.target_scale, BlobField::kModelTargetMean},
+      {at.target_scale, at.inducing, BlobField::kModelTargetScale},
+      {at.inducing, at.lengthscales, BlobField::kModelInducing},
+      {at.lengthscales, at.signal_variance, BlobField::kModelLengthscales},
+      {at.signal_variance, at.noise_variance, BlobField::kModelSignalVariance},
+      {at.noise_variance, at.beta, BlobField::kModelNoiseVariance},
+      {at.beta, at.inverse, BlobField::kModelBeta},
+      {at.inverse, at.end, BlobField::kModelInverse},
+  };
+  std::size_t cases = 0, wrong = 0;
+  for (const auto& a : arrays) {
+    for (std::size_t offset = a.begin; offset < a.end; offset += 4) {
+      for (float value : bad) {
+        std::memcpy(work, golden, size);
+        put_f32(work + offset, value);
+        independent_writer::reseal(work, size);
+        const LoadResult r = safepilco::load_blob(work, size, nullptr);
+        ++cases;
+        if (r.error != BlobError::kNonFinite || r.field != a.field || r.offset != offset) {
+          if (wrong++ == 0)
+            harness::note("offset %u: %s/%s", static_cast<unsigned>(offset), safepilco::to_string(r.error),
+                          safepilco::to_string(r.field));
+        }
+      }
+    }
+  }
+  harness::check(cases == 3 * 36 && wrong == 0,
+                 "NaN/+Inf/-Inf in each of the 36 model floats: non_finite with its field and offset (%u cases)",
+                 static_cast<unsigned>(cases));
+  // Encoder: a model without one of its arrays.
+  safepilco::BlobContents c = contents_of(spec);
+  c.model.inverse = nullptr;
+  std::uint8_t out[kCapacity];
+  harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kMissingArray,
+                 "encoder: model without its inverse");
+  c = contents_of(spec);
+  c.model.point_count = safepilco::kMaxGatePoints + 1;
+  const safepilco::EncodeResult too_many = safepilco::encode_blob(c, out, sizeof out);
+  harness::check(!too_many.ok(), "encoder: model above capacity refused (%s)", safepilco::to_string(too_many.error));
+}
+
+// A SafeCars-sized policy with a 4-point model: truncation at every length and every bit flip.
+void test_model_corruption() {
+  Spec spec = corruption_spec();
+  make_model_spec(model_storage, spec.D, spec.U, 4, 11u);
+  spec.model = &model_storage;
+  std::uint8_t blob[kCapacity];
+  const std::size_t size = independent_writer::write(spec, blob, kCapacity);
+  if (!expect(blob, size, BlobError::kOk, BlobField::kNone, "v2 corruption base blob (SafeCars, M = 4) loads")) return;
+  std::size_t accepted = 0, wrong_code = 0;
+  for (std::size_t n = 0; n < size; ++n) {
+    const LoadResult r = safepilco::load_blob(blob, n, &loaded, &loaded_model);
+    accepted += r.ok();
+    wrong_code += r.error != BlobError::kTruncated;
+  }
+  harness::check(accepted == 0 && wrong_code == 0, "v2: truncation at every length 0..%u refused as truncated",
+                 static_cast<unsigned>(size - 1));
+  std::size_t flips = 0;
+  accepted = 0;
+  for (std::size_t byte = 0; byte < size; ++byte) {
+    for (int bit = 0; bit < 8; ++bit, ++flips) {
+      blob[byte] ^= static_cast<std::uint8_t>(1u << bit);
+      if (safepilco::load_blob(blob, size, nullptr).ok()) {
+        if (accepted++ == 0) harness::note("first accepted flip: byte %u bit %d", static_cast<unsigned>(byte), bit);
+      }
+      blob[byte] ^= static_cast<std::uint8_t>(1u << bit);
+    }
+  }
+  harness::check(accepted == 0, "v2: every single-bit flip of a %u-byte blob refused (%u flips, %u accepted)",
+                 static_cast<unsigned>(size), static_cast<unsigned>(flips), static_cast<unsigned>(accepted));
+}
+
 }  // namespace
 
 int main() {
@@ -473,5 +728,8 @@ int main() {
   test_non_finite();
   test_semantics();
   test_encoder_errors();
+  test_model_golden();
+  test_model_rules();
+  test_model_corruption();
   return harness::finish();
 }

@@ -75,12 +75,14 @@ void put_f32(std::uint8_t* p, float v) {
 }
 
 void reseal(std::uint8_t* blob, std::size_t size) {
-  // Section sizes as the (possibly patched) header states them, where they fit the blob.
+  // Section sizes as the (possibly patched) header states them, where they fit the blob. Version
+  // 2 has the model section's size at offset 28 (version 1's reserved word).
   const std::uint64_t policy = get_u32(blob + 16);
   const std::uint64_t gate = get_u32(blob + 20);
-  if (32 + policy + gate + 76 + 4 <= size) {
-    const std::uint64_t id = fnv1a(blob + 32, static_cast<std::size_t>(policy + gate));
-    std::uint8_t* meta = blob + 32 + policy + gate;
+  const std::uint64_t model = (blob[4] | blob[5] << 8) == 2 ? get_u32(blob + 28) : 0;
+  if (32 + policy + gate + model + 76 + 4 <= size) {
+    const std::uint64_t id = fnv1a(blob + 32, static_cast<std::size_t>(policy + gate + model));
+    std::uint8_t* meta = blob + 32 + policy + gate + model;
     put_u32(meta + 68, static_cast<std::uint32_t>(id));
     put_u32(meta + 72, static_cast<std::uint32_t>(id >> 32));
   }
@@ -93,17 +95,21 @@ std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
   std::size_t literals = 0;
   for (std::size_t c = 0; c < s.safe_set.count; ++c) literals += s.safe_set.clauses[c].count;
   const std::size_t gate = 4 + 16 * s.U + 4 * s.safe_set.count + 12 * literals;
-  const std::size_t total = 32 + policy + gate + 76 + 4;
+  // Model section (version 2): an 8-byte head and the float arrays of docs/blob-format.md.
+  const ModelSpec* m = s.model;
+  const std::size_t F = s.D + s.U, E = s.D, M = m != nullptr ? m->M : 0, P = M * (M + 1) / 2;
+  const std::size_t model = m == nullptr ? 0 : 8 + 4 * (2 * F + 2 * E + M * F + E * F + 2 * E + E * M + E * P);
+  const std::size_t total = 32 + policy + gate + model + 76 + 4;
   Out o(out, capacity);
   // Header.
   o.u8('S'), o.u8('P'), o.u8('C'), o.u8('B');
-  o.u16(1), o.u16(0);
+  o.u16(m != nullptr ? 2 : 1), o.u16(0);
   o.u32(static_cast<std::uint32_t>(total));
   o.u32(32);
   o.u32(static_cast<std::uint32_t>(policy));
   o.u32(static_cast<std::uint32_t>(gate));
   o.u32(76);
-  o.u32(0);
+  o.u32(static_cast<std::uint32_t>(model));  // version 1: reserved, 0
   // Policy.
   o.u8(linear ? 1 : 2), o.u8(static_cast<std::uint32_t>(s.D)), o.u8(static_cast<std::uint32_t>(s.U)), o.u8(0);
   o.u16(static_cast<std::uint32_t>(s.N)), o.u16(0);
@@ -147,6 +153,20 @@ std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
       o.f32(lit.relation == safepilco::Relation::kAtMost ? 0.0f : lit.lo);
       o.f32(lit.relation == safepilco::Relation::kAtLeast ? 0.0f : lit.hi);
     }
+  }
+  if (m != nullptr) {
+    o.u8(static_cast<std::uint32_t>(F)), o.u8(static_cast<std::uint32_t>(E)), o.u16(static_cast<std::uint32_t>(M));
+    o.u32(0);
+    o.floats(m->input_mean, F);
+    o.floats(m->input_scale, F);
+    o.floats(m->target_mean, E);
+    o.floats(m->target_scale, E);
+    o.floats(m->inducing, M * F);
+    o.floats(m->lengthscales, E * F);
+    o.floats(m->signal_variance, E);
+    o.floats(m->noise_variance, E);
+    o.floats(m->beta, E * M);
+    o.floats(m->inverse, E * P);
   }
   // Metadata.
   o.text(s.task, 32);

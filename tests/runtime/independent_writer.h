@@ -1,6 +1,6 @@
-// An independent writer of blob format v1, written from docs/blob-format.md with its own offsets,
-// CRC-32 (bit by bit) and FNV-1a: it does not use lib's layout header or encoder, so that a
-// drift between the document, the encoder and the loader shows up as a test failure.
+// An independent writer of blob format v1 and v2 (a Spec with a model), written from docs/blob-format.md with its own
+// offsets, CRC-32 (bit by bit) and FNV-1a: it does not use lib's layout header or encoder, so that a drift between the
+// document, the encoder and the loader shows up as a test failure.
 #ifndef SAFEPILCO_TESTS_RUNTIME_INDEPENDENT_WRITER_H_
 #define SAFEPILCO_TESTS_RUNTIME_INDEPENDENT_WRITER_H_
 

@@ -37,6 +37,32 @@ Spec make_spec(const SizeCase& size, std::uint32_t seed) {
   return s;
 }
 
+void make_model_spec(ModelSpec& m, std::size_t D, std::size_t U, std::size_t M, std::uint32_t seed) {
+  Rng rng(seed);
+  const std::size_t F = D + U, E = D, P = safepilco::blob::model_packed_size(M);
+  m.M = M;
+  for (std::size_t f = 0; f < F; ++f) {
+    m.input_mean[f] = static_cast<float>(rng.normal());
+    m.input_scale[f] = static_cast<float>(rng.uniform(0.5, 3.0));
+  }
+  for (std::size_t a = 0; a < E; ++a) {
+    m.target_mean[a] = static_cast<float>(0.1 * rng.normal());
+    m.target_scale[a] = static_cast<float>(rng.uniform(0.1, 2.0));
+    m.signal_variance[a] = static_cast<float>(rng.uniform(0.5, 2.0));
+    m.noise_variance[a] = static_cast<float>(rng.uniform(1e-4, 1e-2));
+  }
+  for (std::size_t i = 0; i < M * F; ++i) m.inducing[i] = static_cast<float>(rng.normal());
+  for (std::size_t i = 0; i < E * F; ++i) m.lengthscales[i] = static_cast<float>(rng.uniform(0.5, 3.0));
+  for (std::size_t i = 0; i < E * M; ++i) m.beta[i] = static_cast<float>(rng.normal());
+  for (std::size_t a = 0; a < E; ++a) {
+    for (std::size_t i = 0, k = 0; i < M; ++i) {
+      for (std::size_t j = 0; j <= i; ++j, ++k) {
+        m.inverse[a * P + k] = static_cast<float>(i == j ? rng.uniform(0.1, 1.0) : 0.05 * rng.normal());
+      }
+    }
+  }
+}
+
 safepilco::BlobContents contents_of(const Spec& s) {
   safepilco::BlobContents c;
   safepilco::PolicyDescription& p = c.policy;
@@ -68,6 +94,21 @@ safepilco::BlobContents contents_of(const Spec& s) {
   c.metadata.predicted_risk = s.risk;
   c.metadata.risk_threshold = s.threshold;
   c.metadata.export_forced = s.forced;
+  if (s.model != nullptr) {
+    const ModelSpec& m = *s.model;
+    safepilco::ModelDescription& d = c.model;
+    d.point_count = static_cast<std::uint16_t>(m.M);
+    d.input_mean = m.input_mean;
+    d.input_scale = m.input_scale;
+    d.target_mean = m.target_mean;
+    d.target_scale = m.target_scale;
+    d.inducing = m.inducing;
+    d.lengthscales = m.lengthscales;
+    d.signal_variance = m.signal_variance;
+    d.noise_variance = m.noise_variance;
+    d.beta = m.beta;
+    d.inverse = m.inverse;
+  }
   return c;
 }
 

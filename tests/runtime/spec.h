@@ -9,6 +9,22 @@
 #include "safepilco/blob_contents.h"
 #include "safepilco/config.h"
 
+// A blob v2 model section's content, with its own storage (large: keep it static, never on a
+// board's stack). F = D + U inputs, E = D outputs, M points.
+struct ModelSpec {
+  std::size_t M = 0;
+  float input_mean[safepilco::kMaxGateInputs] = {};
+  float input_scale[safepilco::kMaxGateInputs] = {};
+  float target_mean[safepilco::kMaxStateDim] = {};
+  float target_scale[safepilco::kMaxStateDim] = {};
+  float inducing[safepilco::kMaxGatePoints * safepilco::kMaxGateInputs] = {};
+  float lengthscales[safepilco::kMaxStateDim * safepilco::kMaxGateInputs] = {};
+  float signal_variance[safepilco::kMaxStateDim] = {};
+  float noise_variance[safepilco::kMaxStateDim] = {};
+  float beta[safepilco::kMaxStateDim * safepilco::kMaxGatePoints] = {};
+  float inverse[safepilco::kMaxStateDim * safepilco::blob::model_packed_size(safepilco::kMaxGatePoints)] = {};
+};
+
 struct Spec {
   safepilco::blob::PolicyKind kind = safepilco::blob::PolicyKind::kRbf;
   std::size_t D = 0, U = 0, N = 0;
@@ -33,6 +49,8 @@ struct Spec {
   std::uint64_t seed = 0;
   float risk = 0.0f, threshold = 0.05f;
   bool forced = false;
+  // Model section (blob v2); nullptr: a v1 blob.
+  const ModelSpec* model = nullptr;
 };
 
 struct SizeCase {
@@ -48,6 +66,10 @@ inline constexpr SizeCase kSizeCases[] = {
 
 // Plausible trained parameters (PILCO's initialisation statistics, widened) for a size case.
 Spec make_spec(const SizeCase& size, std::uint32_t seed);
+
+// Plausible model values for a D-state, U-action plant with M points; iK is Kmm^-1 of the
+// normalised inducing inputs' kernel minus a small multiple of the identity.
+void make_model_spec(ModelSpec& out, std::size_t D, std::size_t U, std::size_t M, std::uint32_t seed);
 
 // The lib encoder's view of a Spec (pointers into it).
 safepilco::BlobContents contents_of(const Spec& spec);

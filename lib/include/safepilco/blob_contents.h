@@ -37,6 +37,23 @@ struct GateDescription {
   SafeSet safe_set;                        // raw (un-normalised) state coordinates
 };
 
+// The predictive gate's dynamics model (blob v2 model section; blob_layout.h gives the
+// formulas). F = D + U inputs, E = D outputs, M = point_count inducing inputs. A null
+// description (point_count 0) writes a v1.0 blob without the section.
+struct ModelDescription {
+  std::uint16_t point_count = 0;           // M, 1 .. kMaxGatePoints; 0: no model
+  const float* input_mean = nullptr;       // [F]
+  const float* input_scale = nullptr;      // [F] > 0
+  const float* target_mean = nullptr;      // [E]
+  const float* target_scale = nullptr;     // [E] > 0
+  const float* inducing = nullptr;         // [M*F] normalised inputs
+  const float* lengthscales = nullptr;     // [E*F] > 0, normalised input units
+  const float* signal_variance = nullptr;  // [E] > 0
+  const float* noise_variance = nullptr;   // [E] > 0
+  const float* beta = nullptr;             // [E*M]
+  const float* inverse = nullptr;          // [E * M(M+1)/2] packed lower triangles of iK_a
+};
+
 struct MetadataDescription {
   const char* task_name = "";        // at most 31 printable ASCII characters
   const char* trainer_version = "";  // at most 15 printable ASCII characters
@@ -49,6 +66,7 @@ struct MetadataDescription {
 struct BlobContents {
   PolicyDescription policy;
   GateDescription gate;
+  ModelDescription model;
   MetadataDescription metadata;
 };
 

@@ -1,4 +1,4 @@
-// Freestanding blob encoder: writes a BlobContents as a format-v1 blob into a caller buffer, then
+// Freestanding blob encoder: writes a BlobContents as a format-v1 blob (v2 with a model) into a caller buffer, then
 // validates the result with the device loader's own checks, so that the host never writes a
 // blob the device would refuse. No heap; the same code runs on the host and on the target.
 #ifndef SAFEPILCO_BLOB_ENCODER_H_
@@ -15,7 +15,7 @@ namespace safepilco {
 enum class EncodeError : std::uint8_t {
   kOk = 0,
   kMissingArray,     // a pointer the policy kind / gate options need is null
-  kBadDims,          // zero dims, or basis count wrong for the kind
+  kBadDims,          // zero dims, basis count wrong for the kind, or D + U > 255 with a model
   kStringTooLong,    // task name or trainer version does not fit its field
   kBufferTooSmall,   // capacity < encoded_blob_size(contents)
   kInvalidContents,  // encoded, but the loader refuses it: see EncodeResult::validation

@@ -12,7 +12,7 @@ enum class BlobError : std::uint8_t {
   kNullBuffer,  // data == nullptr
   kTruncated,   // buffer shorter than the header, or than total_size
   kBadMagic,
-  kUnsupportedVersion,  // major != 1 or minor newer than this loader
+  kUnsupportedVersion,  // major not 1 or 2, or minor newer than this loader
   kBadHeaderSize,
   kBadTotalSize,    // total_size != sum of the parts, or above kMaxTotalSize
   kBadSectionSize,  // a section size disagrees with what its content implies
@@ -39,6 +39,8 @@ enum class BlobError : std::uint8_t {
   kDimsMismatch,           // blob dims differ from the firmware's plant
   kBoundsOutsideHardware,  // the blob's action bounds do not intersect the hardware bounds
   kForcedExportRefused,    // forced export and the firmware does not accept those
+  // Blob v2 model section (appended: the values above keep their numbers):
+  kModelDimsMismatch,  // model inputs != D + U or outputs != D
 };
 
 // Which part of the blob an error refers to.
@@ -88,6 +90,22 @@ enum class BlobField : std::uint8_t {
   kMetadataFlags,
   kMetadataReserved,
   kContentId,
+  // Blob v2 model section (appended):
+  kModelSize,
+  kModelInputDim,
+  kModelOutputDim,
+  kModelPointCount,
+  kModelReserved,
+  kModelInputMean,
+  kModelInputScale,
+  kModelTargetMean,
+  kModelTargetScale,
+  kModelInducing,
+  kModelLengthscales,
+  kModelSignalVariance,
+  kModelNoiseVariance,
+  kModelBeta,
+  kModelInverse,
 };
 
 struct LoadResult {

@@ -1,8 +1,11 @@
-// Blob format v1: the one definition of the byte layout, shared by the device loader, the
+// Blob format v1 and v2: the one definition of the byte layout, shared by the device loader, the
 // lib encoder and the host exporter. docs/blob-format.md explains every byte; keep them in step.
 //
 // A blob is, in this order, all little-endian, no padding between parts:
-//   header (32 B) | policy section | gate section | metadata section (76 B) | CRC-32 (4 B)
+//   v1.0: header (32 B) | policy section | gate section | metadata section (76 B) | CRC-32 (4 B)
+//   v2.0: header (32 B) | policy section | gate section | model section | metadata | CRC-32
+// v2.0 is v1.0 plus the dynamics-model section of the predictive gate; the header's reserved
+// u32 of v1 is its size. A blob without a model is written as v1.0, byte for byte as before.
 // The CRC-32 (zlib polynomial, = zlib.crc32) covers every byte before it.
 #ifndef SAFEPILCO_BLOB_LAYOUT_H_
 #define SAFEPILCO_BLOB_LAYOUT_H_
@@ -13,22 +16,25 @@
 namespace safepilco::blob {
 
 inline constexpr std::uint8_t kMagic[4] = {'S', 'P', 'C', 'B'};
-inline constexpr std::uint16_t kFormatMajor = 1;
+inline constexpr std::uint16_t kFormatMajor = 1;  // a blob without a model section
 inline constexpr std::uint16_t kFormatMinor = 0;
+inline constexpr std::uint16_t kFormatMajorModel = 2;  // a blob with a model section
+inline constexpr std::uint16_t kFormatMinorModel = 0;
 inline constexpr std::size_t kFloatSize = 4;
 inline constexpr std::size_t kCrcSize = 4;
 
 // Header: byte offsets.
 namespace header {
 inline constexpr std::size_t kMagic = 0;          // u8[4] "SPCB"
-inline constexpr std::size_t kVersionMajor = 4;   // u16, must be kFormatMajor
-inline constexpr std::size_t kVersionMinor = 6;   // u16, must be <= kFormatMinor
+inline constexpr std::size_t kVersionMajor = 4;   // u16, kFormatMajor or kFormatMajorModel
+inline constexpr std::size_t kVersionMinor = 6;   // u16, must be <= that major's minor
 inline constexpr std::size_t kTotalSize = 8;      // u32, whole blob including the CRC
 inline constexpr std::size_t kHeaderSize = 12;    // u32, must be header::kSize
 inline constexpr std::size_t kPolicySize = 16;    // u32, policy section bytes
 inline constexpr std::size_t kGateSize = 20;      // u32, gate section bytes
 inline constexpr std::size_t kMetadataSize = 24;  // u32, must be metadata::kSize
-inline constexpr std::size_t kReserved = 28;      // u32, must be 0
+inline constexpr std::size_t kReserved = 28;      // v1: u32, must be 0
+inline constexpr std::size_t kModelSize = 28;     // v2: u32, model section bytes (> 0)
 inline constexpr std::size_t kSize = 32;
 }  // namespace header
 
@@ -110,6 +116,36 @@ constexpr std::size_t gate_clause_size(std::size_t literal_count) {
   return gate::clause::kSize + literal_count * gate::literal::kSize;
 }
 
+// Model section (v2): the predictive gate's compact dynamics model, a sparse GP with M inducing
+// inputs shared by the E = D outputs, on the F = D + U inputs [x, u], predicting x_{t+1} - x_t.
+// A fixed 8-byte head, then float32 arrays, row-major, in this order:
+//   input_mean[F], input_scale[F]   z = ([x, u] - input_mean) / input_scale
+//   target_mean[E], target_scale[E] delta_a = target_mean_a + target_scale_a * (k_a . beta_a)
+//   inducing[M*F]                   z_i, normalised input coordinates
+//   lengthscales[E*F]               l_af > 0, normalised input units (not squared, not log)
+//   signal_variance[E]              sf2_a > 0: k_a(z, z_i) = sf2_a exp(-1/2 |(z - z_i) ./ l_a|^2)
+//   noise_variance[E]               sn2_a > 0, normalised target units
+//   beta[E*M]                       the mean weights, normalised target units
+//   inverse[E * M(M+1)/2]           iK_a packed lower triangle (row i: columns 0..i):
+//                                   var_a = target_scale_a^2 (max(0, sf2_a - k_a' iK_a k_a) + sn2_a)
+namespace model {
+inline constexpr std::size_t kInputDim = 0;    // u8 F, must be D + U
+inline constexpr std::size_t kOutputDim = 1;   // u8 E, must be D
+inline constexpr std::size_t kPointCount = 2;  // u16 M, 1 .. kMaxGatePoints
+inline constexpr std::size_t kReserved = 4;    // u32, must be 0
+inline constexpr std::size_t kArrays = 8;      // first float
+}  // namespace model
+
+// Number of float32 values of the model section's arrays, and its size.
+constexpr std::size_t model_packed_size(std::size_t points) { return points * (points + 1) / 2; }
+constexpr std::size_t model_float_count(std::size_t input_dim, std::size_t output_dim, std::size_t points) {
+  return 2 * input_dim + 2 * output_dim + points * input_dim + output_dim * input_dim + 2 * output_dim +
+         output_dim * points + output_dim * model_packed_size(points);
+}
+constexpr std::size_t model_section_size(std::size_t input_dim, std::size_t output_dim, std::size_t points) {
+  return model::kArrays + kFloatSize * model_float_count(input_dim, output_dim, points);
+}
+
 // Metadata section: fixed size.
 namespace metadata {
 inline constexpr std::size_t kTaskName = 0;  // char[32], NUL-terminated printable ASCII, NUL-padded
@@ -121,7 +157,7 @@ inline constexpr std::size_t kPredictedRisk = 56;  // f32 in [0, 1]
 inline constexpr std::size_t kRiskThreshold = 60;  // f32 in [0, 1]
 inline constexpr std::size_t kFlags = 64;          // u8 kFlag* bits, others 0
 inline constexpr std::size_t kReserved = 65;       // u8[3], must be 0
-inline constexpr std::size_t kContentId = 68;      // u64 FNV-1a 64 of the policy and gate sections
+inline constexpr std::size_t kContentId = 68;      // u64 FNV-1a 64 of the policy, gate (and model) sections
 inline constexpr std::size_t kSize = 76;
 inline constexpr std::uint8_t kFlagExportForced = 0x01;  // exported although risk > threshold
 inline constexpr std::uint8_t kKnownFlags = kFlagExportForced;

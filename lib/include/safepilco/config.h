@@ -21,6 +21,11 @@
 #ifndef SAFEPILCO_MAX_LITERALS_PER_CLAUSE
 #define SAFEPILCO_MAX_LITERALS_PER_CLAUSE 4
 #endif
+// Inducing inputs of the predictive gate's dynamics model (blob v2). The model's storage
+// (gate_model.h) is the firmware's, not the Controller's: this only bounds what a blob may carry.
+#ifndef SAFEPILCO_MAX_GATE_POINTS
+#define SAFEPILCO_MAX_GATE_POINTS 40
+#endif
 
 namespace safepilco {
 
@@ -29,10 +34,13 @@ inline constexpr std::size_t kMaxActionDim = SAFEPILCO_MAX_ACTION_DIM;
 inline constexpr std::size_t kMaxBasis = SAFEPILCO_MAX_BASIS;
 inline constexpr std::size_t kMaxClauses = SAFEPILCO_MAX_CLAUSES;
 inline constexpr std::size_t kMaxLiteralsPerClause = SAFEPILCO_MAX_LITERALS_PER_CLAUSE;
+inline constexpr std::size_t kMaxGatePoints = SAFEPILCO_MAX_GATE_POINTS;
+inline constexpr std::size_t kMaxGateInputs = kMaxStateDim + kMaxActionDim;  // F = D + U
 
 static_assert(kMaxStateDim >= 1 && kMaxStateDim <= 255, "state dim capacity out of range");
 static_assert(kMaxActionDim >= 1 && kMaxActionDim <= 255, "action dim capacity out of range");
 static_assert(kMaxBasis >= 1 && kMaxBasis <= 65535, "basis capacity out of range");
+static_assert(kMaxGatePoints >= 1 && kMaxGatePoints <= 255, "gate model points capacity out of range");
 
 }  // namespace safepilco
 
