@@ -29,6 +29,7 @@ add_library(safepilco_cli_lib STATIC
   src/evaluation.cc
   src/exporter.cc
   src/feasibility.cc
+  src/gate_model.cc
   src/inducing_points_hint.cc
   src/learning_curve.cc
   src/pil_comparison.cc
@@ -47,7 +48,7 @@ target_compile_definitions(safepilco_cli_lib PRIVATE SAFEPILCO_VERSION="${PROJEC
 target_link_libraries(safepilco_cli_lib
   PUBLIC safepilco::learn safepilco::core safepilco::envs safepilco::runtime tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
          fmt::fmt
-  PRIVATE safepilco::pil safepilco::warnings)
+  PRIVATE safepilco::pil safepilco::gp safepilco::warnings)
 
 # The commands live beside main(): only the binary uses them.
 add_executable(safepilco

@@ -3,8 +3,9 @@
 # sweep (GNU parallel, Slurm script) and report on tiny runs and crafted run.json fixtures.
 find_package(nlohmann_json 3 REQUIRED)
 
-add_executable(cli_unit_test task_file_test.cc export_inspect_test.cc pil_comparison_test.cc inducing_points_hint_test.cc)
-target_link_libraries(cli_unit_test PRIVATE safepilco::cli_lib GTest::gtest_main safepilco::warnings)
+add_executable(cli_unit_test task_file_test.cc export_inspect_test.cc gate_model_test.cc pil_comparison_test.cc
+  inducing_points_hint_test.cc)
+target_link_libraries(cli_unit_test PRIVATE safepilco::cli_lib safepilco::gp GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(cli_unit_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_end_to_end_test cli_end_to_end_test.cc cli_process.cc)

@@ -179,6 +179,37 @@ TEST_F(Cli, ExportInspectEval) {
   EXPECT_TRUE(contains(text.out, "gate interventions"));
 }
 
+// --gate-model-points: a v2 blob with the predictive gate's model, its error against the full GP
+// on stdout and in <stem>.gate-model.json, the model section in inspect; a bad M is a usage error.
+TEST_F(Cli, ExportWithAGateModel) {
+  const CliResult exported = cli({"export", "run", "--out", "gated.blob", "--gate-model-points", "8"});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_TRUE(contains(exported.out, "gate model: 8 inducing points")) << exported.out;
+  EXPECT_TRUE(contains(exported.out, "x0: mean RMS error")) << exported.out;
+  const nlohmann::json report = nlohmann::json::parse(slurp(path("gated.gate-model.json")));
+  EXPECT_EQ(report["points"], 8);
+  ASSERT_EQ(report["mean_rmse"].size(), 4u);  // tiny-pendulum (cart-pole): D = 4
+  for (std::size_t a = 0; a < 4; ++a) {
+    EXPECT_GE(report["mean_rmse"][a].get<double>(), 0.0);
+    EXPECT_LE(report["mean_rmse"][a].get<double>(), report["mean_max_error"][a].get<double>());
+  }
+  const CliResult inspected = cli({"inspect", "gated.blob"});
+  EXPECT_EXIT_CODE(inspected, 0);
+  EXPECT_TRUE(contains(inspected.out, "format 2.0")) << inspected.out;
+  EXPECT_TRUE(contains(inspected.out, "sparse GP, 8 inducing points, 5 inputs [x, u], 4 outputs")) << inspected.out;
+  const nlohmann::json d = nlohmann::json::parse(cli({"inspect", "--json", "gated.blob"}).out);
+  EXPECT_EQ(d["gate"]["model"]["inducing_points"], 8);
+  // Without the option the blob stays v1.0, byte for byte the training run's.
+  EXPECT_EQ(cli({"export", "run", "--out", "plain.blob"}).exit_code, 0);
+  EXPECT_EQ(slurp(path("plain.blob")), slurp(path("run/policy.blob")));
+  const CliResult too_many = cli({"export", "run", "--out", "x.blob", "--gate-model-points", "100000"});
+  EXPECT_EXIT_CODE(too_many, 2);
+  EXPECT_TRUE(contains(too_many.err, "SAFEPILCO_MAX_GATE_POINTS")) << too_many.err;
+  EXPECT_FALSE(fs::exists(path("x.blob")));
+  const CliResult evaluated = cli({"eval", "gated.blob", "--task", kTinyPendulum, "--episodes", "2"});
+  EXPECT_EXIT_CODE(evaluated, 0);
+}
+
 TEST_F(Cli, ExportRefusesARiskAboveEpsilonUnlessForced) {
   fs::copy(path("run"), path("risky"), fs::copy_options::recursive);
   nlohmann::json policy = nlohmann::json::parse(slurp(path("risky/policy.json")));

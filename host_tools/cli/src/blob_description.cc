@@ -159,15 +159,39 @@ std::string format_safe_set(const SafeSet& set) {
   return text;
 }
 
+namespace {
+
+// The v2 model section: dims and the per-output hyperparameters (device units).
+json describe_model(const GateModel& m) {
+  const std::size_t F = m.input_dim, E = m.output_dim;
+  json lengthscales = json::array();
+  for (std::size_t a = 0; a < E; ++a)
+    lengthscales.push_back(std::vector<float>(m.lengthscales + a * F, m.lengthscales + (a + 1) * F));
+  return {{"inducing_points", m.point_count},
+          {"input_dim", F},
+          {"output_dim", E},
+          {"input_mean", std::vector<float>(m.input_mean, m.input_mean + F)},
+          {"input_scale", std::vector<float>(m.input_scale, m.input_scale + F)},
+          {"target_mean", std::vector<float>(m.target_mean, m.target_mean + E)},
+          {"target_scale", std::vector<float>(m.target_scale, m.target_scale + E)},
+          {"lengthscales", lengthscales},
+          {"signal_variance", std::vector<float>(m.signal_variance, m.signal_variance + E)},
+          {"noise_variance", std::vector<float>(m.noise_variance, m.noise_variance + E)}};
+}
+
+}  // namespace
+
 json describe_blob(const BlobFile& file) {
-  return {{"file", file.path},
-          {"valid", true},
-          {"format", fmt::format("{}.{}", read_u16(file.bytes, blob::header::kVersionMajor),
-                                 read_u16(file.bytes, blob::header::kVersionMinor))},
-          {"size_bytes", read_u32(file.bytes, blob::header::kTotalSize)},
-          {"policy", describe_policy(file)},
-          {"gate", describe_gate(*file.blob)},
-          {"metadata", describe_metadata(file.blob->metadata)}};
+  json d = {{"file", file.path},
+            {"valid", true},
+            {"format", fmt::format("{}.{}", read_u16(file.bytes, blob::header::kVersionMajor),
+                                   read_u16(file.bytes, blob::header::kVersionMinor))},
+            {"size_bytes", read_u32(file.bytes, blob::header::kTotalSize)},
+            {"policy", describe_policy(file)},
+            {"gate", describe_gate(*file.blob)},
+            {"metadata", describe_metadata(file.blob->metadata)}};
+  if (file.model != nullptr && file.model->present()) d["gate"]["model"] = describe_model(*file.model);
+  return d;
 }
 
 std::string format_blob_description(const json& d) {
@@ -202,6 +226,15 @@ std::string format_blob_description(const json& d) {
                      "fallback", g["fallback"].get<std::string>());
   for (const char* key : {"fallback_action", "action_lo", "action_hi", "slew_limit"}) {
     if (g.contains(key)) out += fmt::format("  {:<15} {}\n", key, format_numbers(g[key]));
+  }
+  if (g.contains("model")) {
+    const json& mo = g["model"];
+    out += fmt::format("  {:<15} sparse GP, {} inducing points, {} inputs [x, u], {} outputs (x_next - x)\n",
+                       "dynamics model", mo["inducing_points"].get<int>(), mo["input_dim"].get<int>(),
+                       mo["output_dim"].get<int>());
+    out += fmt::format("  {:<15} {}\n  {:<15} {}\n", "target scale", format_numbers(mo["target_scale"]),
+                       "noise variance", format_numbers(mo["noise_variance"]));
+    append_matrix(out, "lengthscales", mo["lengthscales"]);
   }
   return out;
 }

@@ -31,7 +31,8 @@ BlobFile read_blob_file(const std::string& path) {
   file.path = path;
   file.bytes.assign(bytes.begin(), bytes.end());
   file.blob = std::make_unique<LoadedBlob>();
-  const LoadResult result = load_blob(file.bytes.data(), file.bytes.size(), file.blob.get());
+  file.model = std::make_unique<GateModel>();
+  const LoadResult result = load_blob(file.bytes.data(), file.bytes.size(), file.blob.get(), file.model.get());
   if (!result.ok()) {
     throw CliError(ExitCode::kInvalidBlob, path + ": not a valid policy blob: " + describe_load_error(result));
   }

@@ -8,6 +8,8 @@
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/cli/exporter.h"
 #include "safepilco/cli/run_directory.h"
+#include "safepilco/config.h"
+#include "safepilco/learn/json.h"
 #include "safepilco/learn/safety_schedule.h"
 
 namespace safepilco::cli {
@@ -19,11 +21,13 @@ struct ExportArgs {
   bool c_array = false;
   std::string symbol = "safepilco_blob";
   bool force = false;
+  int gate_model_points = 0;  // 0: no model section (a v1 blob)
 };
 
-// Every file an export writes: the blob and, with --c-array, <stem>.h and <stem>.c.
+// Every file an export writes: the blob, with --c-array <stem>.h and <stem>.c, with a gate model
+// <stem>.gate-model.json (its prediction error against the full GP).
 struct Outputs {
-  std::string blob, header, source;
+  std::string blob, header, source, model_report;
 };
 
 // Checked before anything is written: the symbol, that no output overwrites another, that each
@@ -41,13 +45,19 @@ Outputs plan_outputs(const ExportArgs& args) {
     files.push_back(outputs.header);
     files.push_back(outputs.source);
   }
+  if (args.gate_model_points > 0) {
+    std::filesystem::path stem(outputs.blob);
+    stem.replace_extension();
+    outputs.model_report = stem.string() + ".gate-model.json";
+    files.push_back(outputs.model_report);
+  }
   const auto same = [](const std::string& a, const std::string& b) {
     std::error_code error;
     return std::filesystem::weakly_canonical(a, error) == std::filesystem::weakly_canonical(b, error);
   };
   for (std::size_t i = 1; i < files.size(); ++i) {
     if (same(files[0], files[i])) {
-      throw CliError(ExitCode::kUsage, "-o " + outputs.blob + ": --c-array would write " + files[i] +
+      throw CliError(ExitCode::kUsage, "-o " + outputs.blob + ": would write " + files[i] +
                                            " over the blob; give the blob another extension (e.g. .blob)");
     }
   }
@@ -85,6 +95,13 @@ void run(const ExportArgs& args) {
   request.seed = seed_field(run, "seed", run_path(args.run_dir, run_file::kRun));
   request.predicted_risk = number_field(policy_file, "predicted_risk", policy_source, 0.0, 1.0);
   request.force = args.force;
+  ExportedGateModel gate_model;
+  if (args.gate_model_points > 0) {
+    const learn::TrainingState state =
+        learn::training_state_from_json(load_run_json(args.run_dir, run_file::kCheckpoint));
+    gate_model = build_gate_model(state, args.gate_model_points, request.seed);
+    request.gate_model = &gate_model.model;
+  }
   const std::vector<std::uint8_t> bytes = build_blob(request);
   write_file_atomically(outputs.blob, std::string(bytes.begin(), bytes.end()));
   const bool certified = learn::certified(request.predicted_risk, task.config.epsilon);
@@ -93,6 +110,19 @@ void run(const ExportArgs& args) {
                   request.predicted_risk, task.config.epsilon);
   std::printf("wrote %s (%zu bytes; task %s; %s)\n", outputs.blob.c_str(), bytes.size(), task.config.name.c_str(),
               verdict.c_str());
+  if (args.gate_model_points > 0) {
+    const GateModelReport& r = gate_model.report;
+    std::printf("gate model: %d inducing points (%s) on %d transitions; against the full GP, per state dimension:\n",
+                r.points, r.reused ? "the training model's" : "fitted for the export", r.data_points);
+    for (std::size_t a = 0; a < r.mean_rmse.size(); ++a) {
+      std::printf("  x%zu: mean RMS error %.4g (max %.4g), std RMS error %.4g; data std of the change %.4g\n", a,
+                  r.mean_rmse[a], r.mean_max_error[a], r.std_rmse[a], r.target_std[a]);
+    }
+    nlohmann::json report = r.json();
+    report["blob"] = outputs.blob;
+    write_file_atomically(outputs.model_report, report.dump(2) + "\n");
+    std::printf("wrote %s\n", outputs.model_report.c_str());
+  }
   if (args.c_array)
     write_c_array(bytes, outputs, args, fmt::format("Task {}, seed {}; {}.", task.config.name, request.seed, verdict));
 }
@@ -108,6 +138,12 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--symbol", args->symbol, "C symbol of the array")->capture_default_str();
   cmd->add_flag("--force", args->force,
                 "Export even when the predicted risk is not below epsilon (recorded in the blob)");
+  cmd->add_option("--gate-model-points", args->gate_model_points,
+                  fmt::format("Add the predictive gate's dynamics model with M inducing points (a v2 blob); without a "
+                              "value M = {}, the runtime's SAFEPILCO_MAX_GATE_POINTS",
+                              kMaxGatePoints))
+      ->expected(0, 1)
+      ->default_str(std::to_string(kMaxGatePoints));
   cmd->callback([args] { run(*args); });
 }
 

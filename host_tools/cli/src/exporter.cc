@@ -69,6 +69,7 @@ std::vector<std::uint8_t> build_blob(const ExportRequest& request) {
   // The flag records the decision taken on the double values; the float32 copies may round
   // across each other, so nothing downstream re-derives it from them.
   contents.metadata.export_forced = !certified;
+  if (request.gate_model != nullptr) contents.model = request.gate_model->description();
 
   std::vector<std::uint8_t> bytes(encoded_blob_size(contents));
   if (bytes.empty()) throw CliError(ExitCode::kInternal, "the policy's dimensions are invalid for the blob format");

@@ -17,6 +17,7 @@ struct BlobFile {
   std::string path;
   std::vector<std::uint8_t> bytes;
   std::unique_ptr<LoadedBlob> blob;  // validated content (large: kept off the stack)
+  std::unique_ptr<GateModel> model;  // a v2 blob's dynamics model (point_count 0 for v1)
 };
 
 // Throws CliError(kInputFile) when the file cannot be read, CliError(kInvalidBlob) naming the

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "safepilco/cli/gate_model.h"
 #include "safepilco/cli/task_file.h"
 #include "safepilco/learn/controllers.h"
 
@@ -19,7 +20,8 @@ struct ExportRequest {
   const TaskFile* task = nullptr;
   std::uint64_t seed = 0;
   double predicted_risk = 0.0;
-  bool force = false;  // export even when predicted_risk > epsilon (recorded in the blob)
+  bool force = false;                        // export even when predicted_risk > epsilon (recorded in the blob)
+  const CompactModel* gate_model = nullptr;  // the predictive gate's model: a v2 blob (none: v1)
 };
 
 // Throws CliError(kRiskAboveEpsilon) for an uncertified policy without force, CliError(kInternal)
