@@ -46,6 +46,7 @@ add_library(safepilco_runtime STATIC
   src/fast_math.cc
   src/names.cc
   src/policy.cc
+  src/predictive_gate.cc
   src/safe_set.cc
 )
 add_library(safepilco::runtime ALIAS safepilco_runtime)
@@ -84,7 +85,7 @@ target_compile_options(safepilco_runtime PRIVATE -ffp-contract=fast)
 set_source_files_properties(src/blob_encoder.cc src/blob_loader.cc src/controller.cc src/names.cc
   PROPERTIES COMPILE_OPTIONS -Os)
 set_source_files_properties(src/policy.cc src/controller_step.cc src/safe_set.cc src/fast_math.cc
-  PROPERTIES COMPILE_OPTIONS -O2)
+  src/predictive_gate.cc PROPERTIES COMPILE_OPTIONS -O2)
 if(TARGET safepilco_device_warnings)
   target_link_libraries(safepilco_runtime PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
 endif()

@@ -86,6 +86,12 @@ ConfigError validate(const ControllerConfig& config) {
     if (!finite(config.fallback.setpoint[d])) return ConfigError::kBadFallback;
   }
   if (!safe_set_valid(config.safe_set, D)) return ConfigError::kBadSafeSet;
+  const auto mode = static_cast<std::uint8_t>(config.predictive);
+  if (mode > static_cast<std::uint8_t>(PredictiveGate::kShrink)) return ConfigError::kBadPredictive;
+  if (config.predictive != PredictiveGate::kOff &&
+      (config.gate_models == nullptr || config.max_halvings < 1 || config.max_halvings > 16)) {
+    return ConfigError::kBadPredictive;
+  }
   return ConfigError::kOk;
 }
 
@@ -127,14 +133,20 @@ LoadResult Controller::install(Slot& slot) const {
   }
   slot.view.combine(config_.safe_set, &g.safe_set, config_.state_dim);
   slot.view.slew_limit = (g.flags & blob::gate::kFlagSlewLimit) != 0;
-  slot.view.policy_propagates_non_finite = blob.policy.kind == blob::PolicyKind::kLinear && !slot.view.slew_limit;
+  // The predictive gate judges every policy action: such a blob never takes the fast path.
+  const std::size_t index = &slot == &slots_[0] ? 0 : 1;
+  const GateModel* model = config_.predictive != PredictiveGate::kOff ? &config_.gate_models[index] : nullptr;
+  slot.model = model != nullptr && model->present() ? model : nullptr;
+  slot.view.policy_propagates_non_finite =
+      blob.policy.kind == blob::PolicyKind::kLinear && !slot.view.slew_limit && slot.model == nullptr;
   return {};
 }
 
 LoadResult Controller::load(const std::uint8_t* data, std::size_t size) {
   const Slot* active = active_.load(std::memory_order_acquire);
   const std::size_t target = active == &slots_[0] ? 1 : 0;
-  LoadResult result = load_blob(data, size, &slots_[target].blob);
+  GateModel* model = config_.predictive != PredictiveGate::kOff ? &config_.gate_models[target] : nullptr;
+  LoadResult result = load_blob(data, size, &slots_[target].blob, model);
   if (result.ok()) result = install(slots_[target]);
   if (!result.ok()) {
     ++counters_.blobs_rejected;

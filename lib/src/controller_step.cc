@@ -8,6 +8,7 @@
 #include "safepilco/controller.h"
 
 #include "linear_actions.h"
+#include "safepilco/predictive_gate.h"
 
 namespace safepilco {
 namespace {
@@ -68,9 +69,24 @@ inline __attribute__((always_inline)) FallbackReason Controller::check_state(con
   return FallbackReason::kNone;
 }
 
-// The general tail of a step: the action check, fallback, slew limit and bounds.
-StepStatus Controller::finish(StepStatus status, const LoadedBlob* blob, const GateView& view, const float* state,
+// The predicted next state's probability of leaving the blob's safe set is at most its epsilon.
+bool Controller::predicted_safe(const Slot& slot, const float* state, const float* action) const {
+  float mean[kMaxStateDim], variance[kMaxStateDim];
+  predict_next_state(*slot.model, state, action, mean, variance);
+  const float risk = probability_outside(slot.blob.gate.safe_set, mean, variance, config_.state_dim);
+  return risk <= slot.blob.metadata.risk_threshold;
+}
+
+void Controller::clamp(const GateView& view, float* action) const {
+  for (std::size_t a = 0; a < config_.action_dim; ++a) {
+    action[a] = action[a] < view.lo[a] ? view.lo[a] : (action[a] > view.hi[a] ? view.hi[a] : action[a]);
+  }
+}
+
+// The general tail of a step: the action check, fallback, slew limit, bounds and the predictive gate.
+StepStatus Controller::finish(StepStatus status, const Slot* active, const GateView& view, const float* state,
                               float* action) {
+  const LoadedBlob* blob = active != nullptr ? &active->blob : nullptr;
   const std::size_t U = config_.action_dim;
   if (status.fallback == FallbackReason::kNone && !all_finite(action, U)) {
     status.fallback = FallbackReason::kNonFiniteAction;
@@ -99,12 +115,37 @@ StepStatus Controller::finish(StepStatus status, const LoadedBlob* blob, const G
       action[a] = action[a] < view.lo[a] ? view.lo[a] : view.hi[a];
       clamped = true;
     }
-    previous_[a] = action[a];
   }
   if (clamped) {
     status.adjustments |= kAdjustClamped;
     ++counters_.clamped;
   }
+  // Predictive gate: the policy's action as it would be applied (limited and clamped) is judged
+  // by the model; the state is finite and inside the safe set here (check_state).
+  if (status.fallback == FallbackReason::kNone && active != nullptr && active->model != nullptr) {
+    ++counters_.predictive_checks;
+    if (!predicted_safe(*active, state, action)) {
+      float fallback[kMaxActionDim];
+      run_fallback(blob, state, true, fallback);
+      clamp(view, fallback);
+      bool accepted = false;
+      if (config_.predictive == PredictiveGate::kShrink) {
+        for (std::size_t k = 0; k < config_.max_halvings && !accepted; ++k) {
+          for (std::size_t a = 0; a < U; ++a) action[a] = fallback[a] + 0.5f * (action[a] - fallback[a]);
+          accepted = predicted_safe(*active, state, action);
+        }
+      }
+      if (accepted) {
+        status.adjustments |= kAdjustShrunk;
+        ++counters_.shrunk;
+      } else {
+        for (std::size_t a = 0; a < U; ++a) action[a] = fallback[a];
+        status.fallback = FallbackReason::kPredictedUnsafe;
+        ++counters_.predicted_unsafe;
+      }
+    }
+  }
+  for (std::size_t a = 0; a < U; ++a) previous_[a] = action[a];
   has_previous_ = true;
   status.latched = latched_;
   return status;
@@ -161,9 +202,11 @@ StepStatus Controller::checked_step(const Slot* active, const float* state, floa
   status.fallback = check_state(blob, view, state);
   if (status.fallback == FallbackReason::kNone) {
     if (!evaluated) blob->policy.evaluate(state, action);
-    if (!view.slew_limit && accept_unadjusted(view, config_.action_dim, action)) return status;  // latched_ is false
+    if (!view.slew_limit && active->model == nullptr && accept_unadjusted(view, config_.action_dim, action)) {
+      return status;  // latched_ is false
+    }
   }
-  return finish(status, blob, view, state, action);
+  return finish(status, active, view, state, action);
 }
 
 }  // namespace safepilco

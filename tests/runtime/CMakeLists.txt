@@ -38,10 +38,11 @@ function(safepilco_runtime_test name timeout)
     add_executable(${name}_test${suffix} $<TARGET_OBJECTS:${name}_objects>)
     target_link_libraries(${name}_test${suffix} PRIVATE safepilco_runtime_test_support)
     safepilco_use_board(${name}_test${suffix} ${board})
-    if(board STREQUAL "netduinoplus2" AND name STREQUAL "gate")
+    if(board STREQUAL "netduinoplus2" AND (name STREQUAL "gate" OR name STREQUAL "predictive_gate"))
       # gate_test keeps ten Controllers (11.8 KB each) statically, 134 KB of .bss: more than the
       # chip's 128 KiB at 0x20000000, within the 192 KiB QEMU's model maps there
-      # (ports/stm32f4/stm32f405.ld). The other tests and the PIL firmware fit the real 128 KiB.
+      # (ports/stm32f4/stm32f405.ld). predictive_gate_test keeps two GateModels (37 KB each at M = 40),
+      # a model spec and a 34 KB blob buffer. The other tests and the PIL firmware fit the real 128 KiB.
       target_link_options(${name}_test${suffix} PRIVATE -Wl,--defsym=__ram_size__=192K)
     endif()
     if(suffix)
@@ -59,6 +60,7 @@ safepilco_runtime_test(blob 120)
 safepilco_runtime_test(gate 60)
 safepilco_runtime_test(step_paths 120)
 safepilco_runtime_test(fast_math 120)
+safepilco_runtime_test(predictive_gate 120)
 
 # The policy store on a simulated NOR flash, power cut at every step (host: the nested cut loops
 # are many thousands of reboots; the store's code is the same freestanding code on the boards).

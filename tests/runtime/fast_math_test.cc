@@ -1,4 +1,4 @@
-// fast_expf / fast_sinf against double-precision exp / sin over dense sampling: every binade
+// fast_expf / fast_sinf / fast_erff against double-precision exp / sin / erf over dense sampling: every binade
 // (stepping through the float bit patterns) and a uniform grid, plus the special values.
 #include <cmath>
 #include <cstdint>
@@ -19,6 +19,7 @@ constexpr std::uint32_t kSamples = SAFEPILCO_FAST_MATH_SAMPLES;
 constexpr double kExpMaxRelative = 2.0e-7;
 constexpr double kSinMaxAbsolute = 1.5e-7;
 constexpr double kSinMaxRelativeSmall = 2.0e-7;  // |x| <= pi/4, no reduction
+constexpr double kErfMaxAbsolute = 4.0e-7;
 
 float from_bits(std::uint32_t b) {
   float f;
@@ -127,11 +128,42 @@ void test_sin() {
   harness::check(safepilco::fast_sinf(0.0f) == 0.0f, "fast_sinf(0) == 0");
 }
 
+// fast_erff over every binade of (1e-30, 3.4e38) and its mirror, and fast_normal_cdf on a grid.
+void test_erf() {
+  double worst = 0.0;
+  float worst_x = 0.0f;
+  bool odd = true;
+  auto measure = [&](float x) {
+    const double err = std::fabs(safepilco::fast_erff(x) - std::erf(static_cast<double>(x)));
+    if (err > worst) worst = err, worst_x = x;
+    odd &= safepilco::fast_erff(-x) == -safepilco::fast_erff(x);
+  };
+  sample(1e-30f, 3.4e38f, measure);
+  sample(1e-30f, 6.0f, measure);  // densely where erf is not yet 1 in float
+  harness::check(worst <= kErfMaxAbsolute && odd, "fast_erff: max absolute error %.3g at x = %.9g (limit %.1e), odd",
+                 worst, static_cast<double>(worst_x), kErfMaxAbsolute);
+  double worst_cdf = 0.0;
+  for (int i = -80000; i <= 80000; i += (kSamples < 200000 ? 40 : 1)) {
+    const double t = i * 1e-4;
+    const double ref = 0.5 * std::erfc(-t / std::sqrt(2.0));
+    worst_cdf = std::fmax(worst_cdf, std::fabs(safepilco::fast_normal_cdf(static_cast<float>(t)) - ref));
+  }
+  harness::check(worst_cdf <= kErfMaxAbsolute, "fast_normal_cdf on [-8, 8]: max absolute error %.3g (limit %.1e)",
+                 worst_cdf, kErfMaxAbsolute);
+  const float inf = std::numeric_limits<float>::infinity();
+  harness::check(safepilco::fast_erff(inf) == 1.0f && safepilco::fast_erff(-inf) == -1.0f &&
+                     std::isnan(safepilco::fast_erff(std::numeric_limits<float>::quiet_NaN())) &&
+                     safepilco::fast_erff(0.0f) == 0.0f && safepilco::fast_normal_cdf(-inf) == 0.0f &&
+                     safepilco::fast_normal_cdf(inf) == 1.0f,
+                 "fast_erff(+-Inf) == +-1, erf(NaN) is NaN, erf(0) == 0, cdf(-Inf) == 0, cdf(Inf) == 1");
+}
+
 }  // namespace
 
 int main() {
   test_exp();
   test_exp2_nonpositive();
   test_sin();
+  test_erf();
   return harness::finish();
 }

@@ -25,6 +25,14 @@ struct FallbackController {
   float setpoint[kMaxStateDim] = {};
 };
 
+// What the predictive gate does with a policy action whose predicted risk exceeds the blob's
+// epsilon (docs/runtime.md, "Predictive gate").
+enum class PredictiveGate : std::uint8_t {
+  kOff = 0,       // no prediction: the blob's model, if any, is not used (the default)
+  kFallback = 1,  // run the fallback instead
+  kShrink = 2,    // u <- u_fb + (u - u_fb) / 2 up to max_halvings times until acceptable, else fall back
+};
+
 struct ControllerConfig {
   std::uint8_t state_dim = 0;  // the plant's; a blob must match exactly
   std::uint8_t action_dim = 0;
@@ -33,14 +41,21 @@ struct ControllerConfig {
   FallbackController fallback;
   SafeSet safe_set;                   // the firmware's own envelope, checked in addition to the blob's
   bool accept_forced_export = false;  // install blobs exported with risk > threshold (--force)?
+  // Predictive gate: the firmware's storage for a v2 blob's dynamics model, one per A/B slot
+  // (gate_models[0], gate_models[1]; a GateModel is large, so the Controller does not embed it).
+  // Required (non-null) unless predictive is kOff; with kOff it is ignored.
+  PredictiveGate predictive = PredictiveGate::kOff;
+  std::uint8_t max_halvings = 4;  // kShrink: at most this many halvings (1 .. 16)
+  GateModel* gate_models = nullptr;
 };
 
 enum class ConfigError : std::uint8_t {
   kOk = 0,
-  kBadDims,      // 0 or above capacity
-  kBadBounds,    // non-finite or lo > hi
-  kBadFallback,  // non-finite, or offset outside the bounds
-  kBadSafeSet,   // too many clauses/literals, dim out of range, unknown relation, NaN bound
+  kBadDims,        // 0 or above capacity
+  kBadBounds,      // non-finite or lo > hi
+  kBadFallback,    // non-finite, or offset outside the bounds
+  kBadSafeSet,     // too many clauses/literals, dim out of range, unknown relation, NaN bound
+  kBadPredictive,  // unknown mode, no gate_models storage, or max_halvings outside 1 .. 16
 };
 
 ConfigError validate(const ControllerConfig& config);
@@ -103,7 +118,8 @@ class Controller {
   };
 
   struct Slot {
-    GateView view;  // first: the step's flags and literals at small offsets
+    GateView view;                     // first: the step's flags and literals at small offsets
+    const GateModel* model = nullptr;  // the predictive gate's model, when enabled and present
     LoadedBlob blob;
   };
 
@@ -113,7 +129,9 @@ class Controller {
   bool accept_unadjusted(const GateView& view, std::size_t U, const float* action);
   __attribute__((noinline)) StepStatus checked_step(const Slot* active, const float* state, float* action,
                                                     bool evaluated);
-  StepStatus finish(StepStatus status, const LoadedBlob* blob, const GateView& view, const float* state, float* action);
+  StepStatus finish(StepStatus status, const Slot* active, const GateView& view, const float* state, float* action);
+  bool predicted_safe(const Slot& slot, const float* state, const float* action) const;
+  void clamp(const GateView& view, float* action) const;
 
   // What every step touches comes first: small offsets from `this` (a VLDR/VSTR reaches 1020 B).
   std::atomic<const Slot*> active_{nullptr};  // one of slots_, or none; a pointer, so step() does no indexing

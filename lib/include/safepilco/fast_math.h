@@ -7,6 +7,10 @@
 //              88, NaN for NaN.
 //   fast_sinf: absolute error <= 1.5e-7 for |x| <= 6433; any finite x gives a value in [-1, 1]
 //              (inaccurate beyond 6433, 0 beyond 4e6); NaN for non-finite x.
+//   fast_erff: absolute error <= 4e-7 for every finite x (Abramowitz & Stegun 7.1.26 from |x| =
+//              0.5, whose own error is 1.5e-7, plus float32 rounding; the series below); +-1 for
+//              +-Inf, NaN for NaN; odd, and
+//              fast_normal_cdf = (1 + fast_erff(t / sqrt 2)) / 2 within 1.5e-7 + rounding.
 // Range reduction rounds with the 1.5 * 2^23 trick; Cody-Waite constants have 12 significant
 // bits so that n * hi is exact. Kernels are near-minimax polynomials (Chebyshev interpolation of
 // a long-double fit). Needs round-to-nearest; must not be built with -ffast-math.
@@ -123,6 +127,27 @@ inline float fast_sinf(float x) {
   if (__builtin_expect(!(__builtin_fabsf(x) <= kSinAccurateMax), 0)) return fast_sinf_wide(x);
   return sin_reduced(x);
 }
+
+// erf(x) = 1 - t (a1 + t (a2 + t (a3 + t (a4 + t a5)))) exp(-x^2), t = 1 / (1 + p |x|), odd in x
+// (the predictive gate's normal probabilities): one division and one fast_expf. Below |x| = 0.5,
+// where 1 - (...) cancels, the Maclaurin series to x^11 (truncation < 2e-8).
+inline float fast_erff(float x) {
+  const float ax = __builtin_fabsf(x);
+  if (ax < 0.5f) {
+    const float s = x * x;
+    return x * (1.128379167f +
+                s * (-0.3761263890f +
+                     s * (0.1128379167f + s * (-0.02686617064f + s * (0.005223977625f + s * -0.0008548327024f)))));
+  }
+  const float t = 1.0f / (1.0f + 0.3275911f * ax);
+  const float poly =
+      t * (0.254829592f + t * (-0.284496736f + t * (1.421413741f + t * (-1.453152027f + t * 1.061405429f))));
+  const float y = 1.0f - poly * fast_expf(-ax * ax);
+  return x < 0.0f ? -y : y;
+}
+
+// P(X <= t) for a standard normal X.
+inline float fast_normal_cdf(float t) { return 0.5f + 0.5f * fast_erff(t * 0.70710678118654752f); }
 
 }  // namespace safepilco
 

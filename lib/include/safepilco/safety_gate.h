@@ -20,6 +20,8 @@ enum class FallbackReason : std::uint8_t {
   kOutsideSafeSet,   // the state left the safe set this step (latches)
   kLatched,          // the safe set was left earlier and the latch was not reset
   kNonFiniteAction,  // the policy produced NaN or Inf
+  kPredictedUnsafe,  // predictive gate: the action's predicted next state leaves the safe set with
+                     // probability above epsilon (and shrinking, if enabled, found no acceptable one)
 };
 
 // Adjustments applied to the executed action (bit mask).
@@ -27,6 +29,7 @@ enum Adjustment : std::uint8_t {
   kAdjustNone = 0,
   kAdjustClamped = 0x01,      // clamped to the action bounds
   kAdjustSlewLimited = 0x02,  // limited to the slew rate
+  kAdjustShrunk = 0x04,       // predictive gate: moved toward the fallback's action until acceptable
 };
 
 struct alignas(4) StepStatus {  // alignas: one register, returned without byte shuffling
@@ -48,6 +51,10 @@ struct GateCounters {
   std::uint32_t slew_limited = 0;
   std::uint32_t blobs_accepted = 0;
   std::uint32_t blobs_rejected = 0;
+  // Predictive gate (blob v2 with a model, ControllerConfig::predictive != kOff):
+  std::uint32_t predictive_checks = 0;  // steps whose policy action was judged by the model
+  std::uint32_t predicted_unsafe = 0;   // of those, the fallback ran (kPredictedUnsafe)
+  std::uint32_t shrunk = 0;             // of those, a shrunk action was applied (kAdjustShrunk)
 };
 
 // True when every state[0 .. n) is finite. Branch-free: x * 0 is 0 for finite x, NaN otherwise.
