@@ -16,7 +16,31 @@ namespace {
 // variance far below the signal's) is raised to the smallest one the device accepts.
 constexpr double kMinScale = 1e-9;
 
+// The compact model's ridge on K_mm, relative to each output's signal variance (float32).
+constexpr double kFloatRidge = 1e-3;
+
 float to_float_scale(double v) { return static_cast<float>(v < kMinScale ? kMinScale : v); }
+
+// The FITC posterior on shared inducing inputs with a ridge of kFloatRidge * sf2_a on each
+// output's K_mm: iK = K_mm^-1 - (...)^-1 has entries up to about 1 / ridge (in units of sf2), and
+// float32 keeps k' iK k accurate only when they are moderate (gp1.m's 1e-6 is for double).
+core::GpPosterior float_conditioned(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                                    const Eigen::MatrixXd& hyp, const Eigen::MatrixXd& inducing, double ridge) {
+  const Eigen::Index F = inputs.cols(), E = targets.cols();
+  core::GpPosterior out;
+  out.inputs = inducing;
+  out.hyp = hyp;
+  out.beta.resize(inducing.rows(), E);
+  out.target_offset = Eigen::VectorXd::Zero(E);
+  for (Eigen::Index a = 0; a < E; ++a) {
+    const double sf2 = std::exp(2.0 * hyp(F, a));
+    const core::GpPosterior one = gp::matlab_fitc_posterior(inputs, targets.col(a), hyp.col(a), inducing, ridge * sf2);
+    out.beta.col(a) = one.beta.col(0);
+    out.iK.push_back(one.iK[0]);
+    out.target_offset(a) = one.target_offset.size() ? one.target_offset(0) : 0.0;
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -154,9 +178,11 @@ ExportedGateModel build_gate_model(const learn::TrainingState& state, int points
     options.num_inducing = points;
     sparse = gp::fit_sparse_gp(inputs, targets, options).posterior;
   }
+  sparse = float_conditioned(inputs, targets, sparse.hyp, sparse.inputs, kFloatRidge);
   // The reference: the full GP with the trainer's hyperparameters on all the run's data.
   const core::GpPosterior full = core::full_gp_posterior(inputs, targets, state.model_hyp);
   out.model = compact_model(sparse, state.norm_mean, state.norm_std, inputs);
+  out.sparse = sparse;
   const gp::PointPrediction pc = gp::predict_points(sparse, inputs), pf = gp::predict_points(full, inputs);
   const Eigen::Index F = inputs.cols();
   for (Eigen::Index a = 0; a < D; ++a) {

@@ -47,6 +47,7 @@ struct GateModelReport {
 struct ExportedGateModel {
   CompactModel model;
   GateModelReport report;
+  core::GpPosterior sparse;  // the double-precision source of `model` (planning coordinates)
 };
 
 // Fits (or reuses) the M-point FITC model from a run's checkpoint. Throws CliError(kUsage) when M
