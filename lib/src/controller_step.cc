@@ -8,7 +8,6 @@
 #include "safepilco/controller.h"
 
 #include "linear_actions.h"
-#include "safepilco/predictive_gate.h"
 
 namespace safepilco {
 namespace {
@@ -71,10 +70,7 @@ inline __attribute__((always_inline)) FallbackReason Controller::check_state(con
 
 // The predicted next state's probability of leaving the blob's safe set is at most its epsilon.
 bool Controller::predicted_safe(const Slot& slot, const float* state, const float* action) const {
-  float mean[kMaxStateDim], variance[kMaxStateDim];
-  predict_next_state(*slot.model, state, action, mean, variance);
-  const float risk = probability_outside(slot.blob.gate.safe_set, mean, variance, config_.state_dim);
-  return risk <= slot.blob.metadata.risk_threshold;
+  return config_.risk(*slot.model, slot.blob.gate.safe_set, state, action) <= slot.blob.metadata.risk_threshold;
 }
 
 void Controller::clamp(const GateView& view, float* action) const {

@@ -142,4 +142,10 @@ float probability_outside(const SafeSet& set, const float* mean, const float* va
   return total < 0.0f ? 0.0f : (total > 1.0f ? 1.0f : total);
 }
 
+float predicted_risk(const GateModel& model, const SafeSet& set, const float* state, const float* action) {
+  float mean[kMaxStateDim], variance[kMaxStateDim];
+  predict_next_state(model, state, action, mean, variance);
+  return probability_outside(set, mean, variance, model.output_dim);
+}
+
 }  // namespace safepilco

@@ -13,6 +13,7 @@
 #include "safepilco/blob_loader.h"
 #include "safepilco/board.h"
 #include "safepilco/controller.h"
+#include "safepilco/predictive_gate.h"
 
 namespace {
 
@@ -20,7 +21,7 @@ using safepilco::bench::BenchSize;
 namespace board = safepilco::board;
 
 constexpr int kRepetitions = 100;
-constexpr std::size_t kBlobCapacity = 4096;
+constexpr std::size_t kBlobCapacity = 16384;  // SafeCars with a 40-point gate model: 15.9 KB
 
 std::uint8_t g_blob[kBlobCapacity];
 safepilco::LoadedBlob g_loaded;
@@ -94,12 +95,70 @@ bool bench(const BenchSize& size) {
   return true;
 }
 
+// The predictive gate (docs/runtime.md): SafeCars' policy (RBF 40, D = 4, U = 1, its clause)
+// with an M-point model, the gate in fallback mode; the state and its prediction are safe, so
+// every step evaluates the policy and judges its action. Prints
+//   BENCH-GATE {"task": "SafeCars", "points": M, "instructions": I, "gate_instructions": G,
+//               "blob_bytes": B, "model_bytes": S}
+// I: the whole step (gate + policy + prediction + risk), G: I minus the same step without the gate.
+safepilco::GateModel g_gate_models[2];  // the firmware's model storage (one per A/B slot)
+
+bool bench_predictive(const BenchSize& size, std::uint16_t points) {
+  safepilco::SyntheticPolicy spec = safepilco::bench::synthetic_policy(size);
+  spec.model_points = points;
+  const std::size_t blob_size = safepilco::make_synthetic_blob(spec, g_blob, sizeof g_blob);
+  safepilco::ControllerConfig config = config_for(size);
+  config.predictive = safepilco::PredictiveGate::kFallback;
+  config.gate_models = g_gate_models;
+  config.risk = safepilco::predicted_risk;
+  static safepilco::Controller* controller = nullptr;
+  alignas(safepilco::Controller) static unsigned char storage[sizeof(safepilco::Controller)];
+  if (controller != nullptr) controller->~Controller();
+  controller = new (storage) safepilco::Controller(config);
+  if (blob_size == 0 || !controller->load(g_blob, blob_size).ok()) {
+    std::printf("bench gate M=%u: blob refused\n", static_cast<unsigned>(points));
+    return false;
+  }
+  float state[safepilco::kMaxStateDim];
+  float action[safepilco::kMaxActionDim];
+  safepilco::Lcg random{777u};
+  random.fill(state, size.state_dim, -0.5f, 0.5f);
+  state[0] = 0.5f;
+  const safepilco::StepStatus status = controller->step(state, action);
+  if (!status.used_policy() || controller->counters().predictive_checks != 1) {
+    std::printf("bench gate M=%u: the gate did not run the policy (reason %d)\n", static_cast<unsigned>(points),
+                static_cast<int>(status.fallback));
+    return false;
+  }
+  const std::uint32_t overhead = mean_instructions([&] { empty_step(state, action); });
+  const std::uint32_t step = mean_instructions([&] { controller->step(state, action); });
+  // The same blob without the gate: the plain step of this policy.
+  safepilco::ControllerConfig plain = config_for(size);
+  controller->~Controller();
+  controller = new (storage) safepilco::Controller(plain);
+  controller->load(g_blob, blob_size);
+  const std::uint32_t ungated = mean_instructions([&] { controller->step(state, action); });
+  const std::size_t model_bytes =
+      safepilco::blob::model_section_size(std::size_t{size.state_dim} + size.action_dim, size.state_dim, points);
+  std::printf(
+      "BENCH-GATE {\"task\": \"%s\", \"points\": %u, \"instructions\": %lu, \"gate_instructions\": %lu, "
+      "\"blob_bytes\": %u, \"model_bytes\": %u, \"gate_model_ram\": %u}\n",
+      size.task, static_cast<unsigned>(points), static_cast<unsigned long>(step - overhead),
+      static_cast<unsigned long>(step - ungated), static_cast<unsigned>(blob_size), static_cast<unsigned>(model_bytes),
+      static_cast<unsigned>(sizeof(safepilco::GateModel)));
+  return true;
+}
+
 }  // namespace
 
 int main() {
   board::counter_start();
   int failures = 0;
   for (const BenchSize& size : safepilco::bench::kBenchSizes) failures += bench(size) ? 0 : 1;
+  for (std::uint16_t points : {10, 20, 40}) {
+    if (points <= safepilco::kMaxGatePoints)
+      failures += bench_predictive(safepilco::bench::kBenchSizes[5], points) ? 0 : 1;
+  }
   std::printf("BENCH-DONE board=%s failures=%d\n", board::name(), failures);
   return failures;
 }

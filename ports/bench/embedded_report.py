@@ -26,9 +26,11 @@ def run_bench(emulator, firmware):
     if done.returncode != 0:
         sys.exit(f"bench firmware failed (exit {done.returncode}):\n{done.stdout}{done.stderr}")
     steps = [json.loads(line[len("BENCH "):]) for line in done.stdout.splitlines() if line.startswith("BENCH {")]
+    gate = [json.loads(line[len("BENCH-GATE "):]) for line in done.stdout.splitlines()
+            if line.startswith("BENCH-GATE {")]
     if not steps:
         sys.exit(f"bench firmware printed no results:\n{done.stdout}")
-    return steps
+    return steps, gate
 
 
 def sections(size_tool, elf):
@@ -132,12 +134,17 @@ def main():
     parser.add_argument("--out", required=True)
     args = parser.parse_args()
 
-    steps = run_bench(args.emulator.split("|"), args.bench)
+    steps, gate = run_bench(args.emulator.split("|"), args.bench)
     size = runtime_size(args.size_tool, args.probe, args.baseline)
     stack = stack_depth(args.runtime_objects)
     by_task = {step["task"]: step for step in steps}
     targets = [dict(t, measured=by_task[t["task"]]["instructions"],
                     met=by_task[t["task"]]["instructions"] <= t["max_instructions"]) for t in TARGETS]
+    gate20 = [g for g in gate if g["task"] == "SafeCars" and g["points"] == 20]
+    if gate20:
+        targets.append({"what": "SafeCars (RBF 40) with the predictive gate, M = 20: gate + policy step",
+                        "max_instructions": 20000, "measured": gate20[0]["instructions"],
+                        "met": gate20[0]["instructions"] <= 20000})
     targets.append({"what": "runtime + loader + gate flash (.text + .rodata), no printf",
                     "max_bytes": FLASH_TARGET_BYTES, "measured": size["flash_bytes"],
                     "met": size["flash_bytes"] <= FLASH_TARGET_BYTES})
@@ -148,6 +155,7 @@ def main():
         "counter": "instructions retired under qemu-system-arm -icount shift=0 (SysTick, 40 per tick), "
                    "mean of 100 steps minus the loop around an empty call",
         "steps": steps,
+        "predictive_gate": gate,
         "runtime_size": size,
         "stack": stack,
         "targets_cortex_m4f": targets,
@@ -161,6 +169,9 @@ def main():
     for step in steps:
         print(f"{step['task']:>16} {step['state']}/{step['action']} basis {step['basis']:>2}: "
               f"{step['instructions']:>6} instructions (policy {step['policy_instructions']})")
+    for g in gate:
+        print(f"{g['task']:>16} predictive gate M = {g['points']:>2}: {g['instructions']:>6} instructions "
+              f"(gate {g['gate_instructions']}), blob {g['blob_bytes']} B (model {g['model_bytes']} B)")
     print(f"runtime flash {size['flash_bytes']} B, static RAM {size['static_ram_bytes']} B, "
           f"max stack {stack['max_depth_bytes']} B")
     for target in targets:

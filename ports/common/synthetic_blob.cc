@@ -19,6 +19,20 @@ struct Parameters {
 };
 Parameters g_parameters;  // static: too large for a small stack
 
+struct ModelParameters {
+  float input_mean[kMaxGateInputs];
+  float input_scale[kMaxGateInputs];
+  float target_mean[kMaxStateDim];
+  float target_scale[kMaxStateDim];
+  float inducing[kMaxGatePoints * kMaxGateInputs];
+  float lengthscales[kMaxStateDim * kMaxGateInputs];
+  float signal_variance[kMaxStateDim];
+  float noise_variance[kMaxStateDim];
+  float beta[kMaxStateDim * kMaxGatePoints];
+  float inverse[kMaxStateDim * blob::model_packed_size(kMaxGatePoints)];
+};
+ModelParameters g_model;
+
 void copy_or_fill(Lcg& random, const float* given, float* out, std::size_t count, float lo, float hi) {
   for (std::size_t i = 0; i < count; ++i) out[i] = given != nullptr ? given[i] : random.next(lo, hi);
 }
@@ -61,6 +75,33 @@ std::size_t make_synthetic_blob(const SyntheticPolicy& spec, std::uint8_t* out, 
     policy.rbf_weights = p.weights;
   }
   contents.gate.safe_set = spec.safe_set;
+  const std::size_t m = spec.model_points, f = d + u, packed = blob::model_packed_size(m);
+  if (m > kMaxGatePoints) return 0;
+  if (m > 0) {
+    ModelParameters& g = g_model;
+    random.fill(g.input_mean, f, -0.1f, 0.1f);
+    random.fill(g.input_scale, f, 0.5f, 2.0f);
+    random.fill(g.target_mean, d, -0.001f, 0.001f);
+    random.fill(g.target_scale, d, 0.005f, 0.02f);
+    random.fill(g.inducing, m * f, -1.5f, 1.5f);
+    random.fill(g.lengthscales, d * f, 0.5f, 3.0f);
+    for (std::size_t a = 0; a < d; ++a) g.signal_variance[a] = 1.0f;
+    random.fill(g.noise_variance, d, 1e-4f, 1e-2f);
+    random.fill(g.beta, d * m, -1.0f, 1.0f);
+    for (std::size_t a = 0; a < d; ++a) {
+      for (std::size_t i = 0, k = 0; i < m; ++i) {
+        for (std::size_t j = 0; j <= i; ++j, ++k)
+          g.inverse[a * packed + k] = i == j ? 0.5f : random.next(-0.01f, 0.01f);
+      }
+    }
+    ModelDescription& model = contents.model;
+    model.point_count = spec.model_points;
+    model.input_mean = g.input_mean, model.input_scale = g.input_scale;
+    model.target_mean = g.target_mean, model.target_scale = g.target_scale;
+    model.inducing = g.inducing, model.lengthscales = g.lengthscales;
+    model.signal_variance = g.signal_variance, model.noise_variance = g.noise_variance;
+    model.beta = g.beta, model.inverse = g.inverse;
+  }
   contents.metadata.task_name = spec.task;
   contents.metadata.trainer_version = "synthetic";
   contents.metadata.seed = spec.seed;

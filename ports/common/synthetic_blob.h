@@ -33,6 +33,9 @@ struct SyntheticPolicy {
   const float* input_scale = nullptr;  // [D]; null: random in [0.5, 2]
   float amplitude = 0.0f;              // squash bound e of every output; <= 0: random in [1, 2]
   SafeSet safe_set;
+  // > 0: a 2.0 blob with a random dynamics model of this many inducing points (inputs and
+  // lengthscales of a normalised model, a small change x_{t+1} - x_t, a diagonally dominant iK).
+  std::uint16_t model_points = 0;
 };
 
 // Encodes the blob into out[0 .. capacity); returns its size, 0 if the encoder refused it.

@@ -181,6 +181,7 @@ ControllerConfig drift_config(PredictiveGate mode, std::uint8_t halvings = 4) {
   c.predictive = mode;
   c.max_halvings = halvings;
   c.gate_models = loaded_models;
+  c.risk = safepilco::predicted_risk;
   return c;
 }
 
@@ -249,6 +250,10 @@ void test_controller() {
                  "config: predictive gate without model storage refused");
   bad = drift_config(PredictiveGate::kShrink, 0);
   harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadPredictive, "config: 0 halvings refused");
+  bad = drift_config(PredictiveGate::kFallback);
+  bad.risk = nullptr;
+  harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadPredictive,
+                 "config: predictive gate without its risk function refused");
   bad = drift_config(PredictiveGate::kOff);
   bad.gate_models = nullptr;
   harness::check(safepilco::validate(bad) == safepilco::ConfigError::kOk, "config: gate off needs no storage");

@@ -33,6 +33,11 @@ enum class PredictiveGate : std::uint8_t {
   kShrink = 2,    // u <- u_fb + (u - u_fb) / 2 up to max_halvings times until acceptable, else fall back
 };
 
+// P(next state outside `set`) for (state, action) under the model: safepilco::predicted_risk
+// (predictive_gate.h). A pointer in the configuration, so that a firmware without the predictive
+// gate does not link its code.
+using PredictedRisk = float (*)(const GateModel& model, const SafeSet& set, const float* state, const float* action);
+
 struct ControllerConfig {
   std::uint8_t state_dim = 0;  // the plant's; a blob must match exactly
   std::uint8_t action_dim = 0;
@@ -43,10 +48,11 @@ struct ControllerConfig {
   bool accept_forced_export = false;  // install blobs exported with risk > threshold (--force)?
   // Predictive gate: the firmware's storage for a v2 blob's dynamics model, one per A/B slot
   // (gate_models[0], gate_models[1]; a GateModel is large, so the Controller does not embed it).
-  // Required (non-null) unless predictive is kOff; with kOff it is ignored.
+  // gate_models and risk are required (non-null) unless predictive is kOff; with kOff ignored.
   PredictiveGate predictive = PredictiveGate::kOff;
   std::uint8_t max_halvings = 4;  // kShrink: at most this many halvings (1 .. 16)
   GateModel* gate_models = nullptr;
+  PredictedRisk risk = nullptr;  // &safepilco::predicted_risk
 };
 
 enum class ConfigError : std::uint8_t {
@@ -55,7 +61,7 @@ enum class ConfigError : std::uint8_t {
   kBadBounds,      // non-finite or lo > hi
   kBadFallback,    // non-finite, or offset outside the bounds
   kBadSafeSet,     // too many clauses/literals, dim out of range, unknown relation, NaN bound
-  kBadPredictive,  // unknown mode, no gate_models storage, or max_halvings outside 1 .. 16
+  kBadPredictive,  // unknown mode, no gate_models storage or risk, or max_halvings outside 1 .. 16
 };
 
 ConfigError validate(const ControllerConfig& config);

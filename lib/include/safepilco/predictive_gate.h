@@ -24,6 +24,10 @@ void predict_next_state(const GateModel& model, const float* x, const float* u, 
 // empty set (no clauses) gives 0. The result is clamped to [0, 1]; accuracy: docs/runtime.md.
 float probability_outside(const SafeSet& set, const float* mean, const float* variance, std::size_t state_dim);
 
+// probability_outside of predict_next_state: the Controller's ControllerConfig::risk. D is the
+// model's output dim.
+float predicted_risk(const GateModel& model, const SafeSet& set, const float* state, const float* action);
+
 }  // namespace safepilco
 
 #endif  // SAFEPILCO_PREDICTIVE_GATE_H_
