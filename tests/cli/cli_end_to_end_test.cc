@@ -208,6 +208,22 @@ TEST_F(Cli, ExportWithAGateModel) {
   EXPECT_FALSE(fs::exists(path("x.blob")));
   const CliResult evaluated = cli({"eval", "gated.blob", "--task", kTinyPendulum, "--episodes", "2"});
   EXPECT_EXIT_CODE(evaluated, 0);
+  // eval --gate predictive: every policy step is judged (no constraint: risk 0, no fallback).
+  const CliResult predictive =
+      cli({"eval", "gated.blob", "--task", kTinyPendulum, "--episodes", "2", "--gate", "predictive", "--json"});
+  ASSERT_EQ(predictive.exit_code, 0) << predictive.err;
+  const nlohmann::json r = nlohmann::json::parse(predictive.out);
+  EXPECT_EQ(r["gate"], "predictive");
+  EXPECT_EQ(r["predictive_checks"].get<int>(), r["steps"].get<int>());
+  EXPECT_EQ(r["predicted_unsafe"], 0);
+  const CliResult text = cli({"eval", "gated.blob", "--task", kTinyPendulum, "--gate", "predictive-shrink"});
+  EXPECT_EXIT_CODE(text, 0);
+  EXPECT_TRUE(contains(text.out, "predictive gate (shrink):")) << text.out;
+  // A v1 blob has no model for the predictive gate; a bad fallback action is a usage error.
+  const CliResult no_model = cli({"eval", "plain.blob", "--task", kTinyPendulum, "--gate", "predictive"});
+  EXPECT_EXIT_CODE(no_model, 2);
+  EXPECT_TRUE(contains(no_model.err, "--gate-model-points")) << no_model.err;
+  EXPECT_EXIT_CODE(cli({"eval", "plain.blob", "--task", kTinyPendulum, "--fallback-action", "1,2"}), 2);
 }
 
 TEST_F(Cli, ExportRefusesARiskAboveEpsilonUnlessForced) {

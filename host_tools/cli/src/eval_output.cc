@@ -40,7 +40,13 @@ nlohmann::json eval_report_json(const EvalReport& report, const TaskFile& task, 
           {"steps", report.steps},
           {"violations", report.violations},
           {"violating_episodes", report.violating_episodes},
-          {"interventions", report.interventions}};
+          {"interventions", report.interventions},
+          {"gate", options.gate == EvalGate::kPlain
+                       ? "plain"
+                       : (options.gate == EvalGate::kPredictive ? "predictive" : "predictive-shrink")},
+          {"predictive_checks", report.predictive_checks},
+          {"predicted_unsafe", report.predicted_unsafe},
+          {"shrunk", report.shrunk}};
 }
 
 std::string format_eval_report(const EvalReport& report, const TaskFile& task, const EvalOptions& options) {
@@ -57,6 +63,11 @@ std::string format_eval_report(const EvalReport& report, const TaskFile& task, c
       "return {:.4f} +- {:.4f}; violations {} steps in {} of {} episodes; gate interventions {} of {} steps\n",
       report.mean_return, report.std_return, report.violations, report.violating_episodes, report.episodes.size(),
       report.interventions, report.steps);
+  if (options.gate != EvalGate::kPlain) {
+    out += fmt::format("predictive gate ({}): {} steps judged, {} fallbacks, {} shrunk actions\n",
+                       options.gate == EvalGate::kPredictive ? "fall back" : "shrink", report.predictive_checks,
+                       report.predicted_unsafe, report.shrunk);
+  }
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include "safepilco/controller.h"
 #include "safepilco/envs/episode_driver.h"
 #include "safepilco/envs/registry.h"
+#include "safepilco/predictive_gate.h"
 
 namespace safepilco::cli {
 namespace {
@@ -103,7 +104,30 @@ void check_blob_fits(const BlobFile& blob, const envs::Env& plant, const TaskFil
 
 EvalReport evaluate_blob(const BlobFile& blob, const TaskFile& task, envs::Env& plant, const EvalOptions& options) {
   check_blob_fits(blob, plant, task);
-  auto controller = std::make_unique<Controller>(controller_config(plant));
+  ControllerConfig config = controller_config(plant);
+  if (!options.fallback_action.empty()) {
+    if (options.fallback_action.size() != static_cast<std::size_t>(config.action_dim)) {
+      throw CliError(ExitCode::kUsage, "--fallback-action: " + std::to_string(options.fallback_action.size()) +
+                                           " values for " + std::to_string(config.action_dim) + " actions");
+    }
+    for (std::size_t a = 0; a < config.action_dim; ++a)
+      config.fallback.offset[a] = static_cast<float>(options.fallback_action[a]);
+    if (validate(config) != ConfigError::kOk) {
+      throw CliError(ExitCode::kUsage, "--fallback-action: outside the plant's action bounds");
+    }
+  }
+  auto models = std::make_unique<GateModel[]>(2);
+  if (options.gate != EvalGate::kPlain) {
+    if (blob.model == nullptr || !blob.model->present()) {
+      throw CliError(ExitCode::kUsage, blob.path +
+                                           ": --gate predictive needs a blob with a dynamics model (format 2.0: "
+                                           "safepilco export --gate-model-points M)");
+    }
+    config.predictive = options.gate == EvalGate::kPredictive ? PredictiveGate::kFallback : PredictiveGate::kShrink;
+    config.gate_models = models.get();
+    config.risk = predicted_risk;
+  }
+  auto controller = std::make_unique<Controller>(config);
   const LoadResult loaded = controller->load(blob.bytes.data(), blob.bytes.size());
   if (!loaded.ok()) {
     throw CliError(ExitCode::kInvalidBlob,
@@ -120,6 +144,9 @@ EvalReport evaluate_blob(const BlobFile& blob, const TaskFile& task, envs::Env& 
     report.violating_episodes += episode.violations > 0 ? 1 : 0;
     report.interventions += episode.interventions;
   }
+  report.predictive_checks = static_cast<int>(controller->counters().predictive_checks);
+  report.predicted_unsafe = static_cast<int>(controller->counters().predicted_unsafe);
+  report.shrunk = static_cast<int>(controller->counters().shrunk);
   double squares = 0.0;
   for (const EvalEpisode& episode : report.episodes) {
     squares += (episode.episode_return - report.mean_return) * (episode.episode_return - report.mean_return);

@@ -14,7 +14,13 @@
 
 namespace safepilco::cli {
 
+// Which safety gate the runtime runs (docs/runtime.md): the plain gate, or the predictive gate
+// on the blob's dynamics model (a 2.0 blob) falling back or shrinking the action.
+enum class EvalGate { kPlain, kPredictive, kPredictiveShrink };
+
 struct EvalOptions {
+  EvalGate gate = EvalGate::kPlain;
+  std::vector<double> fallback_action;  // the firmware fallback's constant action (empty: zero)
   int episodes = 1;
   int steps = 100;         // control decisions per episode (each applied for SUBS env steps)
   std::uint64_t seed = 0;  // episode e resets the plant with seed + e (as the PIL driver does)
@@ -44,6 +50,9 @@ struct EvalReport {
   int violations = 0;
   int violating_episodes = 0;
   int interventions = 0;
+  int predictive_checks = 0;  // predictive gate: judged steps, fallbacks, shrunk actions
+  int predicted_unsafe = 0;
+  int shrunk = 0;
 };
 
 // The task's plant: make_env(env, params), checked against the task file's dimensions. Unknown
@@ -58,7 +67,8 @@ EvalOptions default_eval_options(const TaskFile& task);
 // Throws CliError(kMismatch) when the blob's state or action dimension differs from the plant's.
 void check_blob_fits(const BlobFile& blob, const envs::Env& plant, const TaskFile& task);
 
-// `plant`: make_plant()'s, without the action repeat.
+// `plant`: make_plant()'s, without the action repeat. A predictive gate on a blob without a model
+// section throws CliError(kUsage).
 EvalReport evaluate_blob(const BlobFile& blob, const TaskFile& task, envs::Env& plant, const EvalOptions& options);
 
 }  // namespace safepilco::cli
