@@ -49,6 +49,12 @@ foreach(board ${boards})
   add_executable(safepilco_bench_step${suffix} bench_step.cc)
   target_link_libraries(safepilco_bench_step${suffix} PRIVATE safepilco_synthetic_blob safepilco_device_warnings)
   safepilco_use_board(safepilco_bench_step${suffix} ${board})
+  if(board STREQUAL "netduinoplus2")
+    # The predictive-gate benchmark keeps two GateModels (37 KB each at the default capacity) and
+    # a 16 KB blob buffer: above the chip's 128 KiB at 0x20000000, within the 192 KiB QEMU maps
+    # there (as gate_test, tests/runtime/CMakeLists.txt).
+    target_link_options(safepilco_bench_step${suffix} PRIVATE -Wl,--defsym=__ram_size__=192K)
+  endif()
   if(SAFEPILCO_BUILD_TESTS)
     add_test(NAME bench.embedded_step_smoke.${board} COMMAND safepilco_bench_step${suffix})
     set_tests_properties(bench.embedded_step_smoke.${board} PROPERTIES TIMEOUT 120 LABELS bench)
