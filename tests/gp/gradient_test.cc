@@ -2,7 +2,6 @@
 // (hyperparameters and inducing inputs), the softplus/prior objective, the hypCurb penalty.
 #include <gtest/gtest.h>
 
-#include "cholesky.h"
 #include "fit_common.h"
 #include "fitc.h"
 #include "full_gp.h"
@@ -96,26 +95,6 @@ TEST(GradientCheck, HypCurbPenaltyAwayFromTheReference) {
   const Eigen::VectorXd fd = central_difference(f, hyp.col(0), 1e-7);
   EXPECT_LT((r.dnlml.col(0) - fd).cwiseAbs().maxCoeff() / fd.cwiseAbs().maxCoeff(), kFdTol);
   EXPECT_GT(r.nlml(0) - matlab_gpr(p.X, Y, hyp).nlml(0), 1.0);  // the penalty is active
-}
-
-}  // namespace
-}  // namespace safepilco::gp
-
-namespace safepilco::gp {
-namespace {
-
-TEST(LinearAlgebra, InverseFromCholeskyMatchesTheDirectInverse) {
-  for (const Eigen::Index n : {5, 64, 65, 300}) {
-    const Eigen::MatrixXd R = testing::uniform_matrix(n, n, 3, -1.0, 1.0);
-    const Eigen::MatrixXd A = R * R.transpose() + Eigen::MatrixXd::Identity(n, n);
-    Eigen::MatrixXd factor;
-    ASSERT_TRUE(detail::shifted_cholesky(A, 0.0, nullptr, factor).ok);
-    Eigen::MatrixXd inv;
-    detail::inverse_from_factor(factor, inv);
-    const Eigen::MatrixXd direct = A.llt().solve(Eigen::MatrixXd::Identity(n, n));
-    EXPECT_LT((inv - direct).cwiseAbs().maxCoeff(), 1e-10 * direct.cwiseAbs().maxCoeff()) << n;
-    EXPECT_EQ(inv, inv.transpose()) << n;
-  }
 }
 
 }  // namespace

@@ -6,15 +6,110 @@
 
 namespace safepilco::core {
 
+namespace {
+
+constexpr Eigen::Index kLeafSize = 64;
+
+// Lower-triangular L -> L^-1 in place (upper part untouched). With L = [A 0; B C],
+// L^-1 = [A^-1 0; -C^-1 B A^-1  C^-1]; the off-diagonal block is formed by in-place triangular
+// solves with the original A and C before those are inverted.
+void invert_lower(Eigen::Ref<Eigen::MatrixXd> L) {
+  const Eigen::Index n = L.rows();
+  if (n <= kLeafSize) {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kLeafSize, kLeafSize> inv =
+        Eigen::MatrixXd::Identity(n, n);
+    L.triangularView<Eigen::Lower>().solveInPlace(inv);
+    L.triangularView<Eigen::Lower>() = inv;
+    return;
+  }
+  const Eigen::Index k = n / 2;
+  auto A = L.topLeftCorner(k, k);
+  auto B = L.bottomLeftCorner(n - k, k);
+  auto C = L.bottomRightCorner(n - k, n - k);
+  C.triangularView<Eigen::Lower>().solveInPlace(B);
+  A.triangularView<Eigen::Lower>().template solveInPlace<Eigen::OnTheRight>(B);
+  B = -B;
+  invert_lower(A);
+  invert_lower(C);
+}
+
+// Lower triangle of L' L for lower-triangular L, into W. With L = [A 0; B C]:
+// L'L = [A'A + B'B, B'C; C'B, C'C].
+void lower_gram(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::Ref<Eigen::MatrixXd> W) {
+  const Eigen::Index n = L.rows();
+  if (n <= kLeafSize) {
+    W.triangularView<Eigen::Lower>() =
+        L.triangularView<Eigen::Lower>().transpose() * L.triangularView<Eigen::Lower>().toDenseMatrix();
+    return;
+  }
+  const Eigen::Index k = n / 2;
+  const auto B = L.bottomLeftCorner(n - k, k);
+  const auto C = L.bottomRightCorner(n - k, n - k);
+  lower_gram(L.topLeftCorner(k, k), W.topLeftCorner(k, k));
+  W.topLeftCorner(k, k).selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
+  W.bottomLeftCorner(n - k, k).noalias() = C.triangularView<Eigen::Lower>().transpose() * B;
+  lower_gram(C, W.bottomRightCorner(n - k, n - k));
+}
+
+}  // namespace
+
+void scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& log_lengthscales, Eigen::MatrixXd& Xs) {
+  Xs.resize(X.rows(), X.cols());
+  Xs.noalias() = X * (-log_lengthscales.array()).exp().matrix().asDiagonal();
+}
+
+Eigen::MatrixXd scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& log_lengthscales) {
+  Eigen::MatrixXd Xs;
+  scale_inputs(X, log_lengthscales, Xs);
+  return Xs;
+}
+
+void se_kernel(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double sf2, Eigen::MatrixXd& K) {
+  K.resize(A.rows(), B.rows());
+  K.noalias() = -2.0 * A * B.transpose();
+  K.colwise() += A.rowwise().squaredNorm();
+  K.rowwise() += B.rowwise().squaredNorm().transpose();
+  K.array() = sf2 * (-0.5 * K.array().max(0.0)).exp();
+}
+
+Eigen::MatrixXd se_kernel(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double sf2) {
+  Eigen::MatrixXd K;
+  se_kernel(A, B, sf2, K);
+  return K;
+}
+
 Eigen::MatrixXd se_kernel(const Eigen::MatrixXd& x, const Eigen::VectorXd& hyp_column) {
   const Eigen::Index D = x.cols();
-  const Eigen::VectorXd il = (-hyp_column.head(D)).array().exp().matrix();
-  const Eigen::MatrixXd xs = x * il.asDiagonal();
-  const Eigen::VectorXd sq = xs.rowwise().squaredNorm();
-  Eigen::MatrixXd maha = -2.0 * xs * xs.transpose();
-  maha.colwise() += sq;
-  maha.rowwise() += sq.transpose();
-  return (2.0 * hyp_column(D) - 0.5 * maha.array()).exp().matrix();
+  const Eigen::MatrixXd xs = scale_inputs(x, hyp_column.head(D));
+  return se_kernel(xs, xs, std::exp(2.0 * hyp_column(D)));
+}
+
+bool shifted_cholesky(const Eigen::MatrixXd& K, double shift, Eigen::MatrixXd& factor) {
+  if (!K.allFinite() || !std::isfinite(shift)) return false;
+  factor = K;
+  factor.diagonal().array() += shift;
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(factor);
+  if (llt.info() != Eigen::Success) return false;
+  // Eigen accepts NaN pivots; require a positive finite diagonal.
+  const auto d = factor.diagonal().array();
+  return d.isFinite().all() && (d > 0.0).all();
+}
+
+double log_det_from_factor(const Eigen::MatrixXd& factor) { return 2.0 * factor.diagonal().array().log().sum(); }
+
+Eigen::VectorXd solve_with_factor(const Eigen::MatrixXd& factor, const Eigen::VectorXd& y) {
+  Eigen::VectorXd x = factor.triangularView<Eigen::Lower>().solve(y);
+  factor.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
+  return x;
+}
+
+void inverse_from_factor(Eigen::MatrixXd& factor, Eigen::MatrixXd& inv) {
+  const Eigen::Index n = factor.rows();
+  invert_lower(factor);
+  factor.triangularView<Eigen::StrictlyUpper>().setZero();
+  inv.resize(n, n);
+  lower_gram(factor, inv);
+  inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
 }
 
 GpPosterior full_gp_posterior(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
@@ -29,16 +124,15 @@ GpPosterior full_gp_posterior(const Eigen::MatrixXd& inputs, const Eigen::Matrix
   gp.beta.resize(n, E);
   gp.iK.resize(static_cast<size_t>(E));
   gp.target_offset = Eigen::VectorXd::Zero(E);
+  Eigen::MatrixXd L;
   for (Eigen::Index a = 0; a < E; ++a) {
-    Eigen::MatrixXd K = se_kernel(inputs, hyp.col(a));
-    K.diagonal().array() += std::exp(2.0 * hyp(D + 1, a));
-    const Eigen::LLT<Eigen::MatrixXd> llt(K);
-    if (llt.info() != Eigen::Success) {
+    const Eigen::MatrixXd K = se_kernel(inputs, hyp.col(a));
+    if (!shifted_cholesky(K, std::exp(2.0 * hyp(D + 1, a)), L)) {
       throw std::runtime_error("full_gp_posterior: K + sn^2 I is not positive definite for output " +
                                std::to_string(a));
     }
-    gp.iK[static_cast<size_t>(a)] = llt.solve(Eigen::MatrixXd::Identity(n, n));
-    gp.beta.col(a) = llt.solve(targets.col(a));
+    gp.beta.col(a) = solve_with_factor(L, targets.col(a));
+    inverse_from_factor(L, gp.iK[static_cast<size_t>(a)]);
   }
   return gp;
 }

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "cholesky.h"
-#include "kernel.h"
+#include "jitter.h"
+#include "safepilco/core/gp_factorisation.h"
 
 namespace safepilco::gp::detail {
 namespace {
@@ -29,12 +29,12 @@ FitcCore fitc_core(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
   FitcCore f;
   f.sf2 = std::exp(2.0 * h(D));
   f.sn2 = std::exp(2.0 * h(D + 1));
-  scale_inputs(X, h.head(D), ws.Xs);
-  scale_inputs(Z, h.head(D), ws.Zs);
-  se_kernel(ws.Zs, ws.Zs, f.sf2, ws.Kmm);
-  f.chol_mm = shifted_cholesky(ws.Kmm, ridge, jitter, ws.Lmm);
+  core::scale_inputs(X, h.head(D), ws.Xs);
+  core::scale_inputs(Z, h.head(D), ws.Zs);
+  core::se_kernel(ws.Zs, ws.Zs, f.sf2, ws.Kmm);
+  f.chol_mm = jittered_cholesky(ws.Kmm, ridge, jitter, ws.Lmm);
   if (!f.chol_mm.ok) return f;
-  se_kernel(ws.Zs, ws.Xs, f.sf2, ws.Kmn);
+  core::se_kernel(ws.Zs, ws.Xs, f.sf2, ws.Kmn);
   ws.V0 = ws.Kmn;
   ws.Lmm.triangularView<Eigen::Lower>().solveInPlace(ws.V0);
   f.lambda = (f.sf2 - ws.V0.colwise().squaredNorm().array()).max(0.0).transpose() + f.sn2;
@@ -43,7 +43,7 @@ FitcCore fitc_core(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
   ws.V.noalias() = ws.V0 * f.s.asDiagonal();
   ws.VVt.setZero(M, M);
   ws.VVt.selfadjointView<Eigen::Lower>().rankUpdate(ws.V);
-  if (!shifted_cholesky(ws.VVt, 1.0, nullptr, ws.La).ok) return f;
+  if (!core::shifted_cholesky(ws.VVt, 1.0, ws.La)) return f;
   f.y_s = f.s.cwiseProduct(y);
   f.c = ws.La.triangularView<Eigen::Lower>().solve(ws.V * f.y_s);
   f.ok = f.c.allFinite();
@@ -62,7 +62,7 @@ FitcEval fitc_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eig
   out.jitter = f.chol_mm.jitter;
   out.failures = f.chol_mm.failures;
   if (!f.ok) return out;
-  out.nlml = 0.5 * (f.y_s.squaredNorm() - f.c.squaredNorm()) + 0.5 * log_det_from_factor(ws.La) +
+  out.nlml = 0.5 * (f.y_s.squaredNorm() - f.c.squaredNorm()) + 0.5 * core::log_det_from_factor(ws.La) +
              0.5 * f.lambda.array().log().sum() + 0.5 * static_cast<double>(n) * kLog2Pi;
   out.ok = std::isfinite(out.nlml);
   if (!gradient || !out.ok) return out;
@@ -129,7 +129,7 @@ FitcFactor fitc_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, co
   ws.Lmm.triangularView<Eigen::Lower>().transpose().solveInPlace(out.beta);
   // iK = K_mm^-1 - (Lmm La La' Lmm')^-1, with (La^-1 Lmm^-1)'(La^-1 Lmm^-1) the second term.
   Eigen::MatrixXd kmm_inv;
-  inverse_from_factor(ws.Lmm, kmm_inv);  // ws.Lmm now holds Lmm^-1
+  core::inverse_from_factor(ws.Lmm, kmm_inv);  // ws.Lmm now holds Lmm^-1
   ws.La.triangularView<Eigen::Lower>().solveInPlace(ws.Lmm);
   out.iK = kmm_inv;
   out.iK.noalias() -= ws.Lmm.transpose() * ws.Lmm;

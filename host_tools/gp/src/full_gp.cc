@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "cholesky.h"
-#include "kernel.h"
+#include "jitter.h"
+#include "safepilco/core/gp_factorisation.h"
 
 namespace safepilco::gp::detail {
 namespace {
@@ -14,15 +14,9 @@ constexpr double kLog2Pi = 1.8378770664093454835606594728112;
 CholeskyOutcome factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& h, const JitterPolicy* jitter,
                           FullGpWorkspace& ws) {
   const Eigen::Index D = X.cols();
-  scale_inputs(X, h.head(D), ws.Xs);
-  se_kernel(ws.Xs, ws.Xs, std::exp(2.0 * h(D)), ws.K);
-  return shifted_cholesky(ws.K, std::exp(2.0 * h(D + 1)), jitter, ws.L);
-}
-
-Eigen::VectorXd solve(const Eigen::MatrixXd& L, const Eigen::VectorXd& y) {
-  Eigen::VectorXd x = L.triangularView<Eigen::Lower>().solve(y);
-  L.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
-  return x;
+  core::scale_inputs(X, h.head(D), ws.Xs);
+  core::se_kernel(ws.Xs, ws.Xs, std::exp(2.0 * h(D)), ws.K);
+  return jittered_cholesky(ws.K, std::exp(2.0 * h(D + 1)), jitter, ws.L);
 }
 
 }  // namespace
@@ -36,13 +30,13 @@ FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, cons
   out.jitter = chol.jitter;
   out.failures = chol.failures;
   if (!chol.ok) return out;
-  const Eigen::VectorXd alpha = solve(ws.L, y);
-  out.nlml = 0.5 * y.dot(alpha) + 0.5 * log_det_from_factor(ws.L) + 0.5 * static_cast<double>(n) * kLog2Pi;
+  const Eigen::VectorXd alpha = core::solve_with_factor(ws.L, y);
+  out.nlml = 0.5 * y.dot(alpha) + 0.5 * core::log_det_from_factor(ws.L) + 0.5 * static_cast<double>(n) * kLog2Pi;
   out.ok = std::isfinite(out.nlml);
   if (!gradient || !out.ok) return out;
 
   // d nlml / d theta = 1/2 tr(W dK/dtheta), W = (K + sn^2 I)^-1 - alpha alpha'.
-  inverse_from_factor(ws.L, ws.W);
+  core::inverse_from_factor(ws.L, ws.W);
   const double trace_w = ws.W.trace() - alpha.squaredNorm();
   ws.W.noalias() -= alpha * alpha.transpose();
   ws.W.array() *= ws.K.array();  // G = W .* K
@@ -69,8 +63,8 @@ FullGpFactor full_gp_factorise(const Eigen::MatrixXd& X, const Eigen::VectorXd& 
   out.jitter = chol.jitter;
   out.failures = chol.failures;
   if (!chol.ok) return out;
-  out.beta = solve(ws.L, y);
-  inverse_from_factor(ws.L, out.iK);
+  out.beta = core::solve_with_factor(ws.L, y);
+  core::inverse_from_factor(ws.L, out.iK);
   out.ok = out.beta.allFinite() && out.iK.allFinite();
   return out;
 }

@@ -1,6 +1,6 @@
 #include <string>
 
-#include "kernel.h"
+#include "safepilco/core/gp_factorisation.h"
 #include "safepilco/gp/errors.h"
 #include "safepilco/gp/fit.h"
 #include "safepilco/gp/training_data.h"
@@ -20,7 +20,7 @@ PointPrediction predict_points(const core::GpPosterior& posterior, const Eigen::
     const Eigen::VectorXd log_l = posterior.hyp.col(a).head(D);
     const double sf2 = std::exp(2.0 * posterior.hyp(D, a));
     const Eigen::MatrixXd k =
-        detail::se_kernel(detail::scale_inputs(X, log_l), detail::scale_inputs(posterior.inputs, log_l), sf2);
+        core::se_kernel(core::scale_inputs(X, log_l), core::scale_inputs(posterior.inputs, log_l), sf2);
     out.mean.col(a) = (k * posterior.beta.col(a)).array() + posterior.target_offset(a);
     out.variance.col(a) = sf2 - (k * posterior.iK[static_cast<std::size_t>(a)]).cwiseProduct(k).rowwise().sum().array();
   }
