@@ -154,6 +154,46 @@ TEST(FullGpFit, DuplicatedInputsWithoutNoiseEscalateJitter) {
   EXPECT_TRUE(predict_points(fit.posterior, d.X).mean.allFinite());
 }
 
+// One posterior: a fit's beta and iK are core::full_gp_posterior's at the fitted hyperparameters,
+// to the last bit without normalisation (what the trainer fits, and rebuilds on --resume), also
+// when jitter was needed (the reported noise 0.5 log(sn^2 + jitter) may be an ulp off sn^2 +
+// jitter after exp, but jitter is far below the kernel's diagonal, so K + noise I rounds to the
+// same matrix); with normalisation the folding into raw coordinates rounds differently, within
+// 1e-9 relative.
+TEST(FullGpFit, PosteriorIsCoresFullGpPosteriorAtTheFittedHyperparameters) {
+  const Data d = smooth_data(40, 3, 2, 45);
+  const FittedGp fit = fit_gp(d.X, d.Y);
+  ASSERT_EQ(fit.report.outputs[0].jitter, 0.0);
+  const core::GpPosterior rebuilt = core::full_gp_posterior(d.X, d.Y, fit.posterior.hyp);
+  EXPECT_TRUE(same_posterior(fit.posterior, rebuilt));
+
+  Data dup;
+  dup.X.resize(30, 3);
+  dup.Y.resize(30, 2);
+  dup.X << d.X.topRows(15), d.X.topRows(15);
+  dup.Y << d.Y.topRows(15), d.Y.topRows(15);
+  FitOptions o;
+  o.fixed_noise_variance = {1e-300, 1e-300};  // K is singular: jitter is needed
+  const FittedGp jittered = fit_gp(dup.X, dup.Y, o);
+  ASSERT_GT(jittered.report.outputs[0].jitter, 0.0);
+  EXPECT_TRUE(same_posterior(jittered.posterior, core::full_gp_posterior(dup.X, dup.Y, jittered.posterior.hyp)));
+
+  FitOptions n;
+  n.normalise_inputs = n.normalise_targets = true;
+  const FittedGp normalised = fit_gp(d.X, 3.0 * d.Y, n);
+  // The fit centres the targets (target_offset); so does this rebuild.
+  const core::GpPosterior centred = core::full_gp_posterior(
+      d.X, (3.0 * d.Y).rowwise() - normalised.posterior.target_offset.transpose(), normalised.posterior.hyp);
+  for (Eigen::Index a = 0; a < 2; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    const Eigen::VectorXd beta = normalised.posterior.beta.col(a);
+    EXPECT_LT((beta - centred.beta.col(a)).cwiseAbs().maxCoeff(), 1e-9 * beta.cwiseAbs().maxCoeff()) << a;
+    EXPECT_LT((normalised.posterior.iK[i] - centred.iK[i]).cwiseAbs().maxCoeff(),
+              1e-9 * centred.iK[i].cwiseAbs().maxCoeff())
+        << a;
+  }
+}
+
 TEST(FullGpFit, FixedNoiseIsHonouredInRawUnits) {
   const Data d = smooth_data(40, 2, 2, 51);
   FitOptions o;
