@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
 
 #include "safepilco/learn/initial_risk.h"
 #include "safepilco/learn/json.h"
@@ -212,6 +214,66 @@ TEST(Trainer, SameSeedSameRunAndResumeContinuesExactly) {
   wrong_seed.seed = 7;
   CountingEnv env4 = cars();
   EXPECT_THROW(train(t, env4, wrong_seed), std::invalid_argument);
+}
+
+// Timings aside, the bytes of a state's JSON (what the checkpoint and run.json hold).
+void erase_timings(nlohmann::json& j) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string key = it.key();
+      if (key.size() >= 7 && key.compare(key.size() - 7, 7, "seconds") == 0) {
+        it = j.erase(it);
+      } else {
+        erase_timings(it.value());
+        ++it;
+      }
+    }
+  } else if (j.is_array()) {
+    for (auto& v : j) erase_timings(v);
+  }
+}
+
+std::string without_timings(const TrainingState& state) {
+  nlohmann::json j = to_json(state);
+  erase_timings(j);
+  return j.dump();
+}
+
+// A blocked iteration adds no data, so the next one reuses the model without a refit; a run
+// resumed there rebuilds that model from the checkpoint's hyperparameters (core's
+// full_gp_posterior, the fit's own factorisation), and must continue with the same bytes.
+TEST(Trainer, ResumeAfterABlockedIterationContinuesExactly) {
+  TaskConfig t = small_cars_task();
+  t.m_init = Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
+  t.S_init = 0.03 * 0.03 * Eigen::Matrix4d::Identity();
+  t.constraints.count = 1;
+  t.constraints.clauses[0].count = 1;
+  t.constraints.clauses[0].literals[0] = literal(2, Relation::kAtMost, 0, -2.0f);  // every episode blocked
+  t.N = 2;
+  std::vector<TrainingState> checkpoints;
+  RunOptions options;
+  options.seed = 5;
+  options.hooks.on_checkpoint = [&](const TrainingState& s) { checkpoints.push_back(s); };
+  CountingEnv env1 = cars();
+  const RunResult full = train(t, env1, options);
+  ASSERT_EQ(checkpoints.size(), 3u);
+  ASSERT_EQ(full.state.log[0].verdict, "blocked");
+  ASSERT_FALSE(full.state.log[1].model.refitted);  // iteration 2 used iteration 1's model
+
+  const TrainingState restored = training_state_from_json(nlohmann::json::parse(to_json(checkpoints[1]).dump()));
+  CountingEnv env2 = cars();
+  RunOptions resume;
+  resume.seed = 5;
+  resume.resume = &restored;
+  const RunResult resumed = train(t, env2, resume);
+  EXPECT_EQ(resumed.state.policy_params, full.state.policy_params);
+  EXPECT_EQ(resumed.state.log[1].predicted_risk, full.state.log[1].predicted_risk);
+  const std::string a = without_timings(resumed.state), b = without_timings(full.state);
+  const std::size_t at =
+      static_cast<std::size_t>(std::mismatch(a.begin(), a.end(), b.begin(), b.end()).first - a.begin());
+  const std::size_t from = at < 60 ? 0 : at - 60;
+  EXPECT_TRUE(a == b) << "the states differ at byte " << at << ":\n  resumed: ..." << a.substr(from, 120)
+                      << "\n  full:    ..." << b.substr(from, 120);
 }
 
 TEST(Trainer, ProgressReportsEveryPhase) {
