@@ -8,10 +8,10 @@
 
 #include <Eigen/Dense>
 #include <functional>
-#include <random>
 #include <vector>
 
 #include "safepilco/core/jacobian.h"
+#include "safepilco/envs/random.h"
 
 namespace safepilco::core::testing {
 
@@ -24,14 +24,13 @@ struct Point {
 using Forward = std::function<std::vector<Eigen::MatrixXd>(const Point&)>;
 using Backward = std::function<BlockGradient(const Point&, const std::vector<Eigen::MatrixXd>& adjoints)>;
 
-inline Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, std::mt19937& rng, double scale = 1.0) {
-  std::normal_distribution<double> n(0.0, scale);
+inline Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, envs::Rng& rng, double scale = 1.0) {
   Eigen::MatrixXd m(r, c);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m(i) = n(rng);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m(i) = scale * rng.normal();
   return m;
 }
 
-inline Eigen::MatrixXd random_spd(Eigen::Index d, std::mt19937& rng, double scale = 0.1) {
+inline Eigen::MatrixXd random_spd(Eigen::Index d, envs::Rng& rng, double scale = 0.1) {
   const Eigen::MatrixXd a = random_matrix(d, d, rng);
   return scale * (a * a.transpose() / static_cast<double>(d) + 0.2 * Eigen::MatrixXd::Identity(d, d));
 }
@@ -47,7 +46,7 @@ enum Parts { kMean = 1, kCov = 2, kParams = 4, kAll = 7 };
 
 inline void expect_reverse_matches_fd(const Point& x, const Forward& f, const Backward& b, int parts, double h = 1e-3,
                                       double tol = 1e-6, unsigned seed = 7, int directions = 3) {
-  std::mt19937 rng(seed);
+  envs::Rng rng(seed);
   const std::vector<Eigen::MatrixXd> y0 = f(x);
   std::vector<Eigen::MatrixXd> w;
   for (const auto& y : y0) w.push_back(random_matrix(y.rows(), y.cols(), rng));

@@ -23,7 +23,7 @@ std::vector<MatrixXd> as_outputs(const GpMoments& g) { return {g.M, g.S, g.V}; }
 class GpMomentsFd : public ::testing::TestWithParam<GpMomentKind> {};
 
 TEST_P(GpMomentsFd, InputMeanAndCovariance) {
-  std::mt19937 rng(11);
+  envs::Rng rng(11);
   const GpData data = random_gp_data(25, 3, 3, rng);
   const GpPosterior gp = full_gp_posterior(data.inputs, data.targets, data.hyp);
   const GpMomentMatcher mm(gp, GetParam());
@@ -44,7 +44,7 @@ INSTANTIATE_TEST_SUITE_P(Kinds, GpMomentsFd, ::testing::Values(GpMomentKind::kFu
 // gp2d: derivatives with respect to training inputs, targets and hyperparameters (all rows,
 // through beta = (K + sn^2 I)^-1 y as well as directly).
 TEST(GpMoments, Gp2ModelInputsTargetsHyperparameters) {
-  std::mt19937 rng(12);
+  envs::Rng rng(12);
   const Index n = 12, D = 2, E = 2;
   const GpData data = random_gp_data(n, D, E, rng);
   const auto unpack = [&](const VectorXd& p) {
@@ -76,7 +76,7 @@ TEST(GpMoments, Gp2ModelInputsTargetsHyperparameters) {
 }
 
 TEST(GpMoments, PointInputIsTheGpPosterior) {
-  std::mt19937 rng(13);
+  envs::Rng rng(13);
   const GpData data = random_gp_data(20, 3, 2, rng);
   const GpPosterior gp = full_gp_posterior(data.inputs, data.targets, data.hyp);
   const VectorXd x = random_matrix(3, 1, rng, 0.5);
@@ -92,7 +92,7 @@ TEST(GpMoments, PointInputIsTheGpPosterior) {
 }
 
 TEST(GpMoments, TargetOffsetShiftsTheMeanOnly) {
-  std::mt19937 rng(14);
+  envs::Rng rng(14);
   const GpData data = random_gp_data(15, 2, 2, rng);
   GpPosterior gp = full_gp_posterior(data.inputs, data.targets, data.hyp);
   const VectorXd m = random_matrix(2, 1, rng, 0.3);
@@ -106,7 +106,7 @@ TEST(GpMoments, TargetOffsetShiftsTheMeanOnly) {
 }
 
 TEST(GpMoments, RejectsInconsistentInput) {
-  std::mt19937 rng(15);
+  envs::Rng rng(15);
   const GpData data = random_gp_data(10, 2, 2, rng);
   GpPosterior gp = full_gp_posterior(data.inputs, data.targets, data.hyp);
   const GpMomentMatcher mm(gp, GpMomentKind::kFull);
@@ -123,7 +123,7 @@ TEST(GpMoments, RejectsInconsistentInput) {
 // as the pair's std::runtime_error, not as std::terminate.
 TEST(GpMoments, PairFailureIsRethrownOnSerialAndThreadedPaths) {
   for (const Index n : {Index{10}, Index{100}}) {
-    std::mt19937 rng(16);
+    envs::Rng rng(16);
     GpData data = random_gp_data(n, 3, 3, rng);
     const VectorXd log_ell = VectorXd::Constant(3, std::log(1.2));
     for (Index a = 0; a < 3; ++a) data.hyp.col(a).head(3) = log_ell;

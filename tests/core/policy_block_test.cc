@@ -13,16 +13,16 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-std::unique_ptr<PolicyBlock> make_rbf(std::mt19937& rng, Eigen::Index d, Eigen::Index U, Eigen::Index N) {
+std::unique_ptr<PolicyBlock> make_rbf(envs::Rng& rng, Eigen::Index d, Eigen::Index U, Eigen::Index N) {
   return std::make_unique<RbfPolicyBlock>(random_matrix(N, d, rng), random_matrix(N, U, rng, 0.5),
                                           random_matrix(d, U, rng, 0.2));
 }
 
-std::unique_ptr<PolicyBlock> make_linear(std::mt19937& rng, Eigen::Index d, Eigen::Index U) {
+std::unique_ptr<PolicyBlock> make_linear(envs::Rng& rng, Eigen::Index d, Eigen::Index U) {
   return std::make_unique<LinearPolicyBlock>(random_matrix(U, d, rng, 0.5), random_matrix(U, 1, rng));
 }
 
-void check_controller(const PolicyBlock& con, std::mt19937& rng) {
+void check_controller(const PolicyBlock& con, envs::Rng& rng) {
   const Eigen::Index d = con.input_dim();
   const Point x{random_matrix(d, 1, rng, 0.5), random_spd(d, rng, 0.3), con.params()};
   std::unique_ptr<PolicyBlock> work = con.clone();
@@ -43,27 +43,27 @@ void check_controller(const PolicyBlock& con, std::mt19937& rng) {
 }
 
 TEST(Controllers, LinearReverseMatchesFiniteDifferences) {
-  std::mt19937 rng(31);
+  envs::Rng rng(31);
   check_controller(*make_linear(rng, 4, 2), rng);
 }
 
 TEST(Controllers, RbfReverseMatchesFiniteDifferences) {
-  std::mt19937 rng(32);
+  envs::Rng rng(32);
   check_controller(*make_rbf(rng, 3, 2, 8), rng);
 }
 
 TEST(Controllers, SquashedLinearReverseMatchesFiniteDifferences) {
-  std::mt19937 rng(33);
+  envs::Rng rng(33);
   check_controller(SquashedPolicyBlock(make_linear(rng, 3, 2), (VectorXd(2) << 2.0, 3.0).finished()), rng);
 }
 
 TEST(Controllers, SquashedRbfReverseMatchesFiniteDifferences) {
-  std::mt19937 rng(34);
+  envs::Rng rng(34);
   check_controller(SquashedPolicyBlock(make_rbf(rng, 4, 2, 10), (VectorXd(2) << 1.0, 5.0).finished()), rng);
 }
 
 TEST(Controllers, RbfFixedHyperparameterRowsHaveZeroGradientAndAreIgnored) {
-  std::mt19937 rng(35);
+  envs::Rng rng(35);
   auto con = make_rbf(rng, 3, 2, 6);
   VectorXd p = con->params();
   const Eigen::Index hyp_rows = 5;
@@ -89,7 +89,7 @@ TEST(Controllers, RbfFixedHyperparameterRowsHaveZeroGradientAndAreIgnored) {
 }
 
 TEST(Controllers, PointMomentsEqualTheDeterministicAction) {
-  std::mt19937 rng(36);
+  envs::Rng rng(36);
   const SquashedPolicyBlock con(make_rbf(rng, 3, 2, 7), (VectorXd(2) << 1.0, 2.0).finished());
   const VectorXd x = random_matrix(3, 1, rng);
   const ControlMoments u = con.moments(x, MatrixXd::Zero(3, 3), nullptr);
@@ -106,7 +106,7 @@ TEST(Controllers, LinearParameterOrderIsMatlabUnwrap) {
 }
 
 TEST(Controllers, RejectBadParameters) {
-  std::mt19937 rng(37);
+  envs::Rng rng(37);
   auto rbf = make_rbf(rng, 2, 1, 4);
   EXPECT_THROW(rbf->set_params(VectorXd::Zero(3)), std::invalid_argument);
   VectorXd p = rbf->params();

@@ -4,7 +4,6 @@
 #define SAFEPILCO_TESTS_CORE_PROBLEMS_H_
 
 #include <Eigen/Dense>
-#include <random>
 
 #include "fd_check.h"
 #include "safepilco/core/gp_factorisation.h"
@@ -15,16 +14,15 @@ struct GpData {
   Eigen::MatrixXd inputs, targets, hyp;
 };
 
-inline GpData random_gp_data(Eigen::Index n, Eigen::Index D, Eigen::Index E, std::mt19937& rng) {
+inline GpData random_gp_data(Eigen::Index n, Eigen::Index D, Eigen::Index E, envs::Rng& rng) {
   GpData g;
   g.inputs = random_matrix(n, D, rng);
   g.targets = (g.inputs * random_matrix(D, E, rng, 0.7)).array().sin().matrix() + random_matrix(n, E, rng, 0.05);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   g.hyp.resize(D + 2, E);
   for (Eigen::Index a = 0; a < E; ++a) {
-    for (Eigen::Index d = 0; d < D; ++d) g.hyp(d, a) = std::log(0.8 + 1.5 * u(rng));
-    g.hyp(D, a) = std::log(0.5 + u(rng));
-    g.hyp(D + 1, a) = std::log(0.05 + 0.1 * u(rng));
+    for (Eigen::Index d = 0; d < D; ++d) g.hyp(d, a) = std::log(0.8 + 1.5 * rng.uniform());
+    g.hyp(D, a) = std::log(0.5 + rng.uniform());
+    g.hyp(D + 1, a) = std::log(0.05 + 0.1 * rng.uniform());
   }
   return g;
 }

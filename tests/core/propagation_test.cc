@@ -33,7 +33,7 @@ struct System {
 };
 
 // Reference convention: every state dim a delta, linear policy on the whole state.
-System delta_system(std::mt19937& rng) {
+System delta_system(envs::Rng& rng) {
   System s;
   const GpData g = random_gp_data(20, 4, 3, rng);  // 3 states + 1 control
   s.dynamics = full_gp_posterior(g.inputs, g.targets * 0.3, g.hyp);
@@ -45,7 +45,7 @@ System delta_system(std::mt19937& rng) {
 }
 
 // MATLAB features: an angle (gTrig), policy/GP on a subset of [x; trig], a non-delta state dim.
-System cartpole_like_system(std::mt19937& rng) {
+System cartpole_like_system(envs::Rng& rng) {
   System s;
   const GpData g = random_gp_data(25, 6, 4, rng);  // aug(dyni) (5) + 1 control
   s.dynamics = full_gp_posterior(g.inputs, g.targets * 0.3, g.hyp);
@@ -60,7 +60,7 @@ System cartpole_like_system(std::mt19937& rng) {
   return s;
 }
 
-void check_step(System& sys, std::mt19937& rng, PredictionNoise noise = PredictionNoise::kLatent) {
+void check_step(System& sys, envs::Rng& rng, PredictionNoise noise = PredictionNoise::kLatent) {
   const Propagator prop(sys.dynamics, *sys.policy, sys.plant, noise);
   const Index D = prop.state_dim();
   const Point x{random_matrix(D, 1, rng, 0.3), random_spd(D, rng, 0.05), sys.policy->params()};
@@ -85,19 +85,19 @@ void check_step(System& sys, std::mt19937& rng, PredictionNoise noise = Predicti
 }
 
 TEST(Propagation, DeltaConventionReverseMatchesFiniteDifferences) {
-  std::mt19937 rng(51);
+  envs::Rng rng(51);
   System sys = delta_system(rng);
   check_step(sys, rng);
 }
 
 TEST(Propagation, AnglesSubsetsAndNonDeltaDimsReverseMatchesFiniteDifferences) {
-  std::mt19937 rng(52);
+  envs::Rng rng(52);
   System sys = cartpole_like_system(rng);
   check_step(sys, rng);
 }
 
 TEST(Propagation, NoisyPredictionReverseMatchesFiniteDifferences) {
-  std::mt19937 rng(54);
+  envs::Rng rng(54);
   System sys = cartpole_like_system(rng);
   check_step(sys, rng, PredictionNoise::kWithNoise);
 }
@@ -105,7 +105,7 @@ TEST(Propagation, NoisyPredictionReverseMatchesFiniteDifferences) {
 // The noisy prediction is the latent one plus each output's sigma_n^2 on the diagonal, the mean
 // unchanged, for delta and non-delta dimensions alike.
 TEST(Propagation, NoisyPredictionAddsTheNoiseVarianceOfEachOutput) {
-  std::mt19937 rng(55);
+  envs::Rng rng(55);
   System sys = cartpole_like_system(rng);
   const Propagator latent(sys.dynamics, *sys.policy, sys.plant, PredictionNoise::kLatent);
   const Propagator noisy(sys.dynamics, *sys.policy, sys.plant, PredictionNoise::kWithNoise);
@@ -123,7 +123,7 @@ TEST(Propagation, NoisyPredictionAddsTheNoiseVarianceOfEachOutput) {
 }
 
 TEST(Propagation, RejectsInconsistentStructure) {
-  std::mt19937 rng(53);
+  envs::Rng rng(53);
   System sys = cartpole_like_system(rng);
   PlantStructure bad = sys.plant;
   bad.poli = {0, 1, 2};
@@ -139,7 +139,7 @@ TEST(Propagation, RejectsInconsistentStructure) {
 
 // The learner's use: any objective of the marginals (m_t, S_t), t = 0..H, via per-step adjoints.
 TEST(Rollout, PerStepAdjointsReverseMatchesFiniteDifferences) {
-  std::mt19937 rng(54);
+  envs::Rng rng(54);
   System sys = cartpole_like_system(rng);
   const Propagator prop(sys.dynamics, *sys.policy, sys.plant);
   const int H = 4;
@@ -181,7 +181,7 @@ TEST(Rollout, PerStepAdjointsReverseMatchesFiniteDifferences) {
 }
 
 void check_objective(ScoredSteps scored, double gamma, const StateCost& cost, unsigned seed) {
-  std::mt19937 rng(seed);
+  envs::Rng rng(seed);
   System sys = delta_system(rng);
   const Propagator prop(sys.dynamics, *sys.policy, sys.plant);
   Objective obj(prop, cost, ObjectiveOptions{5, gamma, scored});
@@ -215,7 +215,7 @@ TEST(Objective, MatlabConventionWithDiscountGradientMatchesFiniteDifferences) {
 }
 
 TEST(Objective, ReferenceConventionScoresX0ToXHMinus1) {
-  std::mt19937 rng(57);
+  envs::Rng rng(57);
   System sys = delta_system(rng);
   const Propagator prop(sys.dynamics, *sys.policy, sys.plant);
   const ExponentialReward r(MatrixXd::Identity(3, 3), VectorXd::Zero(3), false);
@@ -231,7 +231,7 @@ TEST(Objective, ReferenceConventionScoresX0ToXHMinus1) {
 
 #ifdef _OPENMP
 TEST(Objective, SameBytesWhateverTheThreadCount) {
-  std::mt19937 rng(58);
+  envs::Rng rng(58);
   System sys = cartpole_like_system(rng);
   const GpData big = random_gp_data(120, 6, 4, rng);  // large enough for the threaded path
   sys.dynamics = full_gp_posterior(big.inputs, big.targets * 0.3, big.hyp);

@@ -12,7 +12,7 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-void check_cost(const StateCost& cost, std::mt19937& rng) {
+void check_cost(const StateCost& cost, envs::Rng& rng) {
   const Eigen::Index D = cost.state_dim();
   const Point x{random_matrix(D, 1, rng, 0.5), random_spd(D, rng, 0.4), VectorXd()};
   const Forward f = [&](const Point& p) {
@@ -30,22 +30,22 @@ void check_cost(const StateCost& cost, std::mt19937& rng) {
 MatrixXd singular_weights() { return VectorXd((VectorXd(4) << 1.0, 0.0, 2.0, 0.5).finished()).asDiagonal(); }
 
 TEST(StateCosts, SaturatingCostSingularWeights) {
-  std::mt19937 rng(41);
+  envs::Rng rng(41);
   check_cost(SaturatingCost(singular_weights(), random_matrix(4, 1, rng)), rng);
 }
 
 TEST(StateCosts, ExponentialRewardFullWeights) {
-  std::mt19937 rng(42);
+  envs::Rng rng(42);
   check_cost(ExponentialReward(random_spd(3, rng, 1.0), random_matrix(3, 1, rng), false), rng);
 }
 
 TEST(StateCosts, LinearReward) {
-  std::mt19937 rng(43);
+  envs::Rng rng(43);
   check_cost(LinearReward(random_matrix(3, 1, rng)), rng);
 }
 
 TEST(StateCosts, CombinedReward) {
-  std::mt19937 rng(44);
+  envs::Rng rng(44);
   std::vector<std::unique_ptr<StateCost>> parts;
   parts.push_back(std::make_unique<ExponentialReward>(random_spd(3, rng, 1.0), random_matrix(3, 1, rng)));
   parts.push_back(std::make_unique<LinearReward>(random_matrix(3, 1, rng)));
@@ -58,19 +58,18 @@ TEST(StateCosts, CombinedReward) {
 }
 
 TEST(StateCosts, ExponentialRewardMatchesMonteCarlo) {
-  std::mt19937 rng(45);
+  envs::Rng rng(45);
   const MatrixXd W = random_spd(3, rng, 1.0);
   const VectorXd z = random_matrix(3, 1, rng, 0.3), m = random_matrix(3, 1, rng, 0.3);
   const MatrixXd s = random_spd(3, rng, 0.5);
   const CostMoments r = ExponentialReward(W, z, false).moments(m, s);
   const Eigen::LLT<MatrixXd> llt(s);
-  std::normal_distribution<double> nd;
   double sum = 0, sum2 = 0;
   VectorXd cross = VectorXd::Zero(3);
   const int N = 200000;
   for (int k = 0; k < N; ++k) {
     VectorXd e(3);
-    for (int i = 0; i < 3; ++i) e(i) = nd(rng);
+    for (int i = 0; i < 3; ++i) e(i) = rng.normal();
     const VectorXd x = m + llt.matrixL() * e;
     const double v = std::exp(-0.5 * (x - z).dot(W * (x - z)));
     sum += v;
@@ -83,7 +82,7 @@ TEST(StateCosts, ExponentialRewardMatchesMonteCarlo) {
 }
 
 TEST(StateCosts, SaturatingIsOneMinusReward) {
-  std::mt19937 rng(46);
+  envs::Rng rng(46);
   const MatrixXd W = random_spd(2, rng, 1.0);
   const VectorXd z = random_matrix(2, 1, rng), m = random_matrix(2, 1, rng);
   const MatrixXd s = random_spd(2, rng);

@@ -12,7 +12,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 void check_terms(const std::vector<TrigTerm>& terms, unsigned seed) {
-  std::mt19937 rng(seed);
+  envs::Rng rng(seed);
   const Point x{random_matrix(4, 1, rng), random_spd(4, rng, 0.5), VectorXd()};
   const Forward f = [&](const Point& p) {
     const TrigMoments t = trig_moments(p.m, p.s, terms);
@@ -39,7 +39,7 @@ TEST(TrigMoments, GTrigSameAngleTwiceMatchesFiniteDifferences) {
 }
 
 TEST(TrigMoments, MatchesMonteCarlo) {
-  std::mt19937 rng(24);
+  envs::Rng rng(24);
   const VectorXd m = random_matrix(3, 1, rng);
   const MatrixXd s = random_spd(3, rng, 0.8);
   const auto terms = gtrig_terms({0, 2}, (VectorXd(2) << 1.0, 2.0).finished());
@@ -48,10 +48,9 @@ TEST(TrigMoments, MatchesMonteCarlo) {
   const int N = 200000;
   VectorXd mean = VectorXd::Zero(4);
   MatrixXd second = MatrixXd::Zero(4, 4), cross = MatrixXd::Zero(3, 4);
-  std::normal_distribution<double> nd;
   for (int k = 0; k < N; ++k) {
     VectorXd z(3);
-    for (int i = 0; i < 3; ++i) z(i) = nd(rng);
+    for (int i = 0; i < 3; ++i) z(i) = rng.normal();
     const VectorXd x = m + llt.matrixL() * z;
     const VectorXd y =
         (VectorXd(4) << std::sin(x(0)), std::cos(x(0)), 2 * std::sin(x(2)), 2 * std::cos(x(2))).finished();

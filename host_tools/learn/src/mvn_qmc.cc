@@ -87,7 +87,7 @@ MvnBox mvn_box_qmc(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const E
     }
   }
 
-  // The shifts from envs::Rng: std::uniform_real_distribution is not specified bit for bit, and
+  // The shifts from envs::Rng: the std:: distributions are not specified bit for bit, and
   // the estimate should be the same number with every standard library.
   envs::Rng rng(options.seed);
   const Dual zero(0.0, Derivatives::Zero(directions));
