@@ -2,15 +2,21 @@
 # (train a small task, export, inspect, eval, and every bad-input case with its exit code), and
 # sweep (GNU parallel, Slurm script) and report on tiny runs and crafted run.json fixtures.
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# What every target that compiles cli_process.cc defines: the binary, the test data, and the
+# external-environment task of the bridge tests (tests/envs/fake_env.py on this Python).
+set(cli_process_definitions
+  SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
+  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SAFEPILCO_ENVS_TEST_DIR="${CMAKE_SOURCE_DIR}/tests/envs"
+  SAFEPILCO_PYTHON="${Python3_EXECUTABLE}")
 
 add_executable(cli_unit_test task_file_test.cc export_inspect_test.cc pil_comparison_test.cc inducing_points_hint_test.cc)
 target_link_libraries(cli_unit_test PRIVATE safepilco::cli_lib GTest::gtest_main safepilco::warnings)
 gtest_discover_tests(cli_unit_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 
 add_executable(cli_end_to_end_test cli_end_to_end_test.cc cli_process.cc)
-target_compile_definitions(cli_end_to_end_test PRIVATE
-  SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
-  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+target_compile_definitions(cli_end_to_end_test PRIVATE ${cli_process_definitions}
   SAFEPILCO_CLI_PIL_FIRMWARE="${SAFEPILCO_PIL_FIRMWARE_DIR}/cortex-m4f/ports/pil/safepilco-pil.elf")
 target_link_libraries(cli_end_to_end_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
 add_dependencies(cli_end_to_end_test safepilco)
@@ -19,9 +25,7 @@ add_test(NAME cli_end_to_end COMMAND cli_end_to_end_test)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 600 LABELS cli)
 
 add_executable(cli_sweep_report_test sweep_report_test.cc cli_process.cc)
-target_compile_definitions(cli_sweep_report_test PRIVATE
-  SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
-  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(cli_sweep_report_test PRIVATE ${cli_process_definitions})
 target_link_libraries(cli_sweep_report_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
 add_dependencies(cli_sweep_report_test safepilco)
 # One process: the tests share the sweep the suite runs once (GNU parallel, .ci/install-deps).
@@ -31,12 +35,7 @@ set_tests_properties(cli_sweep_report PROPERTIES TIMEOUT 300 LABELS cli)
 # Every bad-input class of docs/robustness.md. The timeout turns a reader that blocks (a FIFO, a
 # device) into a failure instead of a hang.
 add_executable(cli_robustness_test cli_robustness_test.cc cli_process.cc)
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
-target_compile_definitions(cli_robustness_test PRIVATE
-  SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
-  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  SAFEPILCO_ENVS_TEST_DIR="${CMAKE_SOURCE_DIR}/tests/envs"
-  SAFEPILCO_PYTHON="${Python3_EXECUTABLE}")
+target_compile_definitions(cli_robustness_test PRIVATE ${cli_process_definitions})
 target_link_libraries(cli_robustness_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
 add_dependencies(cli_robustness_test safepilco)
 add_test(NAME cli_robustness COMMAND cli_robustness_test)
@@ -45,11 +44,7 @@ set_tests_properties(cli_robustness PROPERTIES TIMEOUT 600 LABELS cli)
 # The exit codes that need a situation to be reached (1, 9, 10, 11, --resume mismatches, SIGTERM,
 # pil on both boards, bad input under a memory limit); docs/robustness.md.
 add_executable(cli_exit_codes_test cli_exit_codes_test.cc cli_process.cc)
-target_compile_definitions(cli_exit_codes_test PRIVATE
-  SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
-  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  SAFEPILCO_ENVS_TEST_DIR="${CMAKE_SOURCE_DIR}/tests/envs"
-  SAFEPILCO_PYTHON="${Python3_EXECUTABLE}"
+target_compile_definitions(cli_exit_codes_test PRIVATE ${cli_process_definitions}
   SAFEPILCO_CLI_PIL_FIRMWARE="${SAFEPILCO_PIL_FIRMWARE_DIR}/cortex-m4f/ports/pil/safepilco-pil.elf"
   SAFEPILCO_CLI_PIL_FIRMWARE_M3="${SAFEPILCO_PIL_FIRMWARE_DIR}/cortex-m3/ports/pil/safepilco-pil.elf")
 target_link_libraries(cli_exit_codes_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
@@ -60,8 +55,7 @@ set_tests_properties(cli_exit_codes PROPERTIES TIMEOUT 600 LABELS cli)
 # safepilco upload against the firmware's update service under QEMU on a pseudo-terminal, per
 # board (docs/flashing.md); skipped (77) when the cross presets have not been built.
 add_executable(cli_upload_test upload_test.cc cli_process.cc)
-target_compile_definitions(cli_upload_test PRIVATE SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
-  SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(cli_upload_test PRIVATE ${cli_process_definitions})
 target_link_libraries(cli_upload_test PRIVATE safepilco::pil safepilco_pil_test_blobs GTest::gtest util safepilco::warnings)
 add_dependencies(cli_upload_test safepilco)
 foreach(board_dir mps2-an386:cortex-m4f/ports/pil mps2-an385:cortex-m3/ports/pil
@@ -81,8 +75,7 @@ endforeach()
 # CTest entry per task and seed, started first (COST) so they overlap the short tests.
 if(SAFEPILCO_BUILD_TRAINING_TESTS)
   add_executable(cli_shipped_tasks_test shipped_tasks_test.cc cli_process.cc)
-  target_compile_definitions(cli_shipped_tasks_test PRIVATE SAFEPILCO_CLI_BINARY="$<TARGET_FILE:safepilco>"
-    SAFEPILCO_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(cli_shipped_tasks_test PRIVATE ${cli_process_definitions})
   target_link_libraries(cli_shipped_tasks_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json safepilco::warnings)
   add_dependencies(cli_shipped_tasks_test safepilco)
   gtest_discover_tests(cli_shipped_tasks_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS training TIMEOUT 1800

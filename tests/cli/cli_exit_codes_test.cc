@@ -62,21 +62,7 @@ long number_after(const std::string& text, const std::string& prefix, std::size_
 // The safe-pilco task on tests/envs/fake_env.py (a double integrator behind the external-env
 // bridge) in one of its modes; the safe set is x0 inside [-3, 3].
 std::string safe_integrator_task(const std::string& mode) {
-  const std::string envs_dir = SAFEPILCO_ENVS_TEST_DIR;
-  return "name = \"safe-integrator\"\nmode = \"safe-pilco\"\n"
-         "[env]\nid = \"external\"\nstate_dim = 2\naction_dim = 1\n"
-         "command = [\"" SAFEPILCO_PYTHON "\", \"-B\", \"" +
-         envs_dir + "/fake_env.py\", \"" + envs_dir + "/../../host_tools/envs/python\", \"" + mode +
-         "\"]\n"
-         "timeout_s = 10\n"
-         "[rollouts]\nJ = 1\nN = 2\nhorizon = 10\nlength = 10\n"
-         "[controller]\ntype = \"linear\"\nmax_action = [1.0]\n"
-         "[initial_state]\ncovariance = 0.1\n"
-         "[reward]\nkind = \"exponential\"\ntarget = [0.0, 0.0]\nweights = 1.0\n"
-         "[safety]\nepsilon = 0.2\nxi0 = 1.0\n[[safety.clause]]\nliterals = [{ dim = 0, inside = [-3.0, 3.0] }]\n"
-         "[model]\nfixed_noise = 0.001\nmaxiter = 20\nrestarts = 0\n"
-         "[policy_optimiser]\nmaxiter = 5\n"
-         "[evaluation]\nruns = 1\nlength = 10\n";
+  return testing::external_integrator_task({"safe-integrator", mode, "10", true});
 }
 
 // The tests copy, damage or run the shared run on the boards.

@@ -74,6 +74,32 @@ void write(const std::string& path, const std::string& text) { std::ofstream(pat
 
 bool in_ci() { return std::getenv("CI") != nullptr; }
 
+std::string external_integrator_task(const ExternalIntegratorTask& task) {
+  const std::string envs_dir = SAFEPILCO_ENVS_TEST_DIR;
+  std::string text = "name = \"" + task.name + "\"\n";
+  if (task.safe_pilco) text += "mode = \"safe-pilco\"\n";
+  text +=
+      "[env]\nid = \"external\"\nstate_dim = 2\naction_dim = 1\n"
+      "command = [\"" SAFEPILCO_PYTHON "\", \"-B\", \"" +
+      envs_dir + "/fake_env.py\", \"" + envs_dir + "/../../host_tools/envs/python\", \"" + task.mode +
+      "\"]\n"
+      "timeout_s = " +
+      task.timeout_s +
+      "\n"
+      "[rollouts]\nJ = 1\nN = 2\nhorizon = 10\nlength = 10\n"
+      "[controller]\ntype = \"linear\"\nmax_action = [1.0]\n"
+      "[initial_state]\ncovariance = 0.1\n"
+      "[reward]\nkind = \"exponential\"\ntarget = [0.0, 0.0]\nweights = 1.0\n";
+  if (task.safe_pilco) {
+    text += "[safety]\nepsilon = 0.2\nxi0 = 1.0\n[[safety.clause]]\nliterals = [{ dim = 0, inside = [-3.0, 3.0] }]\n";
+  }
+  text +=
+      "[model]\nfixed_noise = 0.001\nmaxiter = 20\nrestarts = 0\n"
+      "[policy_optimiser]\nmaxiter = 5\n"
+      "[evaluation]\nruns = 1\nlength = 10\n";
+  return text;
+}
+
 CliResult run_cli(const std::vector<std::string>& args, const std::string& work_dir) {
   return CliProcess(args, work_dir).wait();
 }

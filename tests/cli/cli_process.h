@@ -1,6 +1,6 @@
 // Runs the safepilco binary as a child process for the end-to-end tests: exit code, stdout and
-// stderr, or a running child that a test can signal; and the fixture of the suites that share
-// one trained run.
+// stderr, or a running child that a test can signal; the task file of the external-environment
+// tests; and the fixtures of the suites that share a work directory or one trained run.
 #ifndef SAFEPILCO_TESTS_CLI_CLI_PROCESS_H_
 #define SAFEPILCO_TESTS_CLI_CLI_PROCESS_H_
 
@@ -56,6 +56,18 @@ inline bool contains(const std::string& text, const std::string& part) { return 
 // True when the environment variable CI is set: a test that cannot run is then a failure.
 bool in_ci();
 
+// The task file of a task on the external-environment bridge: tests/envs/fake_env.py (a double
+// integrator, standard library only) served by the documented adapter, in one of its modes
+// (fake_env.py's usage). `name` is line 1 and, for PILCO, [env] line 2. safe_pilco: mode =
+// "safe-pilco" (line 2) with the safe set x0 inside [-3, 3].
+struct ExternalIntegratorTask {
+  std::string name = "external-integrator";
+  std::string mode = "ok";
+  std::string timeout_s = "2";
+  bool safe_pilco = false;
+};
+std::string external_integrator_task(const ExternalIntegratorTask& task);
+
 }  // namespace safepilco::cli::testing
 
 #define EXPECT_EXIT_CODE(result, code) \
@@ -69,35 +81,48 @@ bool in_ci();
 
 namespace safepilco::cli::testing {
 
-// The fixture of a suite whose tests share one trained run (tests/cli/data/tiny-pendulum.toml,
-// seed 1, in run/), trained once in a fresh work directory safepilco-<Suite::kWorkName>-<pid>;
-// the tests read the run or copy it to damage. Suite derives from TrainedRunTest<Suite>. Every
-// target that includes this header defines SAFEPILCO_CLI_TEST_DATA (tests/cli/CMakeLists.txt).
+// The fixture of a suite whose tests share one fresh work directory, safepilco-<Suite::kWorkName>-<pid>
+// in the temporary directory, made before the suite and removed after it. Suite derives from
+// WorkDirectoryTest<Suite> (or TrainedRunTest<Suite>); its SetUpTestSuite calls this one first.
 template <class Suite>
-class TrainedRunTest : public ::testing::Test {
+class WorkDirectoryTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     work_ = std::filesystem::temp_directory_path() /
             (std::string("safepilco-") + Suite::kWorkName + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(work_);
     std::filesystem::create_directories(work_);
-    const std::string task = std::string(SAFEPILCO_CLI_TEST_DATA) + "/tiny-pendulum.toml";
-    const CliResult trained = run_cli({"train", task, "--seed", "1", "--out", "run", "--quiet"}, work_.string());
-    ASSERT_EQ(trained.exit_code, 0) << trained.out << trained.err;
   }
   static void TearDownTestSuite() { std::filesystem::remove_all(work_); }
 
   static CliResult cli(const std::vector<std::string>& args) { return run_cli(args, work_.string()); }
   static std::string path(const std::string& name) { return (work_ / name).string(); }
   static nlohmann::json json_of(const std::string& name) { return nlohmann::json::parse(slurp(path(name))); }
-  // A copy of the trained run, to damage.
-  static std::string copy_of_run(const std::string& name) {
-    std::filesystem::remove_all(path(name));
-    std::filesystem::copy(path("run"), path(name), std::filesystem::copy_options::recursive);
-    return name;
-  }
 
   static inline std::filesystem::path work_;
+};
+
+// The fixture of a suite whose tests share one trained run (tests/cli/data/tiny-pendulum.toml,
+// seed 1, in run/), trained once in the suite's work directory; the tests read the run or copy it
+// to damage. Every target that includes this header defines SAFEPILCO_CLI_TEST_DATA
+// (tests/cli/CMakeLists.txt).
+template <class Suite>
+class TrainedRunTest : public WorkDirectoryTest<Suite> {
+  using Base = WorkDirectoryTest<Suite>;
+
+ protected:
+  static void SetUpTestSuite() {
+    Base::SetUpTestSuite();
+    const std::string task = std::string(SAFEPILCO_CLI_TEST_DATA) + "/tiny-pendulum.toml";
+    const CliResult trained = Base::cli({"train", task, "--seed", "1", "--out", "run", "--quiet"});
+    ASSERT_EQ(trained.exit_code, 0) << trained.out << trained.err;
+  }
+  // A copy of the trained run, to damage.
+  static std::string copy_of_run(const std::string& name) {
+    std::filesystem::remove_all(Base::path(name));
+    std::filesystem::copy(Base::path("run"), Base::path(name), std::filesystem::copy_options::recursive);
+    return name;
+  }
 };
 
 }  // namespace safepilco::cli::testing

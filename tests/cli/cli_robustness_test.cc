@@ -413,25 +413,9 @@ TEST_F(Robustness, FullDiskDuringTrainingExits7AndStaysResumable) {
   }
 }
 
-// A task on the external-environment bridge: tests/envs/fake_env.py (a double integrator,
-// standard library only) served by the documented adapter, in one of its fault modes.
+// A task on the external-environment bridge (tests/envs/fake_env.py) in one of its fault modes.
 std::string external_task(const std::string& mode, const std::string& timeout_s = "2") {
-  const std::string envs_dir = SAFEPILCO_ENVS_TEST_DIR;
-  return "name = \"external-integrator\"\n"
-         "[env]\nid = \"external\"\nstate_dim = 2\naction_dim = 1\n"
-         "command = [\"" SAFEPILCO_PYTHON "\", \"-B\", \"" +
-         envs_dir + "/fake_env.py\", \"" + envs_dir + "/../../host_tools/envs/python\", \"" + mode +
-         "\"]\n"
-         "timeout_s = " +
-         timeout_s +
-         "\n"
-         "[rollouts]\nJ = 1\nN = 2\nhorizon = 10\nlength = 10\n"
-         "[controller]\ntype = \"linear\"\nmax_action = [1.0]\n"
-         "[initial_state]\ncovariance = 0.1\n"
-         "[reward]\nkind = \"exponential\"\ntarget = [0.0, 0.0]\nweights = 1.0\n"
-         "[model]\nfixed_noise = 0.001\nmaxiter = 20\nrestarts = 0\n"
-         "[policy_optimiser]\nmaxiter = 5\n"
-         "[evaluation]\nruns = 1\nlength = 10\n";
+  return testing::external_integrator_task({"external-integrator", mode, timeout_s, false});
 }
 
 // OpenMP threads wait passively unless the user chose otherwise (docs/reproduction.md): the

@@ -47,27 +47,20 @@ std::pair<double, double> mean_std(const std::vector<double>& values) {
   return {mean, std::sqrt(squares / static_cast<double>(values.size()))};
 }
 
-class SweepReport : public ::testing::Test {
+class SweepReport : public testing::WorkDirectoryTest<SweepReport> {
+ public:
+  static constexpr const char* kWorkName = "sweep-e2e";
+
  protected:
   // One sweep of two cells through GNU parallel, shared by the tests that read it.
   static void SetUpTestSuite() {
-    work_ = fs::temp_directory_path() / ("safepilco-sweep-e2e-" + std::to_string(::getpid()));
-    fs::remove_all(work_);
-    fs::create_directories(work_);
+    WorkDirectoryTest::SetUpTestSuite();
     first_ =
-        run_cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "swept", "--jobs", "2", "--set", "evaluation.runs=2"},
-                work_.string());
+        cli({"sweep", kTinySweep, "--seeds", "0-1", "--root", "swept", "--jobs", "2", "--set", "evaluation.runs=2"});
   }
-  static void TearDownTestSuite() { fs::remove_all(work_); }
 
-  static CliResult cli(const std::vector<std::string>& args) { return run_cli(args, work_.string()); }
-  static fs::path path(const std::string& name) { return work_ / name; }
-
-  static fs::path work_;
-  static CliResult first_;
+  static inline CliResult first_;
 };
-fs::path SweepReport::work_;
-CliResult SweepReport::first_;
 
 TEST_F(SweepReport, SweepRunsEveryCellThroughParallelThenSkipsThem) {
   ASSERT_EQ(first_.exit_code, 0) << first_.out << first_.err;
@@ -146,8 +139,7 @@ TEST_F(SweepReport, DryRunPrintsTheCommandsWithOverridesAndWritesNothing) {
   const std::vector<std::string> commands = lines_of(dry.out);
   ASSERT_EQ(commands.size(), 4u) << dry.out;
   // Sorted by task name, then seed; built-in tasks by name, task files by absolute path.
-  EXPECT_TRUE(
-      contains(commands[0], " train inverted-pendulum --seed 0 --out " + path("dry/inverted-pendulum-seed0").string()))
+  EXPECT_TRUE(contains(commands[0], " train inverted-pendulum --seed 0 --out " + path("dry/inverted-pendulum-seed0")))
       << commands[0];
   EXPECT_TRUE(contains(commands[1], "--seed 2")) << commands[1];
   EXPECT_TRUE(contains(commands[2], " train " + kTinySweep + " --seed 0 ")) << commands[2];
@@ -189,7 +181,7 @@ TEST_F(SweepReport, SweepRejectsBadInputBeforeRunningAnything) {
   EXPECT_EXIT_CODE(unknown, 3);
   EXPECT_TRUE(contains(unknown.err, "no-such-task")) << unknown.err;
   write(path("broken.toml"), "name = \"broken\"\n[rollouts\n");
-  EXPECT_EXIT_CODE(cli({"sweep", path("broken.toml").string(), "--seeds", "0", "--root", "bad"}), 4);
+  EXPECT_EXIT_CODE(cli({"sweep", path("broken.toml"), "--seeds", "0", "--root", "bad"}), 4);
   const CliResult seeds = cli({"sweep", kTinySweep, "--seeds", "3-1", "--root", "bad"});
   EXPECT_EXIT_CODE(seeds, 2);
   EXPECT_TRUE(contains(seeds.err, "3-1")) << seeds.err;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <string>
 
@@ -70,13 +71,18 @@ TEST(Trainer, InfeasibleInitialStateStopsBeforeTheFirstModelFit) {
 // Car 2 drives at 0.5 m per step whatever the policy does: from x2 = -5 it passes x2 = -2 within
 // the 10-step horizon, but the reset's tight spread starts far inside the set. Risk ~ 1 from the
 // model's prediction, so every episode is blocked.
-TEST(Trainer, UnavoidableViolationBlocksEveryEpisodeAndRaisesXi) {
+TaskConfig unavoidable_violation_task() {
   TaskConfig t = small_cars_task();
   t.m_init = Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
   t.S_init = 0.03 * 0.03 * Eigen::Matrix4d::Identity();
   t.constraints.count = 1;
   t.constraints.clauses[0].count = 1;
   t.constraints.clauses[0].literals[0] = literal(2, Relation::kAtMost, 0, -2.0f);
+  return t;
+}
+
+TEST(Trainer, UnavoidableViolationBlocksEveryEpisodeAndRaisesXi) {
+  const TaskConfig t = unavoidable_violation_task();
   CountingEnv env = cars();
   const RunResult r = train(t, env, {});
   EXPECT_EQ(env.resets, t.J);  // only the random rollouts touched the system
@@ -179,17 +185,39 @@ TEST(Trainer, PlainPilcoAlwaysExecutes) {
   EXPECT_EQ(r.state.blocked_episodes, 0);
 }
 
+// A whole run with every checkpoint it wrote (after the random rollouts and after each
+// iteration), and a run resumed from one of them through JSON, as the CLI's --resume does.
+struct CheckpointedRun {
+  RunResult result;
+  std::vector<TrainingState> checkpoints;
+};
+
+CheckpointedRun run_with_checkpoints(const TaskConfig& t, std::uint64_t seed) {
+  CheckpointedRun run;
+  RunOptions options;
+  options.seed = seed;
+  options.hooks.on_checkpoint = [&](const TrainingState& s) { run.checkpoints.push_back(s); };
+  CountingEnv env = cars();
+  run.result = train(t, env, options);
+  return run;
+}
+
+RunResult resume_from(const TaskConfig& t, const TrainingState& checkpoint, std::uint64_t seed, CountingEnv& env) {
+  const TrainingState restored = training_state_from_json(nlohmann::json::parse(to_json(checkpoint).dump()));
+  EXPECT_EQ(restored.policy_params, checkpoint.policy_params);
+  RunOptions resume;
+  resume.seed = seed;
+  resume.resume = &restored;
+  return train(t, env, resume);
+}
+
 TEST(Trainer, SameSeedSameRunAndResumeContinuesExactly) {
   TaskConfig t = small_cars_task();
   t.mode = Mode::kPilco;
   t.N = 2;
-  std::vector<TrainingState> checkpoints;
-  RunOptions options;
-  options.seed = 42;
-  options.hooks.on_checkpoint = [&](const TrainingState& s) { checkpoints.push_back(s); };
-  CountingEnv env1 = cars();
-  const RunResult full = train(t, env1, options);
-  ASSERT_EQ(checkpoints.size(), 3u);  // after the random rollouts and after each iteration
+  const CheckpointedRun run = run_with_checkpoints(t, 42);
+  const RunResult& full = run.result;
+  ASSERT_EQ(run.checkpoints.size(), 3u);
 
   CountingEnv env2 = cars();
   RunOptions again;
@@ -197,23 +225,15 @@ TEST(Trainer, SameSeedSameRunAndResumeContinuesExactly) {
   const RunResult repeat = train(t, env2, again);
   EXPECT_EQ(repeat.state.policy_params, full.state.policy_params);
 
-  // Through JSON, as the CLI's --resume does.
-  const TrainingState restored = training_state_from_json(nlohmann::json::parse(to_json(checkpoints[1]).dump()));
-  EXPECT_EQ(restored.policy_params, checkpoints[1].policy_params);
   CountingEnv env3 = cars();
-  RunOptions resume;
-  resume.seed = 42;
-  resume.resume = &restored;
-  const RunResult resumed = train(t, env3, resume);
+  const RunResult resumed = resume_from(t, run.checkpoints[1], 42, env3);
   EXPECT_EQ(env3.resets, 1 + t.eval_runs);  // only iteration 2 ran
   EXPECT_EQ(resumed.state.policy_params, full.state.policy_params);
   EXPECT_EQ(resumed.state.log.size(), 2u);
   EXPECT_EQ(resumed.state.log[1].rollout->return_full, full.state.log[1].rollout->return_full);
 
-  RunOptions wrong_seed = resume;
-  wrong_seed.seed = 7;
   CountingEnv env4 = cars();
-  EXPECT_THROW(train(t, env4, wrong_seed), std::invalid_argument);
+  EXPECT_THROW(resume_from(t, run.checkpoints[1], 7, env4), std::invalid_argument);
 }
 
 // Timings aside, the bytes of a state's JSON (what the checkpoint and run.json hold).
@@ -243,29 +263,16 @@ std::string without_timings(const TrainingState& state) {
 // resumed there rebuilds that model from the checkpoint's hyperparameters (core's
 // full_gp_posterior, the fit's own factorisation), and must continue with the same bytes.
 TEST(Trainer, ResumeAfterABlockedIterationContinuesExactly) {
-  TaskConfig t = small_cars_task();
-  t.m_init = Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
-  t.S_init = 0.03 * 0.03 * Eigen::Matrix4d::Identity();
-  t.constraints.count = 1;
-  t.constraints.clauses[0].count = 1;
-  t.constraints.clauses[0].literals[0] = literal(2, Relation::kAtMost, 0, -2.0f);  // every episode blocked
+  TaskConfig t = unavoidable_violation_task();  // every episode blocked
   t.N = 2;
-  std::vector<TrainingState> checkpoints;
-  RunOptions options;
-  options.seed = 5;
-  options.hooks.on_checkpoint = [&](const TrainingState& s) { checkpoints.push_back(s); };
-  CountingEnv env1 = cars();
-  const RunResult full = train(t, env1, options);
-  ASSERT_EQ(checkpoints.size(), 3u);
+  const CheckpointedRun run = run_with_checkpoints(t, 5);
+  const RunResult& full = run.result;
+  ASSERT_EQ(run.checkpoints.size(), 3u);
   ASSERT_EQ(full.state.log[0].verdict, "blocked");
   ASSERT_FALSE(full.state.log[1].model.refitted);  // iteration 2 used iteration 1's model
 
-  const TrainingState restored = training_state_from_json(nlohmann::json::parse(to_json(checkpoints[1]).dump()));
   CountingEnv env2 = cars();
-  RunOptions resume;
-  resume.seed = 5;
-  resume.resume = &restored;
-  const RunResult resumed = train(t, env2, resume);
+  const RunResult resumed = resume_from(t, run.checkpoints[1], 5, env2);
   EXPECT_EQ(resumed.state.policy_params, full.state.policy_params);
   EXPECT_EQ(resumed.state.log[1].predicted_risk, full.state.log[1].predicted_risk);
   const std::string a = without_timings(resumed.state), b = without_timings(full.state);
