@@ -416,30 +416,8 @@ TEST_F(Cli, PilAgreesWithTheHostEvaluation) {
 }
 
 TEST_F(Cli, InterruptedRunLeavesNoBlobAndResumesToTheSameResult) {
-  CliProcess training({"train", kTinyPendulum, "--seed", "1", "--out", "interrupted"}, work_.string());
-  const fs::path log = path("interrupted/train.log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!contains(slurp(log), "iteration 1/4") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_TRUE(contains(slurp(log), "iteration 1/4")) << "training never completed an iteration";
-  training.signal(SIGINT);
-  const CliResult interrupted = training.wait();
-  if (contains(slurp(log), "done:")) SKIP_UNLESS_CI() << "the run finished before the signal arrived";
-  EXPECT_EXIT_CODE(interrupted, 130);
-  EXPECT_TRUE(contains(interrupted.err, "resumable with --resume")) << interrupted.err;
-  EXPECT_FALSE(fs::exists(path("interrupted/policy.blob")));
-  for (const auto& entry : fs::directory_iterator(path("interrupted"))) {
-    EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp.")) << entry.path();
-  }
-  EXPECT_EQ(nlohmann::json::parse(slurp(path("interrupted/run.json")))["status"], "interrupted");
-
-  const CliResult resumed = cli({"train", "--resume", "--out", "interrupted", "--quiet"});
-  EXPECT_EXIT_CODE(resumed, 0);
-  EXPECT_EQ(nlohmann::json::parse(slurp(path("interrupted/run.json")))["iterations"].size(), 4u);
-  // The trainer derives every random draw from (seed, stream, counter): resuming reproduces the
-  // uninterrupted run exactly.
-  EXPECT_EQ(slurp(path("interrupted/policy.blob")), slurp(path("run/policy.blob")));
+  if (!stop_and_resume("interrupted", SIGINT, "resumable with --resume"))
+    SKIP_UNLESS_CI() << "the run finished before the signal arrived";
   EXPECT_EXIT_CODE(cli({"train", "--resume", "--out", "interrupted"}), 0);  // already complete
 }
 

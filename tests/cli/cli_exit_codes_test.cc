@@ -52,13 +52,6 @@ long number_after(const std::string& text, const std::string& prefix, std::size_
   return value;
 }
 
-#define EXPECT_FAILS_WITH(result, code, message)                                                \
-  do {                                                                                          \
-    const CliResult r_ = (result);                                                              \
-    EXPECT_EXIT_CODE(r_, code);                                                                 \
-    EXPECT_TRUE(contains(r_.err, message)) << "expected '" << (message) << "' in:\n" << r_.err; \
-  } while (0)
-
 // The safe-pilco task on tests/envs/fake_env.py (a double integrator behind the external-env
 // bridge) in one of its modes; the safe set is x0 inside [-3, 3].
 std::string safe_integrator_task(const std::string& mode) {
@@ -213,25 +206,8 @@ TEST_F(ExitCodes, ResumeRefusesAnotherTaskOrSeed) {
 // SIGTERM (a batch scheduler's stop, `kill`) stops training like Ctrl-C: exit 130, no blob, a
 // run directory that resumes to the uninterrupted result.
 TEST_F(ExitCodes, SigtermStopsTrainingResumably) {
-  CliProcess training({"train", kTinyPendulum, "--seed", "1", "--out", "terminated"}, work_.string());
-  const std::string log = path("terminated/train.log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!contains(slurp(log), "iteration 1/4") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_TRUE(contains(slurp(log), "iteration 1/4")) << "training never completed an iteration";
-  training.signal(SIGTERM);
-  const CliResult terminated = training.wait();
-  if (contains(slurp(log), "done:")) SKIP_UNLESS_CI() << "the run finished before the signal arrived";
-  EXPECT_EXIT_CODE(terminated, 130);
-  EXPECT_TRUE(contains(terminated.err, "interrupted; the run directory is resumable with --resume")) << terminated.err;
-  EXPECT_FALSE(fs::exists(path("terminated/policy.blob")));
-  for (const auto& entry : fs::directory_iterator(path("terminated"))) {
-    EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp.")) << entry.path();
-  }
-  EXPECT_EQ(json_of("terminated/run.json")["status"], "interrupted");
-  EXPECT_EXIT_CODE(cli({"train", "--resume", "--out", "terminated", "--quiet"}), 0);
-  EXPECT_EQ(slurp(path("terminated/policy.blob")), slurp(path("run/policy.blob")));
+  if (!stop_and_resume("terminated", SIGTERM, "interrupted; the run directory is resumable with --resume"))
+    SKIP_UNLESS_CI() << "the run finished before the signal arrived";
 }
 
 // ---------------------------------------------------------------------------------------------

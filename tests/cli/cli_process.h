@@ -8,10 +8,12 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace safepilco::cli::testing {
@@ -73,6 +75,15 @@ std::string external_integrator_task(const ExternalIntegratorTask& task);
 #define EXPECT_EXIT_CODE(result, code) \
   EXPECT_EQ((result).exit_code, code) << "stdout:\n" << (result).out << "\nstderr:\n" << (result).err
 
+// The exit code and a part of stderr.
+#define EXPECT_FAILS_WITH(result, code, message)                                                                \
+  do {                                                                                                          \
+    const ::safepilco::cli::testing::CliResult r_ = (result);                                                   \
+    EXPECT_EXIT_CODE(r_, code);                                                                                 \
+    EXPECT_TRUE(::safepilco::cli::testing::contains(r_.err, message)) << "expected '" << (message) << "' in:\n" \
+                                                                      << r_.err;                                \
+  } while (0)
+
 // GTEST_SKIP() outside CI, a fatal failure inside it (there a skip would hide a broken setup).
 #define SKIP_UNLESS_CI()                                                                                         \
   return GTEST_MESSAGE_(::safepilco::cli::testing::in_ci() ? "CI is set, so this test may not skip" : "Skipped", \
@@ -122,6 +133,41 @@ class TrainedRunTest : public WorkDirectoryTest<Suite> {
     std::filesystem::remove_all(Base::path(name));
     std::filesystem::copy(Base::path("run"), Base::path(name), std::filesystem::copy_options::recursive);
     return name;
+  }
+
+  // Trains the run's task and seed into `dir`, sends `signal_number` once the first iteration is
+  // done and checks that training stopped resumably: exit 130, the message, no blob, no temporary
+  // file, run.json status "interrupted"; then resumes it and checks that the result is the
+  // uninterrupted run's blob. False (checking nothing) when the run finished before the signal
+  // arrived: the caller skips (SKIP_UNLESS_CI).
+  static bool stop_and_resume(const std::string& dir, int signal_number, const std::string& message) {
+    namespace fs = std::filesystem;
+    const std::string task = std::string(SAFEPILCO_CLI_TEST_DATA) + "/tiny-pendulum.toml";
+    CliProcess training({"train", task, "--seed", "1", "--out", dir}, Base::work_.string());
+    const std::string log = Base::path(dir + "/train.log");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!contains(slurp(log), "iteration 1/4") && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_TRUE(contains(slurp(log), "iteration 1/4")) << "training never completed an iteration";
+    training.signal(signal_number);
+    const CliResult stopped = training.wait();
+    if (contains(slurp(log), "done:")) return false;
+    EXPECT_EXIT_CODE(stopped, 130);
+    EXPECT_TRUE(contains(stopped.err, message)) << stopped.err;
+    EXPECT_FALSE(fs::exists(Base::path(dir + "/policy.blob")));
+    for (const auto& entry : fs::directory_iterator(Base::path(dir))) {
+      EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp.")) << entry.path();
+    }
+    EXPECT_EQ(Base::json_of(dir + "/run.json")["status"], "interrupted");
+
+    const CliResult resumed = Base::cli({"train", "--resume", "--out", dir, "--quiet"});
+    EXPECT_EXIT_CODE(resumed, 0);
+    EXPECT_EQ(Base::json_of(dir + "/run.json")["iterations"].size(), 4u);
+    // The trainer derives every random draw from (seed, stream, counter): resuming reproduces the
+    // uninterrupted run exactly.
+    EXPECT_EQ(slurp(Base::path(dir + "/policy.blob")), slurp(Base::path("run/policy.blob")));
+    return true;
   }
 };
 

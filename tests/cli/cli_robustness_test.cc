@@ -30,13 +30,6 @@ using testing::write;
 
 const std::string kTinyPendulum = std::string(SAFEPILCO_CLI_TEST_DATA) + "/tiny-pendulum.toml";
 
-#define EXPECT_FAILS_WITH(result, code, message)                                                \
-  do {                                                                                          \
-    const CliResult r_ = (result);                                                              \
-    EXPECT_EXIT_CODE(r_, code);                                                                 \
-    EXPECT_TRUE(contains(r_.err, message)) << "expected '" << (message) << "' in:\n" << r_.err; \
-  } while (0)
-
 // The tests copy the shared run and damage it.
 class Robustness : public testing::TrainedRunTest<Robustness> {
  public:

@@ -70,10 +70,8 @@ inline TaskConfig safe_cars_task() {
   t.reward.kind = RewardKind::kLinear;
   t.reward.weights = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);
   t.mode = Mode::kSafePilco;
-  t.constraints.count = 1;
-  t.constraints.clauses[0].count = 2;
-  t.constraints.clauses[0].literals[0] = literal(0, Relation::kOutside, -1.0f, 1.0f);
-  t.constraints.clauses[0].literals[1] = literal(2, Relation::kOutside, -1.0f, 1.0f);
+  t.constraints =
+      make_set({{literal(0, Relation::kOutside, -1.0f, 1.0f), literal(2, Relation::kOutside, -1.0f, 1.0f)}});
   t.epsilon = 0.05;
   t.xi0 = 300.0;
   t.policy_maxiter = 20;

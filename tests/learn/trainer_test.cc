@@ -20,6 +20,7 @@ namespace {
 
 using testing::CountingEnv;
 using testing::literal;
+using testing::make_set;
 
 TaskConfig small_cars_task() {
   TaskConfig t = testing::safe_cars_task();
@@ -43,9 +44,7 @@ CountingEnv cars() { return CountingEnv(envs::make_env("safe-cars")); }
 // stops after the random rollouts, before the first model fit, naming the literal.
 TEST(Trainer, InfeasibleInitialStateStopsBeforeTheFirstModelFit) {
   TaskConfig t = small_cars_task();
-  t.constraints.count = 1;
-  t.constraints.clauses[0].count = 1;
-  t.constraints.clauses[0].literals[0] = literal(2, Relation::kAtLeast, 100.0f, 0);
+  t.constraints = make_set({{literal(2, Relation::kAtLeast, 100.0f, 0)}});
   CountingEnv env = cars();
   std::set<Phase> seen;
   RunOptions options;
@@ -75,9 +74,7 @@ TaskConfig unavoidable_violation_task() {
   TaskConfig t = small_cars_task();
   t.m_init = Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
   t.S_init = 0.03 * 0.03 * Eigen::Matrix4d::Identity();
-  t.constraints.count = 1;
-  t.constraints.clauses[0].count = 1;
-  t.constraints.clauses[0].literals[0] = literal(2, Relation::kAtMost, 0, -2.0f);
+  t.constraints = make_set({{literal(2, Relation::kAtMost, 0, -2.0f)}});
   return t;
 }
 
@@ -104,9 +101,7 @@ TEST(Trainer, UnavoidableViolationBlocksEveryEpisodeAndRaisesXi) {
 // A safe set far from anything reachable: risk ~ 0, every episode runs and relaxes xi.
 TEST(Trainer, TrivialConstraintRunsEveryEpisodeAndRelaxesXi) {
   TaskConfig t = small_cars_task();
-  t.constraints.count = 1;
-  t.constraints.clauses[0].count = 1;
-  t.constraints.clauses[0].literals[0] = literal(0, Relation::kAtMost, 0, 1000.0f);
+  t.constraints = make_set({{literal(0, Relation::kAtMost, 0, 1000.0f)}});
   CountingEnv env = cars();
   const RunResult r = train(t, env, {});
   EXPECT_EQ(env.resets, t.J + t.N * (1 + t.eval_runs));
@@ -131,8 +126,7 @@ TEST(Trainer, RecordsThePlannedRolloutOfTheLastExecutedPolicy) {
   t.N = 2;
   t.m_init = Eigen::Vector4d(-6.0, 1.0, -5.0, 1.0);
   t.S_init = 0.03 * 0.03 * Eigen::Matrix4d::Identity();
-  t.constraints.clauses[0].count = 1;
-  t.constraints.clauses[0].literals[0] = literal(0, Relation::kAtMost, 0, 1000.0f);
+  t.constraints = make_set({{literal(0, Relation::kAtMost, 0, 1000.0f)}});
   CountingEnv env = cars();
   const RunResult r = train(t, env, {});
   ASSERT_TRUE(r.state.planned_rollout.has_value());
