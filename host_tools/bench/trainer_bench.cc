@@ -57,6 +57,12 @@ const Problem& problem() {
   return p;
 }
 
+// The bench problem's dynamics GP (gp0.m's factorisation), built once, outside every timing.
+const core::GpPosterior& problem_model() {
+  static const core::GpPosterior gp = core::full_gp_posterior(problem().inputs, problem().targets, problem().hyp);
+  return gp;
+}
+
 std::unique_ptr<core::PolicyBlock> rbf_policy() {
   const refcheck::RefNode p = problem().file.data()["rbf"];
   const MatrixXd inputs = p["inputs"].matrix();
@@ -74,7 +80,7 @@ std::unique_ptr<core::PolicyBlock> linear_policy() {
 void BM_Gp0(benchmark::State& state) {
   set_threads(state.range(0));
   const Problem& p = problem();
-  const core::GpPosterior gp = core::full_gp_posterior(p.inputs, p.targets, p.hyp);
+  const core::GpPosterior& gp = problem_model();
   const core::GpMomentMatcher mm(gp, core::GpMomentKind::kFull);
   for (auto _ : state) benchmark::DoNotOptimize(mm.forward(p.m, p.s, nullptr));
 }
@@ -84,7 +90,7 @@ void BM_Gp0(benchmark::State& state) {
 void BM_Gp0Reverse(benchmark::State& state) {
   set_threads(state.range(0));
   const Problem& p = problem();
-  const core::GpPosterior gp = core::full_gp_posterior(p.inputs, p.targets, p.hyp);
+  const core::GpPosterior& gp = problem_model();
   const core::GpMomentMatcher mm(gp, core::GpMomentKind::kFull);
   const Index D = p.m.size(), E = gp.output_dim();
   const VectorXd dM = VectorXd::Ones(E);
@@ -103,7 +109,7 @@ void BM_Gp0Reverse(benchmark::State& state) {
 void BM_Gp0dFullJacobians(benchmark::State& state) {
   set_threads(state.range(0));
   const Problem& p = problem();
-  const core::GpPosterior gp = core::full_gp_posterior(p.inputs, p.targets, p.hyp);
+  const core::GpPosterior& gp = problem_model();
   const core::GpMomentMatcher mm(gp, core::GpMomentKind::kFull);
   const Index D = p.m.size(), E = gp.output_dim();
   core::GpMomentTape tape;
@@ -134,18 +140,14 @@ void run_objective(benchmark::State& state, const core::GpPosterior& gp, core::P
 
 void BM_ObjectiveRbf(benchmark::State& state) {
   set_threads(state.range(1));
-  const Problem& p = problem();
-  const core::GpPosterior gp = core::full_gp_posterior(p.inputs, p.targets, p.hyp);
   auto policy = rbf_policy();
-  run_objective(state, gp, *policy, state.range(0) != 0);
+  run_objective(state, problem_model(), *policy, state.range(0) != 0);
 }
 
 void BM_ObjectiveLinear(benchmark::State& state) {
   set_threads(state.range(1));
-  const Problem& p = problem();
-  const core::GpPosterior gp = core::full_gp_posterior(p.inputs, p.targets, p.hyp);
   auto policy = linear_policy();
-  run_objective(state, gp, *policy, state.range(0) != 0);
+  run_objective(state, problem_model(), *policy, state.range(0) != 0);
 }
 
 // A synthetic dynamics data set of the bench problem's shape and scale with n points (the bench
