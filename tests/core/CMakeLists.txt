@@ -5,6 +5,7 @@
 add_executable(core_tests
   policy_block_test.cc
   moment_matching_test.cc
+  moment_matching_pair_test.cc
   pair_block_kernel_test.cc
   propagation_test.cc
   state_cost_test.cc

@@ -119,7 +119,7 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
       try {
         setup_pair(tp, a, b, &pr);
         const double* ik_blocks = full && a == b ? ik_blocks_[static_cast<size_t>(a)].data() : nullptr;
-        pair_forward(gp, tp, a, b, ik_blocks, gradient, model, &ws, &pr);
+        pair_forward(gp, tp, a, b, ik_blocks, gradient, model, /*symmetric=*/true, &ws, &pr);
       } catch (...) {
         failures[static_cast<size_t>(p)] = std::current_exception();
       }

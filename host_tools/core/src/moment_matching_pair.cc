@@ -45,7 +45,8 @@ Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m) {
 }
 
 void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pr) {
+                  const double* ik_blocks, bool gradient, bool model, bool symmetric, PairWorkspace* ws,
+                  GpMomentTape::Pair* pr) {
   const Eigen::Index n = gp.size();
   const Eigen::Index n_pad = padded_rows(n);
   const Eigen::MatrixXd& ii = tape.scaled_nu[static_cast<size_t>(a)];  // nu Lambda_a^-1
@@ -76,7 +77,6 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     ws->La = Eigen::VectorXd::Zero(n);
   }
   PairBlockArgs k;
-  k.cols = static_cast<size_t>(n);
   k.dims = static_cast<size_t>(D);
   k.ldx = static_cast<size_t>(n_pad);
   k.y = ij.data();
@@ -84,12 +84,19 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   k.eb = ws->eb.data();
   k.bb = beta_b.data();
   k.ldp = static_cast<size_t>(n_pad);
+  // A diagonal pair (a == b) has symmetric L and G: row block I is computed only up to the end of
+  // its own columns (j < i0 + B), and its part left of the diagonal block stands in for the
+  // blocks above the diagonal, mirrored (G(J, I) = G(I, J)'): the row sums and P1 of the earlier
+  // rows get its column sums and G(I, J)' Y(I). One pair is one thread's, so this order is fixed.
+  const bool mirror = symmetric && a == b;
   double sum = 0.0;
   for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) {
     const Eigen::Index B = std::min(kRowBlock, n - i0), B_pad = padded_rows(B);
-    ws->G.resize(B_pad, n);
+    const Eigen::Index cols = mirror ? i0 + B : n;
+    ws->G.resize(B_pad, n);  // the block's first cols columns are used
     if (model) ws->L.resize(B_pad, n);
     k.rows = static_cast<size_t>(B_pad);
+    k.cols = static_cast<size_t>(cols);
     k.x = ws->iiQ2.data() + i0;
     k.ea = ws->ea.data() + i0;
     k.ba = ws->ba.data() + i0;
@@ -100,14 +107,34 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     k.row_sum = ws->r.data() + i0;
     k.p = gradient ? ws->P1.data() + i0 : nullptr;
     pair_block(k);
+    const auto G = ws->G.topLeftCorner(B, cols);
+    if (mirror) {
+      const auto left = G.leftCols(i0);  // G(I, J) for the blocks J before I
+      ws->r.head(i0) += left.colwise().sum().transpose();
+      if (gradient) ws->P1.topRows(i0).noalias() += left.transpose() * ij.middleRows(i0, B);
+      if (model) {
+        const auto L = ws->L.topLeftCorner(B, cols);
+        ws->Lb.segment(i0, B).noalias() = L * beta_b.head(cols);
+        ws->Lb.head(i0).noalias() += L.leftCols(i0).transpose() * beta_a.segment(i0, B);
+      }
+      continue;
+    }
     sum += ws->r.segment(i0, B).sum();
-    const auto G = ws->G.topRows(B);
     if (gradient) ws->c += G.colwise().sum().transpose();
     if (model) {
       const auto L = ws->L.topRows(B);
       ws->P2.noalias() += G.transpose() * ii.middleRows(i0, B);
       ws->Lb.segment(i0, B).noalias() = L * beta_b;
       ws->La.noalias() += L.transpose() * beta_a.segment(i0, B);
+    }
+  }
+  if (mirror) {
+    // Symmetric G: column sums = row sums, G' nu Lambda_a^-1 = G nu Lambda_b^-1, L' beta = L beta.
+    for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) sum += ws->r.segment(i0, std::min(kRowBlock, n - i0)).sum();
+    if (gradient) ws->c = ws->r.head(n);
+    if (model) {
+      ws->P2 = ws->P1.topRows(n);
+      ws->La = ws->Lb;
     }
   }
   pr->sum = sum;

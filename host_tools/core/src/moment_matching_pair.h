@@ -32,9 +32,13 @@ Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m);
 
 // pair->sum = sum(G); with a tape (gradient) also pair->unit = the gradient of t * sum for a unit
 // adjoint; with model, its model part too (beta, inputs, hyperparameters). ik_blocks: iK_a
-// packed by pack_row_blocks for gp0's trace term (a == b), else null.
+// packed by pack_row_blocks for gp0's trace term (a == b), else null. symmetric: a diagonal pair
+// (a == b) computes each symmetric pair of row blocks once, the lower one, and mirrors it (about
+// half the exps; the sums round differently from the full computation, within 1e-12 relative of
+// the sums of magnitudes); false computes every element (kept for the tests that pin the two).
 void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pair);
+                  const double* ik_blocks, bool gradient, bool model, bool symmetric, PairWorkspace* ws,
+                  GpMomentTape::Pair* pair);
 
 }  // namespace safepilco::core
 
