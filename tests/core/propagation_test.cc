@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <stdexcept>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -227,6 +229,34 @@ TEST(Objective, ReferenceConventionScoresX0ToXHMinus1) {
   double expected = 0.0;
   for (int t = 0; t < 3; ++t) expected += r.moments(obj.rollout().mean(t), obj.rollout().covariance(t)).mean;
   EXPECT_DOUBLE_EQ(v.value, expected);
+}
+
+// J alone keeps no tapes (no unit gradients in the pairs) and is the same bytes as J with
+// dJ/dtheta; a reverse pass after such a forward pass is refused, not run on stale tapes.
+TEST(Objective, ValueWithoutGradientKeepsNoTapesAndIsTheSameBytes) {
+  std::mt19937 rng(59);
+  System sys = cartpole_like_system(rng);
+  const GpData big = random_gp_data(40, 6, 4, rng);  // several row blocks: mirrored diagonal pairs
+  sys.dynamics = full_gp_posterior(big.inputs, big.targets * 0.3, big.hyp);
+  const Propagator prop(sys.dynamics, *sys.policy, sys.plant);
+  const SaturatingCost cost(MatrixXd::Identity(4, 4), VectorXd::Zero(4));
+  Objective obj(prop, cost, ObjectiveOptions{5, 1.0, ScoredSteps::kMatlab});
+  const VectorXd m0 = random_matrix(4, 1, rng, 0.3);
+  const MatrixXd S0 = random_spd(4, rng, 0.05);
+  const ObjectiveValue with_gradient = obj.evaluate(m0, S0, true);
+  EXPECT_TRUE(obj.rollout().taped());
+  const ObjectiveValue value_only = obj.evaluate(m0, S0, false);
+  EXPECT_FALSE(obj.rollout().taped());
+  EXPECT_EQ(value_only.gradient.size(), 0);
+  EXPECT_EQ(std::memcmp(&with_gradient.value, &value_only.value, sizeof(double)), 0);
+  const int steps = obj.rollout().steps();
+  const std::vector<VectorXd> dm(static_cast<size_t>(steps) + 1);
+  const std::vector<MatrixXd> dS(static_cast<size_t>(steps) + 1);
+  EXPECT_THROW(obj.rollout().backward(dm, dS), std::logic_error);
+  const ObjectiveValue again = obj.evaluate(m0, S0, true);
+  EXPECT_EQ(std::memcmp(with_gradient.gradient.data(), again.gradient.data(),
+                        sizeof(double) * static_cast<size_t>(again.gradient.size())),
+            0);
 }
 
 #ifdef _OPENMP

@@ -85,16 +85,19 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   k.bb = beta_b.data();
   k.ldp = static_cast<size_t>(n_pad);
   // A diagonal pair (a == b) has symmetric L and G: row block I is computed only up to the end of
-  // its own columns (j < i0 + B), and its part left of the diagonal block stands in for the
-  // blocks above the diagonal, mirrored (G(J, I) = G(I, J)'): the row sums and P1 of the earlier
-  // rows get its column sums and G(I, J)' Y(I). One pair is one thread's, so this order is fixed.
+  // its own columns (j < i0 + B) and kept (W: row blocks, block i0 at i0 * n); the blocks above
+  // the diagonal are its blocks left of the diagonal, mirrored (G(J, I) = G(I, J)'), added to the
+  // row sums and P1 of the earlier rows (gp2 model: and L beta) by pair_mirror afterwards. One
+  // pair is one thread's: every sum in a fixed order.
   const bool mirror = symmetric && a == b;
+  if (mirror) {
+    ws->W.resize(n_pad * n);
+    if (model) ws->WL.resize(n_pad * n);
+  }
   double sum = 0.0;
   for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) {
     const Eigen::Index B = std::min(kRowBlock, n - i0), B_pad = padded_rows(B);
     const Eigen::Index cols = mirror ? i0 + B : n;
-    ws->G.resize(B_pad, n);  // the block's first cols columns are used
-    if (model) ws->L.resize(B_pad, n);
     k.rows = static_cast<size_t>(B_pad);
     k.cols = static_cast<size_t>(cols);
     k.x = ws->iiQ2.data() + i0;
@@ -102,24 +105,25 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     k.ba = ws->ba.data() + i0;
     k.t = ik_blocks ? ik_blocks + i0 * n : nullptr;
     k.ldt = static_cast<size_t>(B_pad);
-    k.g = ws->G.data();
-    k.l = model ? ws->L.data() : nullptr;
     k.row_sum = ws->r.data() + i0;
     k.p = gradient ? ws->P1.data() + i0 : nullptr;
-    pair_block(k);
-    const auto G = ws->G.topLeftCorner(B, cols);
     if (mirror) {
-      const auto left = G.leftCols(i0);  // G(I, J) for the blocks J before I
-      ws->r.head(i0) += left.colwise().sum().transpose();
-      if (gradient) ws->P1.topRows(i0).noalias() += left.transpose() * ij.middleRows(i0, B);
+      k.g = ws->W.data() + i0 * n;
+      k.l = model ? ws->WL.data() + i0 * n : nullptr;
+      pair_block(k);
       if (model) {
-        const auto L = ws->L.topLeftCorner(B, cols);
-        ws->Lb.segment(i0, B).noalias() = L * beta_b.head(cols);
-        ws->Lb.head(i0).noalias() += L.leftCols(i0).transpose() * beta_a.segment(i0, B);
+        const Eigen::Map<const Eigen::MatrixXd> L(ws->WL.data() + i0 * n, B_pad, cols);
+        ws->Lb.segment(i0, B).noalias() = L.topRows(B) * beta_b.head(cols);
       }
       continue;
     }
+    ws->G.resize(B_pad, n);
+    if (model) ws->L.resize(B_pad, n);
+    k.g = ws->G.data();
+    k.l = model ? ws->L.data() : nullptr;
+    pair_block(k);
     sum += ws->r.segment(i0, B).sum();
+    const auto G = ws->G.topRows(B);
     if (gradient) ws->c += G.colwise().sum().transpose();
     if (model) {
       const auto L = ws->L.topRows(B);
@@ -129,6 +133,35 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     }
   }
   if (mirror) {
+    PairMirrorArgs m;
+    m.rows = static_cast<size_t>(n_pad);
+    m.cols = static_cast<size_t>(n);
+    m.w = ws->W.data();
+    m.row_sum = ws->r.data();
+    if (gradient) {
+      ws->Ypad.resize(n_pad, D);
+      ws->Ypad.topRows(n) = ij;
+      ws->Ypad.bottomRows(n_pad - n).setZero();
+      m.dims = static_cast<size_t>(D);
+      m.y = ws->Ypad.data();
+      m.ldy = static_cast<size_t>(n_pad);
+      m.p = ws->P1.data();
+      m.ldp = static_cast<size_t>(n_pad);
+    }
+    pair_mirror(m);
+    if (model) {  // L beta_a of the earlier rows, from the mirrored blocks of L
+      ws->bpad.resize(n_pad);
+      ws->bpad.head(n) = beta_a;
+      ws->bpad.tail(n_pad - n).setZero();
+      m.dims = 1;
+      m.w = ws->WL.data();
+      m.y = ws->bpad.data();
+      m.ldy = static_cast<size_t>(n_pad);
+      m.row_sum = nullptr;
+      m.p = ws->Lb.data();
+      m.ldp = static_cast<size_t>(n);
+      pair_mirror(m);
+    }
     // Symmetric G: column sums = row sums, G' nu Lambda_a^-1 = G nu Lambda_b^-1, L' beta = L beta.
     for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) sum += ws->r.segment(i0, std::min(kRowBlock, n - i0)).sum();
     if (gradient) ws->c = ws->r.head(n);

@@ -21,6 +21,11 @@ struct PairWorkspace {
   Eigen::VectorXd r, c;    // row (n_pad) and column sums of G
   Eigen::MatrixXd P1, P2;  // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
   Eigen::VectorXd Lb, La;  // L beta_b, L' beta_a
+  // Diagonal pairs: G and L left of and on the diagonal blocks (row blocks of 8 x n, block i0 at
+  // i0 * n; above the diagonal blocks unused), nu Lambda_a^-1 and beta_a padded to n_pad rows.
+  Eigen::VectorXd W, WL;
+  Eigen::MatrixXd Ypad;
+  Eigen::VectorXd bpad;
 };
 
 // R, R^-1, Xi = R^-1 s (symmetrised), t = det(R)^-1/2.

@@ -35,7 +35,7 @@ ObjectiveValue score_rollout(const Rollout& rollout, const StateCost& cost, cons
 }
 
 ObjectiveValue Objective::evaluate(const Eigen::VectorXd& m0, const Eigen::MatrixXd& S0, bool with_gradient) {
-  rollout_.forward(m0, S0, scored_time(options_, options_.horizon - 1));
+  rollout_.forward(m0, S0, scored_time(options_, options_.horizon - 1), /*with_tapes=*/with_gradient);
   if (!with_gradient) return score_rollout(rollout_, *cost_, options_);
   const auto n = static_cast<size_t>(rollout_.steps()) + 1;
   const Eigen::Index D = rollout_.mean(0).size();

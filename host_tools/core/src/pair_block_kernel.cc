@@ -133,6 +133,66 @@ void PairBlockKernel(const PairBlockArgs& args) {
   }
 }
 
+// The mirror's sums: kPairRowAlign partial sums per output (row i in partial sum i mod
+// kPairRowAlign, in kMirrorVectors vectors), whatever the vector width, reduced in a fixed order.
+using DM = hn::CappedTag<double, kPairRowAlign>;
+using VM = hn::Vec<DM>;
+constexpr size_t kMirrorLanes = hn::MaxLanes(DM());
+constexpr size_t kMirrorVectors = kPairRowAlign / kMirrorLanes;
+static_assert(kMirrorLanes * kMirrorVectors == kPairRowAlign, "whole vectors per row block");
+static_assert(kPairRowAlign == 8, "the fixed reduction below sums 8 partial sums");
+
+HWY_INLINE double ReducePartialSums(DM d, const VM* acc) {
+  alignas(64) double l[kPairRowAlign];
+  for (size_t m = 0; m < kMirrorVectors; ++m) hn::Store(acc[m], d, l + m * kMirrorLanes);
+  return ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]));
+}
+
+// out[k ldo] += sum_i W(i, j) Y(i, k) for k < K (kOnes: Y = 1, K = 1) over the row blocks from
+// row begin to rows; w: W(begin, j), the next block's at w + block_stride.
+template <int K, bool kOnes>
+HWY_INLINE void MirrorDots(DM d, const double* HWY_RESTRICT w, size_t block_stride, size_t begin, size_t rows,
+                           const double* HWY_RESTRICT y, size_t ldy, double* out, size_t ldo) {
+  VM acc[K][kMirrorVectors];
+  for (int k = 0; k < K; ++k) {
+    for (size_t m = 0; m < kMirrorVectors; ++m) acc[k][m] = hn::Zero(d);
+  }
+  for (size_t i = begin; i < rows; i += kPairRowAlign, w += block_stride) {
+    for (size_t m = 0; m < kMirrorVectors; ++m) {
+      const VM wv = hn::LoadU(d, w + m * kMirrorLanes);
+      if constexpr (kOnes) {
+        acc[0][m] = hn::Add(acc[0][m], wv);
+      } else {
+        const size_t r = i + m * kMirrorLanes;
+        for (int k = 0; k < K; ++k) {
+          acc[k][m] = hn::MulAdd(wv, hn::LoadU(d, y + r + static_cast<size_t>(k) * ldy), acc[k][m]);
+        }
+      }
+    }
+  }
+  for (int k = 0; k < K; ++k) out[static_cast<size_t>(k) * ldo] += ReducePartialSums(d, acc[k]);
+}
+
+void PairMirrorKernel(const PairMirrorArgs& args) {
+  const PairMirrorArgs a = args;
+  const DM d;
+  const size_t block_stride = kPairRowAlign * a.cols;
+  for (size_t j = 0; j < a.cols; ++j) {
+    const size_t begin = (j / kPairRowAlign + 1) * kPairRowAlign;
+    if (begin >= a.rows) continue;
+    const double* w = a.w + begin * a.cols + j * kPairRowAlign;  // W(begin, j)
+    if (a.row_sum) MirrorDots<1, true>(d, w, block_stride, begin, a.rows, nullptr, 0, a.row_sum + j, 0);
+    if (!a.p) continue;
+    size_t k = 0;
+    for (; k + 4 <= a.dims; k += 4) {
+      MirrorDots<4, false>(d, w, block_stride, begin, a.rows, a.y + k * a.ldy, a.ldy, a.p + j + k * a.ldp, a.ldp);
+    }
+    for (; k < a.dims; ++k) {
+      MirrorDots<1, false>(d, w, block_stride, begin, a.rows, a.y + k * a.ldy, a.ldy, a.p + j + k * a.ldp, a.ldp);
+    }
+  }
+}
+
 const char* KernelTargetName() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -143,9 +203,12 @@ HWY_AFTER_NAMESPACE();
 namespace safepilco::core {
 
 HWY_EXPORT(PairBlockKernel);
+HWY_EXPORT(PairMirrorKernel);
 HWY_EXPORT(KernelTargetName);
 
 void pair_block(const PairBlockArgs& args) { HWY_DYNAMIC_DISPATCH(PairBlockKernel)(args); }
+
+void pair_mirror(const PairMirrorArgs& args) { HWY_DYNAMIC_DISPATCH(PairMirrorKernel)(args); }
 
 const char* pair_block_target() { return HWY_DYNAMIC_DISPATCH(KernelTargetName)(); }
 

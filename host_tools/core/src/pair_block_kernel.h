@@ -45,6 +45,26 @@ struct PairBlockArgs {
 
 void pair_block(const PairBlockArgs& args);
 
+// The mirrored half of a symmetric pair matrix W whose row blocks of kPairRowAlign rows were
+// computed only up to their own diagonal block. W is stored in those row blocks: the block of
+// rows i0 .. i0 + kPairRowAlign at w + i0 * cols, column-major with ld kPairRowAlign (pair_block's
+// G for rows = kPairRowAlign). For each column j < cols, over the rows i of the blocks below j's
+// (i from (j / kPairRowAlign + 1) kPairRowAlign to rows, a multiple of kPairRowAlign), adds to
+// row_sum[j] (when not null) sum_i W(i, j) and to P(j, k) sum_i W(i, j) Y(i, k), k < dims (when
+// p is not null). Each sum runs over kPairRowAlign partial sums (row i in partial sum i mod
+// kPairRowAlign) reduced in a fixed order, so the targets with FMA (AVX2, AVX-512) agree.
+struct PairMirrorArgs {
+  std::size_t rows = 0, cols = 0, dims = 0;
+  const double* w = nullptr;  // rows x cols in row blocks
+  const double* y = nullptr;  // rows x dims, ld = ldy
+  std::size_t ldy = 0;
+  double* row_sum = nullptr;  // cols, or null
+  double* p = nullptr;        // cols x dims, ld = ldp, or null
+  std::size_t ldp = 0;
+};
+
+void pair_mirror(const PairMirrorArgs& args);
+
 // The instruction set the kernel runs with on this machine (e.g. "AVX3" = AVX-512, "AVX2"), for
 // run records: results can differ in the last bits between machines with and without FMA.
 const char* pair_block_target();

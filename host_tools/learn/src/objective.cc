@@ -91,7 +91,7 @@ Prediction PlanningObjective::evaluate(const Eigen::VectorXd& theta, bool with_g
   if (with_gradient) out.gradient = Eigen::VectorXd::Zero(theta.size());
   for (std::size_t i = 0; i < initial_states_.size(); ++i) {
     core::Rollout& rollout = *rollouts_[i];
-    rollout.forward(initial_states_[i].mean, initial_states_[i].cov, H);
+    rollout.forward(initial_states_[i].mean, initial_states_[i].cov, H, /*with_tapes=*/with_gradient);
     const Eigen::Index D = initial_states_[i].mean.size();
     std::vector<Eigen::VectorXd> dm(static_cast<std::size_t>(H + 1));
     std::vector<Eigen::MatrixXd> dS(static_cast<std::size_t>(H + 1));
