@@ -203,6 +203,70 @@ TEST(PairBlockKernel, PaddingRowsAddNothing) {
   }
 }
 
+// pair_mirror: W in row blocks of 8 (block i0 at i0 * cols, ld 8), sums over the blocks below
+// column j's; row_sum and P start non-zero (the mirror adds).
+struct MirrorResult {
+  std::vector<double> row_sum, p;
+};
+
+MirrorResult run_mirror(const std::vector<double>& w, const std::vector<double>& y, size_t rows, size_t cols,
+                        size_t dims) {
+  MirrorResult r{values(cols, 91), values(cols * dims, 92)};
+  PairMirrorArgs a;
+  a.rows = rows;
+  a.cols = cols;
+  a.dims = dims;
+  a.w = w.data();
+  a.y = y.data();
+  a.ldy = rows;
+  a.row_sum = r.row_sum.data();
+  a.p = r.p.data();
+  a.ldp = cols;
+  pair_mirror(a);
+  return r;
+}
+
+TEST(PairMirror, AgreesWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
+  for (size_t dims : {1u, 2u, 3u, 4u, 5u, 10u}) {
+    const size_t rows = 40, cols = 37;  // 5 row blocks; the last block's columns have no rows below
+    const std::vector<double> w = values(rows * cols, 93 + dims), y = values(rows * dims, 94 + dims);
+    const MirrorResult start = run_mirror(std::vector<double>(rows * cols, 0.0), y, rows, cols, dims);
+    std::map<std::string, MirrorResult> by_target;
+    const auto supported = static_cast<uint64_t>(hwy::SupportedTargets());
+    for (uint64_t bit = 1; bit != 0; bit <<= 1) {
+      if (!(supported & bit)) continue;
+      hwy::SetSupportedTargetsForTest(static_cast<int64_t>(bit));
+      by_target[pair_block_target()] = run_mirror(w, y, rows, cols, dims);
+    }
+    hwy::SetSupportedTargetsForTest(0);
+    for (const auto& [name, r] : by_target) {
+      for (size_t j = 0; j < cols; ++j) {
+        long double sum = start.row_sum[j];
+        std::vector<long double> p(dims);
+        for (size_t k = 0; k < dims; ++k) p[k] = start.p[j + k * cols];
+        for (size_t i = (j / 8 + 1) * 8; i < rows; ++i) {
+          const double wij = w[(i / 8) * 8 * cols + j * 8 + i % 8];
+          sum += wij;
+          for (size_t k = 0; k < dims; ++k) p[k] += static_cast<long double>(wij) * y[i + k * rows];
+        }
+        ASSERT_NEAR(r.row_sum[j], static_cast<double>(sum), 1e-15 * rows) << name << " dims " << dims << " col " << j;
+        for (size_t k = 0; k < dims; ++k) {
+          ASSERT_NEAR(r.p[j + k * cols], static_cast<double>(p[k]), 1e-15 * rows)
+              << name << " dims " << dims << " P " << j << "," << k;
+        }
+      }
+    }
+    std::vector<const MirrorResult*> fma;
+    for (const char* name : {"AVX2", "AVX3", "AVX3_DL"}) {
+      if (by_target.count(name)) fma.push_back(&by_target.at(name));
+    }
+    for (const MirrorResult* r : fma) {
+      EXPECT_TRUE(same_bytes(r->row_sum, fma[0]->row_sum)) << "dims " << dims;
+      EXPECT_TRUE(same_bytes(r->p, fma[0]->p)) << "dims " << dims;
+    }
+  }
+}
+
 TEST(PairBlockKernel, NamesTheInstructionSetItRunsWith) {
   const std::string name = pair_block_target();
   EXPECT_FALSE(name.empty());
