@@ -148,29 +148,63 @@ HWY_INLINE double ReducePartialSums(DM d, const VM* acc) {
   return ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]));
 }
 
-// out[k ldo] += sum_i W(i, j) Y(i, k) for k < K (kOnes: Y = 1, K = 1) over the row blocks from
-// row begin to rows; w: W(begin, j), the next block's at w + block_stride.
-template <int K, bool kOnes>
+// out[k ldo] += sum_i W(i, j) Y(i, k) for k < K, and with kSum *sum += sum_i W(i, j), over the
+// row blocks from row begin to rows; w: W(begin, j), the next block's at w + block_stride.
+template <int K, bool kSum>
 HWY_INLINE void MirrorDots(DM d, const double* HWY_RESTRICT w, size_t block_stride, size_t begin, size_t rows,
-                           const double* HWY_RESTRICT y, size_t ldy, double* out, size_t ldo) {
-  VM acc[K][kMirrorVectors];
-  for (int k = 0; k < K; ++k) {
+                           const double* HWY_RESTRICT y, size_t ldy, double* out, size_t ldo, double* sum) {
+  static_assert(K >= 0 && K <= 4 && (K > 0 || kSum), "up to four products per pass");
+  VM acc[K + 1][kMirrorVectors];  // acc[K]: the plain sum
+  for (int k = 0; k <= K; ++k) {
     for (size_t m = 0; m < kMirrorVectors; ++m) acc[k][m] = hn::Zero(d);
   }
   for (size_t i = begin; i < rows; i += kPairRowAlign, w += block_stride) {
     for (size_t m = 0; m < kMirrorVectors; ++m) {
       const VM wv = hn::LoadU(d, w + m * kMirrorLanes);
-      if constexpr (kOnes) {
-        acc[0][m] = hn::Add(acc[0][m], wv);
-      } else {
-        const size_t r = i + m * kMirrorLanes;
-        for (int k = 0; k < K; ++k) {
-          acc[k][m] = hn::MulAdd(wv, hn::LoadU(d, y + r + static_cast<size_t>(k) * ldy), acc[k][m]);
-        }
+      if constexpr (kSum) acc[K][m] = hn::Add(acc[K][m], wv);
+      const size_t r = i + m * kMirrorLanes;
+      for (int k = 0; k < K; ++k) {
+        acc[k][m] = hn::MulAdd(wv, hn::LoadU(d, y + r + static_cast<size_t>(k) * ldy), acc[k][m]);
       }
     }
   }
   for (int k = 0; k < K; ++k) out[static_cast<size_t>(k) * ldo] += ReducePartialSums(d, acc[k]);
+  if constexpr (kSum) *sum += ReducePartialSums(d, acc[K]);
+}
+
+// P's k in groups of 4, then a 2 and a 1 as needed; the row sum rides on the first pass.
+template <bool kSum>
+HWY_INLINE void MirrorColumn(DM d, const PairMirrorArgs& a, const double* w, size_t block_stride, size_t begin,
+                             size_t j) {
+  double* sum = kSum ? a.row_sum + j : nullptr;
+  const size_t left = a.p ? a.dims : 0;
+  const double* y = a.y;
+  double* out = a.p ? a.p + j : nullptr;
+  if (left == 0) {
+    if constexpr (kSum) MirrorDots<0, true>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+    return;
+  }
+  const size_t group = left >= 4 ? 4 : left >= 2 ? 2 : 1;
+  if (group == 4) {
+    MirrorDots<4, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+  } else if (group == 2) {
+    MirrorDots<2, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+  } else {
+    MirrorDots<1, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+  }
+  for (size_t kk = group; kk < left;) {
+    const size_t g = left - kk >= 4 ? 4 : left - kk >= 2 ? 2 : 1;
+    const double* yk = a.y + kk * a.ldy;
+    double* ok = a.p + j + kk * a.ldp;
+    if (g == 4) {
+      MirrorDots<4, false>(d, w, block_stride, begin, a.rows, yk, a.ldy, ok, a.ldp, nullptr);
+    } else if (g == 2) {
+      MirrorDots<2, false>(d, w, block_stride, begin, a.rows, yk, a.ldy, ok, a.ldp, nullptr);
+    } else {
+      MirrorDots<1, false>(d, w, block_stride, begin, a.rows, yk, a.ldy, ok, a.ldp, nullptr);
+    }
+    kk += g;
+  }
 }
 
 void PairMirrorKernel(const PairMirrorArgs& args) {
@@ -181,14 +215,10 @@ void PairMirrorKernel(const PairMirrorArgs& args) {
     const size_t begin = (j / kPairRowAlign + 1) * kPairRowAlign;
     if (begin >= a.rows) continue;
     const double* w = a.w + begin * a.cols + j * kPairRowAlign;  // W(begin, j)
-    if (a.row_sum) MirrorDots<1, true>(d, w, block_stride, begin, a.rows, nullptr, 0, a.row_sum + j, 0);
-    if (!a.p) continue;
-    size_t k = 0;
-    for (; k + 4 <= a.dims; k += 4) {
-      MirrorDots<4, false>(d, w, block_stride, begin, a.rows, a.y + k * a.ldy, a.ldy, a.p + j + k * a.ldp, a.ldp);
-    }
-    for (; k < a.dims; ++k) {
-      MirrorDots<1, false>(d, w, block_stride, begin, a.rows, a.y + k * a.ldy, a.ldy, a.p + j + k * a.ldp, a.ldp);
+    if (a.row_sum) {
+      MirrorColumn<true>(d, a, w, block_stride, begin, j);
+    } else {
+      MirrorColumn<false>(d, a, w, block_stride, begin, j);
     }
   }
 }
