@@ -103,7 +103,9 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
   std::vector<std::exception_ptr> failures(static_cast<size_t>(num_pairs));
 #pragma omp parallel if (worth_threads(n, D, num_pairs))
   {
-    PairWorkspace ws;
+    // Per thread and kept between calls (OpenMP reuses its threads): the diagonal pairs' W holds
+    // n^2 doubles (730 KB at n = 300), not to be allocated and faulted in again on every call.
+    static thread_local PairWorkspace ws;
 #pragma omp for schedule(dynamic, 1)
     for (Eigen::Index q = 0; q < num_pairs; ++q) {
       // The E diagonal pairs first: with gp0's trace term they cost the most, and the dearest

@@ -90,9 +90,9 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   // row sums and P1 of the earlier rows (gp2 model: and L beta) by pair_mirror afterwards. One
   // pair is one thread's: every sum in a fixed order.
   const bool mirror = symmetric && a == b;
-  if (mirror) {
-    ws->W.resize(n_pad * n);
-    if (model) ws->WL.resize(n_pad * n);
+  if (mirror) {  // grown, never shrunk: matchers of different n take turns on one thread
+    if (ws->W.size() < n_pad * n) ws->W.resize(n_pad * n);
+    if (model && ws->WL.size() < n_pad * n) ws->WL.resize(n_pad * n);
   }
   double sum = 0.0;
   for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) {

@@ -12,7 +12,8 @@
 
 namespace safepilco::core {
 
-// Per-thread scratch, reused across pairs. Rows padded to kPairRowAlign for the vector kernel.
+// Per-thread scratch, reused across pairs and calls. Rows padded to kPairRowAlign for the vector
+// kernel. Every value pair_forward reads it wrote first in the same call.
 struct PairWorkspace {
   Eigen::MatrixXd G, L;    // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
   Eigen::MatrixXd iiQ2;    // 2 nu Lambda_a^-1 Q (n_pad x D)
