@@ -12,6 +12,8 @@ namespace safepilco::core {
 namespace {
 constexpr Eigen::Index kRowBlock = 8;  // rows of L per block: one AVX-512 vector, 8 x n contiguous doubles
 static_assert(kRowBlock % static_cast<Eigen::Index>(kPairRowAlign) == 0, "blocks start on a vector");
+static_assert(kRowBlock == static_cast<Eigen::Index>(kPairRowAlign),
+              "pair_mirror reads W in blocks of kPairRowAlign rows");
 
 Eigen::Index padded_rows(Eigen::Index rows) {
   const auto align = static_cast<Eigen::Index>(kPairRowAlign);
