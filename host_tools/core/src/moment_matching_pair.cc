@@ -12,6 +12,8 @@ namespace safepilco::core {
 namespace {
 constexpr Eigen::Index kRowBlock = 8;  // rows of L per block: one AVX-512 vector, 8 x n contiguous doubles
 static_assert(kRowBlock % static_cast<Eigen::Index>(kPairRowAlign) == 0, "blocks start on a vector");
+static_assert(kRowBlock == static_cast<Eigen::Index>(kPairRowAlign),
+              "pair_mirror reads W in blocks of kPairRowAlign rows");
 
 Eigen::Index padded_rows(Eigen::Index rows) {
   const auto align = static_cast<Eigen::Index>(kPairRowAlign);
@@ -45,7 +47,8 @@ Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m) {
 }
 
 void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pr) {
+                  const double* ik_blocks, bool gradient, bool model, bool symmetric, PairWorkspace* ws,
+                  GpMomentTape::Pair* pr) {
   const Eigen::Index n = gp.size();
   const Eigen::Index n_pad = padded_rows(n);
   const Eigen::MatrixXd& ii = tape.scaled_nu[static_cast<size_t>(a)];  // nu Lambda_a^-1
@@ -76,7 +79,6 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     ws->La = Eigen::VectorXd::Zero(n);
   }
   PairBlockArgs k;
-  k.cols = static_cast<size_t>(n);
   k.dims = static_cast<size_t>(D);
   k.ldx = static_cast<size_t>(n_pad);
   k.y = ij.data();
@@ -84,21 +86,43 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   k.eb = ws->eb.data();
   k.bb = beta_b.data();
   k.ldp = static_cast<size_t>(n_pad);
+  // A diagonal pair (a == b) has symmetric L and G: row block I is computed only up to the end of
+  // its own columns (j < i0 + B) and kept (W: row blocks, block i0 at i0 * n); the blocks above
+  // the diagonal are its blocks left of the diagonal, mirrored (G(J, I) = G(I, J)'), added to the
+  // row sums and P1 of the earlier rows (gp2 model: and L beta) by pair_mirror afterwards. One
+  // pair is one thread's: every sum in a fixed order.
+  const bool mirror = symmetric && a == b;
+  if (mirror) {  // grown, never shrunk: matchers of different n take turns on one thread
+    if (ws->W.size() < n_pad * n) ws->W.resize(n_pad * n);
+    if (model && ws->WL.size() < n_pad * n) ws->WL.resize(n_pad * n);
+  }
   double sum = 0.0;
   for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) {
     const Eigen::Index B = std::min(kRowBlock, n - i0), B_pad = padded_rows(B);
-    ws->G.resize(B_pad, n);
-    if (model) ws->L.resize(B_pad, n);
+    const Eigen::Index cols = mirror ? i0 + B : n;
     k.rows = static_cast<size_t>(B_pad);
+    k.cols = static_cast<size_t>(cols);
     k.x = ws->iiQ2.data() + i0;
     k.ea = ws->ea.data() + i0;
     k.ba = ws->ba.data() + i0;
     k.t = ik_blocks ? ik_blocks + i0 * n : nullptr;
     k.ldt = static_cast<size_t>(B_pad);
-    k.g = ws->G.data();
-    k.l = model ? ws->L.data() : nullptr;
     k.row_sum = ws->r.data() + i0;
     k.p = gradient ? ws->P1.data() + i0 : nullptr;
+    if (mirror) {
+      k.g = ws->W.data() + i0 * n;
+      k.l = model ? ws->WL.data() + i0 * n : nullptr;
+      pair_block(k);
+      if (model) {
+        const Eigen::Map<const Eigen::MatrixXd> L(ws->WL.data() + i0 * n, B_pad, cols);
+        ws->Lb.segment(i0, B).noalias() = L.topRows(B) * beta_b.head(cols);
+      }
+      continue;
+    }
+    ws->G.resize(B_pad, n);
+    if (model) ws->L.resize(B_pad, n);
+    k.g = ws->G.data();
+    k.l = model ? ws->L.data() : nullptr;
     pair_block(k);
     sum += ws->r.segment(i0, B).sum();
     const auto G = ws->G.topRows(B);
@@ -108,6 +132,44 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
       ws->P2.noalias() += G.transpose() * ii.middleRows(i0, B);
       ws->Lb.segment(i0, B).noalias() = L * beta_b;
       ws->La.noalias() += L.transpose() * beta_a.segment(i0, B);
+    }
+  }
+  if (mirror) {
+    PairMirrorArgs m;
+    m.rows = static_cast<size_t>(n_pad);
+    m.cols = static_cast<size_t>(n);
+    m.w = ws->W.data();
+    m.row_sum = ws->r.data();
+    if (gradient) {
+      ws->Ypad.resize(n_pad, D);
+      ws->Ypad.topRows(n) = ij;
+      ws->Ypad.bottomRows(n_pad - n).setZero();
+      m.dims = static_cast<size_t>(D);
+      m.y = ws->Ypad.data();
+      m.ldy = static_cast<size_t>(n_pad);
+      m.p = ws->P1.data();
+      m.ldp = static_cast<size_t>(n_pad);
+    }
+    pair_mirror(m);
+    if (model) {  // L beta_a of the earlier rows, from the mirrored blocks of L
+      ws->bpad.resize(n_pad);
+      ws->bpad.head(n) = beta_a;
+      ws->bpad.tail(n_pad - n).setZero();
+      m.dims = 1;
+      m.w = ws->WL.data();
+      m.y = ws->bpad.data();
+      m.ldy = static_cast<size_t>(n_pad);
+      m.row_sum = nullptr;
+      m.p = ws->Lb.data();
+      m.ldp = static_cast<size_t>(n);
+      pair_mirror(m);
+    }
+    // Symmetric G: column sums = row sums, G' nu Lambda_a^-1 = G nu Lambda_b^-1, L' beta = L beta.
+    for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) sum += ws->r.segment(i0, std::min(kRowBlock, n - i0)).sum();
+    if (gradient) ws->c = ws->r.head(n);
+    if (model) {
+      ws->P2 = ws->P1.topRows(n);
+      ws->La = ws->Lb;
     }
   }
   pr->sum = sum;

@@ -12,7 +12,8 @@
 
 namespace safepilco::core {
 
-// Per-thread scratch, reused across pairs. Rows padded to kPairRowAlign for the vector kernel.
+// Per-thread scratch, reused across pairs and calls. Rows padded to kPairRowAlign for the vector
+// kernel. Every value pair_forward reads it wrote first in the same call.
 struct PairWorkspace {
   Eigen::MatrixXd G, L;    // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
   Eigen::MatrixXd iiQ2;    // 2 nu Lambda_a^-1 Q (n_pad x D)
@@ -21,6 +22,11 @@ struct PairWorkspace {
   Eigen::VectorXd r, c;    // row (n_pad) and column sums of G
   Eigen::MatrixXd P1, P2;  // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
   Eigen::VectorXd Lb, La;  // L beta_b, L' beta_a
+  // Diagonal pairs: G and L left of and on the diagonal blocks (row blocks of 8 x n, block i0 at
+  // i0 * n; above the diagonal blocks unused), nu Lambda_a^-1 and beta_a padded to n_pad rows.
+  Eigen::VectorXd W, WL;
+  Eigen::MatrixXd Ypad;
+  Eigen::VectorXd bpad;
 };
 
 // R, R^-1, Xi = R^-1 s (symmetrised), t = det(R)^-1/2.
@@ -32,9 +38,13 @@ Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m);
 
 // pair->sum = sum(G); with a tape (gradient) also pair->unit = the gradient of t * sum for a unit
 // adjoint; with model, its model part too (beta, inputs, hyperparameters). ik_blocks: iK_a
-// packed by pack_row_blocks for gp0's trace term (a == b), else null.
+// packed by pack_row_blocks for gp0's trace term (a == b), else null. symmetric: a diagonal pair
+// (a == b) computes each symmetric pair of row blocks once, the lower one, and mirrors it (about
+// half the exps; the sums round differently from the full computation, within 1e-12 relative of
+// the sums of magnitudes); false computes every element (kept for the tests that pin the two).
 void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index a, Eigen::Index b,
-                  const double* ik_blocks, bool gradient, bool model, PairWorkspace* ws, GpMomentTape::Pair* pair);
+                  const double* ik_blocks, bool gradient, bool model, bool symmetric, PairWorkspace* ws,
+                  GpMomentTape::Pair* pair);
 
 }  // namespace safepilco::core
 

@@ -133,6 +133,96 @@ void PairBlockKernel(const PairBlockArgs& args) {
   }
 }
 
+// The mirror's sums: kPairRowAlign partial sums per output (row i in partial sum i mod
+// kPairRowAlign, in kMirrorVectors vectors), whatever the vector width, reduced in a fixed order.
+using DM = hn::CappedTag<double, kPairRowAlign>;
+using VM = hn::Vec<DM>;
+constexpr size_t kMirrorLanes = hn::MaxLanes(DM());
+constexpr size_t kMirrorVectors = kPairRowAlign / kMirrorLanes;
+static_assert(kMirrorLanes * kMirrorVectors == kPairRowAlign, "whole vectors per row block");
+static_assert(kPairRowAlign == 8, "the fixed reduction below sums 8 partial sums");
+
+HWY_INLINE double ReducePartialSums(DM d, const VM* acc) {
+  alignas(64) double l[kPairRowAlign];
+  for (size_t m = 0; m < kMirrorVectors; ++m) hn::Store(acc[m], d, l + m * kMirrorLanes);
+  return ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]));
+}
+
+// out[k ldo] += sum_i W(i, j) Y(i, k) for k < K, and with kSum *sum += sum_i W(i, j), over the
+// row blocks from row begin to rows; w: W(begin, j), the next block's at w + block_stride.
+template <int K, bool kSum>
+HWY_INLINE void MirrorDots(DM d, const double* HWY_RESTRICT w, size_t block_stride, size_t begin, size_t rows,
+                           const double* HWY_RESTRICT y, size_t ldy, double* out, size_t ldo, double* sum) {
+  static_assert(K >= 0 && K <= 4 && (K > 0 || kSum), "up to four products per pass");
+  VM acc[K + 1][kMirrorVectors];  // acc[K]: the plain sum
+  for (int k = 0; k <= K; ++k) {
+    for (size_t m = 0; m < kMirrorVectors; ++m) acc[k][m] = hn::Zero(d);
+  }
+  for (size_t i = begin; i < rows; i += kPairRowAlign, w += block_stride) {
+    for (size_t m = 0; m < kMirrorVectors; ++m) {
+      const VM wv = hn::LoadU(d, w + m * kMirrorLanes);
+      if constexpr (kSum) acc[K][m] = hn::Add(acc[K][m], wv);
+      const size_t r = i + m * kMirrorLanes;
+      for (int k = 0; k < K; ++k) {
+        acc[k][m] = hn::MulAdd(wv, hn::LoadU(d, y + r + static_cast<size_t>(k) * ldy), acc[k][m]);
+      }
+    }
+  }
+  for (int k = 0; k < K; ++k) out[static_cast<size_t>(k) * ldo] += ReducePartialSums(d, acc[k]);
+  if constexpr (kSum) *sum += ReducePartialSums(d, acc[K]);
+}
+
+// P's k in groups of 4, then a 2 and a 1 as needed; the row sum rides on the first pass.
+template <bool kSum>
+HWY_INLINE void MirrorColumn(DM d, const PairMirrorArgs& a, const double* w, size_t block_stride, size_t begin,
+                             size_t j) {
+  double* sum = kSum ? a.row_sum + j : nullptr;
+  const size_t left = a.p ? a.dims : 0;
+  const double* y = a.y;
+  double* out = a.p ? a.p + j : nullptr;
+  if (left == 0) {
+    if constexpr (kSum) MirrorDots<0, true>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+    return;
+  }
+  const size_t group = left >= 4 ? 4 : left >= 2 ? 2 : 1;
+  if (group == 4) {
+    MirrorDots<4, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+  } else if (group == 2) {
+    MirrorDots<2, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+  } else {
+    MirrorDots<1, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+  }
+  for (size_t kk = group; kk < left;) {
+    const size_t g = left - kk >= 4 ? 4 : left - kk >= 2 ? 2 : 1;
+    const double* yk = a.y + kk * a.ldy;
+    double* ok = a.p + j + kk * a.ldp;
+    if (g == 4) {
+      MirrorDots<4, false>(d, w, block_stride, begin, a.rows, yk, a.ldy, ok, a.ldp, nullptr);
+    } else if (g == 2) {
+      MirrorDots<2, false>(d, w, block_stride, begin, a.rows, yk, a.ldy, ok, a.ldp, nullptr);
+    } else {
+      MirrorDots<1, false>(d, w, block_stride, begin, a.rows, yk, a.ldy, ok, a.ldp, nullptr);
+    }
+    kk += g;
+  }
+}
+
+void PairMirrorKernel(const PairMirrorArgs& args) {
+  const PairMirrorArgs a = args;
+  const DM d;
+  const size_t block_stride = kPairRowAlign * a.cols;
+  for (size_t j = 0; j < a.cols; ++j) {
+    const size_t begin = (j / kPairRowAlign + 1) * kPairRowAlign;
+    if (begin >= a.rows) continue;
+    const double* w = a.w + begin * a.cols + j * kPairRowAlign;  // W(begin, j)
+    if (a.row_sum) {
+      MirrorColumn<true>(d, a, w, block_stride, begin, j);
+    } else {
+      MirrorColumn<false>(d, a, w, block_stride, begin, j);
+    }
+  }
+}
+
 const char* KernelTargetName() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -143,9 +233,12 @@ HWY_AFTER_NAMESPACE();
 namespace safepilco::core {
 
 HWY_EXPORT(PairBlockKernel);
+HWY_EXPORT(PairMirrorKernel);
 HWY_EXPORT(KernelTargetName);
 
 void pair_block(const PairBlockArgs& args) { HWY_DYNAMIC_DISPATCH(PairBlockKernel)(args); }
+
+void pair_mirror(const PairMirrorArgs& args) { HWY_DYNAMIC_DISPATCH(PairMirrorKernel)(args); }
 
 const char* pair_block_target() { return HWY_DYNAMIC_DISPATCH(KernelTargetName)(); }
 
