@@ -39,7 +39,7 @@ void expect_close(const MatrixXd& sym, const MatrixXd& full, double scale, const
 }
 
 void expect_pairs_agree(Index n, Index D, GpMomentKind kind, unsigned seed) {
-  std::mt19937 rng(seed);
+  envs::Rng rng(seed);
   const Index E = 3;
   const GpData data = random_gp_data(n, D, E, rng);
   const GpPosterior gp = full_gp_posterior(data.inputs, data.targets, data.hyp);
@@ -94,7 +94,7 @@ TEST(MomentMatchingPair, MirroredDiagonalPairsAgreeWithEveryElement) {
 
 #ifdef _OPENMP
 TEST(MomentMatchingPair, MatcherGivesTheSameBytesWhateverTheThreadCount) {
-  std::mt19937 rng(77);
+  envs::Rng rng(77);
   const Index n = 150, D = 5, E = 4;  // large enough for the threaded path
   const GpData data = random_gp_data(n, D, E, rng);
   const GpPosterior gp = full_gp_posterior(data.inputs, data.targets, data.hyp);

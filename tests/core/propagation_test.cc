@@ -234,7 +234,7 @@ TEST(Objective, ReferenceConventionScoresX0ToXHMinus1) {
 // J alone keeps no tapes (no unit gradients in the pairs) and is the same bytes as J with
 // dJ/dtheta; a reverse pass after such a forward pass is refused, not run on stale tapes.
 TEST(Objective, ValueWithoutGradientKeepsNoTapesAndIsTheSameBytes) {
-  std::mt19937 rng(59);
+  envs::Rng rng(59);
   System sys = cartpole_like_system(rng);
   const GpData big = random_gp_data(40, 6, 4, rng);  // several row blocks: mirrored diagonal pairs
   sys.dynamics = full_gp_posterior(big.inputs, big.targets * 0.3, big.hyp);
