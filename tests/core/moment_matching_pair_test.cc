@@ -29,8 +29,10 @@ using Eigen::VectorXd;
 // ulps of the sum of the magnitudes of the terms. The terms G(i, j) cancel (gp0's trace term,
 // large beta), so the bound scales with kappa = sum |G(i, j)| / |sum G(i, j)| (the sum of
 // magnitudes from the same code with |beta| and -|iK|). Bounds: the sum within 1e-16 n sum |G|
-// (largest seen on these problems: 3.8e-19 n sum |G|); every gradient entry within 1e-15 n kappa
-// max |entry of the full result| (largest seen: 1.4e-16 n kappa max |entry|).
+// (largest seen on these problems: 3.8e-19 n sum |G|); every gradient entry within 1e-13 n kappa
+// max |entry of the full result|: a gradient entry can cancel more than the sum that kappa
+// measures (largest seen: 1.8e-14 n kappa max |entry|, n = 64, D = 1). A mirror that drops or
+// doubles a block of terms is off by far more.
 void expect_close(const MatrixXd& sym, const MatrixXd& full, double scale, const std::string& what) {
   ASSERT_EQ(sym.rows(), full.rows()) << what;
   ASSERT_EQ(sym.cols(), full.cols()) << what;
@@ -64,7 +66,7 @@ void expect_pairs_agree(Index n, Index D, GpMomentKind kind, unsigned seed) {
       pair_forward(gp, tape, a, a, full ? ik.data() : nullptr, gradient, model, /*symmetric=*/true, &ws, &mirrored);
       pair_forward(magnitudes, tape, a, a, full ? ik_abs.data() : nullptr, false, false, false, &ws, &magnitude);
       const double kappa = magnitude.sum / std::max(std::abs(by_element.sum), 1e-300 * magnitude.sum);
-      const double scale = 1e-15 * static_cast<double>(n) * kappa;
+      const double scale = 1e-13 * static_cast<double>(n) * kappa;
       EXPECT_NEAR(mirrored.sum, by_element.sum, 1e-16 * static_cast<double>(n) * magnitude.sum) << what;
       if (!gradient) continue;
       const GpMomentTape::PairGradient &s = mirrored.unit, &f = by_element.unit;

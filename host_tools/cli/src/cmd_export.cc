@@ -37,6 +37,7 @@ Outputs plan_outputs(const ExportArgs& args) {
   Outputs outputs;
   outputs.blob = args.out.empty() ? run_path(args.run_dir, run_file::kBlob) : args.out;
   std::vector<std::string> files = {outputs.blob};
+  std::vector<const char*> options = {""};  // the option that asks for each file, for the message
   if (args.c_array) {
     std::filesystem::path stem(outputs.blob);
     stem.replace_extension();
@@ -44,12 +45,14 @@ Outputs plan_outputs(const ExportArgs& args) {
     outputs.source = stem.string() + ".c";
     files.push_back(outputs.header);
     files.push_back(outputs.source);
+    options.insert(options.end(), 2, "--c-array");
   }
   if (args.gate_model_points > 0) {
     std::filesystem::path stem(outputs.blob);
     stem.replace_extension();
     outputs.model_report = stem.string() + ".gate-model.json";
     files.push_back(outputs.model_report);
+    options.push_back("--gate-model-points");
   }
   const auto same = [](const std::string& a, const std::string& b) {
     std::error_code error;
@@ -57,7 +60,7 @@ Outputs plan_outputs(const ExportArgs& args) {
   };
   for (std::size_t i = 1; i < files.size(); ++i) {
     if (same(files[0], files[i])) {
-      throw CliError(ExitCode::kUsage, "-o " + outputs.blob + ": would write " + files[i] +
+      throw CliError(ExitCode::kUsage, "-o " + outputs.blob + ": " + options[i] + " would write " + files[i] +
                                            " over the blob; give the blob another extension (e.g. .blob)");
     }
   }
