@@ -69,16 +69,6 @@ inline __attribute__((always_inline)) FallbackReason Controller::check_state(con
 }
 
 // The predicted next state's probability of leaving the blob's safe set is at most its epsilon.
-bool Controller::predicted_safe(const Slot& slot, const float* state, const float* action) const {
-  return config_.risk(*slot.model, slot.blob.gate.safe_set, state, action) <= slot.blob.metadata.risk_threshold;
-}
-
-void Controller::clamp(const GateView& view, float* action) const {
-  for (std::size_t a = 0; a < config_.action_dim; ++a) {
-    action[a] = action[a] < view.lo[a] ? view.lo[a] : (action[a] > view.hi[a] ? view.hi[a] : action[a]);
-  }
-}
-
 // The general tail of a step: the action check, fallback, slew limit, bounds and the predictive gate.
 StepStatus Controller::finish(StepStatus status, const Slot* active, const GateView& view, const float* state,
                               float* action) {
@@ -119,27 +109,7 @@ StepStatus Controller::finish(StepStatus status, const Slot* active, const GateV
   // Predictive gate: the policy's action as it would be applied (limited and clamped) is judged
   // by the model; the state is finite and inside the safe set here (check_state).
   if (status.fallback == FallbackReason::kNone && active != nullptr && active->model != nullptr) {
-    ++counters_.predictive_checks;
-    if (!predicted_safe(*active, state, action)) {
-      float fallback[kMaxActionDim];
-      run_fallback(blob, state, true, fallback);
-      clamp(view, fallback);
-      bool accepted = false;
-      if (config_.predictive == PredictiveGate::kShrink) {
-        for (std::size_t k = 0; k < config_.max_halvings && !accepted; ++k) {
-          for (std::size_t a = 0; a < U; ++a) action[a] = fallback[a] + 0.5f * (action[a] - fallback[a]);
-          accepted = predicted_safe(*active, state, action);
-        }
-      }
-      if (accepted) {
-        status.adjustments |= kAdjustShrunk;
-        ++counters_.shrunk;
-      } else {
-        for (std::size_t a = 0; a < U; ++a) action[a] = fallback[a];
-        status.fallback = FallbackReason::kPredictedUnsafe;
-        ++counters_.predicted_unsafe;
-      }
-    }
+    status = config_.predictive_step(*this, status, active->blob, *active->model, view.lo, view.hi, state, action);
   }
   for (std::size_t a = 0; a < U; ++a) previous_[a] = action[a];
   has_previous_ = true;

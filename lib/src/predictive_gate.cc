@@ -148,4 +148,32 @@ float predicted_risk(const GateModel& model, const SafeSet& set, const float* st
   return probability_outside(set, mean, variance, model.output_dim);
 }
 
+StepStatus predictive_gate_step(Controller& c, StepStatus status, const LoadedBlob& blob, const GateModel& model,
+                                const float* lo, const float* hi, const float* state, float* action) {
+  const std::size_t U = c.config_.action_dim;
+  const auto safe = [&](const float* u) {
+    return predicted_risk(model, blob.gate.safe_set, state, u) <= blob.metadata.risk_threshold;
+  };
+  ++c.counters_.predictive_checks;
+  if (safe(action)) return status;
+  float fallback[kMaxActionDim];
+  c.run_fallback(&blob, state, true, fallback);
+  for (std::size_t a = 0; a < U; ++a)
+    fallback[a] = fallback[a] < lo[a] ? lo[a] : (fallback[a] > hi[a] ? hi[a] : fallback[a]);
+  if (c.config_.predictive == PredictiveGate::kShrink) {
+    for (std::size_t k = 0; k < c.config_.max_halvings; ++k) {
+      for (std::size_t a = 0; a < U; ++a) action[a] = fallback[a] + 0.5f * (action[a] - fallback[a]);
+      if (safe(action)) {
+        status.adjustments |= kAdjustShrunk;
+        ++c.counters_.shrunk;
+        return status;
+      }
+    }
+  }
+  for (std::size_t a = 0; a < U; ++a) action[a] = fallback[a];
+  status.fallback = FallbackReason::kPredictedUnsafe;
+  ++c.counters_.predicted_unsafe;
+  return status;
+}
+
 }  // namespace safepilco

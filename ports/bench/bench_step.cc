@@ -110,7 +110,7 @@ bool bench_predictive(const BenchSize& size, std::uint16_t points) {
   safepilco::ControllerConfig config = config_for(size);
   config.predictive = safepilco::PredictiveGate::kFallback;
   config.gate_models = g_gate_models;
-  config.risk = safepilco::predicted_risk;
+  config.predictive_step = safepilco::predictive_gate_step;
   static safepilco::Controller* controller = nullptr;
   alignas(safepilco::Controller) static unsigned char storage[sizeof(safepilco::Controller)];
   if (controller != nullptr) controller->~Controller();

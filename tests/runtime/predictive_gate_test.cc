@@ -181,7 +181,7 @@ ControllerConfig drift_config(PredictiveGate mode, std::uint8_t halvings = 4) {
   c.predictive = mode;
   c.max_halvings = halvings;
   c.gate_models = loaded_models;
-  c.risk = safepilco::predicted_risk;
+  c.predictive_step = safepilco::predictive_gate_step;
   return c;
 }
 
@@ -251,7 +251,7 @@ void test_controller() {
   bad = drift_config(PredictiveGate::kShrink, 0);
   harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadPredictive, "config: 0 halvings refused");
   bad = drift_config(PredictiveGate::kFallback);
-  bad.risk = nullptr;
+  bad.predictive_step = nullptr;
   harness::check(safepilco::validate(bad) == safepilco::ConfigError::kBadPredictive,
                  "config: predictive gate without its risk function refused");
   bad = drift_config(PredictiveGate::kOff);

@@ -125,7 +125,7 @@ EvalReport evaluate_blob(const BlobFile& blob, const TaskFile& task, envs::Env& 
     }
     config.predictive = options.gate == EvalGate::kPredictive ? PredictiveGate::kFallback : PredictiveGate::kShrink;
     config.gate_models = models.get();
-    config.risk = predicted_risk;
+    config.predictive_step = predictive_gate_step;
   }
   auto controller = std::make_unique<Controller>(config);
   const LoadResult loaded = controller->load(blob.bytes.data(), blob.bytes.size());

@@ -33,10 +33,15 @@ enum class PredictiveGate : std::uint8_t {
   kShrink = 2,    // u <- u_fb + (u - u_fb) / 2 up to max_halvings times until acceptable, else fall back
 };
 
-// P(next state outside `set`) for (state, action) under the model: safepilco::predicted_risk
-// (predictive_gate.h). A pointer in the configuration, so that a firmware without the predictive
-// gate does not link its code.
-using PredictedRisk = float (*)(const GateModel& model, const SafeSet& set, const float* state, const float* action);
+class Controller;
+
+// The predictive gate's part of a step (judge the action, fall back or shrink, count):
+// safepilco::predictive_gate_step (predictive_gate.h). A pointer in the configuration, so that a
+// firmware without the predictive gate links none of its code (the prediction, the probability,
+// the shrinking search).
+using PredictiveStep = StepStatus (*)(Controller& controller, StepStatus status, const LoadedBlob& blob,
+                                      const GateModel& model, const float* lo, const float* hi, const float* state,
+                                      float* action);
 
 struct ControllerConfig {
   std::uint8_t state_dim = 0;  // the plant's; a blob must match exactly
@@ -48,11 +53,12 @@ struct ControllerConfig {
   bool accept_forced_export = false;  // install blobs exported with risk > threshold (--force)?
   // Predictive gate: the firmware's storage for a v2 blob's dynamics model, one per A/B slot
   // (gate_models[0], gate_models[1]; a GateModel is large, so the Controller does not embed it).
-  // gate_models and risk are required (non-null) unless predictive is kOff; with kOff ignored.
+  // gate_models and predictive_step are required (non-null) unless predictive is kOff; with kOff
+  // ignored.
   PredictiveGate predictive = PredictiveGate::kOff;
   std::uint8_t max_halvings = 4;  // kShrink: at most this many halvings (1 .. 16)
   GateModel* gate_models = nullptr;
-  PredictedRisk risk = nullptr;  // &safepilco::predicted_risk
+  PredictiveStep predictive_step = nullptr;  // &safepilco::predictive_gate_step
 };
 
 enum class ConfigError : std::uint8_t {
@@ -136,8 +142,9 @@ class Controller {
   __attribute__((noinline)) StepStatus checked_step(const Slot* active, const float* state, float* action,
                                                     bool evaluated);
   StepStatus finish(StepStatus status, const Slot* active, const GateView& view, const float* state, float* action);
-  bool predicted_safe(const Slot& slot, const float* state, const float* action) const;
-  void clamp(const GateView& view, float* action) const;
+  friend StepStatus predictive_gate_step(Controller& controller, StepStatus status, const LoadedBlob& blob,
+                                         const GateModel& model, const float* lo, const float* hi, const float* state,
+                                         float* action);
 
   // What every step touches comes first: small offsets from `this` (a VLDR/VSTR reaches 1020 B).
   std::atomic<const Slot*> active_{nullptr};  // one of slots_, or none; a pointer, so step() does no indexing

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 
+#include "safepilco/controller.h"
 #include "safepilco/gate_model.h"
 #include "safepilco/safe_set.h"
 
@@ -24,9 +25,17 @@ void predict_next_state(const GateModel& model, const float* x, const float* u, 
 // empty set (no clauses) gives 0. The result is clamped to [0, 1]; accuracy: docs/runtime.md.
 float probability_outside(const SafeSet& set, const float* mean, const float* variance, std::size_t state_dim);
 
-// probability_outside of predict_next_state: the Controller's ControllerConfig::risk. D is the
-// model's output dim.
+// probability_outside of predict_next_state. D is the model's output dim.
 float predicted_risk(const GateModel& model, const SafeSet& set, const float* state, const float* action);
+
+// The predictive gate's part of a step, for ControllerConfig::predictive_step: when the action
+// (already limited and clamped to [lo, hi]) has a predicted risk above the blob's threshold, the
+// fallback's action (clamped) replaces it, or with PredictiveGate::kShrink first the action
+// halved toward it up to max_halvings times until acceptable; counts each case in the
+// controller's gate counters.
+StepStatus predictive_gate_step(Controller& controller, StepStatus status, const LoadedBlob& blob,
+                                const GateModel& model, const float* lo, const float* hi, const float* state,
+                                float* action);
 
 }  // namespace safepilco
 
