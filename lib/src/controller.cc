@@ -88,8 +88,9 @@ ConfigError validate(const ControllerConfig& config) {
   if (!safe_set_valid(config.safe_set, D)) return ConfigError::kBadSafeSet;
   const auto mode = static_cast<std::uint8_t>(config.predictive);
   if (mode > static_cast<std::uint8_t>(PredictiveGate::kShrink)) return ConfigError::kBadPredictive;
-  if (config.predictive != PredictiveGate::kOff && (config.gate_models == nullptr || config.predictive_step == nullptr ||
-                                                    config.max_halvings < 1 || config.max_halvings > 16)) {
+  if (config.predictive != PredictiveGate::kOff &&
+      (config.gate_models == nullptr || config.predictive_step == nullptr || config.max_halvings < 1 ||
+       config.max_halvings > 16)) {
     return ConfigError::kBadPredictive;
   }
   return ConfigError::kOk;
