@@ -9,20 +9,8 @@
 // has from reset (it does not emulate the RCC). On a real chip the reset clock is the 16 MHz HSI;
 // a firmware for real hardware defines safepilco_stm32f4_clock_init() (weak, empty here) to start
 // the HSE and PLL (board-specific crystal) before main(). See docs/flashing.md.
-#include <stdint.h>
-#include <stdlib.h>
+#include "cortex_m_startup.h"
 
-#include "cortex_m_faults.h"
-
-extern uint32_t __data_load__[], __data_start__[], __data_end__[];
-extern uint32_t __bss_start__[], __bss_end__[];
-extern uint32_t __stack_top__[];
-
-extern int main(void);
-extern void initialise_monitor_handles(void);
-extern void __libc_init_array(void);
-
-void Reset_Handler(void);
 void safepilco_stm32f4_clock_init(void);
 void safepilco_stm32f4_serial_early_init(void);
 
@@ -35,54 +23,19 @@ void Reset_Handler(void) {
   // First, before .data exists (it uses only constants and registers): QEMU drops bytes that
   // reach a disabled USART (serial_stm32f4_usart.cc).
   safepilco_stm32f4_serial_early_init();
-  for (uint32_t *src = __data_load__, *dst = __data_start__; dst < __data_end__;) {
-    *dst++ = *src++;
-  }
-  for (uint32_t* dst = __bss_start__; dst < __bss_end__;) {
-    *dst++ = 0u;
-  }
-  // CPACR: full access to CP10 and CP11 (the FPU) before the first floating-point instruction.
-  volatile uint32_t* const cpacr = (volatile uint32_t*)0xE000ED88u;
-  *cpacr |= 0xFu << 20;
-  __asm volatile("dsb\n\tisb" ::: "memory");
+  cortex_m_init_memory();
+  cortex_m_enable_fpu();
   safepilco_stm32f4_clock_init();
-  initialise_monitor_handles();
-  __libc_init_array();
-  exit(main());
+  cortex_m_run_main();
 }
 
-typedef union {
-  uint32_t* stack_top;
-  void (*handler)(void);
-} VectorEntry;
-#define H(function) \
-  { .handler = (function) }
-#define RESERVED \
-  { .handler = 0 }
-#define FAULT_X2 H(Fault_Handler), H(Fault_Handler)
-#define FAULT_X8 FAULT_X2, FAULT_X2, FAULT_X2, FAULT_X2
-enum { kSystemVectors = 16, kStm32f405Interrupts = 82 };
+enum { kStm32f405Interrupts = 82 };
 
 // Kept by the linker script (KEEP) and forced into the link with -u safepilco_vector_table. At
 // 0x08000000 (aliased at 0, where the core fetches it after reset with BOOT0 low).
 __attribute__((section(".isr_vector"), used))
 const VectorEntry safepilco_vector_table[kSystemVectors + kStm32f405Interrupts] = {
-    {.stack_top = __stack_top__},
-    H(Reset_Handler),
-    H(NMI_Handler),
-    H(HardFault_Handler),
-    H(MemManage_Handler),
-    H(BusFault_Handler),
-    H(UsageFault_Handler),
-    RESERVED,
-    RESERVED,
-    RESERVED,
-    RESERVED,
-    H(SVC_Handler),
-    H(DebugMon_Handler),
-    RESERVED,
-    H(PendSV_Handler),
-    H(SysTick_Handler),
+    CORTEX_M_SYSTEM_VECTORS,
     // WWDG ... FPU (IRQ 0 .. 81): none is enabled by this port, so any is a fault.
     FAULT_X8,
     FAULT_X8,
