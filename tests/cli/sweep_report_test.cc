@@ -394,6 +394,17 @@ TEST_F(SweepReport, ReportNamesTheMissingOrMalformedInput) {
       field.err, "malformed/run.json: field 'iterations[1].evaluations[0].return': expected a number, got a string"))
       << field.err;
 
+  // The verdict is one of four names (an enum in the trainer), not free text.
+  run = json::parse(slurp(kFixtures + "/cars-seed0/run.json"));
+  run["iterations"][0]["verdict"] = "maybe";
+  write(path("malformed/run.json"), run.dump());
+  const CliResult verdict = cli({"report", "malformed", "--out", "bad-report"});
+  EXPECT_EXIT_CODE(verdict, 3);
+  EXPECT_TRUE(contains(verdict.err,
+                       "malformed/run.json: field 'iterations[0].verdict': expected executed, accepted, "
+                       "accepted_relaxed or blocked"))
+      << verdict.err;
+
   run = json::parse(slurp(kFixtures + "/cars-seed0/run.json"));
   run["config"].erase("N");
   write(path("malformed/run.json"), run.dump());

@@ -87,7 +87,7 @@ TEST(Trainer, UnavoidableViolationBlocksEveryEpisodeAndRaisesXi) {
   ASSERT_EQ(r.state.log.size(), 3u);
   double xi = t.xi0;
   for (const IterationLog& l : r.state.log) {
-    EXPECT_EQ(l.verdict, "blocked");
+    EXPECT_EQ(l.verdict, IterationVerdict::kBlocked);
     EXPECT_FALSE(l.rollout.has_value());
     EXPECT_DOUBLE_EQ(l.xi, xi);
     xi *= 1.5;
@@ -108,7 +108,7 @@ TEST(Trainer, TrivialConstraintRunsEveryEpisodeAndRelaxesXi) {
   EXPECT_EQ(r.state.blocked_episodes, 0);
   double xi = t.xi0;
   for (const IterationLog& l : r.state.log) {
-    EXPECT_EQ(l.verdict, "accepted_relaxed");
+    EXPECT_EQ(l.verdict, IterationVerdict::kAcceptedRelaxed);
     ASSERT_TRUE(l.rollout.has_value());
     EXPECT_EQ(l.rollout->steps, t.rollout_length);
     EXPECT_DOUBLE_EQ(l.xi, xi);
@@ -160,7 +160,7 @@ TEST(Trainer, UncertifiedOptimumFallsBackToTheBestCertifiedPolicyEvaluated) {
   for (const IterationLog& log : r.state.log) {
     if (!log.policy.certified_fallback) continue;
     ++fallbacks;
-    EXPECT_NE(log.verdict, "blocked") << "iteration " << log.iteration;
+    EXPECT_NE(log.verdict, IterationVerdict::kBlocked) << "iteration " << log.iteration;
     EXPECT_LT(log.predicted_risk, task.epsilon) << "iteration " << log.iteration;
   }
   EXPECT_GT(fallbacks, 0) << "no optimum was uncertified: the test exercises nothing";
@@ -174,7 +174,7 @@ TEST(Trainer, PlainPilcoAlwaysExecutes) {
   t.data_kept_per_rollout = 4;
   CountingEnv env = cars();
   const RunResult r = train(t, env, {});
-  for (const IterationLog& l : r.state.log) EXPECT_EQ(l.verdict, "executed");
+  for (const IterationLog& l : r.state.log) EXPECT_EQ(l.verdict, IterationVerdict::kExecuted);
   EXPECT_EQ(r.state.data.size(), t.J * 10 + t.N * 4);  // only the first 4 of each policy rollout
   EXPECT_EQ(r.state.blocked_episodes, 0);
 }
@@ -262,7 +262,7 @@ TEST(Trainer, ResumeAfterABlockedIterationContinuesExactly) {
   const CheckpointedRun run = run_with_checkpoints(t, 5);
   const RunResult& full = run.result;
   ASSERT_EQ(run.checkpoints.size(), 3u);
-  ASSERT_EQ(full.state.log[0].verdict, "blocked");
+  ASSERT_EQ(full.state.log[0].verdict, IterationVerdict::kBlocked);
   ASSERT_FALSE(full.state.log[1].model.refitted);  // iteration 2 used iteration 1's model
 
   CountingEnv env2 = cars();

@@ -85,7 +85,10 @@ learn::IterationLog iteration_from(const Field& f) {
   learn::IterationLog log;
   log.iteration = f.at("iteration").integer();
   if (log.iteration < 1) f.at("iteration").fail("expected an iteration number >= 1");
-  log.verdict = f.at("verdict").string();
+  const Field verdict = f.at("verdict");
+  const std::optional<learn::IterationVerdict> parsed = learn::parse_iteration_verdict(verdict.string());
+  if (!parsed) verdict.fail("expected executed, accepted, accepted_relaxed or blocked");
+  log.verdict = *parsed;
   const Field rollout = f.at("rollout");
   if (!rollout.is_null()) log.rollout = episode_from(rollout);
   for (const Field& e : f.at("evaluations").elements()) log.evaluations.push_back(episode_from(e));
@@ -143,7 +146,7 @@ RunMetrics run_metrics(const ReportRun& run) {
   m.run = &run;
   std::vector<double> seconds, policy_seconds;
   for (const learn::IterationLog& log : run.iterations) {
-    const bool blocked = log.verdict == "blocked";
+    const bool blocked = log.verdict == learn::IterationVerdict::kBlocked;
     const auto result = blocked ? std::nullopt : iteration_return(log);
     m.returns.push_back(result ? std::optional<double>(result->first) : std::nullopt);
     if (result) {
@@ -272,7 +275,7 @@ TaskReport task_report(const std::string& name, std::vector<const ReportRun*> ru
       if (r.returns[i]) returns.push_back(*r.returns[i]);
       if (r.best_so_far[i]) best.push_back(*r.best_so_far[i]);
       seconds.push_back(log.seconds);
-      s.blocked += log.verdict == "blocked" ? 1 : 0;
+      s.blocked += log.verdict == learn::IterationVerdict::kBlocked ? 1 : 0;
       s.violation_episodes += log.rollout && log.rollout->violation_steps > 0 ? 1 : 0;
     }
     s.evaluation = over(returns);

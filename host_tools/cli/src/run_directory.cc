@@ -25,7 +25,7 @@ namespace {
 
 using nlohmann::json;
 
-bool blocked(const learn::IterationLog& log) { return log.verdict == "blocked"; }
+bool blocked(const learn::IterationLog& log) { return log.verdict == learn::IterationVerdict::kBlocked; }
 
 // The episodes that ran on the system in an iteration: the training rollout and the evaluations.
 std::vector<const learn::EpisodeLog*> episodes_of(const learn::IterationLog& log) {

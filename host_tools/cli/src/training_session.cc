@@ -60,7 +60,7 @@ std::string mean_std(const std::vector<learn::EpisodeLog>& episodes) {
 }
 
 std::string iteration_line(const learn::IterationLog& log, const learn::TaskConfig& task) {
-  std::string line = fmt::format("iteration {}/{} {}", log.iteration, task.N, log.verdict);
+  std::string line = fmt::format("iteration {}/{} {}", log.iteration, task.N, learn::to_string(log.verdict));
   if (task.mode == learn::Mode::kSafePilco) {
     line += fmt::format(": risk {:.4g} (epsilon {:.3g}), xi {:.4g} -> {:.4g}", log.predicted_risk, task.epsilon, log.xi,
                         log.next_xi);

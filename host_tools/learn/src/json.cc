@@ -133,7 +133,12 @@ double risk_from(const json& j, const char* key) {
 IterationLog iteration_from(const json& j) {
   IterationLog l;
   l.iteration = get<int>(j, "iteration");
-  l.verdict = get<std::string>(j, "verdict");
+  const std::string verdict = get<std::string>(j, "verdict");
+  const std::optional<IterationVerdict> parsed = parse_iteration_verdict(verdict);
+  if (!parsed) {
+    bad_value("verdict", "'" + verdict + "' is not executed, accepted, accepted_relaxed or blocked");
+  }
+  l.verdict = *parsed;
   l.xi = get<double>(j, "xi");
   l.next_xi = get<double>(j, "next_xi");
   l.predicted_return = number_from(j, "predicted_return");
@@ -187,7 +192,7 @@ json to_json(const IterationLog& l) {
   json evaluations = json::array();
   for (const EpisodeLog& e : l.evaluations) evaluations.push_back(to_json(e));
   return {{"iteration", l.iteration},
-          {"verdict", l.verdict},
+          {"verdict", to_string(l.verdict)},
           {"xi", l.xi},
           {"next_xi", l.next_xi},
           {"predicted_return", number(l.predicted_return)},

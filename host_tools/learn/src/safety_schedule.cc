@@ -31,4 +31,31 @@ const char* to_string(SafetyVerdict verdict) {
   return "unknown";
 }
 
+IterationVerdict iteration_verdict(SafetyVerdict verdict) {
+  switch (verdict) {
+    case SafetyVerdict::kBlock: return IterationVerdict::kBlocked;
+    case SafetyVerdict::kAccept: return IterationVerdict::kAccepted;
+    case SafetyVerdict::kAcceptAndRelax: return IterationVerdict::kAcceptedRelaxed;
+  }
+  return IterationVerdict::kBlocked;
+}
+
+const char* to_string(IterationVerdict verdict) {
+  switch (verdict) {
+    case IterationVerdict::kExecuted: return "executed";
+    case IterationVerdict::kAccepted: return to_string(SafetyVerdict::kAccept);
+    case IterationVerdict::kAcceptedRelaxed: return to_string(SafetyVerdict::kAcceptAndRelax);
+    case IterationVerdict::kBlocked: return to_string(SafetyVerdict::kBlock);
+  }
+  return "unknown";
+}
+
+std::optional<IterationVerdict> parse_iteration_verdict(std::string_view name) {
+  for (const IterationVerdict v : {IterationVerdict::kExecuted, IterationVerdict::kAccepted,
+                                   IterationVerdict::kAcceptedRelaxed, IterationVerdict::kBlocked}) {
+    if (name == to_string(v)) return v;
+  }
+  return std::nullopt;
+}
+
 }  // namespace safepilco::learn

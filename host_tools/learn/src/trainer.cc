@@ -195,7 +195,7 @@ class Trainer {
       IterationLog& log = plan_and_check(attempt, max_attempts);
       log.seconds = seconds_since(start);
       state_.iterations_done = attempt;
-      if (log.verdict == "blocked")
+      if (log.verdict == IterationVerdict::kBlocked)
         ++state_.blocked_episodes;
       else
         break;  // certified for the system, though it has not run there (accepted_params stays empty)
@@ -445,10 +445,10 @@ class Trainer {
     if (safe) {
       const SafetyDecision d = safety_check(
           p.risk, state_.xi, {task_.epsilon, task_.xi_increase, task_.xi_decrease, task_.xi_relax_fraction});
-      log.verdict = to_string(d.verdict);
+      log.verdict = iteration_verdict(d.verdict);
       state_.xi = d.next_xi;
     } else {
-      log.verdict = "executed";
+      log.verdict = IterationVerdict::kExecuted;
     }
     log.next_xi = state_.xi;
     state_.log.push_back(std::move(log));
@@ -458,7 +458,7 @@ class Trainer {
   void iteration(int it) {
     const auto start = Clock::now();
     IterationLog& log = plan_and_check(it, task_.N);
-    const bool execute = log.verdict != "blocked";
+    const bool execute = log.verdict != IterationVerdict::kBlocked;
     if (!execute) {
       ++state_.blocked_episodes;
     } else {

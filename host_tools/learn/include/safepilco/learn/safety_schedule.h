@@ -5,6 +5,9 @@
 #ifndef SAFEPILCO_LEARN_SAFETY_SCHEDULE_H_
 #define SAFEPILCO_LEARN_SAFETY_SCHEDULE_H_
 
+#include <optional>
+#include <string_view>
+
 namespace safepilco::learn {
 
 struct SafetySchedule {
@@ -35,6 +38,20 @@ inline bool certified(double predicted_risk, double epsilon) { return predicted_
 SafetyDecision safety_check(double predicted_risk, double xi, const SafetySchedule& schedule);
 
 const char* to_string(SafetyVerdict verdict);
+
+// What became of an iteration's policy, as run.json records it by name: run without a check
+// (PILCO: "executed"), or the safety check's verdict ("accepted", "accepted_relaxed", "blocked").
+enum class IterationVerdict {
+  kExecuted,
+  kAccepted,
+  kAcceptedRelaxed,
+  kBlocked,
+};
+
+IterationVerdict iteration_verdict(SafetyVerdict verdict);
+const char* to_string(IterationVerdict verdict);
+// The verdict of a name to_string gives; none for any other text.
+std::optional<IterationVerdict> parse_iteration_verdict(std::string_view name);
 
 }  // namespace safepilco::learn
 

@@ -27,6 +27,7 @@
 #include "safepilco/envs/dataset.h"
 #include "safepilco/envs/env.h"
 #include "safepilco/learn/controllers.h"
+#include "safepilco/learn/safety_schedule.h"
 #include "safepilco/learn/task.h"
 
 namespace safepilco::learn {
@@ -68,12 +69,12 @@ struct EpisodeLog {
 };
 
 struct IterationLog {
-  int iteration = 0;              // 1-based
-  std::string verdict;            // "executed" (PILCO), "accepted", "accepted_relaxed" or "blocked"
-  double xi = 0.0;                // safety weight the policy was optimised with
-  double next_xi = 0.0;           // after the adaptation
-  double predicted_return = 0.0;  // R, raw reward units (linear offsets restored)
-  double predicted_risk = 0.0;    // 1 - Q over the horizon
+  int iteration = 0;                                       // 1-based
+  IterationVerdict verdict = IterationVerdict::kExecuted;  // in run.json by name (to_string)
+  double xi = 0.0;                                         // safety weight the policy was optimised with
+  double next_xi = 0.0;                                    // after the adaptation
+  double predicted_return = 0.0;                           // R, raw reward units (linear offsets restored)
+  double predicted_risk = 0.0;                             // 1 - Q over the horizon
   double predicted_risk_error = 0.0;
   ModelFitLog model;
   PolicyOptimisationLog policy;
