@@ -1,6 +1,9 @@
 // safepilco export RUN_DIR: the run's final policy as a certified blob (and a C array).
 #include <filesystem>
 #include <fmt/format.h>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "commands.h"
 #include "safepilco/cli/atomic_file.h"
@@ -36,33 +39,31 @@ Outputs plan_outputs(const ExportArgs& args) {
   check_c_symbol(args.symbol);
   Outputs outputs;
   outputs.blob = args.out.empty() ? run_path(args.run_dir, run_file::kBlob) : args.out;
-  std::vector<std::string> files = {outputs.blob};
-  std::vector<const char*> options = {""};  // the option that asks for each file, for the message
+  std::filesystem::path stem(outputs.blob);
+  stem.replace_extension();
+  // Every extra output with the option that asks for it (for the message).
+  std::vector<std::pair<std::string, const char*>> extras;
   if (args.c_array) {
-    std::filesystem::path stem(outputs.blob);
-    stem.replace_extension();
     outputs.header = stem.string() + ".h";
     outputs.source = stem.string() + ".c";
-    files.push_back(outputs.header);
-    files.push_back(outputs.source);
-    options.insert(options.end(), 2, "--c-array");
+    extras.emplace_back(outputs.header, "--c-array");
+    extras.emplace_back(outputs.source, "--c-array");
   }
   if (args.gate_model_points > 0) {
-    std::filesystem::path stem(outputs.blob);
-    stem.replace_extension();
     outputs.model_report = stem.string() + ".gate-model.json";
-    files.push_back(outputs.model_report);
-    options.push_back("--gate-model-points");
+    extras.emplace_back(outputs.model_report, "--gate-model-points");
   }
   const auto same = [](const std::string& a, const std::string& b) {
     std::error_code error;
     return std::filesystem::weakly_canonical(a, error) == std::filesystem::weakly_canonical(b, error);
   };
-  for (std::size_t i = 1; i < files.size(); ++i) {
-    if (same(files[0], files[i])) {
-      throw CliError(ExitCode::kUsage, "-o " + outputs.blob + ": " + options[i] + " would write " + files[i] +
+  std::vector<std::string> files = {outputs.blob};
+  for (const auto& [file, option] : extras) {
+    if (same(outputs.blob, file)) {
+      throw CliError(ExitCode::kUsage, "-o " + outputs.blob + ": " + option + " would write " + file +
                                            " over the blob; give the blob another extension (e.g. .blob)");
     }
+    files.push_back(file);
   }
   for (const std::string& file : files) check_output_file(file);
   return outputs;
