@@ -58,8 +58,9 @@ const std::vector<ShippedTask> kTasks = {
     // Random -18 to -39 (this env's -((T_z1 - 20)^2 + (T_z2 - 20)^2) / 10 over 48 steps)
     // (measured: -3.84, -3.84, -3.81, none blocked).
     {"bas", 0, {}, -15.0, true},
-    // Random 0.2 +- 3.3 over 25 x 2 steps; the full run has N = 12 and one iteration is about
-    // 270 s of one core, so CI checks the first (measured: accepted at risk 0.0483 < 0.2, 2.1).
+    // Random 0.2 +- 3.3 over 25 x 2 steps; the full run has N = 12 and its later iterations are
+    // several minutes each, so CI checks the first (measured: accepted at risk 0.0481 < 0.2, 2.13;
+    // 42 s of CPU).
     {"safe-swimmer", 11, {"rollouts.N=1"}, 1.0, true},
 };
 

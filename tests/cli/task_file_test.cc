@@ -249,6 +249,14 @@ TEST(TaskFile, SafetyClauses) {
   EXPECT_NE(parse_error(replace(kMinimal, "name = \"t\"", "name = \"t\"\nmode = \"safe-pilco\""))
                 .find("needs a [safety] table"),
             std::string::npos);
+  // A safe rollout stops at the horizon: the safety check certifies nothing after it.
+  const std::string longer = parse_error(replace(safe, "horizon = 10", "horizon = 10\nlength = 11"));
+  EXPECT_NE(longer.find("t.toml: task: rollout length must not exceed the horizon in safe-pilco mode"),
+            std::string::npos)
+      << longer;
+  EXPECT_EQ(
+      parse_task_file(replace(kMinimal, "horizon = 10", "horizon = 10\nlength = 11"), "t.toml").config.rollout_length,
+      11);  // plain PILCO certifies nothing
 }
 
 TEST(TaskFile, MissingFileIsAnInputError) {

@@ -315,6 +315,11 @@ TEST(Trainer, RejectsInconsistentTasks) {
   t = small_cars_task();
   t.reward.weights = Eigen::Vector2d(1.0, 0.0);
   expect_rejected(t, "reward");
+  t = small_cars_task();
+  t.rollout_length = t.horizon + 1;  // one step past what the safety check certifies
+  expect_rejected(t, "rollout length");
+  t.mode = Mode::kPilco;  // plain PILCO certifies nothing: longer rollouts are allowed
+  EXPECT_NO_THROW(validate_task(t, 4, 1));
   EXPECT_EQ(env.resets, 0);  // nothing ran
 }
 

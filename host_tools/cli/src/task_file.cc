@@ -5,12 +5,14 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "safepilco/cli/atomic_file.h"
 #include "safepilco/cli/builtin_tasks.h"
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/blob_layout.h"
 #include "safepilco/config.h"
+#include "safepilco/learn/trainer.h"
 #include "toml_reader.h"
 
 namespace safepilco::cli {
@@ -313,6 +315,13 @@ TaskFile parse_task_file(std::string_view text, const std::string& source) {
   parse_policy_optimiser(root.table("policy_optimiser"), task);
   parse_evaluation(root.optional_table("evaluation"), task);
   root.finish();
+  // The rules that relate several tables live with the trainer; apply them here too, so that
+  // `tasks --check` and every loader refuse what `train` would.
+  try {
+    learn::validate_task(task, file.state_dim, file.action_dim);
+  } catch (const std::invalid_argument& error) {
+    throw CliError(ExitCode::kInvalidTask, source + ": " + error.what());
+  }
   return file;
 }
 

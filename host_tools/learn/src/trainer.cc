@@ -116,6 +116,11 @@ void validate_task(const TaskConfig& task, Eigen::Index D, Eigen::Index U) {
     require(task.constraints.count > 0, "constraints", "are required in safe-pilco mode");
     require(task.epsilon > 0.0 && task.epsilon < 1.0, "epsilon", "must lie in (0, 1)");
     require(task.xi0 > 0.0 && std::isfinite(task.xi0), "xi0", "must be positive");
+    // The safety check certifies the planned horizon only; steps after it would run on the plant
+    // with no certificate.
+    require(or_default(task.rollout_length, task.horizon) <= task.horizon, "rollout length",
+            "must not exceed the horizon in safe-pilco mode (the safety check certifies only the " +
+                std::to_string(task.horizon) + " planned steps)");
   }
   require(task.policy_maxiter >= 1, "policy_maxiter", "must be at least 1");
   require(task.policy_restarts >= 1, "policy_restarts", "must be at least 1 (total runs)");
