@@ -7,6 +7,7 @@ ControllerConfig controller_config(const PlantConfig& plant) {
   config.state_dim = plant.state_dim;
   config.action_dim = plant.action_dim;
   config.accept_forced_export = plant.accept_forced_export;
+  config.predictive = static_cast<PredictiveGate>(plant.predictive);
   for (std::size_t a = 0; a < plant.action_dim; ++a) {
     config.action_lo[a] = plant.action_lo[a];
     config.action_hi[a] = plant.action_hi[a];

@@ -113,7 +113,7 @@ std::size_t encode_plant_config(const PlantConfig& config, std::uint8_t* out) {
   *p++ = config.state_dim;
   *p++ = config.action_dim;
   *p++ = config.accept_forced_export ? 1 : 0;
-  *p++ = 0;
+  *p++ = config.predictive;
   put_floats(p, config.action_lo, u);
   put_floats(p, config.action_hi, u);
   put_floats(p, config.offset, u);
@@ -126,11 +126,12 @@ bool decode_plant_config(const std::uint8_t* payload, std::size_t length, PlantC
   if (length < 4) return false;
   const std::size_t d = payload[0];
   const std::size_t u = payload[1];
-  if (d > kMaxStateDim || u > kMaxActionDim || payload[2] > 1 || payload[3] != 0) return false;
+  if (d > kMaxStateDim || u > kMaxActionDim || payload[2] > 1) return false;
   if (length != 4 + 4 * (3 * u + u * d + d)) return false;
   config.state_dim = payload[0];
   config.action_dim = payload[1];
   config.accept_forced_export = payload[2] == 1;
+  config.predictive = payload[3];
   const std::uint8_t* p = payload + 4;
   get_floats(p, config.action_lo, u);
   get_floats(p, config.action_hi, u);
@@ -299,6 +300,7 @@ const char* to_string(LinkError error) {
     case LinkError::kUploadIncomplete: return "upload_incomplete";
     case LinkError::kBadConfig: return "bad_config";
     case LinkError::kNotConfigured: return "not_configured";
+    case LinkError::kNoPredictiveGate: return "no_predictive_gate";
   }
   return "unknown";
 }

@@ -5,12 +5,13 @@
 #   -DSAFEPILCO_PIL_BLOB_C_ARRAY=/path/policy.c   (from `safepilco export --c-array`)
 #   -DSAFEPILCO_PIL_BLOB_SYMBOL=<array name>       (default safepilco_blob)
 
-# The application, shared by every image.
-add_library(safepilco_pil_app OBJECT main.cc pil_server.cc)
-target_include_directories(safepilco_pil_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(safepilco_pil_app PUBLIC safepilco::pil_protocol safepilco::runtime safepilco::policy_store
-                                               safepilco_board_api
-                                        PRIVATE safepilco_device_warnings)
+# The application, shared by every image and compiled with each (its capacity depends on the
+# board: SAFEPILCO_PIL_PREDICTIVE_GATE, below).
+add_library(safepilco_pil_app INTERFACE)
+target_sources(safepilco_pil_app INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/main.cc ${CMAKE_CURRENT_SOURCE_DIR}/pil_server.cc)
+target_include_directories(safepilco_pil_app INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(safepilco_pil_app INTERFACE safepilco::pil_protocol safepilco::runtime safepilco::policy_store
+                                                  safepilco_board_api)
 
 # One PIL firmware image for a board; blob_c_array (may be empty) is linked in as its built-in
 # blob. The preset's board's images are ports/pil/<name>.elf, an extra board's
@@ -44,6 +45,13 @@ function(safepilco_pil_firmware target output_name blob_c_array blob_symbol boar
     set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${board})
   endif()
   target_link_libraries(${target} PRIVATE safepilco_pil_app safepilco_ram_flash safepilco_device_warnings)
+  # The predictive gate's models and a model section in the staging buffer (about 110 KB of RAM
+  # at the default capacity): the MPS2 boards have 4 MiB; the STM32F405's 128 KiB hold the rest.
+  if(board MATCHES "^mps2-")
+    target_compile_definitions(${target} PRIVATE SAFEPILCO_PIL_PREDICTIVE_GATE=1)
+  else()
+    target_compile_definitions(${target} PRIVATE SAFEPILCO_PIL_PREDICTIVE_GATE=0)
+  endif()
   safepilco_use_board(${target} ${board})
 endfunction()
 

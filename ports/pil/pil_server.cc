@@ -6,6 +6,7 @@
 #include "safepilco/blob_loader.h"
 #include "safepilco/board.h"
 #include "safepilco/pil_plant_config.h"
+#include "safepilco/predictive_gate.h"
 
 namespace safepilco::pil {
 namespace {
@@ -60,6 +61,17 @@ void PilServer::install_config(const ControllerConfig& config) {
   source_ = PolicySource::kFallback;
   interventions_ = 0;
   uploading_ = false;
+}
+
+bool PilServer::attach_predictive_gate(ControllerConfig& config) {
+#if SAFEPILCO_PIL_PREDICTIVE_GATE
+  config.gate_models = gate_models_;
+  config.predictive_step = predictive_gate_step;
+  return true;
+#else
+  (void)config;
+  return false;
+#endif
 }
 
 void PilServer::install_boot_blob(const BootChoice& choice) {
@@ -151,7 +163,10 @@ std::size_t PilServer::configure(const Frame& request, std::uint8_t* out) {
   if (!decode_plant_config(request.payload, request.length, plant)) {
     return refuse(request, LinkError::kBadPayloadSize, out);
   }
-  const ControllerConfig config = controller_config(plant);
+  ControllerConfig config = controller_config(plant);
+  if (config.predictive != PredictiveGate::kOff && !attach_predictive_gate(config)) {
+    return refuse(request, LinkError::kNoPredictiveGate, out);
+  }
   if (validate(config) != ConfigError::kOk) {
     return refuse(request, LinkError::kBadConfig, out);
   }

@@ -11,15 +11,26 @@
 #include "safepilco/blob_layout.h"
 #include "safepilco/config.h"
 #include "safepilco/controller.h"
+#include "safepilco/gate_model.h"
 #include "safepilco/pil_protocol.h"
 #include "safepilco/policy_store.h"
 
 namespace safepilco::pil {
 
+// The predictive gate needs two GateModels (one per A/B slot, about 37 KB each at the default
+// capacity) and room for a model section in the staging buffer: the images of boards with that
+// much RAM define SAFEPILCO_PIL_PREDICTIVE_GATE=1 (ports/pil/CMakeLists.txt); the others refuse
+// a kConfigure that asks for it (kNoPredictiveGate).
+#if !defined(SAFEPILCO_PIL_PREDICTIVE_GATE)
+#error "SAFEPILCO_PIL_PREDICTIVE_GATE: 1 or 0, set per image by ports/pil/CMakeLists.txt"
+#endif
+inline constexpr bool kPredictiveGate = SAFEPILCO_PIL_PREDICTIVE_GATE != 0;
+
 // Largest blob the firmware's capacity admits: the staging buffer size.
 inline constexpr std::size_t kMaxBlobSize =
     blob::header::kSize + blob::policy_section_size(blob::PolicyKind::kRbf, kMaxStateDim, kMaxActionDim, kMaxBasis) +
     blob::gate_fixed_size(kMaxActionDim) + kMaxClauses * blob::gate_clause_size(kMaxLiteralsPerClause) +
+    (kPredictiveGate ? blob::model_section_size(kMaxGateInputs, kMaxStateDim, kMaxGatePoints) : 0) +
     blob::metadata::kSize + blob::kCrcSize;
 static_assert(blob::policy_section_size(blob::PolicyKind::kRbf, kMaxStateDim, kMaxActionDim, kMaxBasis) >=
                   blob::policy_section_size(blob::PolicyKind::kLinear, kMaxStateDim, kMaxActionDim, 0),
@@ -70,6 +81,9 @@ class PilServer {
   LinkError finish_upload(const Frame& request);
 
   void install_config(const ControllerConfig& config);
+  // Gives a configuration that asks for the predictive gate the models' storage and the gate's
+  // step; false when this image has none.
+  bool attach_predictive_gate(ControllerConfig& config);
   // Loads the store's boot choice into the configured controller (when it fits).
   void install_boot_blob(const BootChoice& choice);
   // Re-creates the controller from the boot choice's configuration and loads it (as at boot).
@@ -93,6 +107,9 @@ class PilServer {
   std::uint8_t staging_[kMaxBlobSize] = {};
   std::uint8_t store_scratch_[kStoreSlotSize] = {};
   PolicyStore store_;
+#if SAFEPILCO_PIL_PREDICTIVE_GATE
+  GateModel gate_models_[2];
+#endif
   bool shutdown_ = false;
 };
 

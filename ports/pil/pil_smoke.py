@@ -6,7 +6,7 @@ link protocol (lib/include/safepilco/pil_protocol.h, docs/pil.md) directly. The 
 
   pil_smoke.py --emulator 'qemu|-M|board|...|-kernel' --board NAME --firmware ELF --demo ELF
 
-Checks: hello names the board and protocol version 1; the plain image runs the fallback and the
+Checks: hello names the board and protocol version 2; the plain image runs the fallback and the
 demo image its built-in blob; a frame with a bad CRC is answered with bad_crc; the demo image,
 configured for its 2-state/1-action plant, runs the policy in a step (reason 0, finite action
 inside the bounds, an instruction count); shutdown ends QEMU with status 0. Exit 0 when all hold."""
@@ -128,7 +128,7 @@ def run_links(emulator, board, firmware, demo, links):
     links.append(link)
     kind, _, payload = link.boot_hello()
     version, name, source = hello_fields(payload)
-    check(kind == HELLO | 0x80 and version == 1 and name == board,
+    check(kind == HELLO | 0x80 and version == 2 and name == board,
           f"plain image: hello from '{name}', protocol {version}")
     check(source == 0, f"plain image: fallback at boot (policy source {source})")
     bad = bytearray(frame(HELLO, 7))

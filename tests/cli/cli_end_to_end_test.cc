@@ -467,6 +467,20 @@ TEST_F(Cli, PilAgreesWithTheHostEvaluation) {
   EXPECT_TRUE(contains(result.out, "instructions per control step")) << result.out;
   EXPECT_EXIT_CODE(cli({"pil", "--task", "bas", "--blob", "run/policy.blob"}), 6);
   EXPECT_EXIT_CODE(cli({"pil", "--blob", "run/policy.blob", "--board", "no-such-board"}), 2);
+  // The predictive gate on the device, against the host's (every step judged, same verdicts);
+  // the netduinoplus2 image has no room for it.
+  ASSERT_EQ(cli({"export", "run", "--out", "pil-gated.blob", "--gate-model-points", "8"}).exit_code, 0);
+  const CliResult gated = cli({"pil", "--task", kTinyPendulum, "--blob", "pil-gated.blob", "--episodes", "2", "--gate",
+                               "predictive-shrink", "--fallback-action", "0.5"});
+  EXPECT_EXIT_CODE(gated, 0);
+  EXPECT_TRUE(contains(gated.out, "device and host agree")) << gated.out;
+  EXPECT_TRUE(contains(gated.out, "predictive gate: host 0 fallbacks and 0 shrunk actions, device 0 and 0"))
+      << gated.out;
+  const CliResult no_room = cli({"pil", "--task", kTinyPendulum, "--blob", "pil-gated.blob", "--episodes", "1",
+                                 "--gate", "predictive", "--board", "netduinoplus2"});
+  EXPECT_EXIT_CODE(no_room, 9);
+  EXPECT_TRUE(contains(no_room.err, "has no predictive gate")) << no_room.err;
+  EXPECT_EXIT_CODE(cli({"pil", "--task", kTinyPendulum, "--blob", "run/policy.blob", "--gate", "predictive"}), 2);
 }
 
 TEST_F(Cli, InterruptedRunLeavesNoBlobAndResumesToTheSameResult) {

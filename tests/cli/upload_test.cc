@@ -169,8 +169,9 @@ TEST(Upload, BadInputGetsItsExitCode) {
   const std::string a = write_file("a.blob", blob(1));
   EXPECT_UPLOAD(upload((g_work / "missing.blob").string(), device.port()), 3, "missing.blob");
   EXPECT_UPLOAD(upload(write_file("empty.blob", {}), device.port()), 3, "the blob file is empty");
-  EXPECT_UPLOAD(upload(write_file("big.blob", std::vector<std::uint8_t>(3000, 0x5A)), device.port()), 5,
-                "is larger than the device's staging buffer (2660 bytes): nothing was sent");
+  const std::uint32_t staging = running(device).max_blob_size;  // the MPS2 images' holds a gate model too
+  EXPECT_UPLOAD(upload(write_file("big.blob", std::vector<std::uint8_t>(staging + 1, 0x5A)), device.port()), 5,
+                "is larger than the device's staging buffer (" + std::to_string(staging) + " bytes): nothing was sent");
   EXPECT_UPLOAD(upload(a, "/dev/null"), 9, "serial port /dev/null: not a terminal");
   EXPECT_UPLOAD(upload(a, "/nonexistent/ttyUSB9"), 9, "cannot open serial port /nonexistent/ttyUSB9");
   EXPECT_UPLOAD(upload(a, device.port(), {"--baud", "12345"}), 2, "12345");

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "safepilco/blob_error.h"
@@ -22,6 +23,7 @@
 #include "safepilco/pil/pil.h"
 #include "safepilco/pil/session.h"
 #include "safepilco/pil_plant_config.h"
+#include "safepilco/predictive_gate.h"
 #include "blob_fixtures.h"
 
 namespace pil = safepilco::pil;
@@ -364,6 +366,65 @@ TEST(PilFirmware, GateInterventionsAreReported) {
   EXPECT_EQ(again.fallback_reason, 0);
   EXPECT_EQ(again.interventions, 0u);
   EXPECT_EQ(session.shutdown(), 0);
+}
+
+// The predictive gate on the blob's dynamics model: the MPS2 images judge, fall back and shrink
+// as the host's Controller with the same configuration does, step by step; the netduinoplus2
+// image has no room for the models and refuses to be configured for it.
+TEST(PilFirmware, PredictiveGateRunsAsTheHostControllerRunsIt) {
+  safepilco::SyntheticPolicy spec = mountain_car_policy(14);
+  spec.model_points = 10;
+  safepilco::SafeSet& safe = spec.safe_set;  // position at most 0.3
+  safe.count = 1;
+  safe.clauses[0].count = 1;
+  safe.clauses[0].literals[0] = safepilco::Literal{0, safepilco::Relation::kAtMost, 0.0f, 0.3f};
+  const std::vector<std::uint8_t> blob = pil_test::make_blob(spec);
+  for (const safepilco::PredictiveGate mode :
+       {safepilco::PredictiveGate::kFallback, safepilco::PredictiveGate::kShrink}) {
+    SCOPED_TRACE(static_cast<int>(mode));
+    pil::PlantConfig config = pil_test::plant_config(2, 1, 1.0f);
+    config.predictive = static_cast<std::uint8_t>(mode);
+    pil::PilSession session(session_options());
+    if (g_board.rfind("mps2-", 0) != 0) {
+      try {
+        session.configure(config);
+        ADD_FAILURE() << g_board << " accepted the predictive gate";
+      } catch (const pil::PilError& error) {
+        EXPECT_NE(std::string(error.what()).find("has no predictive gate"), std::string::npos) << error.what();
+      }
+      return;  // the session ended QEMU with its error
+    }
+    session.configure(config);
+    ASSERT_EQ(session.upload(blob).blob_error, 0);
+    session.reset_gate();
+
+    safepilco::ControllerConfig host_config = pil::controller_config(config);
+    const auto models = std::make_unique<safepilco::GateModel[]>(2);
+    host_config.gate_models = models.get();
+    host_config.predictive_step = safepilco::predictive_gate_step;
+    ASSERT_EQ(safepilco::validate(host_config), safepilco::ConfigError::kOk);
+    const auto host = std::make_unique<safepilco::Controller>(host_config);
+    ASSERT_TRUE(host->load(blob.data(), blob.size()).ok());
+    int judged_unsafe = 0, passed = 0;
+    for (int i = 0; i < 80; ++i) {  // positions -0.5 .. 0.29, all inside the safe set
+      const std::vector<float> state = {-0.5f + 0.01f * static_cast<float>(i), 0.02f};
+      const pil::StepReply device = session.step(state);
+      float action = 0.0f;
+      const safepilco::StepStatus status = host->step(state.data(), &action);
+      EXPECT_TRUE(near(device.action[0], action))
+          << "step " << i << ": device " << device.action[0] << " host " << action;
+      EXPECT_EQ(device.fallback_reason, static_cast<std::uint8_t>(status.fallback)) << "step " << i;
+      EXPECT_EQ(device.adjustments, status.adjustments) << "step " << i;
+      const bool unsafe = status.fallback == safepilco::FallbackReason::kPredictedUnsafe ||
+                          (status.adjustments & safepilco::kAdjustShrunk) != 0;
+      judged_unsafe += unsafe ? 1 : 0;
+      passed += unsafe ? 0 : 1;
+    }
+    EXPECT_GT(judged_unsafe, 0) << "the probe never reaches the gate";
+    EXPECT_GT(passed, 0);
+    EXPECT_EQ(host->counters().predicted_unsafe, static_cast<std::uint32_t>(judged_unsafe));
+    EXPECT_EQ(session.shutdown(), 0);
+  }
 }
 
 TEST(PilFirmware, BuiltInBlobRunsFromBootUntilReconfigured) {

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "safepilco/pil_plant_config.h"
 #include "safepilco/pil_protocol.h"
 
 namespace pil = safepilco::pil;
@@ -126,6 +127,7 @@ TEST(PilProtocol, PayloadCodecsRoundTrip) {
   plant.state_dim = 3;
   plant.action_dim = 2;
   plant.accept_forced_export = true;
+  plant.predictive = 2;
   plant.action_lo[1] = -2.5f;
   plant.gain[5] = 0.25f;
   plant.setpoint[2] = 3.0f;
@@ -134,6 +136,8 @@ TEST(PilProtocol, PayloadCodecsRoundTrip) {
   ASSERT_TRUE(pil::decode_plant_config(buffer, plant_size, plant_back));
   EXPECT_EQ(plant_back.state_dim, 3);
   EXPECT_TRUE(plant_back.accept_forced_export);
+  EXPECT_EQ(plant_back.predictive, 2);
+  EXPECT_EQ(pil::controller_config(plant_back).predictive, safepilco::PredictiveGate::kShrink);
   EXPECT_EQ(plant_back.action_lo[1], -2.5f);
   EXPECT_EQ(plant_back.gain[5], 0.25f);
   EXPECT_EQ(plant_back.setpoint[2], 3.0f);

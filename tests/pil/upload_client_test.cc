@@ -273,14 +273,17 @@ TEST(UploadClient, AClosedLinkIsReported) {
 TEST(UploadClient, AProtocolVersionMismatchIsReported) {
   FakeDevice device([](const pil::Frame& request) {
     pil::HelloReply hello = device_hello();
-    hello.protocol_version = 2;
+    hello.protocol_version = pil::kProtocolVersion + 1;
     std::uint8_t payload[pil::kMaxPayload];
     const std::size_t n = pil::encode_hello_reply(hello, payload);
     return reply_to(request, std::vector<std::uint8_t>(payload, payload + n));
   });
   pil::UploadClient client(device, quick());
   const std::string message = failure_of([&] { client.hello(); });
-  EXPECT_NE(message.find("protocol version 2, this host 1"), std::string::npos) << message;
+  EXPECT_NE(message.find("protocol version " + std::to_string(pil::kProtocolVersion + 1) + ", this host " +
+                         std::to_string(pil::kProtocolVersion)),
+            std::string::npos)
+      << message;
 }
 
 TEST(SerialPort, RefusesWhatIsNotASerialPort) {

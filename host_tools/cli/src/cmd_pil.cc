@@ -36,6 +36,12 @@ EvalReport as_eval_report(const pil::PilReport& device) {
       step.action = r.action;
       step.intervened = r.fallback_reason != 0 || r.adjustments != 0;
       episode.trace.push_back(std::move(step));
+      // As the controller's counters: every action judged unsafe, and those shrunk rather than
+      // replaced by the fallback.
+      const bool shrunk = (r.adjustments & kAdjustShrunk) != 0;
+      report.shrunk += shrunk ? 1 : 0;
+      report.predicted_unsafe +=
+          shrunk || r.fallback_reason == static_cast<std::uint8_t>(FallbackReason::kPredictedUnsafe) ? 1 : 0;
     }
     report.steps += episode.steps;
     report.violating_episodes += episode.violations > 0 ? 1 : 0;
@@ -107,6 +113,11 @@ void add_pil_command(CLI::App& app) {
     pil_options.subs = task.config.subs;
     pil_options.seed = options.seed;
     pil_options.constraints = task.config.constraints;
+    // As the host evaluation: forced exports run too (`inspect` shows the override), with the
+    // same gate and fallback.
+    pil_options.accept_forced_export = true;
+    pil_options.predictive = predictive_mode(options.gate);
+    for (const double a : options.fallback_action) pil_options.fallback_offset.push_back(static_cast<float>(a));
     const auto device_plant = make_plant(task);
     pil::PilReport device;
     try {
@@ -123,6 +134,12 @@ void add_pil_command(CLI::App& app) {
     std::printf("%s\n", fmt::format("mean return: host {:.5f}, device {:.5f}; gate interventions: host {}, device {}",
                                     host.mean_return, device.mean_return, host.interventions, device.interventions)
                             .c_str());
+    if (options.gate != EvalGate::kPlain) {
+      std::printf("%s\n", fmt::format("predictive gate: host {} fallbacks and {} shrunk actions, device {} and {}",
+                                      host.predicted_unsafe - host.shrunk, host.shrunk,
+                                      device_report.predicted_unsafe - device_report.shrunk, device_report.shrunk)
+                              .c_str());
+    }
     std::printf("instructions per control step (gate + policy, -icount): min %u, median %u, max %u\n",
                 device.instructions.min, device.instructions.median, device.instructions.max);
     if (!comparison.agree()) {

@@ -1,6 +1,7 @@
 #include "eval_output.h"
 
 #include <fmt/format.h>
+#include <map>
 
 #include "commands.h"
 
@@ -14,12 +15,26 @@ void add_eval_overrides(CLI::App& cmd, EvalOverrides& overrides) {
   cmd.add_option("--seed", overrides.seed, "Episode e resets the plant with seed + e")
       ->capture_default_str()
       ->check(seed_validator());
+  const std::map<std::string, EvalGate> gates = {{"plain", EvalGate::kPlain},
+                                                 {"predictive", EvalGate::kPredictive},
+                                                 {"predictive-shrink", EvalGate::kPredictiveShrink}};
+  cmd.add_option("--gate", overrides.gate,
+                 "plain: the state gate; predictive: also refuse actions whose predicted next state leaves the safe "
+                 "set with probability above epsilon (fallback); predictive-shrink: shrink them toward the fallback "
+                 "first (needs a blob with a gate model)")
+      ->transform(CLI::CheckedTransformer(gates, CLI::ignore_case))
+      ->default_str("plain");
+  cmd.add_option("--fallback-action", overrides.fallback_action,
+                 "The fallback's constant action, one value per action (default 0), inside the plant's bounds")
+      ->delimiter(',');
 }
 
 EvalOptions apply_overrides(EvalOptions options, const EvalOverrides& overrides) {
   if (overrides.episodes) options.episodes = *overrides.episodes;
   if (overrides.steps) options.steps = *overrides.steps;
   options.seed = overrides.seed;
+  options.gate = overrides.gate;
+  options.fallback_action = overrides.fallback_action;
   return options;
 }
 

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <vector>
 #include <string>
 
 #include "safepilco/cli/evaluation.h"
@@ -15,6 +16,8 @@ struct EvalOverrides {
   std::optional<int> episodes;
   std::optional<int> steps;
   std::uint64_t seed = 0;
+  EvalGate gate = EvalGate::kPlain;
+  std::vector<double> fallback_action;
 };
 
 void add_eval_overrides(CLI::App& cmd, EvalOverrides& overrides);

@@ -66,6 +66,15 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
 
 }  // namespace
 
+PredictiveGate predictive_mode(EvalGate gate) {
+  switch (gate) {
+    case EvalGate::kPlain: return PredictiveGate::kOff;
+    case EvalGate::kPredictive: return PredictiveGate::kFallback;
+    case EvalGate::kPredictiveShrink: return PredictiveGate::kShrink;
+  }
+  return PredictiveGate::kOff;
+}
+
 std::unique_ptr<envs::Env> make_plant(const TaskFile& task) {
   std::unique_ptr<envs::Env> env;
   try {
@@ -123,7 +132,7 @@ EvalReport evaluate_blob(const BlobFile& blob, const TaskFile& task, envs::Env& 
                                            ": --gate predictive needs a blob with a dynamics model (format 2.0: "
                                            "safepilco export --gate-model-points M)");
     }
-    config.predictive = options.gate == EvalGate::kPredictive ? PredictiveGate::kFallback : PredictiveGate::kShrink;
+    config.predictive = predictive_mode(options.gate);
     config.gate_models = models.get();
     config.predictive_step = predictive_gate_step;
   }

@@ -38,6 +38,7 @@ PlantConfig plant_config(const envs::Env& plant, const PilOptions& options) {
   config.state_dim = static_cast<std::uint8_t>(states.dim());
   config.action_dim = static_cast<std::uint8_t>(actions.dim());
   config.accept_forced_export = options.accept_forced_export;
+  config.predictive = static_cast<std::uint8_t>(options.predictive);
   for (std::size_t a = 0; a < config.action_dim; ++a) {
     const auto i = static_cast<Eigen::Index>(a);
     config.action_lo[a] = static_cast<float>(actions.low[i]);

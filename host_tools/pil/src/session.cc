@@ -171,7 +171,12 @@ HelloReply PilSession::configure(const PlantConfig& config) {
                    " exceed the protocol's capacity");
   }
   payload.resize(size);
-  return decode(request(MessageType::kConfigure, payload), MessageType::kConfigure, decode_hello_reply);
+  const Reply reply = request(MessageType::kConfigure, payload);
+  if (reply.is_error() && reply.error().error == LinkError::kNoPredictiveGate) {
+    fail("the firmware for " + options_.board +
+         " has no predictive gate (no room for its models); run the plain gate, or an MPS2 board");
+  }
+  return decode(reply, MessageType::kConfigure, decode_hello_reply);
 }
 
 StepReply PilSession::step(const std::vector<float>& state) {

@@ -8,8 +8,10 @@
 
 namespace safepilco::pil {
 
-// Dims, hardware bounds and fallback as given; no safe-set envelope of the firmware's own (the
-// blob's safe set applies). Check the result with safepilco::validate().
+// Dims, hardware bounds, fallback and predictive gate mode as given; no safe-set envelope of the
+// firmware's own (the blob's safe set applies). With the predictive gate on, the caller adds the
+// models' storage and the gate's step (ControllerConfig::gate_models, predictive_step). Check the
+// result with safepilco::validate().
 ControllerConfig controller_config(const PlantConfig& plant);
 
 }  // namespace safepilco::pil

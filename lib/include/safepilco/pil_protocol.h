@@ -23,9 +23,9 @@
 
 namespace safepilco::pil {
 
-inline constexpr std::uint16_t kProtocolVersion = 1;
-inline constexpr std::uint8_t kSync0 = 0x53;  // 'S'
-inline constexpr std::uint8_t kSync1 = 0x50;  // 'P'
+inline constexpr std::uint16_t kProtocolVersion = 2;  // 2: PlantConfig byte 3 selects the predictive gate
+inline constexpr std::uint8_t kSync0 = 0x53;          // 'S'
+inline constexpr std::uint8_t kSync1 = 0x50;          // 'P'
 inline constexpr std::size_t kFrameHeaderSize = 6;
 inline constexpr std::size_t kFrameCrcSize = 4;
 inline constexpr std::size_t kMaxPayload = 512;
@@ -55,29 +55,34 @@ enum class MessageType : std::uint8_t {
 // refused upload request abandons the upload in progress (the running policy is untouched).
 enum class LinkError : std::uint8_t {
   kNone = 0,
-  kBadCrc = 1,            // frame CRC does not match
-  kBadLength = 2,         // payload length above kMaxPayload
-  kFrameTimeout = 3,      // a frame stopped arriving mid-way (truncated frame)
-  kUnknownType = 4,       // not a request type
-  kBadPayloadSize = 5,    // payload size wrong for the type (e.g. state dim != the controller's)
-  kNoUpload = 6,          // chunk or commit without kBlobBegin
-  kBlobTooLarge = 7,      // announced size above the firmware's staging buffer, or 0
-  kChunkOutOfOrder = 8,   // chunk offset is not the next expected byte, or runs past the size
-  kUploadIncomplete = 9,  // commit before all announced bytes arrived
-  kBadConfig = 10,        // kConfigure: dims above capacity, unordered bounds, bad fallback
-  kNotConfigured = 11,    // kStep, kResetGate or kBlobCommit before any configuration
+  kBadCrc = 1,             // frame CRC does not match
+  kBadLength = 2,          // payload length above kMaxPayload
+  kFrameTimeout = 3,       // a frame stopped arriving mid-way (truncated frame)
+  kUnknownType = 4,        // not a request type
+  kBadPayloadSize = 5,     // payload size wrong for the type (e.g. state dim != the controller's)
+  kNoUpload = 6,           // chunk or commit without kBlobBegin
+  kBlobTooLarge = 7,       // announced size above the firmware's staging buffer, or 0
+  kChunkOutOfOrder = 8,    // chunk offset is not the next expected byte, or runs past the size
+  kUploadIncomplete = 9,   // commit before all announced bytes arrived
+  kBadConfig = 10,         // kConfigure: dims above capacity, unordered bounds, bad fallback
+  kNotConfigured = 11,     // kStep, kResetGate or kBlobCommit before any configuration
+  kNoPredictiveGate = 12,  // kConfigure asked for the predictive gate; this image has no room for its models
 };
 const char* to_string(LinkError error);
-inline constexpr std::uint8_t kLastLinkError = 11;  // highest LinkError value
+inline constexpr std::uint8_t kLastLinkError = 12;  // highest LinkError value
 
 // The plant side of the controller configuration (safepilco::ControllerConfig): dims, the
 // hardware action bounds and the compiled-in fallback u = offset + gain (x - setpoint).
-// Payload: u8 D, u8 U, u8 flags (bit 0: accept forced exports), u8 0,
+// predictive: the predictive gate's mode, a safepilco::PredictiveGate value (0 off, 1 fallback,
+// 2 shrink; the controller's validate() refuses others), used when the active blob has a dynamics
+// model (format 2.0).
+// Payload: u8 D, u8 U, u8 flags (bit 0: accept forced exports), u8 predictive,
 //          f32 action_lo[U], action_hi[U], offset[U], gain[U*D] (row-major), setpoint[D].
 struct PlantConfig {
   std::uint8_t state_dim = 0;
   std::uint8_t action_dim = 0;
   bool accept_forced_export = false;
+  std::uint8_t predictive = 0;
   float action_lo[kMaxActionDim] = {};
   float action_hi[kMaxActionDim] = {};
   float offset[kMaxActionDim] = {};

@@ -10,6 +10,7 @@
 
 #include "safepilco/cli/blob_file.h"
 #include "safepilco/cli/task_file.h"
+#include "safepilco/controller.h"
 #include "safepilco/envs/env.h"
 
 namespace safepilco::cli {
@@ -17,6 +18,8 @@ namespace safepilco::cli {
 // Which safety gate the runtime runs (docs/runtime.md): the plain gate, or the predictive gate
 // on the blob's dynamics model (a 2.0 blob) falling back or shrinking the action.
 enum class EvalGate { kPlain, kPredictive, kPredictiveShrink };
+// The runtime's mode for it (the host evaluation's and the PIL firmware's).
+PredictiveGate predictive_mode(EvalGate gate);
 
 struct EvalOptions {
   EvalGate gate = EvalGate::kPlain;

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "safepilco/controller.h"
 #include "safepilco/envs/env.h"
 #include "safepilco/safe_set.h"
 
@@ -59,6 +60,9 @@ struct PilOptions {
   std::vector<float> fallback_gain;      // U x D row-major; empty: zero
   std::vector<float> fallback_setpoint;  // D; empty: zero
   bool accept_forced_export = false;     // install blobs exported with risk above threshold
+  // The predictive gate on the blob's dynamics model (docs/runtime.md); the MPS2 images have it,
+  // the netduinoplus2 image refuses it (no room for the models).
+  PredictiveGate predictive = PredictiveGate::kOff;
 };
 
 // Min / median / max of the per-step instruction counts (counter units: instructions under
