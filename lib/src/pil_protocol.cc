@@ -143,7 +143,7 @@ bool decode_plant_config(const std::uint8_t* payload, std::size_t length, PlantC
 
 namespace {
 constexpr std::size_t kHelloSize = 2 + 16 + 1 + 1 + 2 + 4 + 8 + 8;
-constexpr std::size_t kStepHeadSize = 12;
+constexpr std::size_t kStepHeadSize = 16;
 constexpr std::size_t kCommitSize = 20;
 constexpr std::size_t kStoreSize = 32;
 constexpr std::size_t kErrorSize = 2;
@@ -192,6 +192,7 @@ std::size_t encode_step_reply(const StepReply& reply, std::uint8_t* out) {
   out[3] = reply.action_dim;
   put_u32(out + 4, reply.instructions);
   put_u32(out + 8, reply.interventions);
+  put_f32(out + 12, reply.predicted_risk);
   std::uint8_t* p = out + kStepHeadSize;
   put_floats(p, reply.action, reply.action_dim);
   return static_cast<std::size_t>(p - out);
@@ -207,6 +208,7 @@ bool decode_step_reply(const std::uint8_t* payload, std::size_t length, StepRepl
   reply.action_dim = payload[3];
   reply.instructions = get_u32(payload + 4);
   reply.interventions = get_u32(payload + 8);
+  reply.predicted_risk = get_f32(payload + 12);
   const std::uint8_t* p = payload + kStepHeadSize;
   get_floats(p, reply.action, u);
   return true;

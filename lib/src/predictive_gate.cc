@@ -155,7 +155,8 @@ StepStatus predictive_gate_step(Controller& c, StepStatus status, const LoadedBl
     return predicted_risk(model, blob.gate.safe_set, state, u) <= blob.metadata.risk_threshold;
   };
   ++c.counters_.predictive_checks;
-  if (safe(action)) return status;
+  c.last_predicted_risk_ = predicted_risk(model, blob.gate.safe_set, state, action);
+  if (c.last_predicted_risk_ <= blob.metadata.risk_threshold) return status;
   float fallback[kMaxActionDim];
   c.run_fallback(&blob, state, true, fallback);
   for (std::size_t a = 0; a < U; ++a)

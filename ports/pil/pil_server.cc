@@ -183,6 +183,7 @@ std::size_t PilServer::step(const Frame& request, std::uint8_t* out) {
   for (std::size_t d = 0; d < state_dim; ++d) state[d] = get_f32(request.payload + blob::kFloatSize * d);
 
   StepReply result;
+  const std::uint32_t judged_before = controller_->counters().predictive_checks;
   const std::uint64_t begin = board::counter_read();
   __asm volatile("" ::: "memory");
   const StepStatus status = controller_->step(state, result.action);
@@ -190,6 +191,9 @@ std::size_t PilServer::step(const Frame& request, std::uint8_t* out) {
   const std::uint64_t elapsed = board::counter_read() - begin;
 
   if (changed_action(status)) ++interventions_;
+  if (controller_->counters().predictive_checks != judged_before) {
+    result.predicted_risk = controller_->last_predicted_risk();
+  }
   result.fallback_reason = static_cast<std::uint8_t>(status.fallback);
   result.adjustments = status.adjustments;
   result.latched = status.latched;

@@ -155,7 +155,7 @@ def run_links(emulator, board, firmware, demo, links):
           "demo image: configured 2x1, built-in blob re-installed")
     kind, _, payload = link.request(STEP, struct.pack("<ff", -0.5, 0.0))
     reason, _, _, nu, instructions, _ = struct.unpack("<BBBBII", payload[:12])
-    action = struct.unpack("<f", payload[12:16])[0] if len(payload) >= 16 else float("nan")
+    action = struct.unpack("<f", payload[16:20])[0] if len(payload) >= 20 else float("nan")
     check(kind == STEP | 0x80 and reason == 0 and nu == 1 and math.isfinite(action) and -10 <= action <= 10
           and instructions > 0, f"demo image: step ran the policy (u = {action:.6f}, {instructions} instructions)")
     kind, _, _ = link.request(SHUTDOWN)

@@ -5,11 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace safepilco::cli {
 namespace {
+
+constexpr double kEpsilon = 0.05;
 
 // An episode of `steps` steps with action 0.5 and the gate intervening at `intervened`.
 EvalEpisode episode(int steps, double episode_return, const std::vector<int>& intervened = {}) {
@@ -41,7 +44,7 @@ TEST(PilComparison, SameRunsAgreeAndFloat32NoiseIsTolerated) {
   EvalReport device = host;
   device.episodes[0].episode_return = -5.0 * (1 + 1e-4);  // within 1e-3 relative
   device.episodes[1].trace[7].action[0] += 1e-5f;         // within 1e-4
-  const PilComparison c = compare_device_with_host(host, device);
+  const PilComparison c = compare_device_with_host(host, device, kEpsilon);
   EXPECT_TRUE(c.agree());
   EXPECT_EQ(c.disagreement(host, device), "");
   EXPECT_EQ(c.episodes[1].first_action_difference, -1);
@@ -51,7 +54,7 @@ TEST(PilComparison, SameRunsAgreeAndFloat32NoiseIsTolerated) {
 TEST(PilComparison, InterventionsAtOtherStepsDisagreeEvenWithTheSameReturnsAndCount) {
   const EvalReport host = report({episode(10, -5.0), episode(10, -5.0, {2, 6})});
   const EvalReport device = report({episode(10, -5.0), episode(10, -5.0, {2, 7})});  // same count, other step
-  const PilComparison c = compare_device_with_host(host, device);
+  const PilComparison c = compare_device_with_host(host, device, kEpsilon);
   EXPECT_FALSE(c.agree());
   EXPECT_TRUE(c.episodes[0].agree());
   EXPECT_TRUE(c.episodes[1].returns_agree);
@@ -67,7 +70,7 @@ TEST(PilComparison, InterventionsAtOtherStepsDisagreeEvenWithTheSameReturnsAndCo
 TEST(PilComparison, AnInterventionOnlyTheDeviceMadeNamesItsStep) {
   const EvalReport host = report({episode(10, -5.0)});
   const EvalReport device = report({episode(10, -5.0, {4})});
-  const PilComparison c = compare_device_with_host(host, device);
+  const PilComparison c = compare_device_with_host(host, device, kEpsilon);
   EXPECT_FALSE(c.agree());
   EXPECT_EQ(c.disagreement(host, device),
             "episode 0: gate interventions differ (host 0, device 1), first at step 4, where the device's gate "
@@ -78,7 +81,7 @@ TEST(PilComparison, CountsFromTheFirmwareMustMatchTheSteps) {
   const EvalReport host = report({episode(10, -5.0, {1})});
   EvalReport device = host;
   device.episodes[0].interventions = 2;  // the firmware counted one more than the steps show
-  const PilComparison c = compare_device_with_host(host, device);
+  const PilComparison c = compare_device_with_host(host, device, kEpsilon);
   EXPECT_FALSE(c.agree());
   EXPECT_EQ(c.episodes[0].first_intervention_difference, -1);
   EXPECT_EQ(c.disagreement(host, device), "episode 0: gate interventions differ (host 1, device 2)");
@@ -89,7 +92,7 @@ TEST(PilComparison, ReturnsActionsAndLengths) {
   EvalReport device = host;
   device.episodes[0].episode_return = -5.1;
   device.episodes[0].trace[3].action[0] = 0.6f;
-  PilComparison c = compare_device_with_host(host, device);
+  PilComparison c = compare_device_with_host(host, device, kEpsilon);
   EXPECT_FALSE(c.agree());
   EXPECT_TRUE(c.episodes[0].interventions_agree);
   EXPECT_EQ(c.episodes[0].first_action_difference, 3);
@@ -102,16 +105,46 @@ TEST(PilComparison, ReturnsActionsAndLengths) {
       << message;
 
   const EvalReport shorter = report({episode(7, -5.0)});
-  c = compare_device_with_host(host, shorter);
+  c = compare_device_with_host(host, shorter, kEpsilon);
   EXPECT_FALSE(c.agree());
   EXPECT_EQ(c.episodes[0].first_difference, 7);
   EXPECT_EQ(c.disagreement(host, shorter),
             "episode 0: lengths differ: host 10 steps, device 7; first differing step 7");
 
   const EvalReport one_more = report({episode(10, -5.0), episode(10, -5.0)});
-  EXPECT_FALSE(compare_device_with_host(host, one_more).agree());
-  EXPECT_EQ(compare_device_with_host(host, one_more).disagreement(host, one_more),
+  EXPECT_FALSE(compare_device_with_host(host, one_more, kEpsilon).agree());
+  EXPECT_EQ(compare_device_with_host(host, one_more, kEpsilon).disagreement(host, one_more),
             "the host ran 1 episodes, the device 2");
+}
+
+// The predictive gate judged the policy's action at the threshold and the two sides decided
+// differently: the loops diverge from that step (other returns, other interventions later), so
+// the episode is compared up to it and reported, not failed. The same flip with a risk clearly
+// away from epsilon on either side is a disagreement.
+TEST(PilComparison, ADecisionTippedAtTheThresholdEndsTheComparisonThere) {
+  EvalReport host = report({episode(10, -5.0, {1}), episode(10, -6.0)});
+  EvalReport device = report({episode(10, -9.0, {1, 4, 5, 6}), episode(10, -6.0)});
+  host.episodes[0].trace[4].predicted_risk = 0.05f + 2e-6f;  // the host's gate let it pass
+  device.episodes[0].trace[4].predicted_risk = 0.05f + 5e-6f;
+  const PilComparison tipped = compare_device_with_host(host, device, kEpsilon);
+  EXPECT_TRUE(tipped.agree()) << tipped.disagreement(host, device);
+  EXPECT_EQ(tipped.episodes[0].tipped_step, 4);
+  EXPECT_FLOAT_EQ(tipped.episodes[0].device_risk, 0.05f + 5e-6f);
+  EXPECT_EQ(tipped.episodes[1].tipped_step, -1);
+
+  // A difference before the tipped step still counts.
+  device.episodes[0].trace[2].action[0] = 0.9f;
+  EXPECT_FALSE(compare_device_with_host(host, device, kEpsilon).agree());
+  device.episodes[0].trace[2].action[0] = 0.5f;
+  // Away from the threshold: a real difference.
+  device.episodes[0].trace[4].predicted_risk = 0.06f;
+  const PilComparison real = compare_device_with_host(host, device, kEpsilon);
+  EXPECT_FALSE(real.agree());
+  EXPECT_EQ(real.episodes[0].tipped_step, -1);
+  EXPECT_EQ(real.episodes[0].first_intervention_difference, 4);
+  // Not judged on one side (NaN): a real difference too.
+  device.episodes[0].trace[4].predicted_risk = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(compare_device_with_host(host, device, kEpsilon).agree());
 }
 
 }  // namespace

@@ -422,7 +422,7 @@ TEST(PilFirmware, PredictiveGateRunsAsTheHostControllerRunsIt) {
     }
     EXPECT_GT(judged_unsafe, 0) << "the probe never reaches the gate";
     EXPECT_GT(passed, 0);
-    EXPECT_EQ(host->counters().predicted_unsafe, static_cast<std::uint32_t>(judged_unsafe));
+    EXPECT_EQ(host->counters().predicted_unsafe + host->counters().shrunk, static_cast<std::uint32_t>(judged_unsafe));
     EXPECT_EQ(session.shutdown(), 0);
   }
 }

@@ -1,6 +1,7 @@
 // safepilco pil --task T --blob B: the firmware on the emulated board controls the simulated
 // plant; the result is compared with the host evaluation of the same blob, episode by episode and
 // step by step (returns, lengths and gate interventions: pil_comparison.h).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
@@ -35,13 +36,11 @@ EvalReport as_eval_report(const pil::PilReport& device) {
       step.state = r.state;
       step.action = r.action;
       step.intervened = r.fallback_reason != 0 || r.adjustments != 0;
+      step.predicted_risk = r.predicted_risk;
       episode.trace.push_back(std::move(step));
-      // As the controller's counters: every action judged unsafe, and those shrunk rather than
-      // replaced by the fallback.
-      const bool shrunk = (r.adjustments & kAdjustShrunk) != 0;
-      report.shrunk += shrunk ? 1 : 0;
-      report.predicted_unsafe +=
-          shrunk || r.fallback_reason == static_cast<std::uint8_t>(FallbackReason::kPredictedUnsafe) ? 1 : 0;
+      // As the controller's counters: the fallbacks and the shrunk actions of the predictive gate.
+      report.shrunk += (r.adjustments & kAdjustShrunk) != 0 ? 1 : 0;
+      report.predicted_unsafe += r.fallback_reason == static_cast<std::uint8_t>(FallbackReason::kPredictedUnsafe);
     }
     report.steps += episode.steps;
     report.violating_episodes += episode.violations > 0 ? 1 : 0;
@@ -75,6 +74,12 @@ void print_comparison(const EvalReport& host, const EvalReport& device, const Pi
                   c.device_intervened_there ? "host" : "device");
     }
     if (!c.lengths_agree) std::printf("         episode lengths differ: host %d, device %d steps\n", h.steps, d.steps);
+    if (c.tipped_step >= 0) {
+      std::printf(
+          "         the predictive gate's verdict at the threshold went differently at step %d (risk: host "
+          "%.7g, device %.7g): the closed loops diverge from there, compared up to it\n",
+          c.tipped_step, static_cast<double>(c.host_risk), static_cast<double>(c.device_risk));
+    }
   }
 }
 
@@ -129,16 +134,17 @@ void add_pil_command(CLI::App& app) {
                 options.steps, device.board.c_str(), pil::board_description(device.board).c_str(),
                 device.firmware.string().c_str());
     const EvalReport device_report = as_eval_report(device);
-    const PilComparison comparison = compare_device_with_host(host, device_report);
+    const PilComparison comparison =
+        compare_device_with_host(host, device_report, static_cast<double>(blob.blob->metadata.risk_threshold));
     print_comparison(host, device_report, comparison);
     std::printf("%s\n", fmt::format("mean return: host {:.5f}, device {:.5f}; gate interventions: host {}, device {}",
                                     host.mean_return, device.mean_return, host.interventions, device.interventions)
                             .c_str());
     if (options.gate != EvalGate::kPlain) {
-      std::printf("%s\n", fmt::format("predictive gate: host {} fallbacks and {} shrunk actions, device {} and {}",
-                                      host.predicted_unsafe - host.shrunk, host.shrunk,
-                                      device_report.predicted_unsafe - device_report.shrunk, device_report.shrunk)
-                              .c_str());
+      std::printf("%s\n",
+                  fmt::format("predictive gate: host {} fallbacks and {} shrunk actions, device {} and {}",
+                              host.predicted_unsafe, host.shrunk, device_report.predicted_unsafe, device_report.shrunk)
+                      .c_str());
     }
     std::printf("instructions per control step (gate + policy, -icount): min %u, median %u, max %u\n",
                 device.instructions.min, device.instructions.median, device.instructions.max);
@@ -146,10 +152,17 @@ void add_pil_command(CLI::App& app) {
       throw CliError(ExitCode::kPilDisagrees,
                      "device and host disagree: " + comparison.disagreement(host, device_report));
     }
+    const auto tipped = std::count_if(comparison.episodes.begin(), comparison.episodes.end(),
+                                      [](const PilEpisodeComparison& c) { return c.tipped_step >= 0; });
     std::printf(
         "device and host agree within the float32 tolerance (%.0e relative), with the same gate interventions "
-        "at the same steps\n",
-        kPilReturnTolerance);
+        "at the same steps%s\n",
+        kPilReturnTolerance,
+        tipped == 0 ? ""
+                    : fmt::format(" ({} episodes up to a predictive-gate verdict at the threshold, within {:.0e} of "
+                                  "epsilon, that float32 rounding tipped differently)",
+                                  tipped, kPilRiskTolerance)
+                          .c_str());
   });
 }
 

@@ -42,8 +42,11 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
   std::vector<float> state(D), action(U);
   for (int t = 0; t < steps; ++t) {
     for (std::size_t d = 0; d < D; ++d) state[d] = static_cast<float>(x(static_cast<Eigen::Index>(d)));
+    const std::uint32_t judged_before = controller.counters().predictive_checks;
     const StepStatus status = controller.step(state.data(), action.data());
     EvalStep record;
+    if (controller.counters().predictive_checks != judged_before)
+      record.predicted_risk = controller.last_predicted_risk();
     record.state.assign(state.begin(), state.end());
     record.action.assign(action.begin(), action.end());
     record.intervened = intervened(status);

@@ -76,6 +76,7 @@ EpisodeReport run_episode(PilSession& session, envs::Env& plant, const PilOption
     record.action.assign(reply.action, reply.action + reply.action_dim);
     record.fallback_reason = reply.fallback_reason;
     record.adjustments = reply.adjustments;
+    record.predicted_risk = reply.predicted_risk;
     record.instructions = reply.instructions;
 
     Eigen::VectorXd action(reply.action_dim);

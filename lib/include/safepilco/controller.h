@@ -94,6 +94,9 @@ class Controller {
   const BlobMetadata* active_metadata() const;  // nullptr without a policy
   bool latched() const { return latched_; }
   const GateCounters& counters() const { return counters_; }
+  // The predictive gate's risk of the policy's action at the last judged step (a step that
+  // raised counters().predictive_checks); 0 before any.
+  float last_predicted_risk() const { return last_predicted_risk_; }
   const ControllerConfig& config() const { return config_; }
 
  private:
@@ -152,6 +155,7 @@ class Controller {
   bool has_previous_ = false;
   float previous_[kMaxActionDim] = {};
   GateCounters counters_;
+  float last_predicted_risk_ = 0.0f;
   ControllerConfig config_;
   Slot slots_[2];
   GateView bare_;

@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "safepilco/config.h"
 
@@ -118,7 +119,7 @@ struct HelloReply {
 };
 
 // Payload: u8 FallbackReason, u8 Adjustment bits, u8 latched, u8 U, u32 instructions,
-//          u32 interventions, f32 action[U].
+//          u32 interventions, f32 predicted risk, f32 action[U].
 struct StepReply {
   std::uint8_t fallback_reason = 0;  // safepilco::FallbackReason
   std::uint8_t adjustments = 0;      // safepilco::Adjustment bits
@@ -126,6 +127,9 @@ struct StepReply {
   std::uint8_t action_dim = 0;
   std::uint32_t instructions = 0;   // gate + policy, counter units (instructions under QEMU)
   std::uint32_t interventions = 0;  // steps since kResetGate where the gate changed the action
+  // The predictive gate's risk of the policy's action (NaN: not judged this step), so that the
+  // host can tell a decision at the threshold that float32 rounding tipped from a real difference.
+  float predicted_risk = std::numeric_limits<float>::quiet_NaN();
   float action[kMaxActionDim] = {};
 };
 

@@ -5,6 +5,7 @@
 #define SAFEPILCO_CLI_EVALUATION_H_
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -33,6 +34,7 @@ struct EvalStep {
   std::vector<float> state;   // what the runtime received
   std::vector<float> action;  // what it answered
   bool intervened = false;    // the gate ran the fallback or bounded the policy's action
+  float predicted_risk = std::numeric_limits<float>::quiet_NaN();  // the predictive gate's, NaN: not judged
 };
 
 struct EvalEpisode {

@@ -79,6 +79,7 @@ struct StepRecord {
   double reward = 0.0;
   std::uint8_t fallback_reason = 0;  // safepilco::FallbackReason (safety_gate.h); 0: the policy ran
   std::uint8_t adjustments = 0;      // safepilco::Adjustment bits: clamped, slew-limited
+  float predicted_risk = 0.0f;       // the predictive gate's risk of the policy's action; NaN: not judged
   std::uint32_t instructions = 0;    // gate + policy on the device
   bool violation = false;            // this decision's state outside options.constraints
 };
