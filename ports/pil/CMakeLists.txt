@@ -45,8 +45,9 @@ function(safepilco_pil_firmware target output_name blob_c_array blob_symbol boar
     set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${board})
   endif()
   target_link_libraries(${target} PRIVATE safepilco_pil_app safepilco_ram_flash safepilco_device_warnings)
-  # The predictive gate's models and a model section in the staging buffer (about 110 KB of RAM
-  # at the default capacity): the MPS2 boards have 4 MiB; the STM32F405's 128 KiB hold the rest.
+  # The predictive gate's models and a model section in the staging buffer and store scratch
+  # (about 148 KB of RAM at the default capacity): the MPS2 boards have 4 MiB; the STM32F405's
+  # 128 KiB hold only the rest.
   if(board MATCHES "^mps2-")
     target_compile_definitions(${target} PRIVATE SAFEPILCO_PIL_PREDICTIVE_GATE=1)
   else()
