@@ -30,7 +30,9 @@ struct SafetyDecision {
 };
 
 // The certification rule: a policy may touch the system only when its predicted risk is below
-// epsilon. An unknown (NaN) risk is not certified.
+// epsilon. An unknown (NaN) risk is not certified. The device compares the float32 values of the
+// blob instead, refusing only a risk above the threshold (the loader, the predictive gate): a
+// certified risk just below epsilon may round to it in float32.
 inline bool certified(double predicted_risk, double epsilon) { return predicted_risk < epsilon; }
 
 // Throws std::invalid_argument for a schedule outside its domain (epsilon not in (0, 1],
