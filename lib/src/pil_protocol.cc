@@ -147,6 +147,27 @@ constexpr std::size_t kStepHeadSize = 16;
 constexpr std::size_t kCommitSize = 20;
 constexpr std::size_t kStoreSize = 32;
 constexpr std::size_t kErrorSize = 2;
+
+// The active policy that ends CommitReply and StoreReply (12 bytes): u8 PolicySource, u8 D,
+// u8 U, u8 0, u64 content id.
+template <typename Reply>
+void put_active_policy(const Reply& reply, std::uint8_t* out) {
+  out[0] = static_cast<std::uint8_t>(reply.policy_source);
+  out[1] = reply.state_dim;
+  out[2] = reply.action_dim;
+  out[3] = 0;
+  put_u64(out + 4, reply.content_id);
+}
+
+template <typename Reply>
+bool get_active_policy(const std::uint8_t* in, Reply& reply) {
+  if (in[0] > kLastPolicySource) return false;
+  reply.policy_source = static_cast<PolicySource>(in[0]);
+  reply.state_dim = in[1];
+  reply.action_dim = in[2];
+  reply.content_id = get_u64(in + 4);
+  return true;
+}
 }  // namespace
 
 std::size_t encode_hello_reply(const HelloReply& reply, std::uint8_t* out) {
@@ -219,24 +240,16 @@ std::size_t encode_commit_reply(const CommitReply& reply, std::uint8_t* out) {
   out[1] = reply.blob_field;
   put_u16(out + 2, reply.index);
   put_u32(out + 4, reply.offset);
-  out[8] = static_cast<std::uint8_t>(reply.policy_source);
-  out[9] = reply.state_dim;
-  out[10] = reply.action_dim;
-  out[11] = 0;
-  put_u64(out + 12, reply.content_id);
+  put_active_policy(reply, out + 8);
   return kCommitSize;
 }
 
 bool decode_commit_reply(const std::uint8_t* payload, std::size_t length, CommitReply& reply) {
-  if (length != kCommitSize || payload[8] > kLastPolicySource) return false;
+  if (length != kCommitSize || !get_active_policy(payload + 8, reply)) return false;
   reply.blob_error = payload[0];
   reply.blob_field = payload[1];
   reply.index = get_u16(payload + 2);
   reply.offset = get_u32(payload + 4);
-  reply.policy_source = static_cast<PolicySource>(payload[8]);
-  reply.state_dim = payload[9];
-  reply.action_dim = payload[10];
-  reply.content_id = get_u64(payload + 12);
   return true;
 }
 
@@ -250,16 +263,12 @@ std::size_t encode_store_reply(const StoreReply& reply, std::uint8_t* out) {
   put_u32(out + 8, reply.offset);
   put_u32(out + 12, reply.sequence);
   put_u32(out + 16, reply.instructions);
-  out[20] = static_cast<std::uint8_t>(reply.policy_source);
-  out[21] = reply.state_dim;
-  out[22] = reply.action_dim;
-  out[23] = 0;
-  put_u64(out + 24, reply.content_id);
+  put_active_policy(reply, out + 20);
   return kStoreSize;
 }
 
 bool decode_store_reply(const std::uint8_t* payload, std::size_t length, StoreReply& reply) {
-  if (length != kStoreSize || payload[20] > kLastPolicySource) return false;
+  if (length != kStoreSize || !get_active_policy(payload + 20, reply)) return false;
   reply.store_error = payload[0];
   reply.blob_error = payload[1];
   reply.blob_field = payload[2];
@@ -268,10 +277,6 @@ bool decode_store_reply(const std::uint8_t* payload, std::size_t length, StoreRe
   reply.offset = get_u32(payload + 8);
   reply.sequence = get_u32(payload + 12);
   reply.instructions = get_u32(payload + 16);
-  reply.policy_source = static_cast<PolicySource>(payload[20]);
-  reply.state_dim = payload[21];
-  reply.action_dim = payload[22];
-  reply.content_id = get_u64(payload + 24);
   return true;
 }
 
