@@ -172,37 +172,38 @@ HWY_INLINE void MirrorDots(DM d, const double* HWY_RESTRICT w, size_t block_stri
   if constexpr (kSum) *sum += ReducePartialSums(d, acc[K]);
 }
 
+// MirrorDots for a group of g (4, 2 or 1) of P's k.
+template <bool kSum>
+HWY_INLINE void MirrorGroup(size_t g, DM d, const double* HWY_RESTRICT w, size_t block_stride, size_t begin,
+                            size_t rows, const double* HWY_RESTRICT y, size_t ldy, double* HWY_RESTRICT out, size_t ldo,
+                            double* HWY_RESTRICT sum) {
+  if (g == 4) {
+    MirrorDots<4, kSum>(d, w, block_stride, begin, rows, y, ldy, out, ldo, sum);
+  } else if (g == 2) {
+    MirrorDots<2, kSum>(d, w, block_stride, begin, rows, y, ldy, out, ldo, sum);
+  } else {
+    MirrorDots<1, kSum>(d, w, block_stride, begin, rows, y, ldy, out, ldo, sum);
+  }
+}
+
+size_t GroupOf(size_t left) { return left >= 4 ? 4 : left >= 2 ? 2 : 1; }
+
 // P's k in groups of 4, then a 2 and a 1 as needed; the row sum rides on the first pass.
 template <bool kSum>
 HWY_INLINE void MirrorColumn(DM d, const PairMirrorArgs& a, const double* w, size_t block_stride, size_t begin,
                              size_t j) {
   double* sum = kSum ? a.row_sum + j : nullptr;
   const size_t left = a.p ? a.dims : 0;
-  const double* y = a.y;
-  double* out = a.p ? a.p + j : nullptr;
   if (left == 0) {
-    if constexpr (kSum) MirrorDots<0, true>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+    if constexpr (kSum) MirrorDots<0, true>(d, w, block_stride, begin, a.rows, a.y, a.ldy, nullptr, a.ldp, sum);
     return;
   }
-  const size_t group = left >= 4 ? 4 : left >= 2 ? 2 : 1;
-  if (group == 4) {
-    MirrorDots<4, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
-  } else if (group == 2) {
-    MirrorDots<2, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
-  } else {
-    MirrorDots<1, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
-  }
+  const size_t group = GroupOf(left);
+  MirrorGroup<kSum>(group, d, w, block_stride, begin, a.rows, a.y, a.ldy, a.p + j, a.ldp, sum);
   for (size_t kk = group; kk < left;) {
-    const size_t g = left - kk >= 4 ? 4 : left - kk >= 2 ? 2 : 1;
-    const double* yk = a.y + kk * a.ldy;
-    double* ok = a.p + j + kk * a.ldp;
-    if (g == 4) {
-      MirrorDots<4, false>(d, w, block_stride, begin, a.rows, yk, a.ldy, ok, a.ldp, nullptr);
-    } else if (g == 2) {
-      MirrorDots<2, false>(d, w, block_stride, begin, a.rows, yk, a.ldy, ok, a.ldp, nullptr);
-    } else {
-      MirrorDots<1, false>(d, w, block_stride, begin, a.rows, yk, a.ldy, ok, a.ldp, nullptr);
-    }
+    const size_t g = GroupOf(left - kk);
+    MirrorGroup<false>(g, d, w, block_stride, begin, a.rows, a.y + kk * a.ldy, a.ldy, a.p + j + kk * a.ldp, a.ldp,
+                       nullptr);
     kk += g;
   }
 }
