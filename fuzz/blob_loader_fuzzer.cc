@@ -18,5 +18,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                         model.input_dim != blob.policy.state_dim + blob.policy.action_dim)))) {
     __builtin_trap();
   }
+  // The variance factor's diagonal is positive (a Cholesky factor).
+  if (result.ok() && model.present()) {
+    const std::size_t M = model.point_count, P = safepilco::blob::model_packed_size(M);
+    for (std::size_t a = 0; a < model.output_dim; ++a) {
+      for (std::size_t i = 0; i < M; ++i) {
+        if (!(model.variance_factor[a * P + i * (i + 1) / 2 + i] > 0.0f)) __builtin_trap();
+      }
+    }
+  }
   return 0;
 }

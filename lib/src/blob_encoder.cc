@@ -82,7 +82,7 @@ EncodeError check(const BlobContents& b) {
       (model.input_mean == nullptr || model.input_scale == nullptr || model.target_mean == nullptr ||
        model.target_scale == nullptr || model.inducing == nullptr || model.lengthscales == nullptr ||
        model.signal_variance == nullptr || model.noise_variance == nullptr || model.beta == nullptr ||
-       model.inverse == nullptr)) {
+       model.variance_factor == nullptr)) {
     return EncodeError::kMissingArray;
   }
   const MetadataDescription& m = b.metadata;
@@ -125,7 +125,7 @@ void write_model(Writer& w, const ModelDescription& m, std::size_t D, std::size_
   w.floats(m.signal_variance, E);
   w.floats(m.noise_variance, E);
   w.floats(m.beta, E * M);
-  w.floats(m.inverse, E * layout::model_packed_size(M));
+  w.floats(m.variance_factor, E * layout::model_packed_size(M));
 }
 
 void write_policy(Writer& w, const PolicyDescription& p) {

@@ -304,6 +304,25 @@ LoadResult read_gate(const std::uint8_t* data, std::size_t begin, std::size_t si
   return {};
 }
 
+// `count` lower triangles of M rows packed by columns (the diagonal first), Cholesky factors: the
+// diagonal positive (kPolicyScale), the rest bounded. The index of an error counts across them.
+LoadResult read_factors(Cursor& in, std::size_t count, std::size_t M, BlobField field, float* dest) {
+  std::size_t index = 0;
+  for (std::size_t a = 0; a < count; ++a) {
+    for (std::size_t j = 0; j < M; ++j) {
+      for (std::size_t i = j; i < M; ++i, ++index) {
+        LoadResult r = read_floats(in, 1, field, i == j ? Rule::kPolicyScale : Rule::kPolicyValue,
+                                   dest != nullptr ? dest + index : nullptr);
+        if (!r.ok()) {
+          r.index = static_cast<std::uint16_t>(index);
+          return r;
+        }
+      }
+    }
+  }
+  return {};
+}
+
 LoadResult read_model(const std::uint8_t* data, std::size_t begin, std::size_t size, const Dims& dims, GateModel* m) {
   namespace at = layout::model;
   if (size < at::kArrays) return fail(BlobError::kBadSectionSize, BlobField::kModelSize, layout::header::kModelSize);
@@ -340,8 +359,7 @@ LoadResult read_model(const std::uint8_t* data, std::size_t begin, std::size_t s
   SAFEPILCO_TRY(
       read_floats(in, E, BlobField::kModelNoiseVariance, Rule::kPolicyScale, store ? m->noise_variance : nullptr));
   SAFEPILCO_TRY(read_floats(in, E * M, BlobField::kModelBeta, Rule::kPolicyValue, store ? m->beta : nullptr));
-  SAFEPILCO_TRY(read_floats(in, E * layout::model_packed_size(M), BlobField::kModelInverse, Rule::kPolicyValue,
-                            store ? m->inverse : nullptr));
+  SAFEPILCO_TRY(read_factors(in, E, M, BlobField::kModelVarianceFactor, store ? m->variance_factor : nullptr));
   if (store) {
     m->input_dim = input_dim;
     m->output_dim = output_dim;
@@ -417,7 +435,8 @@ LoadResult load_blob(const std::uint8_t* data, std::size_t size, LoadedBlob* out
   if (major != layout::kFormatMajor && !v2) {
     return fail(BlobError::kUnsupportedVersion, BlobField::kVersion, at::kVersionMajor);
   }
-  if (load_u16(data + at::kVersionMinor) > (v2 ? layout::kFormatMinorModel : layout::kFormatMinor)) {
+  const std::uint16_t minor = load_u16(data + at::kVersionMinor);
+  if (minor > (v2 ? layout::kFormatMinorModel : layout::kFormatMinor) || (v2 && minor < layout::kOldestMinorModel)) {
     return fail(BlobError::kUnsupportedVersion, BlobField::kVersion, at::kVersionMinor);
   }
   if (load_u32(data + at::kHeaderSize) != at::kSize)

@@ -103,7 +103,7 @@ const char* to_string(BlobField value) {
     case BlobField::kModelSignalVariance: return "model_signal_variance";
     case BlobField::kModelNoiseVariance: return "model_noise_variance";
     case BlobField::kModelBeta: return "model_beta";
-    case BlobField::kModelInverse: return "model_inverse";
+    case BlobField::kModelVarianceFactor: return "model_variance_factor";
   }
   return "unknown";
 }

@@ -89,8 +89,7 @@ void predict_next_state(const GateModel& model, const float* x, const float* u, 
     for (std::size_t f = 0; f < F; ++f) s[f] = kHalfLog2eSqrt / model.lengthscales[a * F + f];
     const float sf2 = model.signal_variance[a];
     const float* beta = model.beta + a * M;
-    const float* inverse = model.inverse + a * P;
-    float mk = 0.0f, quad = 0.0f;
+    float mk = 0.0f;
     for (std::size_t i = 0; i < M; ++i) {
       const float* zi = model.inducing + i * F;
       float t = 0.0f;
@@ -100,11 +99,15 @@ void predict_next_state(const GateModel& model, const float* x, const float* u, 
       }
       k[i] = sf2 * fast_exp2_nonpositive(-t);
       mk += beta[i] * k[i];
-      // Row i of the packed lower triangle: k' iK k = sum_i k_i (iK_ii k_i + 2 sum_{j<i} iK_ij k_j).
-      const float* row = inverse + i * (i + 1) / 2;
-      float r = 0.0f;
-      for (std::size_t j = 0; j < i; ++j) r += row[j] * k[j];
-      quad += k[i] * (2.0f * r + row[i] * k[i]);
+    }
+    // k' iK k = |G' k|^2: (G' k)_j is column j of G (rows j..M-1, stored contiguously) dot k.
+    const float* column = model.variance_factor + a * P;
+    float quad = 0.0f;
+    for (std::size_t j = 0; j < M; ++j) {
+      float y = 0.0f;
+      for (std::size_t i = j; i < M; ++i) y += column[i - j] * k[i];
+      quad += y * y;
+      column += M - j;
     }
     const float latent = sf2 - quad;
     const float scale = model.target_scale[a];

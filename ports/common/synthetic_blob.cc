@@ -29,7 +29,7 @@ struct ModelParameters {
   float signal_variance[kMaxStateDim];
   float noise_variance[kMaxStateDim];
   float beta[kMaxStateDim * kMaxGatePoints];
-  float inverse[kMaxStateDim * blob::model_packed_size(kMaxGatePoints)];
+  float variance_factor[kMaxStateDim * blob::model_packed_size(kMaxGatePoints)];
 };
 ModelParameters g_model;
 
@@ -89,9 +89,9 @@ std::size_t make_synthetic_blob(const SyntheticPolicy& spec, std::uint8_t* out, 
     random.fill(g.noise_variance, d, 1e-4f, 1e-2f);
     random.fill(g.beta, d * m, -1.0f, 1.0f);
     for (std::size_t a = 0; a < d; ++a) {
-      for (std::size_t i = 0, k = 0; i < m; ++i) {
-        for (std::size_t j = 0; j <= i; ++j, ++k)
-          g.inverse[a * packed + k] = i == j ? 0.5f : random.next(-0.01f, 0.01f);
+      for (std::size_t j = 0, k = 0; j < m; ++j) {  // a factor packed by columns, the diagonal first
+        for (std::size_t i = j; i < m; ++i, ++k)
+          g.variance_factor[a * packed + k] = i == j ? 0.5f : random.next(-0.01f, 0.01f);
       }
     }
     ModelDescription& model = contents.model;
@@ -100,7 +100,7 @@ std::size_t make_synthetic_blob(const SyntheticPolicy& spec, std::uint8_t* out, 
     model.target_mean = g.target_mean, model.target_scale = g.target_scale;
     model.inducing = g.inducing, model.lengthscales = g.lengthscales;
     model.signal_variance = g.signal_variance, model.noise_variance = g.noise_variance;
-    model.beta = g.beta, model.inverse = g.inverse;
+    model.beta = g.beta, model.variance_factor = g.variance_factor;
   }
   contents.metadata.task_name = spec.task;
   contents.metadata.trainer_version = "synthetic";

@@ -202,7 +202,7 @@ TEST_F(Cli, ExportWithAGateModel) {
   }
   const CliResult inspected = cli({"inspect", "gated.blob"});
   EXPECT_EXIT_CODE(inspected, 0);
-  EXPECT_TRUE(contains(inspected.out, "format 2.0")) << inspected.out;
+  EXPECT_TRUE(contains(inspected.out, "format 2.1")) << inspected.out;
   EXPECT_TRUE(contains(inspected.out, "sparse GP, 8 inducing points, 5 inputs [x, u], 4 outputs")) << inspected.out;
   const nlohmann::json d = nlohmann::json::parse(cli({"inspect", "--json", "gated.blob"}).out);
   EXPECT_EQ(d["gate"]["model"]["inducing_points"], 8);

@@ -81,7 +81,7 @@ TEST(GateModel, DeviceFormAgreesWithTheFullGpWithinTheReportedError) {
   // It encodes as a v2 blob section that the loader accepts.
   ModelDescription d = g.model.description();
   EXPECT_EQ(d.point_count, 20);
-  EXPECT_EQ(g.model.inverse.size(), 2u * 20u * 21u / 2u);
+  EXPECT_EQ(g.model.variance_factor.size(), 2u * 20u * 21u / 2u);
 }
 
 TEST(GateModel, TheTrainingModelIsReusedWhenItHasThePoints) {
@@ -197,9 +197,9 @@ safepilco::GateModel& device_model(const CompactModel& m) {
 // trainer's double-precision prediction of the same sparse posterior at every transition, in raw
 // coordinates; and the device's P(outside the task's safe set) for that Gaussian against the
 // trainer's risk (learn::safe_mass) of the same Gaussian. Tolerances (docs/runtime.md):
-// mean within 1e-5 (1 + |x|) + 1e-4 of the change's std, variance within 1e-3 relative plus 5e-4
-// of the model's prior variance (float32 cancellation in sf2 - k' iK k), probability within
-// 2e-6 + 4 standard errors of the trainer's QMC estimate.
+// mean within 1e-5 (1 + |x|) + 1e-4 of the change's std, variance within 1% (measured: at most
+// 0.3%; the explicit quadratic form k' iK k of the first format was off by up to 170% of the
+// variance here), probability within 2e-6 + 4 standard errors of the trainer's QMC estimate.
 TEST(GateModel, DevicePredictionAndRiskAgreeWithTheTrainerOnEveryBuiltInTask) {
   for (const char* name : {"mountain-car", "inverted-pendulum", "pendulum-swingup", "double-pendulum", "swimmer",
                            "safe-cars", "bas", "safe-swimmer"}) {
@@ -230,10 +230,7 @@ TEST(GateModel, DevicePredictionAndRiskAgreeWithTheTrainerOnEveryBuiltInTask) {
       for (Eigen::Index d = 0; d < D; ++d) {
         const double tol = 1e-5 * (1.0 + std::abs(x[d])) + 1e-4 * g.report.target_std[static_cast<std::size_t>(d)];
         worst_mean = std::max(worst_mean, std::abs(mean[d] - m(d)) / tol);
-        // sf2 - k' iK k cancels in float32 near the data: the latent part is exact to a few
-        // roundings of the prior variance target_scale^2 sf2 (sf2 = 1 in the device form).
-        const double prior = double{device.target_scale[d]} * device.target_scale[d];
-        worst_var = std::max(worst_var, std::abs(var[d] - v(d)) / (1e-3 * v(d) + 5e-4 * prior));
+        worst_var = std::max(worst_var, std::abs(var[d] - v(d)) / (1e-2 * v(d)));
       }
       if (region.empty()) continue;
       // The same Gaussian for both: the device's prediction, in double for the trainer's risk.

@@ -233,8 +233,12 @@ void test_header() {
   patch([](std::uint8_t* b) { put_u16(b + 4, 3); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
         "format major 3");
   // Major 2 reads offset 28 as the model section's size: 0 here, and a v2 blob must have a model.
-  patch([](std::uint8_t* b) { put_u16(b + 4, 2); }, BlobError::kBadSectionSize, BlobField::kModelSize,
-        "v1 bytes labelled major 2 (model size 0)");
+  patch(
+      [](std::uint8_t* b) {
+        put_u16(b + 4, 2);
+        put_u16(b + 6, 1);
+      },
+      BlobError::kBadSectionSize, BlobField::kModelSize, "v1 bytes labelled 2.1 (model size 0)");
   patch([](std::uint8_t* b) { put_u16(b + 4, 0); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
         "format major 0");
   patch([](std::uint8_t* b) { put_u16(b + 6, 1); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
@@ -485,13 +489,13 @@ struct ModelOffsets {
     signal_variance = lengthscales + 4 * E * F;
     noise_variance = signal_variance + 4 * E;
     beta = noise_variance + 4 * E;
-    inverse = beta + 4 * E * M;
-    end = inverse + 4 * E * (M * (M + 1) / 2);
+    variance_factor = beta + 4 * E * M;
+    end = variance_factor + 4 * E * (M * (M + 1) / 2);
     metadata = end;
     total = metadata + 76 + 4;
   }
   std::size_t head, input_mean, input_scale, target_mean, target_scale, inducing, lengthscales, signal_variance,
-      noise_variance, beta, inverse, end, metadata, total;
+      noise_variance, beta, variance_factor, end, metadata, total;
 };
 
 // The v2 example of docs/blob-format.md: the v1 example with a 2-point model (F = 3, E = 2).
@@ -504,7 +508,7 @@ Spec example_v2_spec() {
   const float inducing[] = {-1.0f, 0.5f, 0.0f, 1.0f, -0.5f, 0.25f};
   const float lengthscales[] = {1.0f, 2.0f, 0.5f, 1.5f, 1.0f, 4.0f};
   const float beta[] = {0.5f, -0.25f, 1.0f, 0.125f};
-  const float inverse[] = {0.75f, -0.125f, 0.5f, 1.0f, 0.0f, 0.25f};
+  const float variance_factor[] = {0.75f, -0.125f, 0.5f, 1.0f, 0.0f, 0.25f};  // by columns: G = (0.75; -0.125, 0.5)
   std::memcpy(m.input_mean, input_mean, sizeof input_mean);
   std::memcpy(m.input_scale, input_scale, sizeof input_scale);
   m.target_mean[0] = 0.0f, m.target_mean[1] = 0.0625f;
@@ -514,7 +518,7 @@ Spec example_v2_spec() {
   m.signal_variance[0] = 1.0f, m.signal_variance[1] = 0.5f;
   m.noise_variance[0] = 0.015625f, m.noise_variance[1] = 0.0078125f;
   std::memcpy(m.beta, beta, sizeof beta);
-  std::memcpy(m.inverse, inverse, sizeof inverse);
+  std::memcpy(m.variance_factor, variance_factor, sizeof variance_factor);
   s.model = &m;
   return s;
 }
@@ -529,11 +533,12 @@ void test_model_golden() {
   }
   // 216 + 8 + 4 (2*3 + 2*2 + 2*3 + 2*3 + 2*2 + 2*2 + 2*3) = 216 + 8 + 144 = 368.
   harness::check(size == at.total && size == 368, "v2 example blob is 368 bytes (got %u)", static_cast<unsigned>(size));
-  harness::check(golden[4] == 2 && golden[5] == 0 && independent_writer::get_u32(golden + 28) == 152,
-                 "v2 example: version 2.0, model size 152 at offset 28");
+  harness::check(golden[4] == 2 && golden[5] == 0 && golden[6] == 1 && golden[7] == 0 &&
+                     independent_writer::get_u32(golden + 28) == 152,
+                 "v2 example: version 2.1, model size 152 at offset 28");
   // Pinned: docs/blob-format.md shows this blob.
-  harness::check(independent_writer::get_u32(golden + size - 4) == 0x1e50e9cdu,
-                 "v2 example blob CRC == 0x1e50e9cd (zlib.crc32) (got 0x%08x)",
+  harness::check(independent_writer::get_u32(golden + size - 4) == 0x085a5914u,
+                 "v2 example blob CRC == 0x085a5914 (zlib.crc32) (got 0x%08x)",
                  static_cast<unsigned>(independent_writer::get_u32(golden + size - 4)));
   std::uint8_t encoded[kCapacity];
   const safepilco::EncodeResult e = safepilco::encode_blob(contents_of(spec), encoded, kCapacity);
@@ -555,7 +560,8 @@ void test_model_golden() {
               std::memcmp(m.lengthscales, want.lengthscales, 6 * 4) == 0 &&
               std::memcmp(m.signal_variance, want.signal_variance, 2 * 4) == 0 &&
               std::memcmp(m.noise_variance, want.noise_variance, 2 * 4) == 0 &&
-              std::memcmp(m.beta, want.beta, 4 * 4) == 0 && std::memcmp(m.inverse, want.inverse, 6 * 4) == 0;
+              std::memcmp(m.beta, want.beta, 4 * 4) == 0 &&
+              std::memcmp(m.variance_factor, want.variance_factor, 6 * 4) == 0;
   harness::check(same, "v2: every model array read back exactly");
   harness::check(loaded.metadata.format_major == 2 && loaded.metadata.model_points == 2 &&
                      std::strcmp(loaded.metadata.task_name, "example") == 0,
@@ -590,11 +596,18 @@ void test_model_rules() {
   auto u8 = [&](std::size_t offset, std::uint8_t v, BlobError e, BlobField field, const char* what) {
     patch([&](std::uint8_t* b) { b[offset] = v; }, e, field, what);
   };
-  patch([](std::uint8_t* b) { put_u16(b + 6, 1); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
-        "v2: minor 1 (newer)");
+  patch([](std::uint8_t* b) { put_u16(b + 6, 2); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
+        "v2: minor 2 (newer)");
+  // 2.0 held iK itself where 2.1 holds its factor: refused, not misread.
+  patch([](std::uint8_t* b) { put_u16(b + 6, 0); }, BlobError::kUnsupportedVersion, BlobField::kVersion,
+        "v2: minor 0 (2.0, withdrawn)");
   // Major 1 does not count offset 28 as a section: the parts no longer add up to the total.
-  patch([](std::uint8_t* b) { put_u16(b + 4, 1); }, BlobError::kBadTotalSize, BlobField::kTotalSize,
-        "v2 bytes labelled major 1 (parts != total)");
+  patch(
+      [](std::uint8_t* b) {
+        put_u16(b + 4, 1);
+        put_u16(b + 6, 0);
+      },
+      BlobError::kBadTotalSize, BlobField::kTotalSize, "v2 bytes labelled 1.0 (parts != total)");
   patch(
       [](std::uint8_t* b) {
         put_u32(b + 28, 4);
@@ -633,9 +646,26 @@ void test_model_rules() {
   f32(at.target_mean + 4, 2e9f, BlobError::kValueOutOfRange, BlobField::kModelTargetMean, "model target mean 2e9");
   f32(at.inducing + 20, 2e9f, BlobError::kValueOutOfRange, BlobField::kModelInducing, "last inducing value 2e9");
   f32(at.beta, -2e9f, BlobError::kValueOutOfRange, BlobField::kModelBeta, "model beta -2e9");
-  f32(at.end - 4, 2e9f, BlobError::kValueOutOfRange, BlobField::kModelInverse, "last model inverse value 2e9");
-  // Negative values where they are allowed: the inverse is indefinite by construction.
-  f32(at.inverse, -0.5f, BlobError::kOk, BlobField::kNone, "model inverse diagonal -0.5 accepted");
+  // The variance factor is a Cholesky factor: its diagonal positive, the rest bounded.
+  f32(at.end - 4, 2e9f, BlobError::kValueOutOfRange, BlobField::kModelVarianceFactor,
+      "last variance factor value (a diagonal) 2e9");
+  f32(at.variance_factor + 4, -2e9f, BlobError::kValueOutOfRange, BlobField::kModelVarianceFactor,
+      "variance factor off-diagonal -2e9");
+  f32(at.variance_factor + 4, -0.5f, BlobError::kOk, BlobField::kNone, "variance factor off-diagonal -0.5 accepted");
+  f32(at.variance_factor, -0.5f, BlobError::kNonPositive, BlobField::kModelVarianceFactor,
+      "variance factor diagonal -0.5");
+  f32(at.variance_factor + 8, 0.0f, BlobError::kNonPositive, BlobField::kModelVarianceFactor,
+      "variance factor diagonal 0");
+  f32(at.variance_factor + 20, 1e-20f, BlobError::kValueOutOfRange, BlobField::kModelVarianceFactor,
+      "second output's last diagonal 1e-20 (below 1e-9)");
+  std::memcpy(work, golden, size);
+  put_f32(work + at.variance_factor + 12, 0.0f);
+  independent_writer::reseal(work, size);
+  const LoadResult diagonal = safepilco::load_blob(work, size, nullptr);
+  harness::check(diagonal.error == BlobError::kNonPositive && diagonal.field == BlobField::kModelVarianceFactor &&
+                     diagonal.index == 3 && diagonal.offset == at.variance_factor + 12,
+                 "the second output's first diagonal 0: index 3 counts across the outputs (index %u, offset %u)",
+                 static_cast<unsigned>(diagonal.index), static_cast<unsigned>(diagonal.offset));
   // NaN, +Inf, -Inf in every model float: non_finite, naming the array.
   const float bad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
                        -std::numeric_limits<float>::infinity()};
@@ -651,8 +681,8 @@ void test_model_rules() {
       {at.lengthscales, at.signal_variance, BlobField::kModelLengthscales},
       {at.signal_variance, at.noise_variance, BlobField::kModelSignalVariance},
       {at.noise_variance, at.beta, BlobField::kModelNoiseVariance},
-      {at.beta, at.inverse, BlobField::kModelBeta},
-      {at.inverse, at.end, BlobField::kModelInverse},
+      {at.beta, at.variance_factor, BlobField::kModelBeta},
+      {at.variance_factor, at.end, BlobField::kModelVarianceFactor},
   };
   std::size_t cases = 0, wrong = 0;
   for (const auto& a : arrays) {
@@ -676,10 +706,10 @@ void test_model_rules() {
                  static_cast<unsigned>(cases));
   // Encoder: a model without one of its arrays.
   safepilco::BlobContents c = contents_of(spec);
-  c.model.inverse = nullptr;
+  c.model.variance_factor = nullptr;
   std::uint8_t out[kCapacity];
   harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kMissingArray,
-                 "encoder: model without its inverse");
+                 "encoder: model without its variance factor");
   c = contents_of(spec);
   c.model.point_count = safepilco::kMaxGatePoints + 1;
   const safepilco::EncodeResult too_many = safepilco::encode_blob(c, out, sizeof out);

@@ -95,7 +95,7 @@ std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
   std::size_t literals = 0;
   for (std::size_t c = 0; c < s.safe_set.count; ++c) literals += s.safe_set.clauses[c].count;
   const std::size_t gate = 4 + 16 * s.U + 4 * s.safe_set.count + 12 * literals;
-  // Model section (version 2): an 8-byte head and the float arrays of docs/blob-format.md.
+  // Model section (version 2.1): an 8-byte head and the float arrays of docs/blob-format.md.
   const ModelSpec* m = s.model;
   const std::size_t F = s.D + s.U, E = s.D, M = m != nullptr ? m->M : 0, P = M * (M + 1) / 2;
   const std::size_t model = m == nullptr ? 0 : 8 + 4 * (2 * F + 2 * E + M * F + E * F + 2 * E + E * M + E * P);
@@ -103,7 +103,7 @@ std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
   Out o(out, capacity);
   // Header.
   o.u8('S'), o.u8('P'), o.u8('C'), o.u8('B');
-  o.u16(m != nullptr ? 2 : 1), o.u16(0);
+  o.u16(m != nullptr ? 2 : 1), o.u16(m != nullptr ? 1 : 0);  // 2.1 with a model, 1.0 without
   o.u32(static_cast<std::uint32_t>(total));
   o.u32(32);
   o.u32(static_cast<std::uint32_t>(policy));
@@ -166,7 +166,7 @@ std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
     o.floats(m->signal_variance, E);
     o.floats(m->noise_variance, E);
     o.floats(m->beta, E * M);
-    o.floats(m->inverse, E * P);
+    o.floats(m->variance_factor, E * P);
   }
   // Metadata.
   o.text(s.task, 32);

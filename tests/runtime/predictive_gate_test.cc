@@ -47,8 +47,11 @@ void reference_predict(const ModelSpec& m, std::size_t D, std::size_t U, const f
       k[i] = m.signal_variance[a] * std::exp(-0.5 * t);
       mk += m.beta[a * M + i] * k[i];
     }
-    for (std::size_t i = 0, p = 0; i < M; ++i) {
-      for (std::size_t j = 0; j <= i; ++j, ++p) quad += (i == j ? 1.0 : 2.0) * m.inverse[a * P + p] * k[i] * k[j];
+    // |G' k|^2, G packed by columns: column j (rows j..M-1) starts at j M - j (j - 1) / 2.
+    for (std::size_t j = 0; j < M; ++j) {
+      double y = 0.0;
+      for (std::size_t i = j; i < M; ++i) y += m.variance_factor[a * P + j * M - j * (j - 1) / 2 + (i - j)] * k[i];
+      quad += y * y;
     }
     const double latent = std::fmax(0.0, m.signal_variance[a] - quad);
     mean[a] = x[a] + m.target_mean[a] + double{m.target_scale[a]} * mk;
@@ -58,8 +61,8 @@ void reference_predict(const ModelSpec& m, std::size_t D, std::size_t U, const f
 
 // A plausible random model per size (SafeCars 4/1, Swimmer 8/2) and M = 10, 20, 40: float32
 // prediction within 2e-5 (mean, relative to the target scale) and 1e-3 relative (variance) of
-// the double evaluation. The random inverse is not a FITC inverse, so it is scaled down to keep
-// the latent variance mostly positive, as a fitted model's is.
+// the double evaluation. The random factor is not a FITC fit's; make_model_spec keeps it small, so
+// that the latent variance is mostly positive, as a fitted model's is.
 void test_prediction() {
   const std::size_t sizes[][2] = {{4, 1}, {8, 2}};
   for (const auto& size : sizes) {
@@ -67,7 +70,6 @@ void test_prediction() {
       if (M > safepilco::kMaxGatePoints) continue;
       const std::size_t D = size[0], U = size[1];
       make_model_spec(model_spec, D, U, M, static_cast<std::uint32_t>(17 * M + D));
-      for (float& v : model_spec.inverse) v *= 0.05f;
       Spec s = make_spec(kSizeCases[D == 4 ? 5 : 4], 5u);
       s.model = &model_spec;
       const std::size_t n = independent_writer::write(s, blob, sizeof blob);
@@ -168,7 +170,7 @@ Spec drift_spec(bool with_model) {
     m.signal_variance[0] = 1.0f;
     m.noise_variance[0] = 1e-4f;
     m.beta[0] = 5.0f;
-    m.inverse[0] = 1.0f;
+    m.variance_factor[0] = 1.0f;  // iK = 1
     s.model = &m;
   }
   return s;

@@ -55,9 +55,10 @@ void make_model_spec(ModelSpec& m, std::size_t D, std::size_t U, std::size_t M, 
   for (std::size_t i = 0; i < E * F; ++i) m.lengthscales[i] = static_cast<float>(rng.uniform(0.5, 3.0));
   for (std::size_t i = 0; i < E * M; ++i) m.beta[i] = static_cast<float>(rng.normal());
   for (std::size_t a = 0; a < E; ++a) {
-    for (std::size_t i = 0, k = 0; i < M; ++i) {
-      for (std::size_t j = 0; j <= i; ++j, ++k) {
-        m.inverse[a * P + k] = static_cast<float>(i == j ? rng.uniform(0.1, 1.0) : 0.05 * rng.normal());
+    for (std::size_t j = 0, k = 0; j < M; ++j) {  // packed by columns, the diagonal first
+      for (std::size_t i = j; i < M; ++i, ++k) {
+        // Small enough that |G' k|^2 stays mostly below sf2, as a fitted model's does.
+        m.variance_factor[a * P + k] = static_cast<float>(i == j ? rng.uniform(0.05, 0.25) : 0.01 * rng.normal());
       }
     }
   }
@@ -107,7 +108,7 @@ safepilco::BlobContents contents_of(const Spec& s) {
     d.signal_variance = m.signal_variance;
     d.noise_variance = m.noise_variance;
     d.beta = m.beta;
-    d.inverse = m.inverse;
+    d.variance_factor = m.variance_factor;
   }
   return c;
 }

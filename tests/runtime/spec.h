@@ -22,7 +22,7 @@ struct ModelSpec {
   float signal_variance[safepilco::kMaxStateDim] = {};
   float noise_variance[safepilco::kMaxStateDim] = {};
   float beta[safepilco::kMaxStateDim * safepilco::kMaxGatePoints] = {};
-  float inverse[safepilco::kMaxStateDim * safepilco::blob::model_packed_size(safepilco::kMaxGatePoints)] = {};
+  float variance_factor[safepilco::kMaxStateDim * safepilco::blob::model_packed_size(safepilco::kMaxGatePoints)] = {};
 };
 
 struct Spec {

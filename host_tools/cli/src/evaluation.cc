@@ -132,7 +132,7 @@ EvalReport evaluate_blob(const BlobFile& blob, const TaskFile& task, envs::Env& 
   if (options.gate != EvalGate::kPlain) {
     if (blob.model == nullptr || !blob.model->present()) {
       throw CliError(ExitCode::kUsage, blob.path +
-                                           ": --gate predictive needs a blob with a dynamics model (format 2.0: "
+                                           ": --gate predictive needs a blob with a dynamics model (format 2.1: "
                                            "safepilco export --gate-model-points M)");
     }
     config.predictive = predictive_mode(options.gate);

@@ -1,5 +1,6 @@
 #include "safepilco/cli/gate_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -22,8 +23,9 @@ constexpr double kFloatRidge = 1e-3;
 float to_float_scale(double v) { return static_cast<float>(v < kMinScale ? kMinScale : v); }
 
 // The FITC posterior on shared inducing inputs with a ridge of kFloatRidge * sf2_a on each
-// output's K_mm: iK = K_mm^-1 - (...)^-1 has entries up to about 1 / ridge (in units of sf2), and
-// float32 keeps k' iK k accurate only when they are moderate (gp1.m's 1e-6 is for double).
+// output's K_mm: iK = K_mm^-1 - (...)^-1 has entries up to about 1 / ridge (in units of sf2), its
+// factor G about their square root, and float32 keeps |G' k|^2 accurate only when they are
+// moderate (gp1.m's 1e-6 is for double).
 core::GpPosterior float_conditioned(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
                                     const Eigen::MatrixXd& hyp, const Eigen::MatrixXd& inducing, double ridge) {
   const Eigen::Index F = inputs.cols(), E = targets.cols();
@@ -42,6 +44,25 @@ core::GpPosterior float_conditioned(const Eigen::MatrixXd& inputs, const Eigen::
   return out;
 }
 
+// G with G G' = iK (lower, positive diagonal). iK = K_mm^-1 - (K_mm + K_mn Lambda^-1 K_nm)^-1 is
+// positive semi-definite, singular along inducing directions the data does not inform, so the
+// factorisation gets the smallest jitter that works: it adds at most jitter * M to k' iK k
+// (k_i <= sf2 = 1), far below float32's resolution of the variance.
+Eigen::MatrixXd variance_factor(const Eigen::MatrixXd& iK, Eigen::Index output) {
+  const Eigen::MatrixXd sym = 0.5 * (iK + iK.transpose());  // the two triangles agree only to rounding
+  const Eigen::Index M = sym.rows();
+  for (double jitter = 1e-10; jitter <= 1e-6; jitter *= 10.0) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(sym + jitter * Eigen::MatrixXd::Identity(M, M));
+    if (llt.info() != Eigen::Success) continue;
+    Eigen::MatrixXd G = llt.matrixL();
+    if (G.allFinite() && (G.diagonal().array() >= kMinScale).all()) return G;
+  }
+  throw CliError(ExitCode::kInternal,
+                 fmt::format("gate model: iK of output {} is not positive semi-definite (its Cholesky factor "
+                             "failed with a jitter of up to 1e-6)",
+                             output));
+}
+
 }  // namespace
 
 ModelDescription CompactModel::description() const {
@@ -56,7 +77,7 @@ ModelDescription CompactModel::description() const {
   d.signal_variance = signal_variance.data();
   d.noise_variance = noise_variance.data();
   d.beta = beta.data();
-  d.inverse = inverse.data();
+  d.variance_factor = variance_factor.data();
   return d;
 }
 
@@ -65,7 +86,8 @@ ModelDescription CompactModel::description() const {
 // input_mean = pm + ps c and input_scale = ps s; lengthscales and inducing inputs follow q.
 // Targets: x_{t+1} - x_t = norm_std_a (offset_a + k_a' beta_a) in raw units, with k_a = sf2_a k~_a.
 // The device keeps sf2 = 1: target_scale_a = norm_std_a sqrt(sf2_a), beta' = sqrt(sf2_a) beta,
-// iK' = sf2_a iK, sn2' = sn2_a / sf2_a (docs/blob-format.md's formulas then give the raw values).
+// iK' = sf2_a iK (stored as its factor G_a G_a' = iK'), sn2' = sn2_a / sf2_a (docs/blob-format.md's formulas then give
+// the raw values).
 CompactModel compact_model(const core::GpPosterior& sparse, const Eigen::VectorXd& norm_mean,
                            const Eigen::VectorXd& norm_std, const Eigen::MatrixXd& data_inputs) {
   const Eigen::Index F = sparse.input_dim(), E = sparse.output_dim(), M = sparse.size();
@@ -102,11 +124,9 @@ CompactModel compact_model(const core::GpPosterior& sparse, const Eigen::VectorX
     out.signal_variance.push_back(1.0f);
     out.noise_variance.push_back(to_float_scale(sn2 / sf2));
     for (Eigen::Index i = 0; i < M; ++i) out.beta.push_back(static_cast<float>(std::sqrt(sf2) * sparse.beta(i, a)));
-    const Eigen::MatrixXd& iK = sparse.iK[static_cast<std::size_t>(a)];
-    for (Eigen::Index i = 0; i < M; ++i) {
-      // Symmetrised: the two triangles of iK agree only to rounding.
-      for (Eigen::Index j = 0; j <= i; ++j)
-        out.inverse.push_back(static_cast<float>(sf2 * 0.5 * (iK(i, j) + iK(j, i))));
+    const Eigen::MatrixXd G = variance_factor(sparse.iK[static_cast<std::size_t>(a)] * sf2, a);
+    for (Eigen::Index j = 0; j < M; ++j) {  // packed by columns, the diagonal first
+      for (Eigen::Index i = j; i < M; ++i) out.variance_factor.push_back(static_cast<float>(G(i, j)));
     }
   }
   return out;
@@ -118,6 +138,7 @@ void compact_predict(const CompactModel& m, const double* x, const double* u, do
   std::vector<double> z(F), k(M);
   for (std::size_t f = 0; f < F; ++f) z[f] = ((f < D ? x[f] : u[f - D]) - m.input_mean[f]) / m.input_scale[f];
   for (std::size_t a = 0; a < D; ++a) {
+    double mk = 0.0;
     for (std::size_t i = 0; i < M; ++i) {
       double maha = 0.0;
       for (std::size_t f = 0; f < F; ++f) {
@@ -125,13 +146,15 @@ void compact_predict(const CompactModel& m, const double* x, const double* u, do
         maha += t * t;
       }
       k[i] = double{m.signal_variance[a]} * std::exp(-0.5 * maha);
-    }
-    double mk = 0.0, quad = 0.0;
-    for (std::size_t i = 0; i < M; ++i) {
       mk += double{m.beta[a * M + i]} * k[i];
-      const float* row = m.inverse.data() + a * P + i * (i + 1) / 2;
-      for (std::size_t j = 0; j < i; ++j) quad += 2.0 * double{row[j]} * k[i] * k[j];
-      quad += double{row[i]} * k[i] * k[i];
+    }
+    const float* column = m.variance_factor.data() + a * P;  // G by columns: |G' k|^2
+    double quad = 0.0;
+    for (std::size_t j = 0; j < M; ++j) {
+      double y = 0.0;
+      for (std::size_t i = j; i < M; ++i) y += double{column[i - j]} * k[i];
+      quad += y * y;
+      column += M - j;
     }
     const double latent = std::max(0.0, double{m.signal_variance[a]} - quad);
     mean[a] = x[a] + m.target_mean[a] + double{m.target_scale[a]} * mk;

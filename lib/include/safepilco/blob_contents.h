@@ -51,7 +51,7 @@ struct ModelDescription {
   const float* signal_variance = nullptr;  // [E] > 0
   const float* noise_variance = nullptr;   // [E] > 0
   const float* beta = nullptr;             // [E*M]
-  const float* inverse = nullptr;          // [E * M(M+1)/2] packed lower triangles of iK_a
+  const float* variance_factor = nullptr;  // [E * M(M+1)/2] lower Cholesky factors of iK_a, by columns
 };
 
 struct MetadataDescription {

@@ -105,7 +105,7 @@ enum class BlobField : std::uint8_t {
   kModelSignalVariance,
   kModelNoiseVariance,
   kModelBeta,
-  kModelInverse,
+  kModelVarianceFactor,
 };
 
 struct LoadResult {

@@ -3,8 +3,8 @@
 //
 // A blob is, in this order, all little-endian, no padding between parts:
 //   v1.0: header (32 B) | policy section | gate section | metadata section (76 B) | CRC-32 (4 B)
-//   v2.0: header (32 B) | policy section | gate section | model section | metadata | CRC-32
-// v2.0 is v1.0 plus the dynamics-model section of the predictive gate; the header's reserved
+//   v2.1: header (32 B) | policy section | gate section | model section | metadata | CRC-32
+// v2.1 is v1.0 plus the dynamics-model section of the predictive gate; the header's reserved
 // u32 of v1 is its size. A blob without a model is written as v1.0, byte for byte as before.
 // The CRC-32 (zlib polynomial, = zlib.crc32) covers every byte before it.
 #ifndef SAFEPILCO_BLOB_LAYOUT_H_
@@ -19,7 +19,10 @@ inline constexpr std::uint8_t kMagic[4] = {'S', 'P', 'C', 'B'};
 inline constexpr std::uint16_t kFormatMajor = 1;  // a blob without a model section
 inline constexpr std::uint16_t kFormatMinor = 0;
 inline constexpr std::uint16_t kFormatMajorModel = 2;  // a blob with a model section
-inline constexpr std::uint16_t kFormatMinorModel = 0;
+inline constexpr std::uint16_t kFormatMinorModel = 1;
+// 2.0 stored iK itself where 2.1 stores its Cholesky factor (same layout and size): a 2.0 blob
+// would be misread, so it is refused (docs/blob-format.md, "Compatibility").
+inline constexpr std::uint16_t kOldestMinorModel = 1;
 inline constexpr std::size_t kFloatSize = 4;
 inline constexpr std::size_t kCrcSize = 4;
 
@@ -126,8 +129,12 @@ constexpr std::size_t gate_clause_size(std::size_t literal_count) {
 //   signal_variance[E]              sf2_a > 0: k_a(z, z_i) = sf2_a exp(-1/2 |(z - z_i) ./ l_a|^2)
 //   noise_variance[E]               sn2_a > 0, normalised target units
 //   beta[E*M]                       the mean weights, normalised target units
-//   inverse[E * M(M+1)/2]           iK_a packed lower triangle (row i: columns 0..i):
-//                                   var_a = target_scale_a^2 (max(0, sf2_a - k_a' iK_a k_a) + sn2_a)
+//   variance_factor[E * M(M+1)/2]   G_a, lower, packed by columns (column j: rows j..M-1, the
+//                                   diagonal first, > 0): the Cholesky factor of iK_a = G_a G_a',
+//                                   so that (G_a' k)_j is one contiguous dot product and
+//                                   var_a = target_scale_a^2 (max(0, sf2_a - |G_a' k_a|^2) + sn2_a)
+//                                   (a sum of squares: k' iK k on an explicit iK cancels terms of
+//                                   size |iK| ~ 1/ridge and loses the variance in float32)
 namespace model {
 inline constexpr std::size_t kInputDim = 0;    // u8 F, must be D + U
 inline constexpr std::size_t kOutputDim = 1;   // u8 E, must be D

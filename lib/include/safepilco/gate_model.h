@@ -29,9 +29,10 @@ struct GateModel {
   float signal_variance[kMaxStateDim] = {};
   float noise_variance[kMaxStateDim] = {};
   float beta[kMaxStateDim * kMaxGatePoints] = {};  // E x M, row a at a * M
-  // E packed lower triangles of M(M+1)/2, output a's at a * model_packed_size(M) (not at a
+  // E lower triangles (G_a, G_a G_a' = iK_a) packed by columns, M(M+1)/2 each, output a's at
+  // a * model_packed_size(M) (not at a
   // capacity stride: the section's own layout, so that it is copied as it is).
-  float inverse[kMaxStateDim * blob::model_packed_size(kMaxGatePoints)] = {};
+  float variance_factor[kMaxStateDim * blob::model_packed_size(kMaxGatePoints)] = {};
 
   bool present() const { return point_count != 0; }
 };

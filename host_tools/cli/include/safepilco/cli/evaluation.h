@@ -17,7 +17,7 @@
 namespace safepilco::cli {
 
 // Which safety gate the runtime runs (docs/runtime.md): the plain gate, or the predictive gate
-// on the blob's dynamics model (a 2.0 blob) falling back or shrinking the action.
+// on the blob's dynamics model (a 2.1 blob) falling back or shrinking the action.
 enum class EvalGate { kPlain, kPredictive, kPredictiveShrink };
 // The runtime's mode for it (the host evaluation's and the PIL firmware's).
 PredictiveGate predictive_mode(EvalGate gate);

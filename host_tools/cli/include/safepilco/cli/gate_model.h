@@ -20,7 +20,7 @@ namespace safepilco::cli {
 struct CompactModel {
   int state_dim = 0, action_dim = 0, points = 0;
   std::vector<float> input_mean, input_scale, target_mean, target_scale, inducing, lengthscales, signal_variance,
-      noise_variance, beta, inverse;
+      noise_variance, beta, variance_factor;
   ModelDescription description() const;  // pointers into this object
 };
 
