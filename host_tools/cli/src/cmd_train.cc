@@ -88,17 +88,6 @@ std::unique_ptr<RunDirectoryLock> prepare_new_run(const std::string& directory, 
   return lock;
 }
 
-// A valid task, and one that can pass the safety check from the initial distributions it states
-// (those that depend on the random rollouts are checked by the trainer after them).
-void check_task(const TaskFile& task, const envs::Env& plant) {
-  try {
-    learn::validate_task(task.config, plant.observation_space().dim(), plant.action_space().dim());
-  } catch (const std::invalid_argument& error) {
-    throw CliError(ExitCode::kInvalidTask, task.source + ": " + error.what());
-  }
-  require_feasible_initial_states(task);
-}
-
 // The trainer's check failed on a distribution it derived from the data: run.json and the log
 // record why, and the exit code is the one of an infeasible task file.
 [[noreturn]] void stop_infeasible(TrainingSession& session, const TaskFile& task,
@@ -129,7 +118,7 @@ void run_from_log(const TrainArgs& args) {
   const std::uint64_t seed = args.seed.value_or(0);
   const std::string directory = args.out.empty() ? fmt::format("runs/{}-seed{}", task.config.name, seed) : args.out;
   const auto plant = make_plant(task);
-  check_task(task, *plant);
+  require_feasible_initial_states(task);  // valid already: every task load validates, make_plant checks dims
   const envs::TransitionDataset data = load_log(args.from_log, *plant);
   const auto lock = prepare_new_run(directory, task);
 
@@ -203,7 +192,7 @@ void run(const TrainArgs& args) {
     if (directory.empty()) directory = fmt::format("runs/{}-seed{}", task.config.name, seed);
   }
   const auto plant = make_plant(task);
-  check_task(task, *plant);
+  require_feasible_initial_states(task);  // valid already: every task load validates, make_plant checks dims
   if (!args.resume) lock = prepare_new_run(directory, task);
 
   const InterruptGuard interrupts;
