@@ -10,6 +10,7 @@ add_library(safepilco_learn
   src/model_fit.cc
   src/mvn_qmc.cc
   src/objective.cc
+  src/policy_start.cc
   src/safe_probability.cc
   src/safety_schedule.cc
   src/train_from_data.cc

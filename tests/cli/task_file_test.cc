@@ -67,6 +67,20 @@ TEST(TaskFile, MinimalFileParses) {
   EXPECT_EQ(file.config.constraints.count, 0);
 }
 
+TEST(TaskFile, PolicySearchStart) {
+  EXPECT_EQ(parse_task_file(kMinimal, "t.toml").config.policy_start, learn::PolicyStart::kLast);
+  const std::string best = replace(kMinimal, "maxiter = 10", "maxiter = 10\nstart = \"best\"");
+  EXPECT_EQ(parse_task_file(best, "t.toml").config.policy_start, learn::PolicyStart::kBestExecuted);
+  const std::string last = replace(kMinimal, "maxiter = 10", "maxiter = 10\nstart = \"last\"");
+  EXPECT_EQ(parse_task_file(last, "t.toml").config.policy_start, learn::PolicyStart::kLast);
+  const std::string message = parse_error(replace(kMinimal, "maxiter = 10", "maxiter = 10\nstart = \"first\""));
+  EXPECT_NE(message.find("start"), std::string::npos) << message;
+  EXPECT_NE(message.find("unknown start 'first' (last or best)"), std::string::npos) << message;
+  // As an override, the way a sweep passes it to every cell.
+  EXPECT_EQ(override_task(parse_task_file(kMinimal, "t.toml"), {"policy_optimiser.start=best"}).config.policy_start,
+            learn::PolicyStart::kBestExecuted);
+}
+
 TEST(TaskFile, EveryBuiltinParsesWithTheScriptValues) {
   ASSERT_EQ(builtin_tasks().size(), 8u);
   for (const BuiltinTask& task : builtin_tasks()) {

@@ -6,6 +6,7 @@ add_executable(learn_unit_tests
   horizon_risk_test.cc
   initial_risk_test.cc
   objective_test.cc
+  policy_start_test.cc
   safe_probability_test.cc
   safety_schedule_test.cc
   trainer_test.cc

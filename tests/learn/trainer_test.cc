@@ -230,6 +230,61 @@ TEST(Trainer, SameSeedSameRunAndResumeContinuesExactly) {
   EXPECT_THROW(resume_from(t, run.checkpoints[1], 7, env4), std::invalid_argument);
 }
 
+// policy_optimiser.start = "best": every policy that ran is kept (and checkpointed); each search
+// starts from the best of them and the last policy under its iteration's model, logs that J and
+// never ends below it; a run resumed from a checkpoint continues with the same bytes.
+TEST(Trainer, BestStartKeepsTheExecutedPoliciesAndStartsFromTheBest) {
+  TaskConfig t = small_cars_task();
+  t.mode = Mode::kPilco;
+  t.N = 4;
+  t.policy_start = PolicyStart::kBestExecuted;
+  const CheckpointedRun run = run_with_checkpoints(t, 5);
+  const TrainingState& s = run.result.state;
+  ASSERT_EQ(s.executed_params.size(), 4u);
+  ASSERT_EQ(run.checkpoints.size(), 5u);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(s.executed_params[k], run.checkpoints[k + 1].accepted_params) << k;
+  for (const IterationLog& l : s.log) {
+    EXPECT_TRUE(std::isfinite(l.policy.start_objective)) << l.iteration;
+    EXPECT_LT(l.policy.start, l.iteration - 1) << "only policies that ran before";
+    EXPECT_GE(l.policy.best_objective, l.policy.start_objective) << l.iteration;
+  }
+  EXPECT_EQ(s.log[0].policy.start, -1);
+  CountingEnv env = cars();
+  const RunResult resumed = resume_from(t, run.checkpoints[2], 5, env);
+  EXPECT_EQ(resumed.state.policy_params, s.policy_params);
+  ASSERT_EQ(resumed.state.executed_params.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(resumed.state.executed_params[k], s.executed_params[k]) << k;
+  EXPECT_EQ(resumed.state.log[3].policy.start, s.log[3].policy.start);
+
+  // The last policy made bad (all parameters 0: no action) in a checkpoint: the next search
+  // starts from an executed policy instead, and with "last" from the bad one.
+  TrainingState bad = run.checkpoints[2];
+  bad.policy_params.setZero();
+  for (PolicyStart start : {PolicyStart::kBestExecuted, PolicyStart::kLast}) {
+    t.policy_start = start;
+    CountingEnv env2 = cars();
+    const RunResult r = resume_from(t, bad, 5, env2);
+    if (start == PolicyStart::kBestExecuted) {
+      EXPECT_GE(r.state.log[2].policy.start, 0);
+    } else {
+      EXPECT_EQ(r.state.log[2].policy.start, -1);
+    }
+  }
+}
+
+TEST(Trainer, LastStartIsTheReferencesAndLogsNoStartObjective) {
+  TaskConfig t = small_cars_task();
+  t.mode = Mode::kPilco;
+  t.N = 2;
+  CountingEnv env = cars();
+  const RunResult r = train(t, env, {});
+  EXPECT_EQ(r.state.executed_params.size(), 2u);
+  for (const IterationLog& l : r.state.log) {
+    EXPECT_EQ(l.policy.start, -1);
+    EXPECT_TRUE(std::isnan(l.policy.start_objective));
+  }
+}
+
 // Timings aside, the bytes of a state's JSON (what the checkpoint and run.json hold).
 void erase_timings(nlohmann::json& j) {
   if (j.is_object()) {

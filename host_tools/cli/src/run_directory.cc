@@ -288,6 +288,7 @@ json task_config_json(const TaskFile& task) {
             {"xi0", c.xi0},
             {"policy_maxiter", c.policy_maxiter},
             {"policy_restarts", c.policy_restarts},
+            {"policy_start", c.policy_start == learn::PolicyStart::kBestExecuted ? "best" : "last"},
             {"model_maxiter", c.model_maxiter},
             {"model_restarts", c.model_restarts},
             {"fixed_noise", c.fixed_noise ? json(*c.fixed_noise) : json(nullptr)},

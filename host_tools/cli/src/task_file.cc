@@ -216,6 +216,14 @@ void parse_policy_optimiser(const TomlReader& r, learn::TaskConfig& task) {
   task.policy_maxiter = static_cast<int>(r.integer("maxiter", 1, kMaxCount));
   task.policy_restarts = static_cast<int>(r.integer_or("restarts", 1, 1, 1000));
   task.policy_time_budget_s = r.optional_number("time_budget_s", 1e-3, kInf);
+  const std::string start = r.optional_string("start").value_or("last");
+  if (start == "last") {
+    task.policy_start = learn::PolicyStart::kLast;
+  } else if (start == "best") {
+    task.policy_start = learn::PolicyStart::kBestExecuted;
+  } else {
+    r.fail("start", "unknown start '" + start + "' (last or best)");
+  }
   r.finish();
 }
 

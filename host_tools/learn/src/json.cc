@@ -1,5 +1,6 @@
 #include "safepilco/learn/json.h"
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
@@ -112,6 +113,11 @@ PolicyOptimisationLog policy_from(const json& j) {
   // Absent in checkpoints written before the certified fallback existed.
   p.certified_fallback = j.contains("certified_fallback") && get<bool>(j, "certified_fallback");
   p.best_objective = get<double>(j, "best_objective");
+  // Absent in logs written before policy_optimiser.start existed: from the last policy.
+  p.start = j.contains("start") ? get<int>(j, "start") : -1;
+  p.start_objective = j.contains("start_objective") && !j.at("start_objective").is_null()
+                          ? get<double>(j, "start_objective")
+                          : std::nan("");
   p.failures = get<std::vector<std::string>>(j, "failures");
   p.seconds = get<double>(j, "seconds");
   return p;
@@ -177,6 +183,8 @@ json to_json(const PolicyOptimisationLog& p) {
           {"budget_exhausted", p.budget_exhausted},
           {"certified_fallback", p.certified_fallback},
           {"best_objective", number(p.best_objective)},
+          {"start", p.start},
+          {"start_objective", number(p.start_objective)},
           {"failures", p.failures},
           {"seconds", p.seconds}};
 }
@@ -228,6 +236,8 @@ json to_json(const TrainingState& s) {
         {{"episode", t.episode}, {"x", vector_json(t.x)}, {"u", vector_json(t.u)}, {"x_next", vector_json(t.x_next)}});
   json random = json::array();
   for (const EpisodeLog& e : s.random_rollouts) random.push_back(to_json(e));
+  json executed = json::array();
+  for (const Eigen::VectorXd& p : s.executed_params) executed.push_back(vector_json(p));
   return {{"format", "safepilco-checkpoint-1"},
           {"task_name", s.task_name},
           {"seed", s.seed},
@@ -242,6 +252,7 @@ json to_json(const TrainingState& s) {
           {"data", data},
           {"policy_params", vector_json(s.policy_params)},
           {"accepted_params", vector_json(s.accepted_params)},
+          {"executed_params", executed},
           {"accepted_risk", number(s.accepted_risk)},
           {"model_hyp", matrix_json(s.model_hyp)},
           {"model_inducing", matrix_json(s.model_inducing)},
@@ -271,6 +282,13 @@ TrainingState training_state_from_json(const json& j) {
     s.data.add(get<std::int64_t>(t, "episode"), vector_from(t, "x"), vector_from(t, "u"), vector_from(t, "x_next"));
   s.policy_params = vector_from(j, "policy_params");
   s.accepted_params = vector_from(j, "accepted_params");
+  // Absent in checkpoints written before policy_optimiser.start existed: the history starts now.
+  if (j.contains("executed_params")) {
+    for (const json& p : at(j, "executed_params")) {
+      const std::vector<double> v = p.get<std::vector<double>>();
+      s.executed_params.push_back(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+    }
+  }
   s.accepted_risk = risk_from(j, "accepted_risk");
   s.model_hyp = matrix_from(j, "model_hyp");
   s.model_inducing = matrix_from(j, "model_inducing");

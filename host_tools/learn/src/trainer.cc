@@ -13,6 +13,7 @@
 #include "safepilco/learn/initial_risk.h"
 #include "safepilco/learn/objective.h"
 #include "safepilco/learn/safety_schedule.h"
+#include "safepilco/learn/policy_start.h"
 #include "safepilco/optimiser/minimise.h"
 
 namespace safepilco::learn {
@@ -347,6 +348,24 @@ class Trainer {
     log.model = std::move(fitted.log);
   }
 
+  // policy_start kBestExecuted: J (no gradient, one cheap evaluation each) of the last policy
+  // and of every policy that ran, under the current model; the search starts from the best.
+  void choose_start(PlanningObjective& objective, PolicyOptimisationLog& pl) {
+    const auto value = [&](const Eigen::VectorXd& theta) {
+      try {
+        return objective.evaluate(theta, false).objective;
+      } catch (const std::exception&) {
+        return std::nan("");  // the model cannot predict this policy
+      }
+    };
+    const double last = value(state_.policy_params);
+    std::vector<double> executed;
+    for (const Eigen::VectorXd& theta : state_.executed_params) executed.push_back(value(theta));
+    pl.start = best_start(last, executed);
+    pl.start_objective = pl.start < 0 ? last : executed[static_cast<std::size_t>(pl.start)];
+    if (pl.start >= 0) state_.policy_params = state_.executed_params[static_cast<std::size_t>(pl.start)];
+  }
+
   Prediction optimise_policy(IterationLog& log, PlanningObjective& objective) {
     const auto start = Clock::now();
     const int it = log.iteration;
@@ -374,12 +393,13 @@ class Trainer {
     options.max_iterations = task_.policy_maxiter;
     options.runs = task_.policy_restarts;
     options.time_budget_s = task_.policy_time_budget_s;
+    PolicyOptimisationLog& pl = log.policy;
+    if (task_.policy_start == PolicyStart::kBestExecuted) choose_start(objective, pl);
     const optimiser::Result r =
         optimiser::minimise(loss, state_.policy_params, restart, options, [&](const optimiser::Progress& p) {
           progress({Phase::kPolicyOptimisation, it, task_.N, p.run, p.evaluation, -p.best_loss, 0});
         });
     state_.policy_params = r.x;
-    PolicyOptimisationLog& pl = log.policy;
     pl.runs = static_cast<int>(r.runs.size());
     pl.evaluations = r.evaluations;
     for (const optimiser::RunReport& run : r.runs) pl.failed_evaluations += run.failed_evaluations;
@@ -489,6 +509,7 @@ class Trainer {
       state_.violation_steps += episode.violation_steps;
       state_.violation_episodes += episode.violation_steps > 0;
       state_.accepted_params = state_.policy_params;
+      state_.executed_params.push_back(state_.policy_params);
       state_.accepted_risk = risk;
       log.rollout_seconds = seconds_since(rollout_start);
 

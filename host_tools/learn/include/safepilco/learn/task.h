@@ -22,6 +22,7 @@ namespace safepilco::learn {
 enum class ControllerKind { kLinear, kRbf };
 enum class RewardKind { kExponential, kLinear, kCombined };
 enum class Mode { kPilco, kSafePilco };
+enum class PolicyStart { kLast, kBestExecuted };
 
 struct RewardSpec {
   RewardKind kind = RewardKind::kExponential;
@@ -72,6 +73,9 @@ struct TaskConfig {
   int policy_maxiter = 50;
   int policy_restarts = 1;                     // total optimisation runs per iteration (the reference's meaning)
   std::optional<double> policy_time_budget_s;  // wall-clock budget per policy optimisation
+  // Where each policy search starts: the last policy (the reference), or whichever of the last
+  // policy and the policies that ran on the system has the highest J under the current model.
+  PolicyStart policy_start = PolicyStart::kLast;
   int model_maxiter = 100;
   int model_restarts = 1;             // extra randomised runs per GP output (1 + restarts runs, as the reference)
   std::optional<double> fixed_noise;  // fixed GP noise variance for every output (planning coordinates)

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,10 @@ struct PolicyOptimisationLog {
   // evaluated was taken instead (docs/algorithm.md section 3).
   bool certified_fallback = false;
   double best_objective = 0.0;  // J at the optimum
+  // policy_start kBestExecuted: the search started from TrainingState::executed_params[start]
+  // (-1: from the last policy, the only start with kLast), whose J was start_objective.
+  int start = -1;
+  double start_objective = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> failures;
   double seconds = 0.0;
 };
@@ -107,7 +112,8 @@ struct TrainingState {
   Eigen::VectorXd norm_mean, norm_std;  // planning coordinates (empty: none)
   envs::TransitionDataset data{1, 1};   // planning coordinates (resized by the first rollouts)
   Eigen::VectorXd policy_params;
-  Eigen::VectorXd accepted_params;  // last policy that ran on the system (empty: none yet)
+  Eigen::VectorXd accepted_params;               // last policy that ran on the system (empty: none yet)
+  std::vector<Eigen::VectorXd> executed_params;  // every policy that ran on the system, in order
   double accepted_risk = 1.0;
   // The current dynamics model (refactorised from these on resume) and the next fit's warm start.
   Eigen::MatrixXd model_hyp;       // (D+U+2) x D, MATLAB layout (empty: no model yet)
