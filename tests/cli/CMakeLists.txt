@@ -36,7 +36,8 @@ gtest_discover_tests(cli_unit_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 # One process: the tests share the run the suite trains once.
 safepilco_cli_suite(end_to_end 600 cli_end_to_end_test.cc)
 target_compile_definitions(cli_end_to_end_test PRIVATE
-  SAFEPILCO_CLI_PIL_FIRMWARE="${SAFEPILCO_PIL_FIRMWARE_DIR}/cortex-m4f/ports/pil/safepilco-pil.elf")
+  SAFEPILCO_CLI_PIL_FIRMWARE="${SAFEPILCO_PIL_FIRMWARE_DIR}/cortex-m4f/ports/pil/safepilco-pil.elf"
+  SAFEPILCO_CLI_GATE_CAPACITY=${SAFEPILCO_MAX_GATE_POINTS})
 
 # One process: the tests share the sweep the suite runs once (GNU parallel, .ci/install-deps).
 safepilco_cli_suite(sweep_report 300 sweep_report_test.cc)

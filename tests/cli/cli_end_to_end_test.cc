@@ -209,10 +209,23 @@ TEST_F(Cli, ExportWithAGateModel) {
   // Without the option the blob stays v1.0, byte for byte the training run's.
   EXPECT_EQ(cli({"export", "run", "--out", "plain.blob"}).exit_code, 0);
   EXPECT_EQ(slurp(path("plain.blob")), slurp(path("run/policy.blob")));
+  EXPECT_EQ(cli({"export", "run", "--out", "zero.blob", "--gate-model-points", "0"}).exit_code, 0);
+  EXPECT_EQ(slurp(path("zero.blob")), slurp(path("run/policy.blob")));
   const CliResult too_many = cli({"export", "run", "--out", "x.blob", "--gate-model-points", "100000"});
   EXPECT_EXIT_CODE(too_many, 2);
   EXPECT_TRUE(contains(too_many.err, "SAFEPILCO_MAX_GATE_POINTS")) << too_many.err;
+  for (const char* bad : {"-3", "abc", "8x"}) {
+    const CliResult refused = cli({"export", "run", "--out", "x.blob", "--gate-model-points", bad});
+    EXPECT_EXIT_CODE(refused, 2);
+    EXPECT_TRUE(contains(refused.err, "--gate-model-points")) << refused.err;
+  }
   EXPECT_FALSE(fs::exists(path("x.blob")));
+  // Without a value: as many points as the runtime holds, or the run's transitions if fewer.
+  const CliResult automatic = cli({"export", "run", "--out", "auto.blob", "--gate-model-points"});
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.err;
+  const nlohmann::json auto_report = nlohmann::json::parse(slurp(path("auto.gate-model.json")));
+  EXPECT_EQ(auto_report["points"].get<int>(),
+            std::min(SAFEPILCO_CLI_GATE_CAPACITY, auto_report["data_points"].get<int>()));
   const CliResult evaluated = cli({"eval", "gated.blob", "--task", kTinyPendulum, "--episodes", "2"});
   EXPECT_EXIT_CODE(evaluated, 0);
   // eval --gate predictive: every policy step is judged (no constraint: risk 0, no fallback).

@@ -1,7 +1,10 @@
 // safepilco export RUN_DIR: the run's final policy as a certified blob (and a C array).
+#include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <fmt/format.h>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -24,8 +27,27 @@ struct ExportArgs {
   bool c_array = false;
   std::string symbol = "safepilco_blob";
   bool force = false;
-  int gate_model_points = 0;  // 0: no model section (a v1 blob)
+  // --gate-model-points: "" (not given) or "0": no model section (a v1 blob); "auto" (given
+  // without a value): as many points as the runtime holds and the run has transitions; else M.
+  std::string gate_model_points;
+  bool wants_gate_model() const { return !gate_model_points.empty() && gate_model_points != "0"; }
 };
+
+// The M of --gate-model-points for a run with `transitions` (range-checked by build_gate_model).
+int gate_model_points(const std::string& text, Eigen::Index transitions) {
+  if (text == "auto")
+    return static_cast<int>(std::min<Eigen::Index>(static_cast<Eigen::Index>(kMaxGatePoints), transitions));
+  int points = 0;
+  const char* end = text.data() + text.size();
+  const auto [at, error] = std::from_chars(text.data(), end, points);
+  if (error != std::errc() || at != end) {
+    throw CliError(ExitCode::kUsage,
+                   fmt::format("--gate-model-points {}: not a number of inducing points (give M, or no value for "
+                               "as many as the runtime holds)",
+                               text));
+  }
+  return points;
+}
 
 // Every file an export writes: the blob, with --c-array <stem>.h and <stem>.c, with a gate model
 // <stem>.gate-model.json (its prediction error against the full GP).
@@ -49,7 +71,7 @@ Outputs plan_outputs(const ExportArgs& args) {
     extras.emplace_back(outputs.header, "--c-array");
     extras.emplace_back(outputs.source, "--c-array");
   }
-  if (args.gate_model_points > 0) {
+  if (args.wants_gate_model()) {
     outputs.model_report = stem.string() + ".gate-model.json";
     extras.emplace_back(outputs.model_report, "--gate-model-points");
   }
@@ -100,10 +122,10 @@ void run(const ExportArgs& args) {
   request.predicted_risk = number_field(policy_file, "predicted_risk", policy_source, 0.0, 1.0);
   request.force = args.force;
   ExportedGateModel gate_model;
-  if (args.gate_model_points > 0) {
+  if (args.wants_gate_model()) {
     const learn::TrainingState state =
         learn::training_state_from_json(load_run_json(args.run_dir, run_file::kCheckpoint));
-    gate_model = build_gate_model(state, args.gate_model_points, request.seed);
+    gate_model = build_gate_model(state, gate_model_points(args.gate_model_points, state.data.size()), request.seed);
     request.gate_model = &gate_model.model;
   }
   const std::vector<std::uint8_t> bytes = build_blob(request);
@@ -114,7 +136,7 @@ void run(const ExportArgs& args) {
                   request.predicted_risk, task.config.epsilon);
   std::printf("wrote %s (%zu bytes; task %s; %s)\n", outputs.blob.c_str(), bytes.size(), task.config.name.c_str(),
               verdict.c_str());
-  if (args.gate_model_points > 0) {
+  if (args.wants_gate_model()) {
     const GateModelReport& r = gate_model.report;
     std::printf("gate model: %d inducing points (%s) on %d transitions; against the full GP, per state dimension:\n",
                 r.points, r.reused ? "the training model's" : "fitted for the export", r.data_points);
@@ -144,10 +166,11 @@ void add_export_command(CLI::App& app) {
                 "Export even when the predicted risk is not below epsilon (recorded in the blob)");
   cmd->add_option("--gate-model-points", args->gate_model_points,
                   fmt::format("Add the predictive gate's dynamics model with M inducing points (a v2 blob); without a "
-                              "value M = {}, the runtime's SAFEPILCO_MAX_GATE_POINTS",
-                              kMaxGatePoints))
+                              "value M = min({}, the run's transitions), {} being the runtime's "
+                              "SAFEPILCO_MAX_GATE_POINTS; 0: none",
+                              kMaxGatePoints, kMaxGatePoints))
       ->expected(0, 1)
-      ->default_str(std::to_string(kMaxGatePoints));
+      ->default_str("auto");
   cmd->callback([args] { run(*args); });
 }
 
