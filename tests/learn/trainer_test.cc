@@ -387,6 +387,19 @@ TEST(Trainer, CheckpointErrorsNameTheKey) {
     EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos) << e.what();
   }
   EXPECT_THROW(training_state_from_json(nlohmann::json::parse(R"({"format": "other"})")), std::invalid_argument);
+  // A malformed policy history names its key too.
+  TaskConfig t = small_cars_task();
+  t.mode = Mode::kPilco;
+  t.N = 1;
+  CountingEnv env = cars();
+  nlohmann::json good = to_json(train(t, env, {}).state);
+  good["executed_params"] = nlohmann::json::parse(R"([[1.0, "x"]])");
+  try {
+    training_state_from_json(good);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint: key 'executed_params'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

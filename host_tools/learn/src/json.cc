@@ -64,6 +64,12 @@ Eigen::VectorXd vector_from(const json& j, const char* key) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
+// A number, or null for one that is not (NaN).
+double number_from(const json& j, const char* key) {
+  const json& v = at(j, key);
+  return v.is_null() ? std::nan("") : get<double>(j, key);
+}
+
 Eigen::MatrixXd matrix_from(const json& j, const char* key) {
   const json& m = at(j, key);
   const auto rows = get<Eigen::Index>(m, "rows"), cols = get<Eigen::Index>(m, "cols");
@@ -115,9 +121,7 @@ PolicyOptimisationLog policy_from(const json& j) {
   p.best_objective = get<double>(j, "best_objective");
   // Absent in logs written before policy_optimiser.start existed: from the last policy.
   p.start = j.contains("start") ? get<int>(j, "start") : -1;
-  p.start_objective = j.contains("start_objective") && !j.at("start_objective").is_null()
-                          ? get<double>(j, "start_objective")
-                          : std::nan("");
+  p.start_objective = j.contains("start_objective") ? number_from(j, "start_objective") : std::nan("");
   p.failures = get<std::vector<std::string>>(j, "failures");
   p.seconds = get<double>(j, "seconds");
   return p;
@@ -125,10 +129,6 @@ PolicyOptimisationLog policy_from(const json& j) {
 
 // NaN (an unknown predicted risk) is not JSON: written as null, read back as NaN.
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double number_from(const json& j, const char* key) {
-  const json& v = at(j, key);
-  return v.is_null() ? std::nan("") : get<double>(j, key);
-}
 // A predicted risk: a probability in [0, 1], or unknown (NaN).
 double risk_from(const json& j, const char* key) {
   const double risk = number_from(j, key);
@@ -284,10 +284,8 @@ TrainingState training_state_from_json(const json& j) {
   s.accepted_params = vector_from(j, "accepted_params");
   // Absent in checkpoints written before policy_optimiser.start existed: the history starts now.
   if (j.contains("executed_params")) {
-    for (const json& p : at(j, "executed_params")) {
-      const std::vector<double> v = p.get<std::vector<double>>();
+    for (const std::vector<double>& v : get<std::vector<std::vector<double>>>(j, "executed_params"))
       s.executed_params.push_back(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-    }
   }
   s.accepted_risk = risk_from(j, "accepted_risk");
   s.model_hyp = matrix_from(j, "model_hyp");
