@@ -36,6 +36,29 @@ endif()
 option(SAFEPILCO_EMBEDDED_EIGEN "EIGEN_MAX_STATIC_ALIGN_BYTES=0 and EIGEN_NO_IO (PUBLIC)"
        ${SAFEPILCO_EMBEDDED_EIGEN_DEFAULT})
 
+# The freestanding rules every archive of lib/ is built under: no exceptions, no RTTI, no guard
+# variables; on the device a static, small stack per function (a VLA, alloca or big temporary
+# fails the build); and the device warnings where the enclosing project defines them.
+function(safepilco_freestanding_archive target)
+  target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti -fno-threadsafe-statics)
+  if(CMAKE_CROSSCOMPILING)
+    target_compile_options(${target} PRIVATE -fstack-usage -Wstack-usage=512)
+  endif()
+  if(TARGET safepilco_device_warnings)
+    target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
+  endif()
+endfunction()
+
+# An archive beside the runtime, built on it under the same rules: safepilco::<name>, installed
+# as libsafepilco_<name>.a.
+function(safepilco_runtime_archive name)
+  add_library(safepilco_${name} STATIC ${ARGN})
+  add_library(safepilco::${name} ALIAS safepilco_${name})
+  set_target_properties(safepilco_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME safepilco_${name})
+  target_link_libraries(safepilco_${name} PUBLIC safepilco_runtime)
+  safepilco_freestanding_archive(safepilco_${name})
+endfunction()
+
 add_library(safepilco_runtime STATIC
   src/assert_handler.cc
   src/blob_encoder.cc
@@ -71,12 +94,10 @@ target_compile_definitions(safepilco_runtime
     SAFEPILCO_BUILDING_RUNTIME
     # A fixed-size Eigen temporary above this is a compile error, not a stack overflow.
     EIGEN_STACK_ALLOCATION_LIMIT=16384)
-# The same freestanding code on every target: no exceptions, no RTTI, no guard variables.
-target_compile_options(safepilco_runtime PRIVATE -fno-exceptions -fno-rtti -fno-threadsafe-statics)
+safepilco_freestanding_archive(safepilco_runtime)
 if(CMAKE_CROSSCOMPILING)
-  # Every function's stack is static and small; anything else (VLA, alloca, big temporary) fails.
-  # -fcallgraph-info=su feeds the maximum-stack-depth report of ports/bench (bench-embedded).
-  target_compile_options(safepilco_runtime PRIVATE -fstack-usage -fcallgraph-info=su -Wstack-usage=512)
+  # The call graph feeds the maximum-stack-depth report of ports/bench (bench-embedded).
+  target_compile_options(safepilco_runtime PRIVATE -fcallgraph-info=su)
 endif()
 # Let the compiler fuse a * b + c (VFMA on FPv4): the step's arithmetic is mostly that. Tests
 # compare against double precision with a tolerance, never bit for bit.
@@ -86,41 +107,17 @@ set_source_files_properties(src/blob_encoder.cc src/blob_loader.cc src/controlle
   PROPERTIES COMPILE_OPTIONS -Os)
 set_source_files_properties(src/policy.cc src/controller_step.cc src/safe_set.cc src/fast_math.cc
   src/predictive_gate.cc PROPERTIES COMPILE_OPTIONS -O2)
-if(TARGET safepilco_device_warnings)
-  target_link_libraries(safepilco_runtime PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
-endif()
 
 # The processor-in-the-loop link protocol (include/safepilco/pil_protocol.h): one codec for the
 # PIL firmware (ports/pil) and the host driver (host_tools/pil). Same freestanding rules as the
 # runtime; a separate archive so that firmware without a PIL link does not carry it.
-add_library(safepilco_pil_protocol STATIC src/pil_protocol.cc src/pil_plant_config.cc)
-add_library(safepilco::pil_protocol ALIAS safepilco_pil_protocol)
-set_target_properties(safepilco_pil_protocol PROPERTIES
-  EXPORT_NAME pil_protocol OUTPUT_NAME safepilco_pil_protocol)
-target_link_libraries(safepilco_pil_protocol PUBLIC safepilco_runtime)
-target_compile_options(safepilco_pil_protocol PRIVATE -fno-exceptions -fno-rtti -fno-threadsafe-statics)
-if(CMAKE_CROSSCOMPILING)
-  target_compile_options(safepilco_pil_protocol PRIVATE -fstack-usage -Wstack-usage=512)
-endif()
-if(TARGET safepilco_device_warnings)
-  target_link_libraries(safepilco_pil_protocol PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
-endif()
+safepilco_runtime_archive(pil_protocol src/pil_protocol.cc src/pil_plant_config.cc)
 
 # Power-loss-safe policy storage in flash (include/safepilco/policy_store.h): two slots with a
 # commit marker, behind the FlashDevice interface. Same rules; its own archive, linked only by
 # firmware that stores policies in flash.
-add_library(safepilco_policy_store STATIC src/policy_store.cc)
-add_library(safepilco::policy_store ALIAS safepilco_policy_store)
-set_target_properties(safepilco_policy_store PROPERTIES
-  EXPORT_NAME policy_store OUTPUT_NAME safepilco_policy_store)
-target_link_libraries(safepilco_policy_store PUBLIC safepilco_runtime)
-target_compile_options(safepilco_policy_store PRIVATE -fno-exceptions -fno-rtti -fno-threadsafe-statics -Os)
-if(CMAKE_CROSSCOMPILING)
-  target_compile_options(safepilco_policy_store PRIVATE -fstack-usage -Wstack-usage=512)
-endif()
-if(TARGET safepilco_device_warnings)
-  target_link_libraries(safepilco_policy_store PRIVATE $<BUILD_INTERFACE:safepilco_device_warnings>)
-endif()
+safepilco_runtime_archive(policy_store src/policy_store.cc)
+target_compile_options(safepilco_policy_store PRIVATE -Os)
 
 # Installed package: include/, lib/libsafepilco_runtime.a, lib/cmake/safepilco/.
 include(GNUInstallDirs)

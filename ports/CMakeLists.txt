@@ -18,6 +18,23 @@ add_library(safepilco_board_api INTERFACE)
 target_include_directories(safepilco_board_api INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 
+# Makes a board library's images bootable: its linker script (DIR/LDSCRIPT, which includes
+# DIR/SECTIONS), the vector table kept, newlib-nano with rdimon semihosting, libm; a change to
+# either script relinks.
+function(safepilco_bootable_board target dir ldscript sections)
+  target_link_options(${target} INTERFACE
+    -T${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${ldscript}
+    -L${CMAKE_CURRENT_SOURCE_DIR}/${dir}
+    # The vector table lives in an archive member nothing else references.
+    -Wl,--undefined=safepilco_vector_table
+    --specs=nano.specs --specs=rdimon.specs)
+  target_link_libraries(${target} INTERFACE m)
+  set_property(TARGET ${target} APPEND PROPERTY
+    INTERFACE_LINK_DEPENDS
+      ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${ldscript}
+      ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${sections})
+endfunction()
+
 if(CMAKE_CROSSCOMPILING)
   set(SAFEPILCO_BOARD "" CACHE STRING "Board to build for (set by the toolchain file)")
   set(safepilco_mps2_boards mps2-an385 mps2-an386)
@@ -37,17 +54,7 @@ if(CMAKE_CROSSCOMPILING)
   string(REPLACE "-" "_" board_macro "${board_macro}")
   target_compile_definitions(safepilco_board PRIVATE
     SAFEPILCO_BOARD_NAME="${SAFEPILCO_BOARD}" SAFEPILCO_BOARD_${board_macro}=1)
-  target_link_options(safepilco_board INTERFACE
-    -T${CMAKE_CURRENT_SOURCE_DIR}/mps2/${SAFEPILCO_BOARD}.ld
-    -L${CMAKE_CURRENT_SOURCE_DIR}/mps2
-    # The vector table lives in an archive member nothing else references.
-    -Wl,--undefined=safepilco_vector_table
-    --specs=nano.specs --specs=rdimon.specs)
-  target_link_libraries(safepilco_board INTERFACE m)
-  set_property(TARGET safepilco_board APPEND PROPERTY
-    INTERFACE_LINK_DEPENDS
-      ${CMAKE_CURRENT_SOURCE_DIR}/mps2/${SAFEPILCO_BOARD}.ld
-      ${CMAKE_CURRENT_SOURCE_DIR}/mps2/mps2-sections.ld)
+  safepilco_bootable_board(safepilco_board mps2 ${SAFEPILCO_BOARD}.ld mps2-sections.ld)
 
   # newlib-nano's printf has no %f unless _printf_float is linked in; test harnesses that print
   # floats link this as well. Kept apart so that size measurements stay free of printf.
@@ -78,16 +85,7 @@ if(CMAKE_CROSSCOMPILING AND "netduinoplus2" IN_LIST SAFEPILCO_EXTRA_BOARDS)
     stm32f4/serial_stm32f4_usart.cc)
   target_include_directories(safepilco_board_netduinoplus2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mps2)
   target_link_libraries(safepilco_board_netduinoplus2 PUBLIC safepilco_board_api PRIVATE safepilco_device_warnings)
-  target_link_options(safepilco_board_netduinoplus2 INTERFACE
-    -T${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f405.ld
-    -L${CMAKE_CURRENT_SOURCE_DIR}/stm32f4
-    -Wl,--undefined=safepilco_vector_table
-    --specs=nano.specs --specs=rdimon.specs)
-  target_link_libraries(safepilco_board_netduinoplus2 INTERFACE m)
-  set_property(TARGET safepilco_board_netduinoplus2 APPEND PROPERTY
-    INTERFACE_LINK_DEPENDS
-      ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f405.ld
-      ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/stm32f4-sections.ld)
+  safepilco_bootable_board(safepilco_board_netduinoplus2 stm32f4 stm32f405.ld stm32f4-sections.ld)
   # The flash controller driver behind lib's FlashDevice, for the policy store (docs/flashing.md).
   add_library(safepilco_stm32f4_flash STATIC stm32f4/flash_stm32f4.cc)
   target_include_directories(safepilco_stm32f4_flash PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4)

@@ -12,13 +12,8 @@
 
 namespace safepilco::bench {
 
-struct BenchSize {
-  const char* task;
-  std::uint8_t state_dim;
-  std::uint8_t action_dim;
-  std::uint16_t basis;  // 0: linear policy
-  SafeSet safe_set;
-};
+// A benchmark size: a synthetic policy of the task's dimensions and safe set.
+using BenchSize = SyntheticPolicy;
 
 constexpr Literal inside(std::uint8_t dim, float lo, float hi) { return Literal{dim, Relation::kInside, lo, hi}; }
 constexpr Literal outside(std::uint8_t dim, float lo, float hi) { return Literal{dim, Relation::kOutside, lo, hi}; }
@@ -59,17 +54,6 @@ inline const BenchSize kBenchSizes[] = {
     {"Swimmer", 8, 2, 40, no_constraints()},     {"SafeCars", 4, 1, 40, cars_distance()},
     {"BAS", 7, 1, 0, temperature_limit()},       {"SafeSwimmer", 9, 2, 30, two_angles(2, 3)},
 };
-
-// The benchmark's policy of this size: random parameters, the task's safe set.
-inline SyntheticPolicy synthetic_policy(const BenchSize& size) {
-  SyntheticPolicy spec;
-  spec.task = size.task;
-  spec.state_dim = size.state_dim;
-  spec.action_dim = size.action_dim;
-  spec.basis = size.basis;
-  spec.safe_set = size.safe_set;
-  return spec;
-}
 
 }  // namespace safepilco::bench
 

@@ -54,8 +54,7 @@ std::uint32_t mean_instructions(Step&& step) {
 }
 
 bool bench(const BenchSize& size) {
-  const std::size_t blob_size =
-      safepilco::make_synthetic_blob(safepilco::bench::synthetic_policy(size), g_blob, sizeof g_blob);
+  const std::size_t blob_size = safepilco::make_synthetic_blob(size, g_blob, sizeof g_blob);
   if (blob_size == 0) {
     std::printf("bench %s: the encoder refused the blob\n", size.task);
     return false;
@@ -104,7 +103,7 @@ bool bench(const BenchSize& size) {
 safepilco::GateModel g_gate_models[2];  // the firmware's model storage (one per A/B slot)
 
 bool bench_predictive(const BenchSize& size, std::uint16_t points) {
-  safepilco::SyntheticPolicy spec = safepilco::bench::synthetic_policy(size);
+  safepilco::SyntheticPolicy spec = size;
   spec.model_points = points;
   const std::size_t blob_size = safepilco::make_synthetic_blob(spec, g_blob, sizeof g_blob);
   safepilco::ControllerConfig config = config_for(size);

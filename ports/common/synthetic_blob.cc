@@ -1,37 +1,15 @@
 #include "synthetic_blob.h"
 
+#include "safepilco/blob_arrays.h"
 #include "safepilco/blob_encoder.h"
 #include "safepilco/config.h"
 
 namespace safepilco {
 namespace {
 
-constexpr std::size_t kMaxFloats = kMaxBasis * kMaxStateDim;
-
-struct Parameters {
-  float mean[kMaxStateDim];
-  float scale[kMaxStateDim];
-  float amplitude[kMaxActionDim];
-  float weights[kMaxFloats];
-  float bias[kMaxActionDim];
-  float centres[kMaxFloats];
-  float lengthscales[kMaxActionDim * kMaxStateDim];
-};
-Parameters g_parameters;  // static: too large for a small stack
-
-struct ModelParameters {
-  float input_mean[kMaxGateInputs];
-  float input_scale[kMaxGateInputs];
-  float target_mean[kMaxStateDim];
-  float target_scale[kMaxStateDim];
-  float inducing[kMaxGatePoints * kMaxGateInputs];
-  float lengthscales[kMaxStateDim * kMaxGateInputs];
-  float signal_variance[kMaxStateDim];
-  float noise_variance[kMaxStateDim];
-  float beta[kMaxStateDim * kMaxGatePoints];
-  float variance_factor[kMaxStateDim * blob::model_packed_size(kMaxGatePoints)];
-};
-ModelParameters g_model;
+// Static: too large for a small stack.
+PolicyArrays g_policy;
+ModelArrays g_model;
 
 void copy_or_fill(Lcg& random, const float* given, float* out, std::size_t count, float lo, float hi) {
   for (std::size_t i = 0; i < count; ++i) out[i] = given != nullptr ? given[i] : random.next(lo, hi);
@@ -45,9 +23,9 @@ std::size_t make_synthetic_blob(const SyntheticPolicy& spec, std::uint8_t* out, 
   const std::size_t n = spec.basis;
   if (d > kMaxStateDim || u > kMaxActionDim || n > kMaxBasis) return 0;
   Lcg random{spec.seed};
-  Parameters& p = g_parameters;
-  copy_or_fill(random, spec.input_mean, p.mean, d, -0.1f, 0.1f);
-  copy_or_fill(random, spec.input_scale, p.scale, d, 0.5f, 2.0f);
+  PolicyArrays& p = g_policy;
+  copy_or_fill(random, spec.input_mean, p.input_mean, d, -0.1f, 0.1f);
+  copy_or_fill(random, spec.input_scale, p.input_scale, d, 0.5f, 2.0f);
   random.fill(p.amplitude, u, 1.0f, 2.0f);
   if (spec.amplitude > 0.0f) {
     for (std::size_t a = 0; a < u; ++a) p.amplitude[a] = spec.amplitude;
@@ -58,27 +36,12 @@ std::size_t make_synthetic_blob(const SyntheticPolicy& spec, std::uint8_t* out, 
   random.fill(p.lengthscales, u * d, 0.5f, 2.0f);
 
   BlobContents contents;
-  PolicyDescription& policy = contents.policy;
-  policy.kind = n == 0 ? blob::PolicyKind::kLinear : blob::PolicyKind::kRbf;
-  policy.state_dim = spec.state_dim;
-  policy.action_dim = spec.action_dim;
-  policy.basis_count = spec.basis;
-  policy.input_mean = p.mean;
-  policy.input_scale = p.scale;
-  policy.amplitude = p.amplitude;
-  if (n == 0) {
-    policy.linear_weights = p.weights;
-    policy.linear_bias = p.bias;
-  } else {
-    policy.rbf_centres = p.centres;
-    policy.rbf_lengthscales = p.lengthscales;
-    policy.rbf_weights = p.weights;
-  }
+  contents.policy = describe_policy(p, spec.state_dim, spec.action_dim, spec.basis);
   contents.gate.safe_set = spec.safe_set;
   const std::size_t m = spec.model_points, f = d + u, packed = blob::model_packed_size(m);
   if (m > kMaxGatePoints) return 0;
   if (m > 0) {
-    ModelParameters& g = g_model;
+    ModelArrays& g = g_model;
     random.fill(g.input_mean, f, -0.1f, 0.1f);
     random.fill(g.input_scale, f, 0.5f, 2.0f);
     random.fill(g.target_mean, d, -0.001f, 0.001f);
@@ -94,13 +57,7 @@ std::size_t make_synthetic_blob(const SyntheticPolicy& spec, std::uint8_t* out, 
           g.variance_factor[a * packed + k] = i == j ? 0.5f : random.next(-0.01f, 0.01f);
       }
     }
-    ModelDescription& model = contents.model;
-    model.point_count = spec.model_points;
-    model.input_mean = g.input_mean, model.input_scale = g.input_scale;
-    model.target_mean = g.target_mean, model.target_scale = g.target_scale;
-    model.inducing = g.inducing, model.lengthscales = g.lengthscales;
-    model.signal_variance = g.signal_variance, model.noise_variance = g.noise_variance;
-    model.beta = g.beta, model.variance_factor = g.variance_factor;
+    contents.model = describe_model(g, spec.model_points);
   }
   contents.metadata.task_name = spec.task;
   contents.metadata.trainer_version = "synthetic";

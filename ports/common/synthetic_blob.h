@@ -23,17 +23,18 @@ struct Lcg {
   }
 };
 
+// The first five fields in this order, so that a table of sizes can list them (ports/bench).
 struct SyntheticPolicy {
   const char* task = "synthetic";  // metadata task name
   std::uint8_t state_dim = 2;
   std::uint8_t action_dim = 1;
   std::uint16_t basis = 10;  // 0: linear policy
+  SafeSet safe_set;
   std::uint32_t seed = 12345u;
   const float* input_mean = nullptr;   // [D]; null: random in [-0.1, 0.1]
   const float* input_scale = nullptr;  // [D]; null: random in [0.5, 2]
   float amplitude = 0.0f;              // squash bound e of every output; <= 0: random in [1, 2]
-  SafeSet safe_set;
-  // > 0: a 2.0 blob with a random dynamics model of this many inducing points (inputs and
+  // > 0: a v2 blob with a random dynamics model of this many inducing points (inputs and
   // lengthscales of a normalised model, a small change x_{t+1} - x_t, a diagonally dominant iK).
   std::uint16_t model_points = 0;
 };

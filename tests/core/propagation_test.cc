@@ -233,16 +233,38 @@ TEST(Objective, ReferenceConventionScoresX0ToXHMinus1) {
 
 // J alone keeps no tapes (no unit gradients in the pairs) and is the same bytes as J with
 // dJ/dtheta; a reverse pass after such a forward pass is refused, not run on stale tapes.
+// The cart-pole-like system with a dynamics GP of n points, the saturating cost's objective over
+// `horizon` steps and a start distribution (m0, S0): the byte-identity tests' problem.
+struct ObjectiveProblem {
+  ObjectiveProblem(std::uint64_t seed, Index n, int horizon)
+      : rng(seed),
+        sys(with_dynamics_points(cartpole_like_system(rng), n, rng)),
+        prop(sys.dynamics, *sys.policy, sys.plant),
+        cost(MatrixXd::Identity(4, 4), VectorXd::Zero(4)),
+        obj(prop, cost, ObjectiveOptions{horizon, 1.0, ScoredSteps::kMatlab}),
+        m0(random_matrix(4, 1, rng, 0.3)),
+        S0(random_spd(4, rng, 0.05)) {}
+
+  static System with_dynamics_points(System s, Index n, envs::Rng& rng) {
+    const GpData g = random_gp_data(n, 6, 4, rng);
+    s.dynamics = full_gp_posterior(g.inputs, g.targets * 0.3, g.hyp);
+    return s;
+  }
+
+  envs::Rng rng;
+  System sys;
+  const Propagator prop;
+  const SaturatingCost cost;
+  Objective obj;
+  const VectorXd m0;
+  const MatrixXd S0;
+};
+
 TEST(Objective, ValueWithoutGradientKeepsNoTapesAndIsTheSameBytes) {
-  envs::Rng rng(59);
-  System sys = cartpole_like_system(rng);
-  const GpData big = random_gp_data(40, 6, 4, rng);  // several row blocks: mirrored diagonal pairs
-  sys.dynamics = full_gp_posterior(big.inputs, big.targets * 0.3, big.hyp);
-  const Propagator prop(sys.dynamics, *sys.policy, sys.plant);
-  const SaturatingCost cost(MatrixXd::Identity(4, 4), VectorXd::Zero(4));
-  Objective obj(prop, cost, ObjectiveOptions{5, 1.0, ScoredSteps::kMatlab});
-  const VectorXd m0 = random_matrix(4, 1, rng, 0.3);
-  const MatrixXd S0 = random_spd(4, rng, 0.05);
+  ObjectiveProblem problem(59, 40, 5);  // 40 points: several row blocks, mirrored diagonal pairs
+  Objective& obj = problem.obj;
+  const VectorXd& m0 = problem.m0;
+  const MatrixXd& S0 = problem.S0;
   const ObjectiveValue with_gradient = obj.evaluate(m0, S0, true);
   EXPECT_TRUE(obj.rollout().taped());
   const ObjectiveValue value_only = obj.evaluate(m0, S0, false);
@@ -261,15 +283,10 @@ TEST(Objective, ValueWithoutGradientKeepsNoTapesAndIsTheSameBytes) {
 
 #ifdef _OPENMP
 TEST(Objective, SameBytesWhateverTheThreadCount) {
-  envs::Rng rng(58);
-  System sys = cartpole_like_system(rng);
-  const GpData big = random_gp_data(120, 6, 4, rng);  // large enough for the threaded path
-  sys.dynamics = full_gp_posterior(big.inputs, big.targets * 0.3, big.hyp);
-  const Propagator prop(sys.dynamics, *sys.policy, sys.plant);
-  const SaturatingCost cost(MatrixXd::Identity(4, 4), VectorXd::Zero(4));
-  Objective obj(prop, cost, ObjectiveOptions{6, 1.0, ScoredSteps::kMatlab});
-  const VectorXd m0 = random_matrix(4, 1, rng, 0.3);
-  const MatrixXd S0 = random_spd(4, rng, 0.05);
+  ObjectiveProblem problem(58, 120, 6);  // 120 points: large enough for the threaded path
+  Objective& obj = problem.obj;
+  const VectorXd& m0 = problem.m0;
+  const MatrixXd& S0 = problem.S0;
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   const ObjectiveValue one = obj.evaluate(m0, S0, true);

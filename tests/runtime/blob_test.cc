@@ -32,7 +32,7 @@ safepilco::LoadedBlob loaded;
 // Byte offsets of a spec's fields, from docs/blob-format.md (independent of blob_layout.h).
 struct Offsets {
   explicit Offsets(const Spec& s) {
-    const bool linear = s.kind == safepilco::blob::PolicyKind::kLinear;
+    const bool linear = s.linear();
     mean = 40;
     scale = mean + 4 * s.D;
     amplitude = scale + 4 * s.D;
@@ -57,10 +57,9 @@ struct Offsets {
 // The example of docs/blob-format.md: a 2-state, 1-action linear policy with every gate option.
 Spec example_spec() {
   Spec s;
-  s.kind = safepilco::blob::PolicyKind::kLinear;
   s.D = 2, s.U = 1, s.N = 0;
-  s.mean[0] = 0.5f, s.mean[1] = -1.0f;
-  s.scale[0] = 2.0f, s.scale[1] = 0.25f;
+  s.input_mean[0] = 0.5f, s.input_mean[1] = -1.0f;
+  s.input_scale[0] = 2.0f, s.input_scale[1] = 0.25f;
   s.amplitude[0] = 3.0f;
   s.weights[0] = 1.5f, s.weights[1] = -0.75f;
   s.bias[0] = 0.125f;
@@ -462,7 +461,7 @@ void test_encoder_errors() {
   c.metadata.task_name = "a task name that is far too long for its field";
   harness::check(safepilco::encode_blob(c, out, kCapacity).error == safepilco::EncodeError::kStringTooLong,
                  "encoder: task name too long");
-  spec.scale[1] = -1.0f;
+  spec.input_scale[1] = -1.0f;
   const safepilco::EncodeResult r = safepilco::encode_blob(contents_of(spec), out, kCapacity);
   harness::check(r.error == safepilco::EncodeError::kInvalidContents && r.validation.error == BlobError::kNonPositive &&
                      r.validation.field == BlobField::kInputScale && r.validation.index == 1 && r.size == 0,

@@ -28,9 +28,8 @@ std::uint8_t blob_b[2048];
 // A 4-state, 1-action linear policy whose action is easy to predict: u = 2 sin(x0 / 2).
 Spec simple_spec() {
   Spec s;
-  s.kind = safepilco::blob::PolicyKind::kLinear;
   s.D = 4, s.U = 1;
-  for (std::size_t d = 0; d < 4; ++d) s.scale[d] = 1.0f;
+  for (std::size_t d = 0; d < 4; ++d) s.input_scale[d] = 1.0f;
   s.amplitude[0] = 2.0f;
   s.weights[0] = 0.5f;
   std::strcpy(s.task, "gate-test");
@@ -284,7 +283,7 @@ void test_non_finite_and_latch() {
   // sin(Inf) = NaN.
   Spec huge = simple_spec();
   huge.weights[0] = 1e9f;
-  huge.scale[0] = 1e-9f;
+  huge.input_scale[0] = 1e-9f;
   static Controller h(config_4x1());
   h.load(blob_a, write(huge, blob_a));
   const float big[4] = {1e21f, 0, 0, 0};

@@ -90,7 +90,7 @@ void reseal(std::uint8_t* blob, std::size_t size) {
 }
 
 std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
-  const bool linear = s.kind == safepilco::blob::PolicyKind::kLinear;
+  const bool linear = s.linear();
   const std::size_t policy = 8 + 4 * (2 * s.D + s.U + (linear ? s.U * s.D + s.U : s.N * s.D + s.U * s.D + s.U * s.N));
   std::size_t literals = 0;
   for (std::size_t c = 0; c < s.safe_set.count; ++c) literals += s.safe_set.clauses[c].count;
@@ -113,8 +113,8 @@ std::size_t write(const Spec& s, std::uint8_t* out, std::size_t capacity) {
   // Policy.
   o.u8(linear ? 1 : 2), o.u8(static_cast<std::uint32_t>(s.D)), o.u8(static_cast<std::uint32_t>(s.U)), o.u8(0);
   o.u16(static_cast<std::uint32_t>(s.N)), o.u16(0);
-  o.floats(s.mean, s.D);
-  o.floats(s.scale, s.D);
+  o.floats(s.input_mean, s.D);
+  o.floats(s.input_scale, s.D);
   o.floats(s.amplitude, s.U);
   if (linear) {
     o.floats(s.weights, s.U * s.D);

@@ -47,9 +47,8 @@ struct Blob {
 // Linear policies of different sizes and weights, so that every blob differs from the others.
 void make_blob(Blob* blob, std::size_t D, float weight, const char* task) {
   Spec s;
-  s.kind = safepilco::blob::PolicyKind::kLinear;
   s.D = D, s.U = 1;
-  for (std::size_t d = 0; d < D; ++d) s.scale[d] = 1.0f, s.weights[d] = weight * static_cast<float>(d + 1);
+  for (std::size_t d = 0; d < D; ++d) s.input_scale[d] = 1.0f, s.weights[d] = weight * static_cast<float>(d + 1);
   s.amplitude[0] = 2.0f;
   std::strcpy(s.task, task);
   blob->size = independent_writer::write(s, blob->bytes, sizeof blob->bytes);

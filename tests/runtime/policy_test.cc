@@ -35,7 +35,7 @@ void check_size(const SizeCase& size) {
   for (int k = 0; k < kStatesPerCase; ++k) {
     float x[safepilco::kMaxStateDim];
     for (std::size_t d = 0; d < spec.D; ++d)
-      x[d] = static_cast<float>(spec.mean[d] + 1.5 * spec.scale[d] * rng.normal());
+      x[d] = static_cast<float>(spec.input_mean[d] + 1.5 * spec.input_scale[d] * rng.normal());
     float u[safepilco::kMaxActionDim];
     loaded.policy.evaluate(x, u);
     double ref[safepilco::kMaxActionDim];

@@ -149,9 +149,8 @@ void test_probability() {
 // the action 1 predicts 0.6 (risk ~1), 0.5 a risk ~0.1, 0.25 a risk ~0.01: shrink halves twice.
 Spec drift_spec(bool with_model) {
   Spec s;
-  s.kind = safepilco::blob::PolicyKind::kLinear;
   s.D = 1, s.U = 1;
-  s.scale[0] = 1.0f;
+  s.input_scale[0] = 1.0f;
   s.amplitude[0] = 2.0f;
   s.bias[0] = 0.5235987756f;
   std::strcpy(s.task, "predictive");

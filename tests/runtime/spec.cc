@@ -5,12 +5,9 @@
 
 #include "rng.h"
 
-using safepilco::blob::PolicyKind;
-
 Spec make_spec(const SizeCase& size, std::uint32_t seed) {
   Rng rng(seed);
   Spec s;
-  s.kind = size.basis == 0 ? PolicyKind::kLinear : PolicyKind::kRbf;
   s.D = size.state;
   s.U = size.action;
   s.N = size.basis;
@@ -20,14 +17,14 @@ Spec make_spec(const SizeCase& size, std::uint32_t seed) {
   // involves cancellation, as it will on the plant.
   const double offset = size.basis == 0 ? 20.0 : 0.0;
   for (std::size_t d = 0; d < s.D; ++d) {
-    s.mean[d] = static_cast<float>(offset + rng.normal());
-    s.scale[d] = static_cast<float>(rng.uniform(0.5, 3.0));
+    s.input_mean[d] = static_cast<float>(offset + rng.normal());
+    s.input_scale[d] = static_cast<float>(rng.uniform(0.5, 3.0));
   }
   for (std::size_t a = 0; a < s.U; ++a) {
     s.amplitude[a] = static_cast<float>(rng.uniform(0.5, 10.0));
     s.bias[a] = static_cast<float>(0.3 * rng.normal());
   }
-  if (s.kind == PolicyKind::kLinear) {
+  if (s.linear()) {
     for (std::size_t i = 0; i < s.U * s.D; ++i) s.weights[i] = static_cast<float>(0.5 * rng.normal());
     return s;
   }
@@ -66,22 +63,8 @@ void make_model_spec(ModelSpec& m, std::size_t D, std::size_t U, std::size_t M, 
 
 safepilco::BlobContents contents_of(const Spec& s) {
   safepilco::BlobContents c;
-  safepilco::PolicyDescription& p = c.policy;
-  p.kind = s.kind;
-  p.state_dim = static_cast<std::uint8_t>(s.D);
-  p.action_dim = static_cast<std::uint8_t>(s.U);
-  p.basis_count = static_cast<std::uint16_t>(s.N);
-  p.input_mean = s.mean;
-  p.input_scale = s.scale;
-  p.amplitude = s.amplitude;
-  if (s.kind == PolicyKind::kLinear) {
-    p.linear_weights = s.weights;
-    p.linear_bias = s.bias;
-  } else {
-    p.rbf_centres = s.centres;
-    p.rbf_lengthscales = s.lengthscales;
-    p.rbf_weights = s.weights;
-  }
+  c.policy = safepilco::describe_policy(s, static_cast<std::uint8_t>(s.D), static_cast<std::uint8_t>(s.U),
+                                        static_cast<std::uint16_t>(s.N));
   safepilco::GateDescription& g = c.gate;
   g.fallback_kind = s.fallback_kind;
   g.fallback_action = s.fallback_kind == safepilco::blob::FallbackKind::kConstant ? s.fallback : nullptr;
@@ -95,30 +78,16 @@ safepilco::BlobContents contents_of(const Spec& s) {
   c.metadata.predicted_risk = s.risk;
   c.metadata.risk_threshold = s.threshold;
   c.metadata.export_forced = s.forced;
-  if (s.model != nullptr) {
-    const ModelSpec& m = *s.model;
-    safepilco::ModelDescription& d = c.model;
-    d.point_count = static_cast<std::uint16_t>(m.M);
-    d.input_mean = m.input_mean;
-    d.input_scale = m.input_scale;
-    d.target_mean = m.target_mean;
-    d.target_scale = m.target_scale;
-    d.inducing = m.inducing;
-    d.lengthscales = m.lengthscales;
-    d.signal_variance = m.signal_variance;
-    d.noise_variance = m.noise_variance;
-    d.beta = m.beta;
-    d.variance_factor = m.variance_factor;
-  }
+  if (s.model != nullptr) c.model = safepilco::describe_model(*s.model, static_cast<std::uint16_t>(s.model->M));
   return c;
 }
 
 void reference_action(const Spec& s, const float* state, double* action) {
   double xn[safepilco::kMaxStateDim];
-  for (std::size_t d = 0; d < s.D; ++d) xn[d] = (double{state[d]} - s.mean[d]) / s.scale[d];
+  for (std::size_t d = 0; d < s.D; ++d) xn[d] = (double{state[d]} - s.input_mean[d]) / s.input_scale[d];
   for (std::size_t a = 0; a < s.U; ++a) {
     double pre = 0.0;
-    if (s.kind == PolicyKind::kLinear) {
+    if (s.linear()) {
       pre = s.bias[a];
       for (std::size_t d = 0; d < s.D; ++d) pre += double{s.weights[a * s.D + d]} * xn[d];
     } else {

@@ -6,35 +6,21 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "safepilco/blob_arrays.h"
 #include "safepilco/blob_contents.h"
 #include "safepilco/config.h"
 
 // A blob v2 model section's content, with its own storage (large: keep it static, never on a
 // board's stack). F = D + U inputs, E = D outputs, M points.
-struct ModelSpec {
+struct ModelSpec : safepilco::ModelArrays {
   std::size_t M = 0;
-  float input_mean[safepilco::kMaxGateInputs] = {};
-  float input_scale[safepilco::kMaxGateInputs] = {};
-  float target_mean[safepilco::kMaxStateDim] = {};
-  float target_scale[safepilco::kMaxStateDim] = {};
-  float inducing[safepilco::kMaxGatePoints * safepilco::kMaxGateInputs] = {};
-  float lengthscales[safepilco::kMaxStateDim * safepilco::kMaxGateInputs] = {};
-  float signal_variance[safepilco::kMaxStateDim] = {};
-  float noise_variance[safepilco::kMaxStateDim] = {};
-  float beta[safepilco::kMaxStateDim * safepilco::kMaxGatePoints] = {};
-  float variance_factor[safepilco::kMaxStateDim * safepilco::blob::model_packed_size(safepilco::kMaxGatePoints)] = {};
 };
 
-struct Spec {
-  safepilco::blob::PolicyKind kind = safepilco::blob::PolicyKind::kRbf;
+// A blob's content with its own storage: the policy's arrays (safepilco::PolicyArrays), a
+// linear policy when N is 0.
+struct Spec : safepilco::PolicyArrays {
   std::size_t D = 0, U = 0, N = 0;
-  float mean[safepilco::kMaxStateDim] = {};
-  float scale[safepilco::kMaxStateDim] = {};
-  float amplitude[safepilco::kMaxActionDim] = {};
-  float weights[safepilco::kMaxActionDim * safepilco::kMaxBasis] = {};  // linear W (U x D) or rbf beta (U x N)
-  float bias[safepilco::kMaxActionDim] = {};
-  float centres[safepilco::kMaxBasis * safepilco::kMaxStateDim] = {};
-  float lengthscales[safepilco::kMaxActionDim * safepilco::kMaxStateDim] = {};
+  bool linear() const { return N == 0; }
   // Gate.
   safepilco::blob::FallbackKind fallback_kind = safepilco::blob::FallbackKind::kFirmware;
   bool has_bounds = false, has_slew = false;

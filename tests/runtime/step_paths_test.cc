@@ -69,7 +69,8 @@ Spec linear_spec(std::size_t D, std::size_t U) {
 }
 
 void random_state(const Spec& spec, Rng& rng, float* x) {
-  for (std::size_t d = 0; d < spec.D; ++d) x[d] = static_cast<float>(spec.mean[d] + 1.5 * spec.scale[d] * rng.normal());
+  for (std::size_t d = 0; d < spec.D; ++d)
+    x[d] = static_cast<float>(spec.input_mean[d] + 1.5 * spec.input_scale[d] * rng.normal());
 }
 
 // The fast path's action equals Policy::evaluate's, unclamped (wide bounds) and clamped.
@@ -126,7 +127,7 @@ void check_non_finite(std::size_t D, std::size_t U, bool zero_weight, bool outsi
     }
     for (const float bad : {kNaN, kInf, -kInf}) {
       float x[safepilco::kMaxStateDim], u[safepilco::kMaxActionDim];
-      for (std::size_t i = 0; i < D; ++i) x[i] = spec.mean[i];
+      for (std::size_t i = 0; i < D; ++i) x[i] = spec.input_mean[i];
       x[d] = bad;
       const safepilco::StepStatus s = c->step(x, u);
       ++steps;
@@ -140,7 +141,7 @@ void check_non_finite(std::size_t D, std::size_t U, bool zero_weight, bool outsi
                k.latched == 0 && k.clamped == 0);
     // Afterwards a finite state runs the policy: nothing was latched.
     float x[safepilco::kMaxStateDim], u[safepilco::kMaxActionDim];
-    for (std::size_t i = 0; i < D; ++i) x[i] = spec.mean[i];
+    for (std::size_t i = 0; i < D; ++i) x[i] = spec.input_mean[i];
     wrong += !c->step(x, u).used_policy();
   }
   harness::check(wrong == 0, "D=%u U=%u%s%s: NaN/+-Inf in each of the %u coordinates -> non-finite state (%u steps)",
@@ -178,7 +179,7 @@ void check_random_safe_sets(bool slew) {
   std::size_t wrong = 0, inside = 0, total = 0;
   for (int trial = 0; trial < 60; ++trial) {
     Spec spec = linear_spec(D, 1);
-    for (std::size_t d = 0; d < D; ++d) spec.mean[d] = 0.0f;
+    for (std::size_t d = 0; d < D; ++d) spec.input_mean[d] = 0.0f;
     spec.safe_set = random_set(rng, D);
     spec.has_slew = slew;
     spec.slew[0] = 100.0f;
