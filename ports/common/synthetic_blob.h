@@ -29,7 +29,7 @@ struct SyntheticPolicy {
   std::uint8_t state_dim = 2;
   std::uint8_t action_dim = 1;
   std::uint16_t basis = 10;  // 0: linear policy
-  SafeSet safe_set;
+  SafeSet safe_set{};        // none: every state safe
   std::uint32_t seed = 12345u;
   const float* input_mean = nullptr;   // [D]; null: random in [-0.1, 0.1]
   const float* input_scale = nullptr;  // [D]; null: random in [0.5, 2]

@@ -12,11 +12,7 @@ std::uint8_t g_blob[4096];
 }
 
 int main() {
-  safepilco::SyntheticPolicy demo;
-  demo.task = "pil-demo";
-  demo.state_dim = 2;
-  demo.action_dim = 1;
-  demo.basis = 25;
+  const safepilco::SyntheticPolicy demo{"pil-demo", 2, 1, 25};
   const std::size_t size = safepilco::make_synthetic_blob(demo, g_blob, sizeof g_blob);
   if (size == 0) return 1;
   std::printf("/* PIL demo blob: %s, written by ports/pil/demo_blob_writer.cc. */\n", demo.task);

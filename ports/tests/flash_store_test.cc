@@ -30,11 +30,7 @@ std::uint8_t g_new[4096];
 std::uint8_t g_scratch[16u << 10];
 
 std::size_t make(std::uint8_t* out, std::uint32_t seed, const char* task) {
-  safepilco::SyntheticPolicy p;
-  p.task = task;
-  p.state_dim = 3;
-  p.action_dim = 1;
-  p.basis = 8;
+  safepilco::SyntheticPolicy p{task, 3, 1, 8};
   p.seed = seed;
   return safepilco::make_synthetic_blob(p, out, 4096);
 }

@@ -41,11 +41,7 @@ fs::path g_work;
 
 // A 2-state, 40-basis blob (648 bytes: two chunks) with its own weights per seed.
 std::vector<std::uint8_t> blob(std::uint32_t seed) {
-  safepilco::SyntheticPolicy spec;
-  spec.task = "upload-test";
-  spec.state_dim = 2;
-  spec.action_dim = 1;
-  spec.basis = 40;
+  safepilco::SyntheticPolicy spec{"upload-test", 2, 1, 40};
   spec.seed = seed;
   return pil_test::make_blob(spec);
 }

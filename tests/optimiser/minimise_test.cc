@@ -18,6 +18,13 @@ double rosenbrock(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
   return a * a + 100.0 * b * b;
 }
 
+// Minimises `loss` (Rosenbrock behind a wrapper) from the classic start (-1.2, 1), where the loss
+// is 24.2, every restart from `restart`.
+Result from_the_classic_start(const LossFunction& loss, const Options& options, const Eigen::Vector2d& restart) {
+  return minimise(
+      loss, Eigen::Vector2d(-1.2, 1.0), [restart](int) { return Eigen::VectorXd(restart); }, options);
+}
+
 TEST(Minimise, ConvergesOnRosenbrock) {
   Options options;
   options.max_iterations = 200;
@@ -88,8 +95,7 @@ TEST(Minimise, TimeBudgetStopsEarlyWithTheBestPoint) {
   options.max_iterations = 10000;
   options.runs = 5;
   options.time_budget_s = 0.05;
-  const Result r = minimise(
-      slow, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::Vector2d(0, 0); }, options);
+  const Result r = from_the_classic_start(slow, options, Eigen::Vector2d(0, 0));
   EXPECT_TRUE(r.budget_exhausted);
   EXPECT_LT(r.runs.size(), 5u);
   EXPECT_EQ(r.runs.back().stop_reason, "time_budget");
@@ -106,8 +112,7 @@ TEST(Minimise, EvaluationLimitStopsTheRunWithTheBestPoint) {
   options.max_iterations = 1000;
   options.max_evaluations = 7;
   options.runs = 2;
-  const Result r = minimise(
-      counted, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::Vector2d(0.5, 0.5); }, options);
+  const Result r = from_the_classic_start(counted, options, Eigen::Vector2d(0.5, 0.5));
   ASSERT_EQ(r.runs.size(), 2u);
   for (const RunReport& run : r.runs) {
     EXPECT_EQ(run.evaluations, 7);

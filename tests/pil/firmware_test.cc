@@ -61,11 +61,7 @@ bool near(float device, float host) { return std::fabs(device - host) <= 1e-5f *
 constexpr float kMountainCarMean[] = {-0.3f, 0.0f};
 constexpr float kMountainCarScale[] = {0.9f, 0.07f};
 safepilco::SyntheticPolicy mountain_car_policy(std::uint32_t seed) {
-  safepilco::SyntheticPolicy spec;
-  spec.task = "pil-test";
-  spec.state_dim = 2;
-  spec.action_dim = 1;
-  spec.basis = 25;
+  safepilco::SyntheticPolicy spec{"pil-test", 2, 1, 25};
   spec.seed = seed;
   spec.amplitude = 1.0f;
   spec.input_mean = kMountainCarMean;

@@ -19,9 +19,9 @@ struct PolicyArrays {
   float amplitude[kMaxActionDim] = {};
   // Linear W (U x D) or RBF beta (U x N).
   float weights[kMaxActionDim * (kMaxBasis > kMaxStateDim ? kMaxBasis : kMaxStateDim)] = {};
-  float bias[kMaxActionDim] = {};                             // linear only
-  float centres[kMaxBasis * kMaxStateDim] = {};               // RBF only
-  float lengthscales[kMaxActionDim * kMaxStateDim] = {};      // RBF only
+  float bias[kMaxActionDim] = {};                         // linear only
+  float centres[kMaxBasis * kMaxStateDim] = {};           // RBF only
+  float lengthscales[kMaxActionDim * kMaxStateDim] = {};  // RBF only
 };
 
 // A linear policy when basis_count is 0, an RBF policy of basis_count functions otherwise.
