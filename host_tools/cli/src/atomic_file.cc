@@ -10,6 +10,7 @@
 
 #include "safepilco/cli/exit_code.h"
 #include "safepilco/envs/input_file.h"
+#include "safepilco/envs/unique_fd.h"
 
 namespace safepilco::cli {
 namespace {
@@ -17,26 +18,6 @@ namespace {
 [[noreturn]] void fail(const std::string& path, const std::string& what, int error) {
   throw CliError(ExitCode::kOutput, path + ": " + what + ": " + std::strerror(error));
 }
-
-// Closes the descriptor on every path out of write_file_atomically.
-class Fd {
- public:
-  explicit Fd(int fd) : fd_(fd) {}
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  ~Fd() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  int get() const { return fd_; }
-  int release() {
-    const int fd = fd_;
-    fd_ = -1;
-    return fd;
-  }
-
- private:
-  int fd_;
-};
 
 void write_all(int fd, std::string_view content, const std::string& path) {
   const char* data = content.data();
@@ -64,7 +45,7 @@ void sync_directory(const std::filesystem::path& directory) {
 void write_file_atomically(const std::string& path, std::string_view content) {
   const std::filesystem::path target(path);
   const std::string temp = path + ".tmp." + std::to_string(::getpid());
-  Fd fd(::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+  envs::UniqueFd fd(::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
   if (fd.get() < 0) fail(path, "cannot create", errno);
   try {
     write_all(fd.get(), content, path);

@@ -9,25 +9,9 @@
 #include <cstdint>
 #include <cstring>
 
+#include "safepilco/envs/unique_fd.h"
+
 namespace safepilco::envs {
-namespace {
-
-// Closes the descriptor on every path out of read_regular_file.
-class Descriptor {
- public:
-  explicit Descriptor(int fd) : fd_(fd) {}
-  Descriptor(const Descriptor&) = delete;
-  Descriptor& operator=(const Descriptor&) = delete;
-  ~Descriptor() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  int get() const { return fd_; }
-
- private:
-  int fd_;
-};
-
-}  // namespace
 
 InputFileError::InputFileError(const std::string& path, const std::string& kind, const std::string& problem)
     : std::runtime_error(path + ": cannot read " + kind + ": " + problem), path_(path), problem_(problem) {}
@@ -35,7 +19,7 @@ InputFileError::InputFileError(const std::string& path, const std::string& kind,
 std::string read_regular_file(const std::string& path, const std::string& kind, std::size_t max_bytes) {
   const auto refuse = [&](const std::string& problem) { throw InputFileError(path, kind, problem); };
   // O_NONBLOCK: opening a FIFO must not wait for a writer; the type check below refuses it.
-  const Descriptor fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC));
+  const UniqueFd fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC));
   if (fd.get() < 0) refuse(std::strerror(errno));
   struct stat info {};
   if (::fstat(fd.get(), &info) != 0) refuse(std::strerror(errno));
