@@ -3,6 +3,7 @@
 // byte is lost however slowly the firmware reads.
 #include <cstdint>
 
+#include "cortex_m_poll.h"
 #include "safepilco/board.h"
 
 namespace {
@@ -45,13 +46,8 @@ void serial_write(const std::uint8_t* data, std::size_t size) {
 
 int serial_read(std::uint32_t timeout_us) {
   CmsdkUart& uart = uart0();
-  const std::uint64_t start = counter_read();
-  const std::uint64_t budget = std::uint64_t{timeout_us} * kCounterPerMicrosecond;
-  while ((uart.state & kStateRxFull) == 0) {
-    if (counter_read() - start >= budget) {
-      return -1;
-    }
-  }
+  const auto received = [&] { return (uart.state & kStateRxFull) != 0; };
+  if (!cortex_m::poll_until(received, timeout_us, kCounterPerMicrosecond)) return -1;
   return static_cast<int>(uart.data & 0xFFu);
 }
 

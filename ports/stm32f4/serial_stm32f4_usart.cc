@@ -7,6 +7,7 @@
 // clears ORE.
 #include <cstdint>
 
+#include "cortex_m_poll.h"
 #include "safepilco/board.h"
 
 namespace {
@@ -83,13 +84,8 @@ void serial_write(const std::uint8_t* data, std::size_t size) {
 
 int serial_read(std::uint32_t timeout_us) {
   Usart& usart = usart1();
-  const std::uint64_t start = counter_read();
-  const std::uint64_t budget = std::uint64_t{timeout_us} * kCounterPerMicrosecond;
-  while ((usart.sr & kSrRxne) == 0) {
-    if (counter_read() - start >= budget) {
-      return -1;
-    }
-  }
+  const auto received = [&] { return (usart.sr & kSrRxne) != 0; };
+  if (!cortex_m::poll_until(received, timeout_us, kCounterPerMicrosecond)) return -1;
   return static_cast<int>(usart.dr & 0xFFu);
 }
 
