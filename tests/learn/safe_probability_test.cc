@@ -109,12 +109,16 @@ TEST(SafeProbability, CarsDisjunctionMatchesMonteCarlo) {
   }
 }
 
-// Three conjoined intervals: Genz's quasi-Monte-Carlo path.
+// Three conjoined intervals of a 4-D state: Genz's quasi-Monte-Carlo path.
+SafeRegion three_intervals() {
+  return make_safe_region(make_set({{literal(0, Relation::kInside, -1.0f, 1.5f)},
+                                    {literal(1, Relation::kInside, -0.5f, 2.0f)},
+                                    {literal(3, Relation::kAtMost, 0, 0.7f)}}),
+                          4);
+}
+
 TEST(SafeProbability, ThreeDimensionalBoxMatchesMonteCarlo) {
-  const SafeRegion r = make_safe_region(make_set({{literal(0, Relation::kInside, -1.0f, 1.5f)},
-                                                  {literal(1, Relation::kInside, -0.5f, 2.0f)},
-                                                  {literal(3, Relation::kAtMost, 0, 0.7f)}}),
-                                        4);
+  const SafeRegion r = three_intervals();
   envs::Rng rng(3);
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::VectorXd m = 0.5 * rng.uniform_vector(-Eigen::VectorXd::Ones(4), Eigen::VectorXd::Ones(4));
@@ -134,10 +138,7 @@ TEST(SafeProbability, ThreeDimensionalBoxMatchesMonteCarlo) {
 // mean, Phi(alpha) = 1 - 1e-16, Phi(beta) = 1, and the point Phi^-1(Phi(alpha) + w (Phi(beta) -
 // Phi(alpha))) rounded to Phi^-1(1) = inf; its derivative and the next row's were inf * 0.
 TEST(SafeProbability, UpperTailConditionalIntervalHasFiniteGradient) {
-  const SafeRegion r = make_safe_region(make_set({{literal(0, Relation::kInside, -1.0f, 1.5f)},
-                                                  {literal(1, Relation::kInside, -0.5f, 2.0f)},
-                                                  {literal(3, Relation::kAtMost, 0, 0.7f)}}),
-                                        4);
+  const SafeRegion r = three_intervals();
   Eigen::VectorXd m(4);
   m << -0.34332091074591542, -0.0990556057538165, -0.37020955321854426, -0.39119119797423074;
   Eigen::MatrixXd s(4, 4);

@@ -56,6 +56,18 @@ void make_blob(Blob* blob, std::size_t D, float weight, const char* task) {
 
 Blob g_v1, g_v2, g_v3, g_builtin;
 
+// A committed slot header for `blob` written by hand (store layout of policy_store.h), as
+// update() would write it: what the tests plant in flash behind the store's back.
+void write_committed_header(std::uint8_t* header, std::uint32_t sequence, const Blob& blob) {
+  namespace store = safepilco::store;
+  independent_writer::put_u32(header, store::kMagic);
+  independent_writer::put_u32(header + store::kOffSequence, sequence);
+  independent_writer::put_u32(header + store::kOffLength, static_cast<std::uint32_t>(blob.size));
+  independent_writer::put_u32(header + store::kOffBlobCrc, safepilco::crc32(blob.bytes, blob.size));
+  independent_writer::put_u32(header + store::kOffHeaderCrc, safepilco::crc32(header, store::kOffHeaderCrc));
+  independent_writer::put_u32(header + store::kOffCommit, store::kCommitted);
+}
+
 bool same(const BootChoice& c, const Blob& b) {
   return c.data != nullptr && c.size == b.size && std::memcmp(c.data, b.bytes, b.size) == 0;
 }
@@ -155,13 +167,7 @@ void test_other_slot_when_newest_is_refused() {
   std::uint8_t* slot = flash.raw(kSlotB);
   std::memset(slot, 0xFF, kSlotSize);
   std::memcpy(slot + safepilco::store::kHeaderSize, bad.bytes, bad.size);
-  independent_writer::put_u32(slot, safepilco::store::kMagic);
-  independent_writer::put_u32(slot + safepilco::store::kOffSequence, 99);
-  independent_writer::put_u32(slot + safepilco::store::kOffLength, static_cast<std::uint32_t>(bad.size));
-  independent_writer::put_u32(slot + safepilco::store::kOffBlobCrc, safepilco::crc32(bad.bytes, bad.size));
-  independent_writer::put_u32(slot + safepilco::store::kOffHeaderCrc,
-                              safepilco::crc32(slot, safepilco::store::kOffHeaderCrc));
-  independent_writer::put_u32(slot + safepilco::store::kOffCommit, safepilco::store::kCommitted);
+  write_committed_header(slot, 99, bad);
   BootChoice c;
   const Blob* allowed[] = {&g_v1};
   harness::check(boot_which(flash, allowed, 1, &c) == 0 && c.source == StoreSource::kSlotA &&
@@ -265,13 +271,7 @@ void test_unsafe_writer_is_caught() {
     // In place: slot A holds v1; erase it and write v2 with a header and commit, like update().
     std::uint8_t header[safepilco::store::kHeaderSize];
     std::memset(header, 0xFF, sizeof header);
-    independent_writer::put_u32(header, safepilco::store::kMagic);
-    independent_writer::put_u32(header + safepilco::store::kOffSequence, 2);
-    independent_writer::put_u32(header + safepilco::store::kOffLength, static_cast<std::uint32_t>(g_v2.size));
-    independent_writer::put_u32(header + safepilco::store::kOffBlobCrc, safepilco::crc32(g_v2.bytes, g_v2.size));
-    independent_writer::put_u32(header + safepilco::store::kOffHeaderCrc,
-                                safepilco::crc32(header, safepilco::store::kOffHeaderCrc));
-    independent_writer::put_u32(header + safepilco::store::kOffCommit, safepilco::store::kCommitted);
+    write_committed_header(header, 2, g_v2);
     std::uint8_t padded[2048 + 4];
     std::memset(padded, 0xFF, sizeof padded);
     std::memcpy(padded, g_v2.bytes, g_v2.size);
