@@ -96,8 +96,10 @@ target_compile_definitions(safepilco_runtime
     EIGEN_STACK_ALLOCATION_LIMIT=16384)
 safepilco_freestanding_archive(safepilco_runtime)
 if(CMAKE_CROSSCOMPILING)
-  # The call graph feeds the maximum-stack-depth report of ports/bench (bench-embedded).
+  # The call graph feeds the maximum-stack-depth report of ports/bench (bench-embedded). A
+  # compiler cache would restore the objects without their .ci files, so it stays off here.
   target_compile_options(safepilco_runtime PRIVATE -fcallgraph-info=su)
+  set_target_properties(safepilco_runtime PROPERTIES CXX_COMPILER_LAUNCHER "")
 endif()
 # Let the compiler fuse a * b + c (VFMA on FPv4): the step's arithmetic is mostly that. Tests
 # compare against double precision with a tolerance, never bit for bit.

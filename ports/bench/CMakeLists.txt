@@ -23,7 +23,7 @@ add_custom_target(bench-embedded
     --probe $<TARGET_FILE:safepilco_size_probe>
     --baseline $<TARGET_FILE:safepilco_size_baseline>
     --size-tool ${CMAKE_SIZE}
-    --runtime-objects $<TARGET_FILE_DIR:safepilco_runtime>/CMakeFiles/safepilco_runtime.dir
+    --runtime-objects "$<JOIN:$<TARGET_OBJECTS:safepilco_runtime>,|>"
     --board ${SAFEPILCO_BOARD}
     --preset ${preset}
     --out ${report}

@@ -6,7 +6,6 @@ static RAM (size probe minus baseline image), and its maximum stack depth (call 
 
 Run by the `bench-embedded` target (ports/bench/CMakeLists.txt), not by hand."""
 import argparse
-import glob
 import json
 import os
 import re
@@ -97,10 +96,15 @@ def deepest(function, frames, edges, unknown, stack=()):
     return own[0] + max(below, default=0)
 
 
-def stack_depth(ci_dir):
-    ci_files = glob.glob(os.path.join(ci_dir, "**", "*.ci"), recursive=True)
-    if not ci_files:
-        sys.exit(f"no .ci call-graph files under {ci_dir} (is -fcallgraph-info=su set?)")
+def stack_depth(objects):
+    # Each object's call graph sits beside it (x.cc.obj -> x.cc.ci). Without one, its functions
+    # would count as 0 bytes; a compiler cache restores objects but not their .ci files
+    # (lib/CMakeLists.txt keeps it off the runtime).
+    ci_files = [os.path.splitext(o)[0] + ".ci" for o in objects]
+    missing = [c for c in ci_files if not os.path.exists(c)]
+    if not objects or missing:
+        sys.exit("no call graph " + (", ".join(missing) or "(no runtime objects)") +
+                 ": build the runtime with -fcallgraph-info=su and without a compiler cache")
     frames, labels, edges = call_graph(ci_files)
     roots = {}
     unknown = set()
@@ -128,7 +132,7 @@ def main():
     parser.add_argument("--probe", required=True)
     parser.add_argument("--baseline", required=True)
     parser.add_argument("--size-tool", required=True)
-    parser.add_argument("--runtime-objects", required=True)
+    parser.add_argument("--runtime-objects", required=True, help="the runtime's object files, joined by |")
     parser.add_argument("--board", required=True)
     parser.add_argument("--preset", required=True)
     parser.add_argument("--out", required=True)
@@ -136,7 +140,7 @@ def main():
 
     steps, gate = run_bench(args.emulator.split("|"), args.bench)
     size = runtime_size(args.size_tool, args.probe, args.baseline)
-    stack = stack_depth(args.runtime_objects)
+    stack = stack_depth(args.runtime_objects.split("|"))
     by_task = {step["task"]: step for step in steps}
     targets = [dict(t, measured=by_task[t["task"]]["instructions"],
                     met=by_task[t["task"]]["instructions"] <= t["max_instructions"]) for t in TARGETS]

@@ -191,9 +191,7 @@ std::size_t PilServer::step(const Frame& request, std::uint8_t* out) {
   const std::uint64_t elapsed = board::counter_read() - begin;
 
   if (changed_action(status)) ++interventions_;
-  if (controller_->counters().predictive_checks != judged_before) {
-    result.predicted_risk = controller_->last_predicted_risk();
-  }
+  result.predicted_risk = controller_->step_risk(judged_before);
   result.fallback_reason = static_cast<std::uint8_t>(status.fallback);
   result.adjustments = status.adjustments;
   result.latched = status.latched;

@@ -203,7 +203,8 @@ void test_controller() {
     Controller& c = fresh(drift_config(PredictiveGate::kOff));
     harness::check(c.load(blob, n2).ok(), "gate off: v2 blob installs");
     const StepStatus s = c.step(near_edge, &u);
-    harness::check(s.used_policy() && std::fabs(u - 1.0f) < 1e-5f && c.counters().predictive_checks == 0,
+    harness::check(s.used_policy() && std::fabs(u - 1.0f) < 1e-5f && c.counters().predictive_checks == 0 &&
+                       std::isnan(c.step_risk(0)),
                    "gate off: the policy's action 1 runs unjudged (u = %.6f)", static_cast<double>(u));
   }
   {
@@ -211,12 +212,13 @@ void test_controller() {
     harness::check(c.load(blob, n2).ok(), "fallback mode: v2 blob installs");
     StepStatus s = c.step(near_edge, &u);
     harness::check(s.fallback == FallbackReason::kPredictedUnsafe && u == 0.0f && !s.latched && !c.latched() &&
-                       c.counters().predicted_unsafe == 1 && c.counters().predictive_checks == 1,
+                       c.counters().predicted_unsafe == 1 && c.counters().predictive_checks == 1 &&
+                       c.step_risk(0) > 0.05f && std::isnan(c.step_risk(1)),
                    "fallback mode at x = 0.4: predicted unsafe, fallback 0 applied, not latched (u = %.6f)",
                    static_cast<double>(u));
     s = c.step(far, &u);
     harness::check(s.used_policy() && std::fabs(u - 1.0f) < 1e-5f && c.counters().predictive_checks == 2 &&
-                       c.counters().predicted_unsafe == 1,
+                       c.counters().predicted_unsafe == 1 && c.step_risk(1) <= 0.05f,
                    "fallback mode at x = -1: predicted safe, the policy runs");
   }
   {
@@ -241,9 +243,9 @@ void test_controller() {
     Controller& c = fresh(drift_config(PredictiveGate::kFallback));
     harness::check(c.load(blob, n1).ok(), "fallback mode: v1 blob installs");
     const StepStatus s = c.step(near_edge, &u);
-    harness::check(
-        s.used_policy() && s.adjustments == 0 && std::fabs(u - 1.0f) < 1e-5f && c.counters().predictive_checks == 0,
-        "fallback mode, v1 blob: the policy runs as today");
+    harness::check(s.used_policy() && s.adjustments == 0 && std::fabs(u - 1.0f) < 1e-5f &&
+                       c.counters().predictive_checks == 0 && std::isnan(c.step_risk(0)),
+                   "fallback mode, v1 blob: the policy runs as today, unjudged");
   }
   ControllerConfig bad = drift_config(PredictiveGate::kFallback);
   bad.gate_models = nullptr;

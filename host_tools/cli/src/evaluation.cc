@@ -45,8 +45,7 @@ EvalEpisode run_episode(Controller& controller, const TaskFile& task, envs::Env&
     const std::uint32_t judged_before = controller.counters().predictive_checks;
     const StepStatus status = controller.step(state.data(), action.data());
     EvalStep record;
-    if (controller.counters().predictive_checks != judged_before)
-      record.predicted_risk = controller.last_predicted_risk();
+    record.predicted_risk = controller.step_risk(judged_before);
     record.state.assign(state.begin(), state.end());
     record.action.assign(action.begin(), action.end());
     record.intervened = intervened(status);

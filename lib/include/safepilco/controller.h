@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "safepilco/blob_error.h"
 #include "safepilco/blob_loader.h"
@@ -97,6 +98,13 @@ class Controller {
   // The predictive gate's risk of the policy's action at the last judged step (a step that
   // raised counters().predictive_checks); 0 before any.
   float last_predicted_risk() const { return last_predicted_risk_; }
+  // The risk of the step just taken, from counters().predictive_checks read before it: the
+  // gate's risk of the policy's action, NaN when the gate did not judge that step (gate off, no
+  // model, or the fallback ran). What eval and the PIL server report per step.
+  float step_risk(std::uint32_t checks_before) const {
+    return counters_.predictive_checks != checks_before ? last_predicted_risk_
+                                                        : std::numeric_limits<float>::quiet_NaN();
+  }
   const ControllerConfig& config() const { return config_; }
 
  private:
