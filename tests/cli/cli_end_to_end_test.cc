@@ -209,8 +209,10 @@ TEST_F(Cli, ExportWithAGateModel) {
   // Without the option the blob stays v1.0, byte for byte the training run's.
   EXPECT_EQ(cli({"export", "run", "--out", "plain.blob"}).exit_code, 0);
   EXPECT_EQ(slurp(path("plain.blob")), slurp(path("run/policy.blob")));
-  EXPECT_EQ(cli({"export", "run", "--out", "zero.blob", "--gate-model-points", "0"}).exit_code, 0);
-  EXPECT_EQ(slurp(path("zero.blob")), slurp(path("run/policy.blob")));
+  for (const char* zero : {"0", "00"}) {  // the number decides, not its spelling
+    EXPECT_EQ(cli({"export", "run", "--out", "zero.blob", "--gate-model-points", zero}).exit_code, 0) << zero;
+    EXPECT_EQ(slurp(path("zero.blob")), slurp(path("run/policy.blob"))) << zero;
+  }
   const CliResult too_many = cli({"export", "run", "--out", "x.blob", "--gate-model-points", "100000"});
   EXPECT_EXIT_CODE(too_many, 2);
   EXPECT_TRUE(contains(too_many.err, "SAFEPILCO_MAX_GATE_POINTS")) << too_many.err;

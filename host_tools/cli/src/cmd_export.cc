@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
+#include <optional>
 #include <fmt/format.h>
 #include <string>
 #include <system_error>
@@ -27,16 +28,15 @@ struct ExportArgs {
   bool c_array = false;
   std::string symbol = "safepilco_blob";
   bool force = false;
-  // --gate-model-points: "" (not given) or "0": no model section (a v1 blob); "auto" (given
-  // without a value): as many points as the runtime holds and the run has transitions; else M.
-  std::string gate_model_points;
-  bool wants_gate_model() const { return !gate_model_points.empty() && gate_model_points != "0"; }
+  std::string gate_model_points;  // --gate-model-points as given; "auto": given without a value
 };
 
-// The M of --gate-model-points for a run with `transitions` (range-checked by build_gate_model).
-int gate_model_points(const std::string& text, Eigen::Index transitions) {
-  if (text == "auto")
-    return static_cast<int>(std::min<Eigen::Index>(static_cast<Eigen::Index>(kMaxGatePoints), transitions));
+// --gate-model-points read once: M (0 when not given: no model section, a v1 blob), or nullopt
+// for "as many points as the runtime holds and the run has transitions" (the option without a
+// value). M is range-checked by build_gate_model.
+std::optional<int> requested_gate_points(const std::string& text) {
+  if (text.empty()) return 0;
+  if (text == "auto") return std::nullopt;
   int points = 0;
   const char* end = text.data() + text.size();
   const auto [at, error] = std::from_chars(text.data(), end, points);
@@ -57,7 +57,7 @@ struct Outputs {
 
 // Checked before anything is written: the symbol, that no output overwrites another, that each
 // can be written.
-Outputs plan_outputs(const ExportArgs& args) {
+Outputs plan_outputs(const ExportArgs& args, bool with_gate_model) {
   check_c_symbol(args.symbol);
   Outputs outputs;
   outputs.blob = args.out.empty() ? run_path(args.run_dir, run_file::kBlob) : args.out;
@@ -71,7 +71,7 @@ Outputs plan_outputs(const ExportArgs& args) {
     extras.emplace_back(outputs.header, "--c-array");
     extras.emplace_back(outputs.source, "--c-array");
   }
-  if (args.wants_gate_model()) {
+  if (with_gate_model) {
     outputs.model_report = stem.string() + ".gate-model.json";
     extras.emplace_back(outputs.model_report, "--gate-model-points");
   }
@@ -104,7 +104,9 @@ void write_c_array(const std::vector<std::uint8_t>& bytes, const Outputs& output
 void run(const ExportArgs& args) {
   const TaskFile task = load_run_task(args.run_dir);
   const RunDirectoryLock lock(args.run_dir);
-  const Outputs outputs = plan_outputs(args);
+  const std::optional<int> gate_points = requested_gate_points(args.gate_model_points);
+  const bool with_gate_model = gate_points != 0;  // nullopt (as many as fit) or M != 0
+  const Outputs outputs = plan_outputs(args, with_gate_model);
   const nlohmann::json policy_file = load_run_json(args.run_dir, run_file::kPolicy);
   const nlohmann::json run = load_run_json(args.run_dir, run_file::kRun);
   const std::string policy_source = run_path(args.run_dir, run_file::kPolicy);
@@ -122,10 +124,11 @@ void run(const ExportArgs& args) {
   request.predicted_risk = number_field(policy_file, "predicted_risk", policy_source, 0.0, 1.0);
   request.force = args.force;
   ExportedGateModel gate_model;
-  if (args.wants_gate_model()) {
+  if (with_gate_model) {
     const learn::TrainingState state =
         learn::training_state_from_json(load_run_json(args.run_dir, run_file::kCheckpoint));
-    gate_model = build_gate_model(state, gate_model_points(args.gate_model_points, state.data.size()), request.seed);
+    const Eigen::Index fitting = std::min(static_cast<Eigen::Index>(kMaxGatePoints), state.data.size());
+    gate_model = build_gate_model(state, gate_points.value_or(static_cast<int>(fitting)), request.seed);
     request.gate_model = &gate_model.model;
   }
   const std::vector<std::uint8_t> bytes = build_blob(request);
@@ -136,7 +139,7 @@ void run(const ExportArgs& args) {
                   request.predicted_risk, task.config.epsilon);
   std::printf("wrote %s (%zu bytes; task %s; %s)\n", outputs.blob.c_str(), bytes.size(), task.config.name.c_str(),
               verdict.c_str());
-  if (args.wants_gate_model()) {
+  if (with_gate_model) {
     const GateModelReport& r = gate_model.report;
     std::printf("gate model: %d inducing points (%s) on %d transitions; against the full GP, per state dimension:\n",
                 r.points, r.reused ? "the training model's" : "fitted for the export", r.data_points);
