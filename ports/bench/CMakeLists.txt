@@ -37,6 +37,9 @@ add_custom_target(bench-embedded
 if(SAFEPILCO_BUILD_TESTS)
   add_test(NAME bench.embedded_step_smoke COMMAND safepilco_bench_step)
   set_tests_properties(bench.embedded_step_smoke PROPERTIES TIMEOUT 120 LABELS bench)
+  add_test(NAME bench.embedded_report_refuses_missing_call_graph
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/embedded_report_test.py)
+  set_tests_properties(bench.embedded_report_refuses_missing_call_graph PROPERTIES TIMEOUT 30 LABELS bench)
 endif()
 
 # The same benchmark firmware on the preset's extra boards (the STM32F405 in cortex-m4f).
