@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -46,12 +47,13 @@ Problem make_problem(size_t rows, size_t cols, size_t dims, uint64_t seed) {
 }
 
 struct Result {
-  std::vector<double> g, l, row_sum, p;
+  std::vector<double> g, l, row_sum, p, col_sum;
 };
 
 Result run(const Problem& pr, bool with_t) {
   Result r{std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows),
-           std::vector<double>(pr.rows * pr.dims)};
+           std::vector<double>(pr.rows * pr.dims), std::vector<double>(pr.cols)};
+  std::vector<double> col_partials(pr.cols * kPairRowAlign, 0.0);
   PairBlockArgs a;
   a.rows = pr.rows;
   a.cols = pr.cols;
@@ -71,14 +73,17 @@ Result run(const Problem& pr, bool with_t) {
   a.row_sum = r.row_sum.data();
   a.p = r.p.data();
   a.ldp = pr.rows;
+  a.col_sum = col_partials.data();
   pair_block(a);
+  reduce_column_sums(col_partials.data(), pr.cols, r.col_sum.data());
   return r;
 }
 
 // The definition, in long double, one element at a time.
 Result reference(const Problem& pr, bool with_t) {
   Result r{std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows * pr.cols), std::vector<double>(pr.rows),
-           std::vector<double>(pr.rows * pr.dims)};
+           std::vector<double>(pr.rows * pr.dims), std::vector<double>(pr.cols)};
+  std::vector<long double> col(pr.cols, 0);
   for (size_t i = 0; i < pr.rows; ++i) {
     long double row = 0;
     std::vector<long double> p(pr.dims, 0);
@@ -92,11 +97,13 @@ Result reference(const Problem& pr, bool with_t) {
       r.l[i + j * pr.rows] = static_cast<double>(l);
       r.g[i + j * pr.rows] = static_cast<double>(g);
       row += g;
+      col[j] += g;
       for (size_t k = 0; k < pr.dims; ++k) p[k] += g * pr.y[j + k * pr.cols];
     }
     r.row_sum[i] = static_cast<double>(row);
     for (size_t k = 0; k < pr.dims; ++k) r.p[i + k * pr.rows] = static_cast<double>(p[k]);
   }
+  for (size_t j = 0; j < pr.cols; ++j) r.col_sum[j] = static_cast<double>(col[j]);
   return r;
 }
 
@@ -116,6 +123,9 @@ void expect_close(const Result& got, const Result& want, const Problem& pr, cons
       ASSERT_NEAR(got.p[i + k * pr.rows], want.p[i + k * pr.rows], 1e-14 * scale * static_cast<double>(pr.cols))
           << what << " P " << i << "," << k;
     }
+  }
+  for (size_t j = 0; j < pr.cols; ++j) {
+    ASSERT_NEAR(got.col_sum[j], want.col_sum[j], 1e-14 * scale * static_cast<double>(pr.rows)) << what << " col " << j;
   }
 }
 
@@ -164,13 +174,66 @@ TEST(PairBlockKernel, InstructionSetsWithFmaGiveTheSameBytes) {
     EXPECT_TRUE(same_bytes(r->l, fma[0]->l));
     EXPECT_TRUE(same_bytes(r->row_sum, fma[0]->row_sum));
     EXPECT_TRUE(same_bytes(r->p, fma[0]->p));
+    EXPECT_TRUE(same_bytes(r->col_sum, fma[0]->col_sum));
+  }
+}
+
+TEST(PairBlockKernel, ColumnSumsAddUpOverRowBlocks) {
+  // pair_forward calls the kernel once per block of kPairRowAlign rows; the partial sums it adds
+  // to must give the bytes of one call over all rows.
+  const Problem pr = make_problem(32, 29, 5, 17);
+  const Result whole = run(pr, false);
+  std::vector<double> partials(pr.cols * kPairRowAlign, 0.0), g(kPairRowAlign * pr.cols), row_sum(pr.rows);
+  for (size_t i0 = 0; i0 < pr.rows; i0 += kPairRowAlign) {
+    PairBlockArgs a;
+    a.rows = kPairRowAlign;
+    a.cols = pr.cols;
+    a.dims = pr.dims;
+    a.x = pr.x.data() + i0;
+    a.ldx = pr.rows;
+    a.y = pr.y.data();
+    a.ldy = pr.cols;
+    a.ea = pr.ea.data() + i0;
+    a.eb = pr.eb.data();
+    a.ba = pr.ba.data() + i0;
+    a.bb = pr.bb.data();
+    a.g = g.data();
+    a.row_sum = row_sum.data() + i0;
+    a.col_sum = partials.data();
+    pair_block(a);
+  }
+  std::vector<double> col(pr.cols);
+  reduce_column_sums(partials.data(), pr.cols, col.data());
+  EXPECT_TRUE(same_bytes(col, whole.col_sum));
+  EXPECT_TRUE(same_bytes(row_sum, whole.row_sum));
+}
+
+// Within the range where exp is a normal number, within 1 ulp of the exact value (long double).
+TEST(PairBlockKernel, ExpIsWithinOneUlpOverItsRange) {
+  const size_t rows = 8 * 2048;
+  std::vector<double> ea(rows);
+  const std::vector<double> u = values(rows, 5);
+  for (size_t i = 0; i < rows; ++i) ea[i] = 1.0 + (u[i] + 1.0) * 0.5 * (706.0 - -708.0) - 709.0;
+  ea[0] = -708.0;
+  ea[1] = 706.0;
+  for (size_t i = 2; i < 64; ++i) ea[i] = u[i] * 0.35;  // |r| up to ln 2 / 2 around k = 0
+  Problem pr{rows, 1, 1, std::vector<double>(rows, 0.0), {0.0}, ea, {0.0}, std::vector<double>(rows, 1.0), {1.0}, {}};
+  const auto by_target = run_on_every_target(pr, false);
+  for (const auto& [name, r] : by_target) {
+    double worst = 0.0;
+    for (size_t i = 0; i < rows; ++i) {
+      const long double exact = std::exp(static_cast<long double>(ea[i]));
+      const double ulp = std::nextafter(static_cast<double>(exact), HUGE_VAL) - static_cast<double>(exact);
+      worst = std::max(worst, static_cast<double>(std::abs(static_cast<long double>(r.l[i]) - exact) / ulp));
+    }
+    EXPECT_LE(worst, 1.0) << name << ": largest error in ulps";
   }
 }
 
 TEST(PairBlockKernel, ExpBehavesAsStdExpAtTheEdges) {
   // One column; the exponent of row i is ea[i] (x = 0, eb = 0), weights 1.
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const std::vector<double> ea = {nan, 710.0, 706.5, -1000.5, -inf, 0.0, 1.0, -745.0};
+  const std::vector<double> ea = {nan, 710.0, 706.5, -1000.5, -inf, 0.0, 1.0, -708.5};
   Problem pr{8, 1, 1, std::vector<double>(8, 0.0), {0.0}, ea, {0.0}, std::vector<double>(8, 1.0), {1.0}, {}};
   const auto by_target = run_on_every_target(pr, false);
   for (const auto& [name, r] : by_target) {
@@ -181,8 +244,7 @@ TEST(PairBlockKernel, ExpBehavesAsStdExpAtTheEdges) {
     EXPECT_EQ(r.l[4], 0.0) << name << ": padding rows (exponent -inf) add nothing";
     EXPECT_EQ(r.l[5], 1.0) << name;
     EXPECT_NEAR(r.l[6], std::exp(1.0), 2.3e-16 * std::exp(1.0)) << name;
-    EXPECT_GE(r.l[7], 0.0) << name;
-    EXPECT_LT(r.l[7], 1e-320) << name;
+    EXPECT_EQ(r.l[7], 0.0) << name << ": below -708, 0 (std::exp: at most 3e-308)";
     EXPECT_TRUE(std::isnan(r.row_sum[0])) << name << ": a NaN reaches the sums";
   }
 }

@@ -69,9 +69,11 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   ws->eb = tape.log_k.col(b) + (ij * Q).cwiseProduct(ij).rowwise().sum();
   const auto beta_a = gp.beta.col(a), beta_b = gp.beta.col(b);
   ws->r.resize(n_pad);
+  const bool mirror = symmetric && a == b;
   if (gradient) {
-    ws->c = Eigen::VectorXd::Zero(n);
+    ws->c.resize(n);
     ws->P1.resize(n_pad, D);
+    if (!mirror) ws->c_partial = Eigen::VectorXd::Zero(n * static_cast<Eigen::Index>(kPairRowAlign));
   }
   if (model) {
     ws->P2 = Eigen::MatrixXd::Zero(n, D);
@@ -91,7 +93,6 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   // the diagonal are its blocks left of the diagonal, mirrored (G(J, I) = G(I, J)'), added to the
   // row sums and P1 of the earlier rows (gp2 model: and L beta) by pair_mirror afterwards. One
   // pair is one thread's: every sum in a fixed order.
-  const bool mirror = symmetric && a == b;
   if (mirror) {  // grown, never shrunk: matchers of different n take turns on one thread
     if (ws->W.size() < n_pad * n) ws->W.resize(n_pad * n);
     if (model && ws->WL.size() < n_pad * n) ws->WL.resize(n_pad * n);
@@ -109,6 +110,7 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     k.ldt = static_cast<size_t>(B_pad);
     k.row_sum = ws->r.data() + i0;
     k.p = gradient ? ws->P1.data() + i0 : nullptr;
+    k.col_sum = gradient && !mirror ? ws->c_partial.data() : nullptr;
     if (mirror) {
       k.g = ws->W.data() + i0 * n;
       k.l = model ? ws->WL.data() + i0 * n : nullptr;
@@ -125,15 +127,15 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     k.l = model ? ws->L.data() : nullptr;
     pair_block(k);
     sum += ws->r.segment(i0, B).sum();
-    const auto G = ws->G.topRows(B);
-    if (gradient) ws->c += G.colwise().sum().transpose();
     if (model) {
+      const auto G = ws->G.topRows(B);
       const auto L = ws->L.topRows(B);
       ws->P2.noalias() += G.transpose() * ii.middleRows(i0, B);
       ws->Lb.segment(i0, B).noalias() = L * beta_b;
       ws->La.noalias() += L.transpose() * beta_a.segment(i0, B);
     }
   }
+  if (gradient && !mirror) reduce_column_sums(ws->c_partial.data(), static_cast<size_t>(n), ws->c.data());
   if (mirror) {
     PairMirrorArgs m;
     m.rows = static_cast<size_t>(n_pad);

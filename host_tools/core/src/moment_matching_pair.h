@@ -15,13 +15,14 @@ namespace safepilco::core {
 // Per-thread scratch, reused across pairs and calls. Rows padded to kPairRowAlign for the vector
 // kernel. Every value pair_forward reads it wrote first in the same call.
 struct PairWorkspace {
-  Eigen::MatrixXd G, L;    // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
-  Eigen::MatrixXd iiQ2;    // 2 nu Lambda_a^-1 Q (n_pad x D)
-  Eigen::VectorXd ea, ba;  // row part of the exponent, beta_a (padding: -inf, 0)
-  Eigen::VectorXd eb;      // column part of the exponent
-  Eigen::VectorXd r, c;    // row (n_pad) and column sums of G
-  Eigen::MatrixXd P1, P2;  // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
-  Eigen::VectorXd Lb, La;  // L beta_b, L' beta_a
+  Eigen::MatrixXd G, L;       // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
+  Eigen::MatrixXd iiQ2;       // 2 nu Lambda_a^-1 Q (n_pad x D)
+  Eigen::VectorXd ea, ba;     // row part of the exponent, beta_a (padding: -inf, 0)
+  Eigen::VectorXd eb;         // column part of the exponent
+  Eigen::VectorXd r, c;       // row (n_pad) and column sums of G
+  Eigen::VectorXd c_partial;  // the column sums' partial sums (pair_block's col_sum: n x kPairRowAlign)
+  Eigen::MatrixXd P1, P2;     // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
+  Eigen::VectorXd Lb, La;     // L beta_b, L' beta_a
   // Diagonal pairs: G and L left of and on the diagonal blocks (row blocks of 8 x n, block i0 at
   // i0 * n; above the diagonal blocks unused), nu Lambda_a^-1 and beta_a padded to n_pad rows.
   Eigen::VectorXd W, WL;

@@ -19,12 +19,25 @@ namespace hn = hwy::HWY_NAMESPACE;
 using D = hn::ScalableTag<double>;
 using V = hn::Vec<D>;
 
-// Highway's Exp with std::exp's behaviour outside its range (it maps NaN to 0: a NaN model must
-// reach the optimiser's failure containment, not vanish).
-HWY_INLINE V ExpLikeStd(D d, V e) {
-  const V y = hn::Exp(d, e);
-  const V inf = hn::Set(d, HUGE_VAL);
-  return hn::IfThenElse(hn::Gt(e, hn::Set(d, 706.0)), inf, hn::IfThenElse(hn::IsNaN(e), e, y));
+// exp with std::exp's behaviour at the edges. Highway's polynomial (hn::Exp's, at most 1 ulp) on
+// r = x - k ln 2, |r| <= ln 2 / 2, but k from the round-to-nearest shifter and 2^k put straight
+// into the exponent bits: about 10 instructions fewer per vector than hn::Exp, whose int32
+// conversions and two-step scaling serve results below 2^-1022. Those (x < -708, at most 3e-308)
+// are 0 here, NaN stays NaN (hn::Exp maps it to 0: a NaN model must reach the optimiser's failure
+// containment) and x > 706 is +infinity, on a path taken only by a vector with such a lane.
+HWY_INLINE V ExpLikeStd(D d, V x) {
+  const hn::RebindToSigned<D> di;
+  const V shifter = hn::Set(d, 6755399441055744.0);  // 1.5 * 2^52: t's low bits hold round(x / ln 2)
+  const V t = hn::MulAdd(x, hn::Set(d, 1.4426950408889634074), shifter);
+  const V k = hn::Sub(t, shifter);
+  V r = hn::NegMulAdd(k, hn::Set(d, 6.93147180369123816490e-01), x);  // ln 2 in two parts (fdlibm's)
+  r = hn::NegMulAdd(k, hn::Set(d, 1.90821492927058770002e-10), r);
+  const V p = hn::Add(hn::impl::ExpImpl<double>().ExpPoly(d, r), hn::Set(d, 1.0));  // exp(r)
+  const V y = hn::BitCast(d, hn::Add(hn::BitCast(di, p), hn::ShiftLeft<52>(hn::BitCast(di, t))));
+  const V lowest = hn::Set(d, -708.0), highest = hn::Set(d, 706.0);
+  if (HWY_LIKELY(hn::AllTrue(d, hn::And(hn::Ge(x, lowest), hn::Le(x, highest))))) return y;
+  const V edges = hn::IfThenElse(hn::IsNaN(x), x, hn::IfThenElseZero(hn::Ge(x, lowest), y));
+  return hn::IfThenElse(hn::Gt(x, highest), hn::Set(d, HUGE_VAL), edges);
 }
 
 // For each column j: v = e(j) + sum over the K columns k0 .. k0 + K of X (the chunk's rows at x)
@@ -95,6 +108,10 @@ void PairBlockKernel(const PairBlockArgs& args) {
       if (a.t) w = hn::Sub(w, hn::LoadU(d, a.t + r0 + j * a.ldt));
       const V gj = hn::Mul(l, w);
       hn::StoreU(gj, d, g + j * ld);
+      if (a.col_sum) {
+        double* c = a.col_sum + j * kPairRowAlign + r0 % kPairRowAlign;
+        hn::StoreU(hn::Add(hn::LoadU(d, c), gj), d, c);
+      }
       if (j % 2 == 0) {
         row_sum_even = hn::Add(row_sum_even, gj);
       } else {
@@ -145,7 +162,7 @@ static_assert(kPairRowAlign == 8, "the fixed reduction below sums 8 partial sums
 HWY_INLINE double ReducePartialSums(DM d, const VM* acc) {
   alignas(64) double l[kPairRowAlign];
   for (size_t m = 0; m < kMirrorVectors; ++m) hn::Store(acc[m], d, l + m * kMirrorLanes);
-  return ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]));
+  return sum_of_partials(l);
 }
 
 // out[k ldo] += sum_i W(i, j) Y(i, k) for k < K, and with kSum *sum += sum_i W(i, j), over the
@@ -242,6 +259,10 @@ void pair_block(const PairBlockArgs& args) { HWY_DYNAMIC_DISPATCH(PairBlockKerne
 void pair_mirror(const PairMirrorArgs& args) { HWY_DYNAMIC_DISPATCH(PairMirrorKernel)(args); }
 
 const char* pair_block_target() { return HWY_DYNAMIC_DISPATCH(KernelTargetName)(); }
+
+void reduce_column_sums(const double* col_sum, std::size_t cols, double* sum) {
+  for (std::size_t j = 0; j < cols; ++j) sum[j] = sum_of_partials(col_sum + j * kPairRowAlign);
+}
 
 }  // namespace safepilco::core
 #endif  // HWY_ONCE

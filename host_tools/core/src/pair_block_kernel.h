@@ -17,13 +17,22 @@ namespace safepilco::core {
 // Padding rows must have exponent -infinity (ea) and weight 0 (ba, T) so they add nothing.
 constexpr std::size_t kPairRowAlign = 8;
 
+// The fixed order every kPairRowAlign partial sums are added in (row i in partial sum i mod 8).
+inline double sum_of_partials(const double* l) {
+  static_assert(kPairRowAlign == 8, "eight partial sums");
+  return ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]));
+}
+
 // For i < rows (a multiple of kPairRowAlign), j < cols:
 //   L(i, j) = exp(ea[i] + eb[j] + sum_k X(i, k) Y(j, k))
 //   G(i, j) = L(i, j) (ba[i] bb[j] - T(i, j))      (T = 0 when t is null)
 // Column-major, element (i, j) of M at m[i + j * ldm]. Writes G (ld = rows), L when l is not
 // null (ld = rows), row_sum[i] = sum_j G(i, j), and when p is not null P(i, k) = sum_j G(i, j)
-// Y(j, k) (ld = ldp). std::exp semantics at the edges: NaN stays NaN, exponents above 706 give
-// +infinity, below -1000 give 0; within, Highway's Exp (at most 1 ulp from the exact value).
+// Y(j, k) (ld = ldp). When col_sum is not null, adds G(i, j) to col_sum[j * kPairRowAlign +
+// i mod kPairRowAlign]: partial column sums that add up over calls for successive row blocks, the
+// same bytes whatever the vector width (reduce_column_sums finishes them). std::exp semantics at
+// the edges: NaN stays NaN, exponents above 706 give +infinity, below -708 give 0 (std::exp: at
+// most 3e-308); within, at most 1 ulp from the exact value (Highway's polynomial).
 struct PairBlockArgs {
   std::size_t rows = 0, cols = 0, dims = 0;
   const double* x = nullptr;  // rows x dims, ld = ldx
@@ -41,9 +50,13 @@ struct PairBlockArgs {
   double* row_sum = nullptr;  // rows
   double* p = nullptr;        // rows x dims, ld = ldp, or null
   std::size_t ldp = 0;
+  double* col_sum = nullptr;  // cols x kPairRowAlign partial sums, added to, or null
 };
 
 void pair_block(const PairBlockArgs& args);
+
+// sum[j] = the kPairRowAlign partial sums of column j (pair_block's col_sum), added in a fixed order.
+void reduce_column_sums(const double* col_sum, std::size_t cols, double* sum);
 
 // The mirrored half of a symmetric pair matrix W whose row blocks of kPairRowAlign rows were
 // computed only up to their own diagonal block. W is stored in those row blocks: the block of
