@@ -36,6 +36,13 @@ void setup_pair(const GpMomentTape& tape, Eigen::Index a, Eigen::Index b, GpMome
   pair->t = 1.0 / std::sqrt(det);
 }
 
+// m with zero rows below it, n_pad rows in all.
+void pad_rows(const Eigen::MatrixXd& m, Eigen::Index n_pad, Eigen::MatrixXd* padded) {
+  padded->resize(n_pad, m.cols());
+  padded->topRows(m.rows()) = m;
+  padded->bottomRows(n_pad - m.rows()).setZero();
+}
+
 Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m) {
   const Eigen::Index n = m.rows();
   Eigen::VectorXd packed = Eigen::VectorXd::Zero(padded_rows(n) * m.cols());
@@ -56,17 +63,35 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   const Eigen::Index D = ii.cols();
   const Eigen::MatrixXd Q = 0.5 * pr->Xi;
   const double inf = std::numeric_limits<double>::infinity();
-  // exponent(i, j) = k_a(i) + k_b(j) + z' Q z, z = ii_i + ij_j, expanded.
+  // exponent(i, j) = k_a(i) + k_b(j) + z' Q z, z = ii_i + ij_j, expanded: iiQ2 = 2 ii Q, ea = k_a +
+  // ii Q ii', eb = k_b + ij Q ij' (pair_row_products, on copies padded with zero rows).
+  pad_rows(ii, n_pad, &ws->ii_pad);
+  pad_rows(ij, n_pad, &ws->ij_pad);
+  const Eigen::MatrixXd Q2 = 2.0 * Q;
   ws->iiQ2.resize(n_pad, D);
-  ws->iiQ2.topRows(n).noalias() = 2.0 * ii * Q;
-  ws->iiQ2.bottomRows(n_pad - n).setZero();
   ws->ea.resize(n_pad);
-  ws->ea.head(n) = tape.log_k.col(a) + 0.5 * ws->iiQ2.topRows(n).cwiseProduct(ii).rowwise().sum();
+  ws->eb.resize(n_pad);
+  PairRowProductArgs rp;
+  rp.rows = static_cast<size_t>(n_pad);
+  rp.dims = static_cast<size_t>(D);
+  rp.a = ws->ii_pad.data();
+  rp.lda = static_cast<size_t>(n_pad);
+  rp.m = Q2.data();
+  rp.am = ws->iiQ2.data();
+  rp.ldam = static_cast<size_t>(n_pad);
+  rp.quad = ws->ea.data();
+  pair_row_products(rp);
+  ws->ea.head(n) = tape.log_k.col(a) + 0.5 * ws->ea.head(n);
   ws->ea.tail(n_pad - n).setConstant(-inf);
+  rp.a = ws->ij_pad.data();
+  rp.m = Q.data();
+  rp.am = nullptr;
+  rp.quad = ws->eb.data();
+  pair_row_products(rp);
+  ws->eb.head(n) += tape.log_k.col(b);
   ws->ba.resize(n_pad);
   ws->ba.head(n) = gp.beta.col(a);
   ws->ba.tail(n_pad - n).setZero();
-  ws->eb = tape.log_k.col(b) + (ij * Q).cwiseProduct(ij).rowwise().sum();
   const auto beta_a = gp.beta.col(a), beta_b = gp.beta.col(b);
   ws->r.resize(n_pad);
   const bool mirror = symmetric && a == b;
@@ -143,11 +168,8 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     m.w = ws->W.data();
     m.row_sum = ws->r.data();
     if (gradient) {
-      ws->Ypad.resize(n_pad, D);
-      ws->Ypad.topRows(n) = ij;
-      ws->Ypad.bottomRows(n_pad - n).setZero();
       m.dims = static_cast<size_t>(D);
-      m.y = ws->Ypad.data();
+      m.y = ws->ij_pad.data();
       m.ldy = static_cast<size_t>(n_pad);
       m.p = ws->P1.data();
       m.ldp = static_cast<size_t>(n_pad);
@@ -182,9 +204,26 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   const auto& nu = tape.nu;
   const Eigen::VectorXd r = t * ws->r.head(n), cc = t * ws->c;
   const Eigen::MatrixXd P1 = t * ws->P1.topRows(n);
-  const Eigen::MatrixXd cross = ii.transpose() * P1;
-  const Eigen::MatrixXd dQ =
-      ii.transpose() * r.asDiagonal() * ii + ij.transpose() * cc.asDiagonal() * ij + cross + cross.transpose();
+  // dQ = ii' diag(r) ii + ij' diag(c) ij + ii' P1 + P1' ii, t times, as the symmetric part of
+  // M = ii' (diag(r) ii + 2 P1) + ij' diag(c) ij (padding rows: r, c, P1 and the copies are 0).
+  Eigen::MatrixXd& Wm = ws->dq_rows;
+  Eigen::MatrixXd M1(D, D), M2(D, D);
+  PairColumnDotArgs cd;
+  cd.rows = static_cast<size_t>(n_pad);
+  cd.dims = static_cast<size_t>(D);
+  cd.ldz = cd.ldw = static_cast<size_t>(n_pad);
+  Wm = ws->r.asDiagonal() * ws->ii_pad + 2.0 * ws->P1;
+  cd.z = ws->ii_pad.data();
+  cd.w = Wm.data();
+  cd.out = M1.data();
+  pair_column_dots(cd);
+  Wm.topRows(n) = ws->c.asDiagonal() * ij;
+  Wm.bottomRows(n_pad - n).setZero();
+  cd.z = ws->ij_pad.data();
+  cd.out = M2.data();
+  pair_column_dots(cd);
+  const Eigen::MatrixXd M = M1 + M2;
+  const Eigen::MatrixXd dQ = (0.5 * t) * (M + M.transpose());
   const Eigen::VectorXd ila = tape.inv_lambda.col(a), ilb = tape.inv_lambda.col(b);
   const Eigen::VectorXd g = 2.0 * Q * (ii.transpose() * r + ij.transpose() * cc);
   GpMomentTape::PairGradient& u = pr->unit;

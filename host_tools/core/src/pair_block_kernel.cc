@@ -241,6 +241,52 @@ void PairMirrorKernel(const PairMirrorArgs& args) {
   }
 }
 
+void PairRowProductsKernel(const PairRowProductArgs& args) {
+  const PairRowProductArgs a = args;
+  const D d;
+  for (size_t r0 = 0; r0 < a.rows; r0 += hn::Lanes(d)) {
+    V quad = hn::Zero(d);
+    for (size_t l = 0; l < a.dims; ++l) {
+      V v = hn::Zero(d);
+      for (size_t k = 0; k < a.dims; ++k)
+        v = hn::MulAdd(hn::LoadU(d, a.a + r0 + k * a.lda), hn::Set(d, a.m[k + l * a.dims]), v);
+      if (a.am) hn::StoreU(v, d, a.am + r0 + l * a.ldam);
+      quad = hn::MulAdd(v, hn::LoadU(d, a.a + r0 + l * a.lda), quad);
+    }
+    hn::StoreU(quad, d, a.quad + r0);
+  }
+}
+
+// Four of out's columns per pass over Z's column k: one load of Z serves four products.
+template <int K>
+HWY_INLINE void ColumnDots(DM d, const PairColumnDotArgs& a, size_t k, size_t l0) {
+  VM acc[K][kMirrorVectors];
+  for (int q = 0; q < K; ++q) {
+    for (size_t m = 0; m < kMirrorVectors; ++m) acc[q][m] = hn::Zero(d);
+  }
+  const double* z = a.z + k * a.ldz;
+  for (size_t i = 0; i < a.rows; i += kPairRowAlign) {
+    for (size_t m = 0; m < kMirrorVectors; ++m) {
+      const size_t r = i + m * kMirrorLanes;
+      const VM zv = hn::LoadU(d, z + r);
+      for (int q = 0; q < K; ++q) {
+        acc[q][m] = hn::MulAdd(zv, hn::LoadU(d, a.w + r + (l0 + static_cast<size_t>(q)) * a.ldw), acc[q][m]);
+      }
+    }
+  }
+  for (int q = 0; q < K; ++q) a.out[k + (l0 + static_cast<size_t>(q)) * a.dims] = ReducePartialSums(d, acc[q]);
+}
+
+void PairColumnDotsKernel(const PairColumnDotArgs& args) {
+  const PairColumnDotArgs a = args;
+  const DM d;
+  for (size_t k = 0; k < a.dims; ++k) {
+    size_t l = 0;
+    for (; l + 4 <= a.dims; l += 4) ColumnDots<4>(d, a, k, l);
+    for (; l < a.dims; ++l) ColumnDots<1>(d, a, k, l);
+  }
+}
+
 const char* KernelTargetName() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -252,11 +298,17 @@ namespace safepilco::core {
 
 HWY_EXPORT(PairBlockKernel);
 HWY_EXPORT(PairMirrorKernel);
+HWY_EXPORT(PairRowProductsKernel);
+HWY_EXPORT(PairColumnDotsKernel);
 HWY_EXPORT(KernelTargetName);
 
 void pair_block(const PairBlockArgs& args) { HWY_DYNAMIC_DISPATCH(PairBlockKernel)(args); }
 
 void pair_mirror(const PairMirrorArgs& args) { HWY_DYNAMIC_DISPATCH(PairMirrorKernel)(args); }
+
+void pair_row_products(const PairRowProductArgs& args) { HWY_DYNAMIC_DISPATCH(PairRowProductsKernel)(args); }
+
+void pair_column_dots(const PairColumnDotArgs& args) { HWY_DYNAMIC_DISPATCH(PairColumnDotsKernel)(args); }
 
 const char* pair_block_target() { return HWY_DYNAMIC_DISPATCH(KernelTargetName)(); }
 

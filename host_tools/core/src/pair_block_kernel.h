@@ -78,6 +78,37 @@ struct PairMirrorArgs {
 
 void pair_mirror(const PairMirrorArgs& args);
 
+// The pair's rank-D set-up: for i < rows (a multiple of kPairRowAlign), AM(i, l) = sum_k A(i, k)
+// M(k, l) (M dims x dims, column-major, ld = dims; written when am is not null, ld = ldam) and
+// quad[i] = sum_l AM(i, l) A(i, l). Every row's sums run over k and l in order: the same bytes on
+// every instruction set with FMA.
+struct PairRowProductArgs {
+  std::size_t rows = 0, dims = 0;
+  const double* a = nullptr;  // rows x dims, ld = lda
+  std::size_t lda = 0;
+  const double* m = nullptr;  // dims x dims
+  double* am = nullptr;       // rows x dims, ld = ldam, or null
+  std::size_t ldam = 0;
+  double* quad = nullptr;  // rows
+};
+
+void pair_row_products(const PairRowProductArgs& args);
+
+// The pair's D x D reductions: out(k, l) = sum_{i < rows} Z(i, k) W(i, l) for k, l < dims (rows a
+// multiple of kPairRowAlign; out column-major, ld = dims), each over kPairRowAlign partial sums
+// (row i in partial sum i mod kPairRowAlign) added by sum_of_partials: the same bytes on every
+// instruction set with FMA.
+struct PairColumnDotArgs {
+  std::size_t rows = 0, dims = 0;
+  const double* z = nullptr;  // rows x dims, ld = ldz
+  std::size_t ldz = 0;
+  const double* w = nullptr;  // rows x dims, ld = ldw
+  std::size_t ldw = 0;
+  double* out = nullptr;  // dims x dims
+};
+
+void pair_column_dots(const PairColumnDotArgs& args);
+
 // The instruction set the kernel runs with on this machine (e.g. "AVX3" = AVX-512, "AVX2"), for
 // run records: results can differ in the last bits between machines with and without FMA.
 const char* pair_block_target();
