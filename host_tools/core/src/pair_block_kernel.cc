@@ -40,24 +40,35 @@ HWY_INLINE V ExpLikeStd(D d, V x) {
   return hn::IfThenElse(hn::Gt(x, highest), hn::Set(d, HUGE_VAL), edges);
 }
 
-// For each column j: v = e(j) + sum over the K columns k0 .. k0 + K of X (the chunk's rows at x)
-// times Y(j, k), handed to sink(j, v).
-template <int K, class Sink>
+// The exponent's and P's k in groups of 8, 4, 2 and 1 (the largest that fits first): a group's
+// columns of X (or P's accumulators) stay in registers while the pass runs over every column j.
+size_t BlockGroupOf(size_t left) { return left >= 8 ? 8 : left >= 4 ? 4 : left >= 2 ? 2 : 1; }
+
+// For each column j: v = start(j) + sum over the K columns k0 .. k0 + K of X (the chunk's rows at
+// x) times Y(j, k), k in order, handed to sink(j, v).
+template <int K, class Start, class Sink>
 HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const double* HWY_RESTRICT y, size_t ldy,
-                            size_t cols, const double* e, size_t lde, const Sink& sink) {
-  static_assert(K == 1 || K == 2 || K == 4, "groups of 4, 2 and 1 columns");
-  const V x0 = hn::LoadU(d, x);
-  const V x1 = K > 1 ? hn::LoadU(d, x + ldx) : hn::Zero(d);
-  const V x2 = K > 2 ? hn::LoadU(d, x + 2 * ldx) : hn::Zero(d);
-  const V x3 = K > 2 ? hn::LoadU(d, x + 3 * ldx) : hn::Zero(d);
+                            size_t cols, const Start& start, const Sink& sink) {
+  V xk[K];
+  for (int k = 0; k < K; ++k) xk[k] = hn::LoadU(d, x + static_cast<size_t>(k) * ldx);
   for (size_t j = 0; j < cols; ++j) {
-    V v = hn::MulAdd(x0, hn::Set(d, y[j]), hn::LoadU(d, e + j * lde));
-    if (K > 1) v = hn::MulAdd(x1, hn::Set(d, y[j + ldy]), v);
-    if (K > 2) {
-      v = hn::MulAdd(x2, hn::Set(d, y[j + 2 * ldy]), v);
-      v = hn::MulAdd(x3, hn::Set(d, y[j + 3 * ldy]), v);
-    }
+    V v = start(j);
+    for (int k = 0; k < K; ++k) v = hn::MulAdd(xk[k], hn::Set(d, y[j + static_cast<size_t>(k) * ldy]), v);
     sink(j, v);
+  }
+}
+
+template <class Start, class Sink>
+HWY_INLINE void AddGroup(size_t group, D d, const double* HWY_RESTRICT x, size_t ldx, const double* HWY_RESTRICT y,
+                         size_t ldy, size_t cols, const Start& start, const Sink& sink) {
+  if (group == 8) {
+    AddProducts<8>(d, x, ldx, y, ldy, cols, start, sink);
+  } else if (group == 4) {
+    AddProducts<4>(d, x, ldx, y, ldy, cols, start, sink);
+  } else if (group == 2) {
+    AddProducts<2>(d, x, ldx, y, ldy, cols, start, sink);
+  } else {
+    AddProducts<1>(d, x, ldx, y, ldy, cols, start, sink);
   }
 }
 
@@ -65,28 +76,19 @@ HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const
 template <int K>
 HWY_INLINE void StoreProducts(D d, const double* HWY_RESTRICT g, size_t ldg, const double* HWY_RESTRICT y, size_t ldy,
                               size_t cols, double* HWY_RESTRICT p, size_t ldp) {
-  static_assert(K == 1 || K == 2 || K == 4, "groups of 4, 2 and 1 columns");
-  V p0 = hn::Zero(d), p1 = hn::Zero(d), p2 = hn::Zero(d), p3 = hn::Zero(d);
+  V pk[K];
+  for (int k = 0; k < K; ++k) pk[k] = hn::Zero(d);
   for (size_t j = 0; j < cols; ++j) {
     const V gj = hn::LoadU(d, g + j * ldg);
-    p0 = hn::MulAdd(gj, hn::Set(d, y[j]), p0);
-    if (K > 1) p1 = hn::MulAdd(gj, hn::Set(d, y[j + ldy]), p1);
-    if (K > 2) {
-      p2 = hn::MulAdd(gj, hn::Set(d, y[j + 2 * ldy]), p2);
-      p3 = hn::MulAdd(gj, hn::Set(d, y[j + 3 * ldy]), p3);
-    }
+    for (int k = 0; k < K; ++k) pk[k] = hn::MulAdd(gj, hn::Set(d, y[j + static_cast<size_t>(k) * ldy]), pk[k]);
   }
-  hn::StoreU(p0, d, p);
-  if (K > 1) hn::StoreU(p1, d, p + ldp);
-  if (K > 2) {
-    hn::StoreU(p2, d, p + 2 * ldp);
-    hn::StoreU(p3, d, p + 3 * ldp);
-  }
+  for (int k = 0; k < K; ++k) hn::StoreU(pk[k], d, p + static_cast<size_t>(k) * ldp);
 }
 
-// Chunk by chunk (rows r0 .. r0 + N): the exponent, the k in groups so that one load and store
-// of the chunk serves up to four products, the last group going straight on to exp and G; then
-// P. The chunk's values stay in L1 between passes.
+// Chunk by chunk (rows r0 .. r0 + N): the exponent, its k in groups (one load and store of the
+// chunk's partial exponents per group of up to eight products), the first group starting from
+// ea + eb and the last going straight on to exp and G; then P. The chunk's values stay in L1
+// between passes.
 void PairBlockKernel(const PairBlockArgs& args) {
   const PairBlockArgs a = args;  // locals: the stores below cannot alias them
   const D d;
@@ -95,11 +97,12 @@ void PairBlockKernel(const PairBlockArgs& args) {
   for (size_t r0 = 0; r0 < a.rows; r0 += N) {
     double* HWY_RESTRICT g = a.g + r0;  // column j of the chunk at g + j * ld
     const V ea = hn::LoadU(d, a.ea + r0);
-    for (size_t j = 0; j < a.cols; ++j) hn::StoreU(hn::Add(ea, hn::Set(d, a.eb[j])), d, g + j * ld);
     const V ba = hn::LoadU(d, a.ba + r0);
     // Even and odd columns summed apart: half the rounding error of one running sum (gp0's trace
     // term cancels large terms) and half the dependency chain.
     V row_sum_even = hn::Zero(d), row_sum_odd = hn::Zero(d);
+    const auto from_e = [&](size_t j) { return hn::Add(ea, hn::Set(d, a.eb[j])); };
+    const auto from_g = [&](size_t j) { return hn::LoadU(d, g + j * ld); };
     const auto store = [&](size_t j, V v) { hn::StoreU(v, d, g + j * ld); };
     const auto finish = [&](size_t j, V e) {
       const V l = ExpLikeStd(d, e);
@@ -118,35 +121,40 @@ void PairBlockKernel(const PairBlockArgs& args) {
         row_sum_odd = hn::Add(row_sum_odd, gj);
       }
     };
-    // The exponent's k in groups of four, then a two and a one as needed; the last group
-    // finishes the column.
     for (size_t k = 0; k < a.dims;) {
-      const size_t group = a.dims - k >= 4 ? 4 : a.dims - k >= 2 ? 2 : 1;
+      const size_t group = BlockGroupOf(a.dims - k);
       const double* x = a.x + r0 + k * a.ldx;
       const double* y = a.y + k * a.ldy;
-      const bool last = k + group == a.dims;
-      if (group == 4) {
-        last ? AddProducts<4>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, finish)
-             : AddProducts<4>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, store);
-      } else if (group == 2) {
-        last ? AddProducts<2>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, finish)
-             : AddProducts<2>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, store);
+      const bool first = k == 0, last = k + group == a.dims;
+      if (first && last) {
+        AddGroup(group, d, x, a.ldx, y, a.ldy, a.cols, from_e, finish);
+      } else if (first) {
+        AddGroup(group, d, x, a.ldx, y, a.ldy, a.cols, from_e, store);
+      } else if (last) {
+        AddGroup(group, d, x, a.ldx, y, a.ldy, a.cols, from_g, finish);
       } else {
-        AddProducts<1>(d, x, a.ldx, y, a.ldy, a.cols, g, ld, finish);
+        AddGroup(group, d, x, a.ldx, y, a.ldy, a.cols, from_g, store);
       }
       k += group;
     }
     hn::StoreU(hn::Add(row_sum_even, row_sum_odd), d, a.row_sum + r0);
 
     if (!a.p) continue;
-    size_t k = 0;
-    for (; k + 4 <= a.dims; k += 4)
-      StoreProducts<4>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
-    if (k + 2 <= a.dims) {
-      StoreProducts<2>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
-      k += 2;
+    for (size_t k = 0; k < a.dims;) {
+      const size_t group = BlockGroupOf(a.dims - k);
+      const double* y = a.y + k * a.ldy;
+      double* p = a.p + r0 + k * a.ldp;
+      if (group == 8) {
+        StoreProducts<8>(d, g, ld, y, a.ldy, a.cols, p, a.ldp);
+      } else if (group == 4) {
+        StoreProducts<4>(d, g, ld, y, a.ldy, a.cols, p, a.ldp);
+      } else if (group == 2) {
+        StoreProducts<2>(d, g, ld, y, a.ldy, a.cols, p, a.ldp);
+      } else {
+        StoreProducts<1>(d, g, ld, y, a.ldy, a.cols, p, a.ldp);
+      }
+      k += group;
     }
-    if (k < a.dims) StoreProducts<1>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
   }
 }
 
