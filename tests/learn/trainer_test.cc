@@ -4,6 +4,7 @@
 #include "safepilco/learn/trainer.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -165,6 +166,39 @@ TEST(Trainer, UncertifiedOptimumFallsBackToTheBestCertifiedPolicyEvaluated) {
   }
   EXPECT_GT(fallbacks, 0) << "no optimum was uncertified: the test exercises nothing";
   EXPECT_EQ(r.state.violation_steps, 0);
+}
+
+// As many policy runs as threads are optimised at the same time, each on its own copy of the
+// objective; the run is the one of optimising them in turn, the certified fallback included.
+TEST(Trainer, ConcurrentPolicyRunsGiveTheRunOfRunsInTurn) {
+  TaskConfig task = small_cars_task();
+  task.xi0 = 1e-6;  // fallbacks happen (the test above)
+  task.xi_decrease = 1.0;
+  task.policy_restarts = 2;
+  const int threads_before = omp_get_max_threads();
+  const auto run_on = [&](int threads) {
+    omp_set_num_threads(threads);
+    CountingEnv env = cars();
+    return train(task, env, {});
+  };
+  const RunResult in_turn = run_on(1), concurrent = run_on(2);
+  omp_set_num_threads(threads_before);
+  ASSERT_EQ(concurrent.state.log.size(), in_turn.state.log.size());
+  int fallbacks = 0;
+  for (std::size_t i = 0; i < in_turn.state.log.size(); ++i) {
+    const IterationLog &a = in_turn.state.log[i], &b = concurrent.state.log[i];
+    EXPECT_EQ(b.policy.evaluations, a.policy.evaluations) << "iteration " << i;
+    EXPECT_EQ(b.policy.best_run, a.policy.best_run) << "iteration " << i;
+    EXPECT_EQ(b.policy.best_objective, a.policy.best_objective) << "iteration " << i;
+    EXPECT_EQ(b.policy.certified_fallback, a.policy.certified_fallback) << "iteration " << i;
+    EXPECT_EQ(b.predicted_return, a.predicted_return) << "iteration " << i;
+    EXPECT_EQ(b.predicted_risk, a.predicted_risk) << "iteration " << i;
+    EXPECT_EQ(b.verdict, a.verdict) << "iteration " << i;
+    fallbacks += a.policy.certified_fallback;
+  }
+  EXPECT_EQ(concurrent.state.policy_params, in_turn.state.policy_params);
+  EXPECT_EQ(concurrent.state.data.inputs(), in_turn.state.data.inputs());
+  EXPECT_GT(fallbacks, 0) << "no fallback: the certified policies' merge is not exercised";
 }
 
 TEST(Trainer, PlainPilcoAlwaysExecutes) {

@@ -1,12 +1,15 @@
-// The one optimiser layer: convergence, restarts, failure containment, limits and budget.
+// The one optimiser layer: convergence, restarts, failure containment, limits, budget and
+// concurrent runs.
 #include "safepilco/optimiser/minimise.h"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace safepilco::optimiser {
 namespace {
@@ -145,6 +148,119 @@ TEST(Minimise, ANonFiniteStartEndsOnlyItsRun) {
   EXPECT_NEAR(r.x(0), 1.0, 1e-6);
 }
 
+// Run r minimises a shifted Rosenbrock (its own minimum) that fails for some points, with state
+// of its own (an evaluation counter); runs 1 and 3 have the same loss and start, so they tie.
+LossFunction run_loss(int run, std::vector<int>* calls) {
+  return [run, calls](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    ++(*calls)[static_cast<std::size_t>(run)];
+    if (run == 2 && x(0) > 0.9) throw std::runtime_error("cholesky failed");
+    const double offset = run == 1 || run == 3 ? 0.25 : 1.0 + run;
+    return rosenbrock(x, g) + offset;
+  };
+}
+
+Result run_four(int concurrent, std::vector<int>* calls,
+                const std::function<void(const Progress&)>& on_evaluation = {}) {
+  Options options;
+  options.max_iterations = 60;
+  options.runs = 4;
+  options.concurrent_runs = concurrent;
+  calls->assign(4, 0);
+  return minimise([calls](int run) { return run_loss(run, calls); }, Eigen::Vector2d(-1.2, 1.0),
+                  [](int run) { return Eigen::VectorXd(Eigen::Vector2d(run == 2 ? 0.6 : 0.3, -0.5)); }, options,
+                  on_evaluation);
+}
+
+TEST(Minimise, ConcurrentRunsGiveTheResultOfRunsInTurn) {
+  std::vector<int> calls_in_turn, calls;
+  const Result in_turn = run_four(1, &calls_in_turn);
+  EXPECT_EQ(in_turn.best_run, 1) << "runs 1 and 3 tie: the earliest is kept";
+  EXPECT_FALSE(in_turn.failures.empty());
+  for (int concurrent : {2, 3, 4, 8}) {
+    const Result r = run_four(concurrent, &calls);
+    EXPECT_EQ(calls, calls_in_turn) << concurrent << ": every run made its own evaluations";
+    EXPECT_EQ(r.x, in_turn.x) << concurrent;
+    EXPECT_EQ(r.loss, in_turn.loss) << concurrent;
+    EXPECT_EQ(r.best_run, in_turn.best_run) << concurrent;
+    EXPECT_EQ(r.iterations, in_turn.iterations) << concurrent;
+    EXPECT_EQ(r.evaluations, in_turn.evaluations) << concurrent;
+    EXPECT_EQ(r.failures, in_turn.failures) << concurrent << ": in run order";
+    ASSERT_EQ(r.runs.size(), in_turn.runs.size()) << concurrent;
+    for (std::size_t i = 0; i < r.runs.size(); ++i) {
+      EXPECT_EQ(r.runs[i].evaluations, in_turn.runs[i].evaluations) << concurrent << " run " << i;
+      EXPECT_EQ(r.runs[i].best_loss, in_turn.runs[i].best_loss) << concurrent << " run " << i;
+      EXPECT_EQ(r.runs[i].stop_reason, in_turn.runs[i].stop_reason) << concurrent << " run " << i;
+    }
+  }
+}
+
+TEST(Minimise, ConcurrentRunsOverlapAndReportOneAtATime) {
+  // Each evaluation sleeps, so two runs on two threads overlap whatever the machine's load.
+  std::atomic<int> in_flight{0}, most_in_flight{0}, in_hook{0};
+  bool hook_reentered = false;
+  const LossFactory make_loss = [&](int) -> LossFunction {
+    return [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+      const int now = ++in_flight;
+      int seen = most_in_flight;
+      while (now > seen && !most_in_flight.compare_exchange_weak(seen, now)) {
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      --in_flight;
+      return rosenbrock(x, g);
+    };
+  };
+  Options options;
+  options.max_iterations = 5;
+  options.runs = 2;
+  options.concurrent_runs = 2;
+  const Result r = minimise(
+      make_loss, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::VectorXd(Eigen::Vector2d(0.5, 0.5)); }, options,
+      [&](const Progress&) {
+        if (++in_hook > 1) hook_reentered = true;
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        --in_hook;
+      });
+  EXPECT_EQ(most_in_flight.load(), 2) << "the two runs ran at the same time";
+  EXPECT_FALSE(hook_reentered) << "the progress hook is called from one thread at a time";
+  EXPECT_EQ(r.runs.size(), 2u);
+}
+
+struct Interrupt {};  // like the CLI's: not a std::exception
+
+TEST(Minimise, AnInterruptFromOneRunStopsTheOthersAndIsRethrown) {
+  // Evaluations of 1 ms: run 0 is interrupted at its third, by then run 1 (on the other thread)
+  // has made a few of its 60 or more, and runs 2 and 3 never start.
+  std::vector<int> calls(4, 0);
+  const LossFactory make_loss = [&](int run) -> LossFunction {
+    return [&calls, run](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+      ++calls[static_cast<std::size_t>(run)];
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      return rosenbrock(x, g);
+    };
+  };
+  Options options;
+  options.max_iterations = 60;
+  options.runs = 4;
+  options.concurrent_runs = 2;
+  const auto interrupt_run_0 = [](const Progress& p) {
+    if (p.run == 0 && p.evaluation == 3) throw Interrupt{};
+  };
+  EXPECT_THROW(minimise(
+                   make_loss, Eigen::Vector2d(-1.2, 1.0),
+                   [](int) { return Eigen::VectorXd(Eigen::Vector2d(0.5, 0.5)); }, options, interrupt_run_0),
+               Interrupt);
+  EXPECT_EQ(calls[0], 3);
+  EXPECT_LT(calls[1], 30) << "run 1 stopped at its next evaluation";
+  EXPECT_EQ(calls[2] + calls[3], 0) << "no run starts after an interrupt";
+}
+
+TEST(Minimise, RunsSharingOneLossCannotBeConcurrent) {
+  Options options;
+  options.runs = 2;
+  options.concurrent_runs = 2;
+  EXPECT_THROW(minimise(rosenbrock, Eigen::Vector2d(0, 0), {}, options), std::invalid_argument);
+}
+
 TEST(Minimise, RejectsBadOptions) {
   Options options;
   options.runs = 0;
@@ -157,6 +273,9 @@ TEST(Minimise, RejectsBadOptions) {
   EXPECT_THROW(minimise(rosenbrock, Eigen::Vector2d(0, 0), {}, options), std::invalid_argument);
   options.max_iterations = 1;
   options.max_evaluations = -1;
+  EXPECT_THROW(minimise(rosenbrock, Eigen::Vector2d(0, 0), {}, options), std::invalid_argument);
+  options.max_evaluations = 0;
+  options.concurrent_runs = 0;
   EXPECT_THROW(minimise(rosenbrock, Eigen::Vector2d(0, 0), {}, options), std::invalid_argument);
 }
 

@@ -1,5 +1,7 @@
 #include "safepilco/learn/trainer.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -42,6 +44,21 @@ bool symmetric_psd(const Eigen::MatrixXd& S) {
 }
 
 int or_default(int value, int fallback) { return value > 0 ? value : fallback; }
+
+// Policy runs optimised at the same time: one per thread when the runs fill the threads evenly,
+// so that each evaluation runs whole on one thread: none of the pair loop's hand-offs and serial
+// parts, which cost most at small n (the swimmer's first iteration, n = 150, gained 1.5x from a
+// second thread, its last, n = 360, 1.8x). Otherwise one after the other, each evaluation using
+// every thread. The result is the same either way (optimiser::minimise).
+int concurrent_policy_runs(int runs) {
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  return threads > 1 && runs % threads == 0 ? threads : 1;
+#else
+  (void)runs;
+  return 1;
+#endif
+}
 
 bool uses_normalised_weights(const RewardSpec& reward) {
   return reward.weights_normalised || std::any_of(reward.parts.begin(), reward.parts.end(),
@@ -366,22 +383,54 @@ class Trainer {
     if (pl.start >= 0) state_.policy_params = state_.executed_params[static_cast<std::size_t>(pl.start)];
   }
 
+  core::PredictionNoise planning_noise() const {
+    return task_.predict_with_noise ? core::PredictionNoise::kWithNoise : core::PredictionNoise::kLatent;
+  }
+
+  // The best policy (by J) among those a run evaluated that the model certifies.
+  struct CertifiedPolicy {
+    Eigen::VectorXd params;
+    double objective = -HUGE_VAL;
+  };
+
   Prediction optimise_policy(IterationLog& log, PlanningObjective& objective) {
     const auto start = Clock::now();
     const int it = log.iteration;
     const bool safe = task_.mode == Mode::kSafePilco;
-    // The best policy (by J) among those evaluated that the model certifies: when the optimum
-    // trades safety for return (a relaxed xi), this one runs instead of blocking the episode.
-    Eigen::VectorXd certified_params;
-    double certified_objective = -HUGE_VAL;
-    const optimiser::LossFunction loss = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
-      const Prediction p = objective.evaluate(theta, true);
-      if (safe && certified(p.risk, task_.epsilon) && p.objective > certified_objective) {
-        certified_params = theta;
-        certified_objective = p.objective;
+    const int runs = task_.policy_restarts;
+    optimiser::Options options;
+    options.max_iterations = task_.policy_maxiter;
+    options.runs = runs;
+    options.concurrent_runs = concurrent_policy_runs(runs);
+    options.time_budget_s = task_.policy_time_budget_s;
+    // Runs at the same time each evaluate their own objective on their own copy of the controller
+    // (run 0 the given one); one after the other they share it.
+    std::vector<std::unique_ptr<TrainableController>> run_controllers;
+    std::vector<std::unique_ptr<PlanningObjective>> run_objectives;
+    // When the optimum trades safety for return (a relaxed xi), the best certified policy runs
+    // instead of blocking the episode; kept per run and merged in run order, so the choice does
+    // not depend on which runs ran at the same time.
+    std::vector<CertifiedPolicy> certified_by_run(static_cast<std::size_t>(runs));
+    const optimiser::LossFactory make_loss = [&](int run) -> optimiser::LossFunction {
+      PlanningObjective* own = &objective;
+      if (options.concurrent_runs > 1 && run > 0) {
+        run_controllers.push_back(controller_->clone());
+        run_objectives.push_back(std::make_unique<PlanningObjective>(*model_, *run_controllers.back(), *reward_,
+                                                                     planning_region_, initial_states_, task_.horizon,
+                                                                     safe, planning_noise()));
+        run_objectives.back()->set_xi(objective.xi());
+        own = run_objectives.back().get();
       }
-      grad = -p.gradient;
-      return -p.objective;
+      CertifiedPolicy* best_certified = &certified_by_run[static_cast<std::size_t>(run)];
+      return [this, own, best_certified, safe](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
+        const Prediction p = own->evaluate(theta, true);
+        if (safe && certified(p.risk, task_.epsilon) && p.objective > best_certified->objective) {
+          best_certified->params = theta;
+          best_certified->objective = p.objective;
+        }
+        grad = -p.gradient;
+        return -p.objective;
+      };
     };
     const optimiser::RestartFunction restart = [&](int run) {
       envs::Rng rng(seed(kPolicyRestart, static_cast<std::uint64_t>(it) * 1024u + static_cast<std::uint64_t>(run)));
@@ -389,16 +438,17 @@ class Trainer {
       controller_->randomise(rng);
       return controller_->params();
     };
-    optimiser::Options options;
-    options.max_iterations = task_.policy_maxiter;
-    options.runs = task_.policy_restarts;
-    options.time_budget_s = task_.policy_time_budget_s;
     PolicyOptimisationLog& pl = log.policy;
     if (task_.policy_start == PolicyStart::kBestExecuted) choose_start(objective, pl);
     const optimiser::Result r =
-        optimiser::minimise(loss, state_.policy_params, restart, options, [&](const optimiser::Progress& p) {
+        optimiser::minimise(make_loss, state_.policy_params, restart, options, [&](const optimiser::Progress& p) {
           progress({Phase::kPolicyOptimisation, it, task_.N, p.run, p.evaluation, -p.best_loss, 0});
         });
+    CertifiedPolicy best_certified;
+    for (const CertifiedPolicy& c : certified_by_run) {
+      if (c.objective > best_certified.objective) best_certified = c;  // strict: the earliest run on ties
+    }
+    const Eigen::VectorXd& certified_params = best_certified.params;
     state_.policy_params = r.x;
     pl.runs = static_cast<int>(r.runs.size());
     pl.evaluations = r.evaluations;
@@ -453,10 +503,8 @@ class Trainer {
     fit_model(log);
     log.model.data_points = static_cast<int>(state_.data.size());
     const bool safe = task_.mode == Mode::kSafePilco;
-    const core::PredictionNoise noise =
-        task_.predict_with_noise ? core::PredictionNoise::kWithNoise : core::PredictionNoise::kLatent;
     PlanningObjective objective(*model_, *controller_, *reward_, planning_region_, initial_states_, task_.horizon, safe,
-                                noise);
+                                planning_noise());
     objective.set_xi(state_.xi);
     const Prediction p = optimise_policy(log, objective);
     prediction_.reset();

@@ -2,9 +2,13 @@
 
 #include <LBFGS.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 namespace safepilco::optimiser {
@@ -12,26 +16,45 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::size_t kMaxFailureMessages = 3;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Thrown through LBFGSpp to end a run; the best point is already recorded.
 struct Stop {
   const char* reason;
 };
 
-// The function object LBFGSpp minimises: guards every evaluation and remembers the best point.
+// What one run leaves behind, merged into the Result in run order.
+struct RunOutcome {
+  bool started = false;
+  RunReport report{0, 0, 0, 0.0, kInf, ""};
+  Eigen::VectorXd best_x;
+  double best = kInf;
+  std::vector<std::string> failures;
+  std::exception_ptr error;  // neither a Stop nor a std::exception: rethrown by minimise
+};
+
+// What the runs share: the deadline, the progress hook (one caller at a time) with the best loss
+// over the runs so far, and the signal to stop.
+struct SharedState {
+  explicit SharedState(const std::function<void(const Progress&)>& hook) : on_evaluation(hook) {}
+  std::optional<Clock::time_point> deadline;
+  const std::function<void(const Progress&)>& on_evaluation;
+  std::mutex progress_mutex;
+  double best_loss = kInf;  // under progress_mutex
+  std::atomic<bool> stop_all{false};
+  std::atomic<bool> budget_hit{false};
+};
+
+// The function object LBFGSpp minimises: guards every evaluation and remembers the run's best point.
 class GuardedLoss {
  public:
-  GuardedLoss(const LossFunction& loss, int run, const Options& options, std::optional<Clock::time_point> deadline,
-              const std::function<void(const Progress&)>& on_evaluation, Result& result)
-      : loss_(loss),
-        run_(run),
-        options_(options),
-        deadline_(deadline),
-        on_evaluation_(on_evaluation),
-        result_(result) {}
+  GuardedLoss(const LossFunction& loss, int run, const Options& options, SharedState& shared, RunOutcome& outcome)
+      : loss_(loss), run_(run), options_(options), shared_(shared), outcome_(outcome) {}
 
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
-    if (deadline_ && Clock::now() >= *deadline_) throw Stop{"time_budget"};
+    RunReport& report = outcome_.report;
+    if (shared_.stop_all) throw Stop{"stopped"};
+    if (shared_.deadline && Clock::now() >= *shared_.deadline) throw Stop{"time_budget"};
     if (options_.max_evaluations > 0 && report.evaluations >= options_.max_evaluations) throw Stop{"max_evaluations"};
     ++report.evaluations;
     double value;
@@ -41,32 +64,32 @@ class GuardedLoss {
     } catch (const std::exception& e) {
       ++report.failed_evaluations;
       if (report.failed_evaluations <= static_cast<int>(kMaxFailureMessages))
-        result_.failures.push_back("run " + std::to_string(run_) + ": " + e.what());
+        outcome_.failures.push_back("run " + std::to_string(run_) + ": " + e.what());
       grad.setZero();
-      value = std::numeric_limits<double>::infinity();
+      value = kInf;
     }
     if (report.evaluations == 1) report.start_loss = value;
     if (value < report.best_loss) report.best_loss = value;
-    if (value < result_.loss) {
-      result_.loss = value;
-      result_.x = x;
-      result_.best_run = run_;
+    if (value < outcome_.best) {
+      outcome_.best = value;
+      outcome_.best_x = x;
     }
-    if (on_evaluation_) on_evaluation_({run_, report.evaluations, value, result_.loss});
+    if (shared_.on_evaluation) {
+      const std::lock_guard<std::mutex> lock(shared_.progress_mutex);
+      if (value < shared_.best_loss) shared_.best_loss = value;
+      shared_.on_evaluation({run_, report.evaluations, value, shared_.best_loss});
+    }
     // There is no direction to follow from a start the loss cannot be computed at.
     if (report.evaluations == 1 && !std::isfinite(value)) throw Stop{"start_not_finite"};
     return value;
   }
 
-  RunReport report{0, 0, 0, 0.0, std::numeric_limits<double>::infinity(), ""};
-
  private:
   const LossFunction& loss_;
   int run_;
   const Options& options_;
-  std::optional<Clock::time_point> deadline_;
-  const std::function<void(const Progress&)>& on_evaluation_;
-  Result& result_;
+  SharedState& shared_;
+  RunOutcome& outcome_;
 };
 
 void validate(const Options& options) {
@@ -76,23 +99,12 @@ void validate(const Options& options) {
   require(options.max_iterations >= 1, "max_iterations must be >= 1");
   require(options.max_evaluations >= 0, "max_evaluations must be >= 0");
   require(options.runs >= 1, "runs must be >= 1");
+  require(options.concurrent_runs >= 1, "concurrent_runs must be >= 1");
   require(!options.time_budget_s || *options.time_budget_s > 0.0, "the time budget must be positive");
   require(options.memory >= 1 && options.max_line_search >= 1, "memory and max_line_search must be >= 1");
 }
 
-}  // namespace
-
-Result minimise(const LossFunction& loss, const Eigen::VectorXd& x0, const RestartFunction& restart,
-                const Options& options, const std::function<void(const Progress&)>& on_evaluation) {
-  validate(options);
-  Result result;
-  result.x = x0;
-  result.loss = std::numeric_limits<double>::infinity();
-  std::optional<Clock::time_point> deadline;
-  if (options.time_budget_s)
-    deadline = Clock::now() +
-               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*options.time_budget_s));
-
+LBFGSpp::LBFGSParam<double> solver_parameters(const Options& options) {
   LBFGSpp::LBFGSParam<double> param;
   param.m = options.memory;
   param.max_iterations = options.max_iterations;
@@ -102,26 +114,89 @@ Result minimise(const LossFunction& loss, const Eigen::VectorXd& x0, const Resta
   param.delta = options.relative_ftol;
   param.max_linesearch = options.max_line_search;
   param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
-  for (int run = 0; run < options.runs && !result.budget_exhausted; ++run) {
-    Eigen::VectorXd x = run == 0 ? x0 : restart(run);
-    GuardedLoss guarded(loss, run, options, deadline, on_evaluation, result);
-    try {
-      LBFGSpp::LBFGSSolver<double> solver(param);
-      double fx = 0.0;
-      guarded.report.iterations = solver.minimize(guarded, x, fx);
-      guarded.report.stop_reason = guarded.report.iterations >= options.max_iterations ? "max_iterations" : "converged";
-    } catch (const Stop& stop) {
-      guarded.report.stop_reason = stop.reason;
-      result.budget_exhausted = guarded.report.stop_reason == "time_budget";
-    } catch (const std::exception& e) {
-      // LBFGSpp gives up when the line search cannot decrease the loss; the best point stays.
-      guarded.report.stop_reason = std::string("line_search: ") + e.what();
-    }
-    result.iterations += guarded.report.iterations;
-    result.evaluations += guarded.report.evaluations;
-    result.runs.push_back(guarded.report);
+  return param;
+}
+
+// One L-BFGS run from x; nothing leaves it but its outcome. A run does not start once the budget
+// is spent or another run asked all to stop, as no further run starts after it in turn.
+void run_one(const LossFunction& loss, int run, Eigen::VectorXd x, const Options& options, SharedState& shared,
+             RunOutcome& outcome) {
+  if (shared.budget_hit || shared.stop_all) return;
+  outcome.started = true;
+  GuardedLoss guarded(loss, run, options, shared, outcome);
+  try {
+    const LBFGSpp::LBFGSParam<double> param = solver_parameters(options);  // the solver keeps a reference
+    LBFGSpp::LBFGSSolver<double> solver(param);
+    double fx = 0.0;
+    outcome.report.iterations = solver.minimize(guarded, x, fx);
+    outcome.report.stop_reason = outcome.report.iterations >= options.max_iterations ? "max_iterations" : "converged";
+  } catch (const Stop& stop) {
+    outcome.report.stop_reason = stop.reason;
+    if (outcome.report.stop_reason == "time_budget") shared.budget_hit = true;
+  } catch (const std::exception& e) {
+    // LBFGSpp gives up when the line search cannot decrease the loss; the best point stays.
+    outcome.report.stop_reason = std::string("line_search: ") + e.what();
+  } catch (...) {
+    outcome.error = std::current_exception();
+    shared.stop_all = true;
   }
-  if (!std::isfinite(result.loss)) result.x = x0;
+}
+
+}  // namespace
+
+Result minimise(const LossFunction& loss, const Eigen::VectorXd& x0, const RestartFunction& restart,
+                const Options& options, const std::function<void(const Progress&)>& on_evaluation) {
+  if (options.concurrent_runs != 1) {
+    throw std::invalid_argument("optimiser: runs sharing one loss cannot be optimised at the same time");
+  }
+  return minimise([&loss](int) { return loss; }, x0, restart, options, on_evaluation);
+}
+
+Result minimise(const LossFactory& make_loss, const Eigen::VectorXd& x0, const RestartFunction& restart,
+                const Options& options, const std::function<void(const Progress&)>& on_evaluation) {
+  validate(options);
+  SharedState shared(on_evaluation);
+  if (options.time_budget_s)
+    shared.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>(*options.time_budget_s));
+  const auto runs = static_cast<std::size_t>(options.runs);
+  std::vector<Eigen::VectorXd> starts{x0};
+  std::vector<LossFunction> losses;
+  for (int run = 0; run < options.runs; ++run) {
+    if (run > 0) starts.push_back(restart(run));
+    losses.push_back(make_loss(run));
+  }
+  std::vector<RunOutcome> outcomes(runs);
+  const int threads = std::min(options.concurrent_runs, options.runs);
+  if (threads > 1) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int run = 0; run < options.runs; ++run) {
+      const auto r = static_cast<std::size_t>(run);
+      run_one(losses[r], run, starts[r], options, shared, outcomes[r]);
+    }
+  } else {
+    for (std::size_t r = 0; r < runs; ++r)
+      run_one(losses[r], static_cast<int>(r), starts[r], options, shared, outcomes[r]);
+  }
+
+  Result result;
+  result.x = x0;
+  result.loss = kInf;
+  for (std::size_t r = 0; r < runs; ++r) {
+    RunOutcome& o = outcomes[r];
+    if (o.error) std::rethrow_exception(o.error);
+    if (!o.started) continue;
+    if (o.best < result.loss) {  // strict: the earliest run on ties
+      result.loss = o.best;
+      result.x = o.best_x;
+      result.best_run = static_cast<int>(r);
+    }
+    result.budget_exhausted = result.budget_exhausted || o.report.stop_reason == "time_budget";
+    result.iterations += o.report.iterations;
+    result.evaluations += o.report.evaluations;
+    result.failures.insert(result.failures.end(), o.failures.begin(), o.failures.end());
+    result.runs.push_back(o.report);
+  }
   return result;
 }
 

@@ -3,7 +3,8 @@
 // evaluation (an exception such as a Cholesky failure, or a non-finite value or gradient) is
 // recorded and seen by the line search as +inf, so it backtracks; it never propagates. Limits on
 // iterations and evaluations per run, and an optional wall-clock budget over all runs, end the
-// optimisation early with the best point. Used by the GP fit and by policy optimisation.
+// optimisation early with the best point. Used by the GP fit and by policy optimisation. Runs
+// can be optimised at the same time, one thread each, with the result of running them in turn.
 #ifndef SAFEPILCO_OPTIMISER_MINIMISE_H_
 #define SAFEPILCO_OPTIMISER_MINIMISE_H_
 
@@ -19,11 +20,15 @@ namespace safepilco::optimiser {
 using LossFunction = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd& grad)>;
 // Start point of run r >= 1 (run 0 starts from the given x0).
 using RestartFunction = std::function<Eigen::VectorXd(int run)>;
+// The loss of run r: runs optimised at the same time each need their own, so that a stateful
+// loss (workspaces, a controller's parameters) is never shared between threads.
+using LossFactory = std::function<LossFunction(int run)>;
 
 struct Options {
   int max_iterations = 50;              // L-BFGS iterations per run
   int max_evaluations = 0;              // loss evaluations per run; 0: unlimited
   int runs = 1;                         // total runs
+  int concurrent_runs = 1;              // runs optimised at the same time (OpenMP threads, one each)
   std::optional<double> time_budget_s;  // over all runs
   double gradient_tolerance = 1e-6;     // on the gradient's norm
   double relative_ftol = 1e-10;         // stop when one iteration improves the loss less than this (relative)
@@ -61,9 +66,20 @@ struct Result {
   std::vector<std::string> failures;  // messages of failed evaluations (the first few per run)
 };
 
-// Throws std::invalid_argument for max_iterations < 1, max_evaluations < 0, runs < 1, a budget
-// that is not positive or a memory or line-search length below 1.
+// Throws std::invalid_argument for max_iterations < 1, max_evaluations < 0, runs < 1,
+// concurrent_runs < 1, a budget that is not positive or a memory or line-search length below 1.
+// Every run shares `loss`, so concurrent_runs must be 1.
 Result minimise(const LossFunction& loss, const Eigen::VectorXd& x0, const RestartFunction& restart,
+                const Options& options, const std::function<void(const Progress&)>& on_evaluation = {});
+
+// Each run with its own loss, up to options.concurrent_runs at the same time. The result is the
+// one of running them in turn, whatever concurrent_runs (only a time budget makes it depend on
+// timing): make_loss and restart are called for every run, in run order, before any run starts,
+// and the runs' best points, reports and failures are merged in run order. on_evaluation is
+// called from one thread at a time; its best_loss is the best over the runs so far. An exception
+// that is not a std::exception (from the loss or on_evaluation, such as an interrupt) stops the
+// other runs at their next evaluation and is rethrown.
+Result minimise(const LossFactory& make_loss, const Eigen::VectorXd& x0, const RestartFunction& restart,
                 const Options& options, const std::function<void(const Progress&)>& on_evaluation = {});
 
 }  // namespace safepilco::optimiser
