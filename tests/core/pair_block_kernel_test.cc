@@ -133,17 +133,33 @@ bool same_bytes(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-// Each instruction set the CPU supports, forced in turn, with the kernel's own name for it.
-std::map<std::string, Result> run_on_every_target(const Problem& pr, bool with_t) {
-  std::map<std::string, Result> by_target;
+// Runs f once on each instruction set the CPU supports, forced in turn, keyed by its name.
+template <class F>
+auto on_every_target(const F& f) {
+  std::map<std::string, decltype(f())> by_target;
   const auto supported = static_cast<uint64_t>(hwy::SupportedTargets());
   for (uint64_t bit = 1; bit != 0; bit <<= 1) {
     if (!(supported & bit)) continue;
     hwy::SetSupportedTargetsForTest(static_cast<int64_t>(bit));
-    by_target[pair_block_target()] = run(pr, with_t);
+    by_target[pair_block_target()] = f();
   }
   hwy::SetSupportedTargetsForTest(0);
   return by_target;
+}
+
+// The results of the instruction sets with FMA (they must agree to the byte).
+template <class R>
+std::vector<const R*> fma_results(const std::map<std::string, R>& by_target) {
+  std::vector<const R*> fma;
+  for (const char* name : {"AVX2", "AVX3", "AVX3_DL"}) {
+    if (by_target.count(name)) fma.push_back(&by_target.at(name));
+  }
+  return fma;
+}
+
+// Each instruction set the CPU supports, forced in turn, with the kernel's own name for it.
+std::map<std::string, Result> run_on_every_target(const Problem& pr, bool with_t) {
+  return on_every_target([&] { return run(pr, with_t); });
 }
 
 TEST(PairBlockKernel, AgreesWithTheDefinitionOnEveryInstructionSet) {
@@ -164,10 +180,7 @@ TEST(PairBlockKernel, AgreesWithTheDefinitionOnEveryInstructionSet) {
 TEST(PairBlockKernel, InstructionSetsWithFmaGiveTheSameBytes) {
   const Problem pr = make_problem(24, 50, 10, 7);
   const auto by_target = run_on_every_target(pr, true);
-  std::vector<const Result*> fma;
-  for (const char* name : {"AVX2", "AVX3", "AVX3_DL"}) {
-    if (by_target.count(name)) fma.push_back(&by_target.at(name));
-  }
+  const std::vector<const Result*> fma = fma_results(by_target);
   if (fma.size() < 2) GTEST_SKIP() << "fewer than two FMA instruction sets on this CPU";
   for (const Result* r : fma) {
     EXPECT_TRUE(same_bytes(r->g, fma[0]->g));
@@ -293,14 +306,7 @@ TEST(PairMirror, AgreesWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
     const size_t rows = 40, cols = 37;  // 5 row blocks; the last block's columns have no rows below
     const std::vector<double> w = values(rows * cols, 93 + dims), y = values(rows * dims, 94 + dims);
     const MirrorResult start = run_mirror(std::vector<double>(rows * cols, 0.0), y, rows, cols, dims);
-    std::map<std::string, MirrorResult> by_target;
-    const auto supported = static_cast<uint64_t>(hwy::SupportedTargets());
-    for (uint64_t bit = 1; bit != 0; bit <<= 1) {
-      if (!(supported & bit)) continue;
-      hwy::SetSupportedTargetsForTest(static_cast<int64_t>(bit));
-      by_target[pair_block_target()] = run_mirror(w, y, rows, cols, dims);
-    }
-    hwy::SetSupportedTargetsForTest(0);
+    const auto by_target = on_every_target([&] { return run_mirror(w, y, rows, cols, dims); });
     for (const auto& [name, r] : by_target) {
       for (size_t j = 0; j < cols; ++j) {
         long double sum = start.row_sum[j];
@@ -318,14 +324,78 @@ TEST(PairMirror, AgreesWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
         }
       }
     }
-    std::vector<const MirrorResult*> fma;
-    for (const char* name : {"AVX2", "AVX3", "AVX3_DL"}) {
-      if (by_target.count(name)) fma.push_back(&by_target.at(name));
-    }
+    const std::vector<const MirrorResult*> fma = fma_results(by_target);
     for (const MirrorResult* r : fma) {
       EXPECT_TRUE(same_bytes(r->row_sum, fma[0]->row_sum)) << "dims " << dims;
       EXPECT_TRUE(same_bytes(r->p, fma[0]->p)) << "dims " << dims;
     }
+  }
+}
+
+TEST(PairRowProducts, AgreeWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
+  const size_t rows = 24, lda = 27;  // A's leading dimension larger than its rows
+  for (size_t dims : {1u, 3u, 10u}) {
+    const std::vector<double> a = values(lda * dims, 61 + dims), m = values(dims * dims, 62 + dims);
+    const auto by_target = on_every_target([&] {
+      std::vector<double> am(rows * dims), quad(rows);
+      PairRowProductArgs args;
+      args.rows = rows;
+      args.dims = dims;
+      args.a = a.data();
+      args.lda = lda;
+      args.m = m.data();
+      args.am = am.data();
+      args.ldam = rows;
+      args.quad = quad.data();
+      pair_row_products(args);
+      am.insert(am.end(), quad.begin(), quad.end());
+      return am;  // AM, then quad
+    });
+    for (const auto& [name, got] : by_target) {
+      for (size_t i = 0; i < rows; ++i) {
+        long double quad = 0;
+        for (size_t l = 0; l < dims; ++l) {
+          long double v = 0;
+          for (size_t k = 0; k < dims; ++k) v += static_cast<long double>(a[i + k * lda]) * m[k + l * dims];
+          ASSERT_NEAR(got[i + l * rows], static_cast<double>(v), 1e-15 * dims) << name << " AM " << i << "," << l;
+          quad += v * a[i + l * lda];
+        }
+        ASSERT_NEAR(got[rows * dims + i], static_cast<double>(quad), 1e-15 * dims * dims) << name << " quad " << i;
+      }
+    }
+    const std::vector<const std::vector<double>*> fma = fma_results(by_target);
+    for (const std::vector<double>* r : fma) EXPECT_TRUE(same_bytes(*r, *fma[0])) << "dims " << dims;
+  }
+}
+
+TEST(PairColumnDots, AgreeWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
+  const size_t rows = 40;
+  for (size_t dims : {1u, 3u, 5u, 10u}) {  // 5 and 10: groups of four columns and the rest
+    const std::vector<double> z = values(rows * dims, 71 + dims), w = values(rows * dims, 72 + dims);
+    const auto by_target = on_every_target([&] {
+      std::vector<double> out(dims * dims);
+      PairColumnDotArgs args;
+      args.rows = rows;
+      args.dims = dims;
+      args.z = z.data();
+      args.ldz = rows;
+      args.w = w.data();
+      args.ldw = rows;
+      args.out = out.data();
+      pair_column_dots(args);
+      return out;
+    });
+    for (const auto& [name, got] : by_target) {
+      for (size_t k = 0; k < dims; ++k) {
+        for (size_t l = 0; l < dims; ++l) {
+          long double dot = 0;
+          for (size_t i = 0; i < rows; ++i) dot += static_cast<long double>(z[i + k * rows]) * w[i + l * rows];
+          ASSERT_NEAR(got[k + l * dims], static_cast<double>(dot), 1e-15 * rows) << name << " " << k << "," << l;
+        }
+      }
+    }
+    const std::vector<const std::vector<double>*> fma = fma_results(by_target);
+    for (const std::vector<double>* r : fma) EXPECT_TRUE(same_bytes(*r, *fma[0])) << "dims " << dims;
   }
 }
 

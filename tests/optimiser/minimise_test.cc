@@ -28,6 +28,20 @@ Result from_the_classic_start(const LossFunction& loss, const Options& options, 
       loss, Eigen::Vector2d(-1.2, 1.0), [restart](int) { return Eigen::VectorXd(restart); }, options);
 }
 
+// Rosenbrock after a pause: an evaluation that takes wall time whatever the machine's load.
+double slow_rosenbrock(const Eigen::VectorXd& x, Eigen::VectorXd& g, std::chrono::microseconds pause) {
+  std::this_thread::sleep_for(pause);
+  return rosenbrock(x, g);
+}
+
+// Each run with its own loss from the classic start, every restart from (0.5, 0.5).
+Result from_the_classic_start(const LossFactory& make_loss, const Options& options,
+                              const std::function<void(const Progress&)>& on_evaluation) {
+  return minimise(
+      make_loss, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::VectorXd(Eigen::Vector2d(0.5, 0.5)); }, options,
+      on_evaluation);
+}
+
 TEST(Minimise, ConvergesOnRosenbrock) {
   Options options;
   options.max_iterations = 200;
@@ -91,8 +105,7 @@ TEST(Minimise, AllFailingKeepsTheStart) {
 
 TEST(Minimise, TimeBudgetStopsEarlyWithTheBestPoint) {
   const LossFunction slow = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    return rosenbrock(x, g);
+    return slow_rosenbrock(x, g, std::chrono::milliseconds(5));
   };
   Options options;
   options.max_iterations = 10000;
@@ -204,22 +217,20 @@ TEST(Minimise, ConcurrentRunsOverlapAndReportOneAtATime) {
       int seen = most_in_flight;
       while (now > seen && !most_in_flight.compare_exchange_weak(seen, now)) {
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      const double value = slow_rosenbrock(x, g, std::chrono::milliseconds(2));
       --in_flight;
-      return rosenbrock(x, g);
+      return value;
     };
   };
   Options options;
   options.max_iterations = 5;
   options.runs = 2;
   options.concurrent_runs = 2;
-  const Result r = minimise(
-      make_loss, Eigen::Vector2d(-1.2, 1.0), [](int) { return Eigen::VectorXd(Eigen::Vector2d(0.5, 0.5)); }, options,
-      [&](const Progress&) {
-        if (++in_hook > 1) hook_reentered = true;
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-        --in_hook;
-      });
+  const Result r = from_the_classic_start(make_loss, options, [&](const Progress&) {
+    if (++in_hook > 1) hook_reentered = true;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    --in_hook;
+  });
   EXPECT_EQ(most_in_flight.load(), 2) << "the two runs ran at the same time";
   EXPECT_FALSE(hook_reentered) << "the progress hook is called from one thread at a time";
   EXPECT_EQ(r.runs.size(), 2u);
@@ -234,8 +245,7 @@ TEST(Minimise, AnInterruptFromOneRunStopsTheOthersAndIsRethrown) {
   const LossFactory make_loss = [&](int run) -> LossFunction {
     return [&calls, run](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
       ++calls[static_cast<std::size_t>(run)];
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      return rosenbrock(x, g);
+      return slow_rosenbrock(x, g, std::chrono::milliseconds(1));
     };
   };
   Options options;
@@ -245,10 +255,7 @@ TEST(Minimise, AnInterruptFromOneRunStopsTheOthersAndIsRethrown) {
   const auto interrupt_run_0 = [](const Progress& p) {
     if (p.run == 0 && p.evaluation == 3) throw Interrupt{};
   };
-  EXPECT_THROW(minimise(
-                   make_loss, Eigen::Vector2d(-1.2, 1.0),
-                   [](int) { return Eigen::VectorXd(Eigen::Vector2d(0.5, 0.5)); }, options, interrupt_run_0),
-               Interrupt);
+  EXPECT_THROW(from_the_classic_start(make_loss, options, interrupt_run_0), Interrupt);
   EXPECT_EQ(calls[0], 3);
   EXPECT_LT(calls[1], 30) << "run 1 stopped at its next evaluation";
   EXPECT_EQ(calls[2] + calls[3], 0) << "no run starts after an interrupt";

@@ -63,11 +63,10 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   const Eigen::Index D = ii.cols();
   const Eigen::MatrixXd Q = 0.5 * pr->Xi;
   const double inf = std::numeric_limits<double>::infinity();
-  // exponent(i, j) = k_a(i) + k_b(j) + z' Q z, z = ii_i + ij_j, expanded: iiQ2 = 2 ii Q, ea = k_a +
-  // ii Q ii', eb = k_b + ij Q ij' (pair_row_products, on copies padded with zero rows).
+  // exponent(i, j) = k_a(i) + k_b(j) + z' Q z, z = ii_i + ij_j, expanded: iiQ2 = 2 ii Q = ii Xi,
+  // ea = k_a + ii Q ii', eb = k_b + ij Q ij' (pair_row_products, on copies padded with zero rows).
   pad_rows(ii, n_pad, &ws->ii_pad);
   pad_rows(ij, n_pad, &ws->ij_pad);
-  const Eigen::MatrixXd Q2 = 2.0 * Q;
   ws->iiQ2.resize(n_pad, D);
   ws->ea.resize(n_pad);
   ws->eb.resize(n_pad);
@@ -76,7 +75,7 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   rp.dims = static_cast<size_t>(D);
   rp.a = ws->ii_pad.data();
   rp.lda = static_cast<size_t>(n_pad);
-  rp.m = Q2.data();
+  rp.m = pr->Xi.data();
   rp.am = ws->iiQ2.data();
   rp.ldam = static_cast<size_t>(n_pad);
   rp.quad = ws->ea.data();

@@ -3,6 +3,7 @@
 #include "pair_block_kernel.h"
 
 #include <cmath>
+#include <type_traits>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "src/pair_block_kernel.cc"
@@ -40,9 +41,28 @@ HWY_INLINE V ExpLikeStd(D d, V x) {
   return hn::IfThenElse(hn::Gt(x, highest), hn::Set(d, HUGE_VAL), edges);
 }
 
-// The exponent's and P's k in groups of 8, 4, 2 and 1 (the largest that fits first): a group's
-// columns of X (or P's accumulators) stay in registers while the pass runs over every column j.
-size_t BlockGroupOf(size_t left) { return left >= 8 ? 8 : left >= 4 ? 4 : left >= 2 ? 2 : 1; }
+// Products are done in groups of k (8, 4, 2, 1 up to `largest`, the largest that fits first), so
+// that a group's columns or accumulators stay in registers during a pass.
+size_t GroupOf(size_t left, size_t largest) {
+  for (size_t group = largest; group > 1; group /= 2) {
+    if (left >= group) return group;
+  }
+  return 1;
+}
+
+// f(std::integral_constant<int, K>()) for group = K, one of 8, 4, 2 and 1.
+template <class F>
+HWY_INLINE void WithGroup(size_t group, const F& f) {
+  if (group == 8) {
+    f(std::integral_constant<int, 8>());
+  } else if (group == 4) {
+    f(std::integral_constant<int, 4>());
+  } else if (group == 2) {
+    f(std::integral_constant<int, 2>());
+  } else {
+    f(std::integral_constant<int, 1>());
+  }
+}
 
 // For each column j: v = start(j) + sum over the K columns k0 .. k0 + K of X (the chunk's rows at
 // x) times Y(j, k), k in order, handed to sink(j, v).
@@ -55,20 +75,6 @@ HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const
     V v = start(j);
     for (int k = 0; k < K; ++k) v = hn::MulAdd(xk[k], hn::Set(d, y[j + static_cast<size_t>(k) * ldy]), v);
     sink(j, v);
-  }
-}
-
-template <class Start, class Sink>
-HWY_INLINE void AddGroup(size_t group, D d, const double* HWY_RESTRICT x, size_t ldx, const double* HWY_RESTRICT y,
-                         size_t ldy, size_t cols, const Start& start, const Sink& sink) {
-  if (group == 8) {
-    AddProducts<8>(d, x, ldx, y, ldy, cols, start, sink);
-  } else if (group == 4) {
-    AddProducts<4>(d, x, ldx, y, ldy, cols, start, sink);
-  } else if (group == 2) {
-    AddProducts<2>(d, x, ldx, y, ldy, cols, start, sink);
-  } else {
-    AddProducts<1>(d, x, ldx, y, ldy, cols, start, sink);
   }
 }
 
@@ -122,18 +128,18 @@ void PairBlockKernel(const PairBlockArgs& args) {
       }
     };
     for (size_t k = 0; k < a.dims;) {
-      const size_t group = BlockGroupOf(a.dims - k);
+      const size_t group = GroupOf(a.dims - k, 8);
       const double* x = a.x + r0 + k * a.ldx;
       const double* y = a.y + k * a.ldy;
+      const auto pass = [&](const auto& start, const auto& sink) {
+        WithGroup(group,
+                  [&](auto size) { AddProducts<decltype(size)::value>(d, x, a.ldx, y, a.ldy, a.cols, start, sink); });
+      };
       const bool first = k == 0, last = k + group == a.dims;
-      if (first && last) {
-        AddGroup(group, d, x, a.ldx, y, a.ldy, a.cols, from_e, finish);
-      } else if (first) {
-        AddGroup(group, d, x, a.ldx, y, a.ldy, a.cols, from_e, store);
-      } else if (last) {
-        AddGroup(group, d, x, a.ldx, y, a.ldy, a.cols, from_g, finish);
+      if (first) {
+        last ? pass(from_e, finish) : pass(from_e, store);
       } else {
-        AddGroup(group, d, x, a.ldx, y, a.ldy, a.cols, from_g, store);
+        last ? pass(from_g, finish) : pass(from_g, store);
       }
       k += group;
     }
@@ -141,18 +147,10 @@ void PairBlockKernel(const PairBlockArgs& args) {
 
     if (!a.p) continue;
     for (size_t k = 0; k < a.dims;) {
-      const size_t group = BlockGroupOf(a.dims - k);
-      const double* y = a.y + k * a.ldy;
-      double* p = a.p + r0 + k * a.ldp;
-      if (group == 8) {
-        StoreProducts<8>(d, g, ld, y, a.ldy, a.cols, p, a.ldp);
-      } else if (group == 4) {
-        StoreProducts<4>(d, g, ld, y, a.ldy, a.cols, p, a.ldp);
-      } else if (group == 2) {
-        StoreProducts<2>(d, g, ld, y, a.ldy, a.cols, p, a.ldp);
-      } else {
-        StoreProducts<1>(d, g, ld, y, a.ldy, a.cols, p, a.ldp);
-      }
+      const size_t group = GroupOf(a.dims - k, 8);
+      WithGroup(group, [&](auto size) {
+        StoreProducts<decltype(size)::value>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
+      });
       k += group;
     }
   }
@@ -211,8 +209,6 @@ HWY_INLINE void MirrorGroup(size_t g, DM d, const double* HWY_RESTRICT w, size_t
   }
 }
 
-size_t GroupOf(size_t left) { return left >= 4 ? 4 : left >= 2 ? 2 : 1; }
-
 // P's k in groups of 4, then a 2 and a 1 as needed; the row sum rides on the first pass.
 template <bool kSum>
 HWY_INLINE void MirrorColumn(DM d, const PairMirrorArgs& a, const double* w, size_t block_stride, size_t begin,
@@ -223,10 +219,10 @@ HWY_INLINE void MirrorColumn(DM d, const PairMirrorArgs& a, const double* w, siz
     if constexpr (kSum) MirrorDots<0, true>(d, w, block_stride, begin, a.rows, a.y, a.ldy, nullptr, a.ldp, sum);
     return;
   }
-  const size_t group = GroupOf(left);
+  const size_t group = GroupOf(left, 4);
   MirrorGroup<kSum>(group, d, w, block_stride, begin, a.rows, a.y, a.ldy, a.p + j, a.ldp, sum);
   for (size_t kk = group; kk < left;) {
-    const size_t g = GroupOf(left - kk);
+    const size_t g = GroupOf(left - kk, 4);
     MirrorGroup<false>(g, d, w, block_stride, begin, a.rows, a.y + kk * a.ldy, a.ldy, a.p + j + kk * a.ldp, a.ldp,
                        nullptr);
     kk += g;
