@@ -34,6 +34,11 @@ if(SAFEPILCO_BUILD_HOST_TOOLS)
   # Host dependencies are found once here, so that their imported targets are visible to both
   # host_tools/ and tests/ (imported targets are directory-scoped).
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  # Eigen's heap blocks 64-byte aligned in every host translation unit (an ABI setting, hence on
+  # the imported target all of them link): the AVX2 build of the dense kernels
+  # (host_tools/core/src/dense_kernels.h) splits its loops at 32-byte boundaries, so the same
+  # matrix at an address 16 bytes off would round differently from run to run.
+  set_property(TARGET Eigen3::Eigen APPEND PROPERTY INTERFACE_COMPILE_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=64)
   find_package(OpenMP)
   find_package(Threads REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)

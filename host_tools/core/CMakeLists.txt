@@ -2,6 +2,8 @@
 # and their reverse-mode gradients. Uses Eigen and Highway (no other host_tools module); the
 # parity tool against MATLAB PILCO is host_tools/refcheck.
 add_library(safepilco_core
+  src/dense_kernels.cc
+  src/dense_kernels_dispatch.cc
   src/gp_factorisation.cc
   src/jacobian.cc
   src/joint_gaussian.cc
@@ -31,6 +33,17 @@ endif()
 target_link_libraries(safepilco_core PRIVATE hwy::hwy)
 target_include_directories(safepilco_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # HWY_TARGET_INCLUDE
 set_source_files_properties(src/pair_block_kernel.cc PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
+# The dense kernels (GP fitting's Cholesky, inverse and kernel matrix) are Eigen code, compiled for
+# the baseline and, on x86-64, again for AVX2 + FMA (src/dense_kernels.h); dense_kernels_dispatch
+# picks one at run time. The AVX2 file is an object library of its own so that the test
+# core.DenseKernels.Avx2BuildSharesNoSymbols can read its symbols.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_library(safepilco_core_dense_avx2_fma OBJECT src/dense_kernels_avx2_fma.cc)
+  target_link_libraries(safepilco_core_dense_avx2_fma PRIVATE Eigen3::Eigen safepilco::warnings)
+  target_compile_options(safepilco_core_dense_avx2_fma PRIVATE -mavx2 -mfma)
+  set_target_properties(safepilco_core_dense_avx2_fma PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_sources(safepilco_core PRIVATE $<TARGET_OBJECTS:safepilco_core_dense_avx2_fma>)
+endif()
 set_target_properties(safepilco_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS safepilco_core ARCHIVE DESTINATION lib)
 install(DIRECTORY include/ DESTINATION include FILES_MATCHING PATTERN "*.h")

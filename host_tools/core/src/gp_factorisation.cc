@@ -4,54 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "dense_kernels.h"
+
 namespace safepilco::core {
 
-namespace {
-
-constexpr Eigen::Index kLeafSize = 64;
-
-// Lower-triangular L -> L^-1 in place (upper part untouched). With L = [A 0; B C],
-// L^-1 = [A^-1 0; -C^-1 B A^-1  C^-1]; the off-diagonal block is formed by in-place triangular
-// solves with the original A and C before those are inverted.
-void invert_lower(Eigen::Ref<Eigen::MatrixXd> L) {
-  const Eigen::Index n = L.rows();
-  if (n <= kLeafSize) {
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kLeafSize, kLeafSize> inv =
-        Eigen::MatrixXd::Identity(n, n);
-    L.triangularView<Eigen::Lower>().solveInPlace(inv);
-    L.triangularView<Eigen::Lower>() = inv;
-    return;
-  }
-  const Eigen::Index k = n / 2;
-  auto A = L.topLeftCorner(k, k);
-  auto B = L.bottomLeftCorner(n - k, k);
-  auto C = L.bottomRightCorner(n - k, n - k);
-  C.triangularView<Eigen::Lower>().solveInPlace(B);
-  A.triangularView<Eigen::Lower>().template solveInPlace<Eigen::OnTheRight>(B);
-  B = -B;
-  invert_lower(A);
-  invert_lower(C);
-}
-
-// Lower triangle of L' L for lower-triangular L, into W. With L = [A 0; B C]:
-// L'L = [A'A + B'B, B'C; C'B, C'C].
-void lower_gram(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::Ref<Eigen::MatrixXd> W) {
-  const Eigen::Index n = L.rows();
-  if (n <= kLeafSize) {
-    W.triangularView<Eigen::Lower>() =
-        L.triangularView<Eigen::Lower>().transpose() * L.triangularView<Eigen::Lower>().toDenseMatrix();
-    return;
-  }
-  const Eigen::Index k = n / 2;
-  const auto B = L.bottomLeftCorner(n - k, k);
-  const auto C = L.bottomRightCorner(n - k, n - k);
-  lower_gram(L.topLeftCorner(k, k), W.topLeftCorner(k, k));
-  W.topLeftCorner(k, k).selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
-  W.bottomLeftCorner(n - k, k).noalias() = C.triangularView<Eigen::Lower>().transpose() * B;
-  lower_gram(C, W.bottomRightCorner(n - k, n - k));
-}
-
-}  // namespace
+// The dense kernels' bytes do not depend on where a matrix lies only if its blocks are aligned to
+// the AVX2 build's packets (CMakeLists.txt sets this for every host translation unit).
+static_assert(EIGEN_DEFAULT_ALIGN_BYTES >= 32, "host Eigen heap blocks must be 32-byte aligned for the dense kernels");
 
 void scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& log_lengthscales, Eigen::MatrixXd& Xs) {
   Xs.resize(X.rows(), X.cols());
@@ -65,11 +24,9 @@ Eigen::MatrixXd scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& lo
 }
 
 void se_kernel(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double sf2, Eigen::MatrixXd& K) {
+  if (A.cols() != B.cols()) throw std::invalid_argument("se_kernel: A and B have different numbers of columns");
   K.resize(A.rows(), B.rows());
-  K.noalias() = -2.0 * A * B.transpose();
-  K.colwise() += A.rowwise().squaredNorm();
-  K.rowwise() += B.rowwise().squaredNorm().transpose();
-  K.array() = sf2 * (-0.5 * K.array().max(0.0)).exp();
+  dense::dense_kernels().se_kernel(A.data(), A.rows(), B.data(), B.rows(), A.cols(), sf2, K.data());
 }
 
 Eigen::MatrixXd se_kernel(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double sf2) {
@@ -85,11 +42,10 @@ Eigen::MatrixXd se_kernel(const Eigen::MatrixXd& x, const Eigen::VectorXd& hyp_c
 }
 
 bool shifted_cholesky(const Eigen::MatrixXd& K, double shift, Eigen::MatrixXd& factor) {
-  if (!K.allFinite() || !std::isfinite(shift)) return false;
+  if (K.rows() != K.cols() || !K.allFinite() || !std::isfinite(shift)) return false;
   factor = K;
   factor.diagonal().array() += shift;
-  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(factor);
-  if (llt.info() != Eigen::Success) return false;
+  if (!dense::dense_kernels().cholesky_lower(factor.data(), factor.rows())) return false;
   // Eigen accepts NaN pivots; require a positive finite diagonal.
   const auto d = factor.diagonal().array();
   return d.isFinite().all() && (d > 0.0).all();
@@ -105,10 +61,11 @@ Eigen::VectorXd solve_with_factor(const Eigen::MatrixXd& factor, const Eigen::Ve
 
 void inverse_from_factor(Eigen::MatrixXd& factor, Eigen::MatrixXd& inv) {
   const Eigen::Index n = factor.rows();
-  invert_lower(factor);
+  const dense::DenseKernels& kernels = dense::dense_kernels();
+  kernels.invert_lower(factor.data(), n);
   factor.triangularView<Eigen::StrictlyUpper>().setZero();
   inv.resize(n, n);
-  lower_gram(factor, inv);
+  kernels.lower_gram(factor.data(), inv.data(), n);
   inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
 }
 
