@@ -35,10 +35,12 @@ HWY_INLINE V ExpLikeStd(D d, V x) {
   r = hn::NegMulAdd(k, hn::Set(d, 1.90821492927058770002e-10), r);
   const V p = hn::Add(hn::impl::ExpImpl<double>().ExpPoly(d, r), hn::Set(d, 1.0));  // exp(r)
   const V y = hn::BitCast(d, hn::Add(hn::BitCast(di, p), hn::ShiftLeft<52>(hn::BitCast(di, t))));
-  const V lowest = hn::Set(d, -708.0), highest = hn::Set(d, 706.0);
-  if (HWY_LIKELY(hn::AllTrue(d, hn::And(hn::Ge(x, lowest), hn::Le(x, highest))))) return y;
-  const V edges = hn::IfThenElse(hn::IsNaN(x), x, hn::IfThenElseZero(hn::Ge(x, lowest), y));
-  return hn::IfThenElse(hn::Gt(x, highest), hn::Set(d, HUGE_VAL), edges);
+  // Underflow without a branch: far-apart points make it common, and mixed vectors would
+  // mispredict. NaN (no lane of it is <= 706) and overflow are the rare branch.
+  const V kept = hn::IfThenElseZero(hn::Ge(x, hn::Set(d, -708.0)), y);
+  const V highest = hn::Set(d, 706.0);
+  if (HWY_LIKELY(hn::AllTrue(d, hn::Le(x, highest)))) return kept;
+  return hn::IfThenElse(hn::IsNaN(x), x, hn::IfThenElse(hn::Gt(x, highest), hn::Set(d, HUGE_VAL), kept));
 }
 
 // Products are done in groups of k (8, 4, 2, 1 up to `largest`, the largest that fits first), so
