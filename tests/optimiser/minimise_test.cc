@@ -11,6 +11,10 @@
 #include <thread>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace safepilco::optimiser {
 namespace {
 
@@ -235,6 +239,45 @@ TEST(Minimise, ConcurrentRunsOverlapAndReportOneAtATime) {
   EXPECT_FALSE(hook_reentered) << "the progress hook is called from one thread at a time";
   EXPECT_EQ(r.runs.size(), 2u);
 }
+
+#ifdef _OPENMP
+TEST(Minimise, ARunLeftAloneGetsTheThreadsOfTheFinishedRuns) {
+  // Run 1 converges at once (a quadratic from its minimum's neighbourhood); run 0 takes 1 ms per
+  // evaluation for dozens of evaluations. Each evaluation opens a parallel region of its own and
+  // counts the threads it got: once run 1 is done, run 0's regions have both threads.
+  std::vector<int> team_sizes;  // of run 0's evaluations
+  const LossFactory make_loss = [&](int run) -> LossFunction {
+    if (run == 1) {
+      return [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+        g = 2.0 * x;
+        return x.squaredNorm();
+      };
+    }
+    return [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+      int team = 0;
+#pragma omp parallel
+      {
+#pragma omp single
+        team = omp_get_num_threads();
+      }
+      team_sizes.push_back(team);
+      return slow_rosenbrock(x, g, std::chrono::milliseconds(1));
+    };
+  };
+  const int levels = omp_get_max_active_levels(), threads = omp_get_max_threads();
+  Options options;
+  options.max_iterations = 40;
+  options.runs = 2;
+  options.concurrent_runs = 2;
+  const Result r = from_the_classic_start(make_loss, options, {});
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_LT(r.runs[1].evaluations, 10);
+  ASSERT_GT(team_sizes.size(), 20u);
+  EXPECT_EQ(team_sizes.back(), 2) << "run 0, left alone, evaluates with both threads";
+  EXPECT_EQ(omp_get_max_active_levels(), levels) << "the caller's nesting setting is restored";
+  EXPECT_EQ(omp_get_max_threads(), threads);
+}
+#endif
 
 struct Interrupt {};  // like the CLI's: not a std::exception
 

@@ -48,8 +48,9 @@ int or_default(int value, int fallback) { return value > 0 ? value : fallback; }
 // Policy runs optimised at the same time: one per thread when the runs fill the threads evenly,
 // so that each evaluation runs whole on one thread: none of the pair loop's hand-offs and serial
 // parts, which cost most at small n (the swimmer's first iteration, n = 150, gained 1.5x from a
-// second thread, its last, n = 360, 1.8x). Otherwise one after the other, each evaluation using
-// every thread. The result is the same either way (optimiser::minimise).
+// second thread, its last, n = 360, 1.8x); the run that lasts longer gets the other's thread once
+// that one is done. Otherwise one after the other, each evaluation using every thread. The result
+// is the same either way (optimiser::minimise).
 int concurrent_policy_runs(int runs) {
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();

@@ -11,6 +11,10 @@
 #include <mutex>
 #include <stdexcept>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace safepilco::optimiser {
 namespace {
 
@@ -43,7 +47,21 @@ struct SharedState {
   double best_loss = kInf;  // under progress_mutex
   std::atomic<bool> stop_all{false};
   std::atomic<bool> budget_hit{false};
+  // Runs at the same time: the threads they share out, and how many runs hold one now.
+  int threads = 1;
+  std::atomic<int> active_runs{0};
 };
+
+// The threads the calling run's next evaluation may use for its own parallel regions: its share
+// of those not running a run, so that a run left alone when the others have finished is not
+// left on one thread while the rest wait.
+void share_out_threads(const SharedState& shared) {
+#ifdef _OPENMP
+  if (shared.threads > 1) omp_set_num_threads(std::max(1, shared.threads / std::max(1, shared.active_runs.load())));
+#else
+  (void)shared;
+#endif
+}
 
 // The function object LBFGSpp minimises: guards every evaluation and remembers the run's best point.
 class GuardedLoss {
@@ -57,6 +75,7 @@ class GuardedLoss {
     if (shared_.deadline && Clock::now() >= *shared_.deadline) throw Stop{"time_budget"};
     if (options_.max_evaluations > 0 && report.evaluations >= options_.max_evaluations) throw Stop{"max_evaluations"};
     ++report.evaluations;
+    share_out_threads(shared_);
     double value;
     try {
       value = loss_(x, grad);
@@ -169,11 +188,22 @@ Result minimise(const LossFactory& make_loss, const Eigen::VectorXd& x0, const R
   std::vector<RunOutcome> outcomes(runs);
   const int threads = std::min(options.concurrent_runs, options.runs);
   if (threads > 1) {
+    shared.threads = threads;
+#ifdef _OPENMP
+    // A run's evaluations may open parallel regions of their own with the threads it is lent.
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(std::max(levels, 2));
+#endif
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (int run = 0; run < options.runs; ++run) {
       const auto r = static_cast<std::size_t>(run);
+      ++shared.active_runs;
       run_one(losses[r], run, starts[r], options, shared, outcomes[r]);
+      --shared.active_runs;
     }
+#ifdef _OPENMP
+    omp_set_max_active_levels(levels);
+#endif
   } else {
     for (std::size_t r = 0; r < runs; ++r)
       run_one(losses[r], static_cast<int>(r), starts[r], options, shared, outcomes[r]);

@@ -28,7 +28,7 @@ struct Options {
   int max_iterations = 50;              // L-BFGS iterations per run
   int max_evaluations = 0;              // loss evaluations per run; 0: unlimited
   int runs = 1;                         // total runs
-  int concurrent_runs = 1;              // runs optimised at the same time (OpenMP threads, one each)
+  int concurrent_runs = 1;              // runs optimised at the same time (OpenMP threads, shared by the runs going)
   std::optional<double> time_budget_s;  // over all runs
   double gradient_tolerance = 1e-6;     // on the gradient's norm
   double relative_ftol = 1e-10;         // stop when one iteration improves the loss less than this (relative)
@@ -76,7 +76,10 @@ Result minimise(const LossFunction& loss, const Eigen::VectorXd& x0, const Resta
 // one of running them in turn, whatever concurrent_runs (only a time budget makes it depend on
 // timing): make_loss and restart are called for every run, in run order, before any run starts,
 // and the runs' best points, reports and failures are merged in run order. on_evaluation is
-// called from one thread at a time; its best_loss is the best over the runs so far. An exception
+// called from one thread at a time; its best_loss is the best over the runs so far. The threads
+// not running a run are lent to those that are: a run left alone once the others have finished
+// evaluates with every thread in its loss's own parallel regions (nested OpenMP; the loss must
+// give the same result whatever its thread count, as the trainer's objective does). An exception
 // that is not a std::exception (from the loss or on_evaluation, such as an interrupt) stops the
 // other runs at their next evaluation and is rethrown.
 Result minimise(const LossFactory& make_loss, const Eigen::VectorXd& x0, const RestartFunction& restart,
