@@ -236,6 +236,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   // Which of the kernel's compiled instruction sets this CPU ran (docs/BENCHMARKS.md).
   benchmark::AddCustomContext("vector_instruction_set", safepilco::core::moment_matching_instruction_set());
+  benchmark::AddCustomContext("dense_instruction_set", safepilco::core::dense_instruction_set());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -109,6 +109,7 @@ TEST_F(Cli, TrainWritesTheWholeRunDirectory) {
   EXPECT_EQ(run["config"]["name"], "tiny-pendulum");
   EXPECT_TRUE(run["versions"].contains("safepilco"));
   EXPECT_TRUE(run["versions"].contains("vector_instruction_set"));
+  EXPECT_TRUE(run["versions"].contains("dense_instruction_set"));
   const std::string csv = slurp(path("run/data.csv"));
   EXPECT_EQ(csv.rfind("episode,x0,x1,x2,x3,u0,xn0,xn1,xn2,xn3\n", 0), 0u) << csv.substr(0, 80);
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 30);

@@ -17,6 +17,7 @@
 #include "safepilco/cli/atomic_file.h"
 #include "safepilco/cli/blob_description.h"
 #include "safepilco/cli/exit_code.h"
+#include "safepilco/core/gp_factorisation.h"
 #include "safepilco/core/moment_matching.h"
 #include "safepilco/envs/csv.h"
 
@@ -306,7 +307,8 @@ json build_versions() {
           {"blob_format", fmt::format("{}.{}", blob::kFormatMajor, blob::kFormatMinor)},
           {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
           {"compiler", __VERSION__},
-          {"vector_instruction_set", core::moment_matching_instruction_set()}};
+          {"vector_instruction_set", core::moment_matching_instruction_set()},
+          {"dense_instruction_set", core::dense_instruction_set()}};
 }
 
 }  // namespace safepilco::cli

@@ -51,6 +51,8 @@ bool shifted_cholesky(const Eigen::MatrixXd& K, double shift, Eigen::MatrixXd& f
   return d.isFinite().all() && (d > 0.0).all();
 }
 
+const char* dense_instruction_set() { return dense::dense_kernels().instruction_set; }
+
 double log_det_from_factor(const Eigen::MatrixXd& factor) { return 2.0 * factor.diagonal().array().log().sum(); }
 
 Eigen::VectorXd solve_with_factor(const Eigen::MatrixXd& factor, const Eigen::VectorXd& y) {

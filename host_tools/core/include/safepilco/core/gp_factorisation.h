@@ -33,6 +33,11 @@ Eigen::MatrixXd se_kernel(const Eigen::MatrixXd& x, const Eigen::VectorXd& hyp_c
 // jitter policy (GP fitting retries with a larger shift).
 bool shifted_cholesky(const Eigen::MatrixXd& K, double shift, Eigen::MatrixXd& factor);
 
+// Which build of the dense arithmetic behind these functions runs on this CPU: "AVX2+FMA" or
+// "baseline" (run.json's versions.dense_instruction_set; both agree within rounding, and every CPU
+// with AVX2 gets the same bytes).
+const char* dense_instruction_set();
+
 // log det (L L') = 2 sum log diag L.
 double log_det_from_factor(const Eigen::MatrixXd& factor);
 
