@@ -20,8 +20,8 @@ struct DenseKernels {
   const char* instruction_set;
   // k (rows_a x rows_b) = sf2 * exp(-max(|a_i|^2 + |b_j|^2 - 2 a_i.b_j, 0) / 2) for the rows of
   // a (rows_a x dims) and b (rows_b x dims).
-  void (*se_kernel)(const double* a, std::ptrdiff_t rows_a, const double* b, std::ptrdiff_t rows_b,
-                    std::ptrdiff_t dims, double sf2, double* k);
+  void (*se_kernel)(const double* a, std::ptrdiff_t rows_a, const double* b, std::ptrdiff_t rows_b, std::ptrdiff_t dims,
+                    double sf2, double* k);
   // The lower triangle of the n x n matrix a replaced by its Cholesky factor L; false when a
   // pivot is not positive (NaN pivots pass: the caller checks the diagonal).
   bool (*cholesky_lower)(double* a, std::ptrdiff_t n);
