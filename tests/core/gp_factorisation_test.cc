@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "safepilco/envs/random.h"
 
@@ -35,6 +36,7 @@ TEST(GpFactorisation, KernelIsTheSeArdFormula) {
   // The two-argument form on scaled inputs is the same arithmetic.
   const Eigen::MatrixXd xs = scale_inputs(x, hyp.head(3));
   EXPECT_EQ(se_kernel(xs, xs, std::exp(2.0 * hyp(3))), K);
+  EXPECT_THROW(se_kernel(xs, xs.leftCols(2), 1.0), std::invalid_argument);
 }
 
 TEST(GpFactorisation, InverseFromCholeskyMatchesTheDirectInverse) {
@@ -67,6 +69,7 @@ TEST(GpFactorisation, ShiftedCholeskyRefusesWhatIsNotPositiveDefinite) {
           .maxCoeff(),
       0.0, 1e-14);
   EXPECT_FALSE(shifted_cholesky(A, std::numeric_limits<double>::quiet_NaN(), factor));
+  EXPECT_FALSE(shifted_cholesky(Eigen::MatrixXd::Identity(3, 2), 1.0, factor)) << "not square";
   A(1, 1) = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(shifted_cholesky(A, 1.0, factor));
 }

@@ -21,6 +21,7 @@ Eigen::MatrixXd scale_inputs(const Eigen::MatrixXd& X, const Eigen::VectorXd& lo
 // K = sf2 * exp(-|a_i - b_j|^2 / 2) for rows a_i of A and b_j of B (both already scaled). The
 // squared distance is expanded as |a|^2 + |b|^2 - 2 a.b (as MATLAB's maha.m) and clamped at 0.
 // K is resized only if its shape differs, so a workspace matrix is reused without allocation.
+// Throws std::invalid_argument when A and B have different numbers of columns.
 void se_kernel(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double sf2, Eigen::MatrixXd& K);
 Eigen::MatrixXd se_kernel(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double sf2);
 
@@ -28,9 +29,9 @@ Eigen::MatrixXd se_kernel(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, do
 // column in MATLAB layout (D+2: log l, log sf, log sn). The same arithmetic as the two above.
 Eigen::MatrixXd se_kernel(const Eigen::MatrixXd& x, const Eigen::VectorXd& hyp_column);
 
-// L (lower triangle of `factor`) with L L' = K + shift I. False when K or shift is not finite,
-// or a pivot is not positive and finite (then `factor` holds no factor). The caller owns any
-// jitter policy (GP fitting retries with a larger shift).
+// L (lower triangle of `factor`) with L L' = K + shift I. False when K is not square, K or shift
+// is not finite, or a pivot is not positive and finite (then `factor` holds no factor). The
+// caller owns any jitter policy (GP fitting retries with a larger shift).
 bool shifted_cholesky(const Eigen::MatrixXd& K, double shift, Eigen::MatrixXd& factor);
 
 // Which build of the dense arithmetic behind these functions runs on this CPU: "AVX2+FMA" or
