@@ -43,9 +43,11 @@ const std::vector<ShippedTask> kTasks = {
     // Random 6.2 +- 3.4 over 40 steps; evaluation runs 100 steps, 100 balances throughout
     // (measured: 95.0, 100, 100).
     {"inverted-pendulum", 1, {}, 90.0, false},
-    // Random -992 +- 60; the full run has N = 8 (measured before the GP fit drew its restarts
-    // from envs::Rng: -882, -810, -840, -633; since: -886, -742, -804, -857, below the bar).
-    {"pendulum-swingup", 11, {"rollouts.N=4"}, -750.0, false},
+    // Random -992 +- 60; the whole shipped run, N = 8, 36 s of one core (measured: -886, -755,
+    // -770, -750, -746, -633, -508, -495). Its first four iterations alone, which this entry ran
+    // until 2026-12-18, end within a few points of the bar whenever the numerics move in their
+    // last bits (-633, -857, -750.5 on three trainers).
+    {"pendulum-swingup", 11, {}, -750.0, false},
     // Random 54.7 +- 17.4 over 130 steps; the full run has N = 10 (measured: 182, 260, 938).
     {"double-pendulum", 11, {"rollouts.N=3"}, 300.0, false},
     // Random 3.1 +- 11.8 over 200 x 5 steps, so 15 is above the band; the full run has N = 15
