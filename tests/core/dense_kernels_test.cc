@@ -88,9 +88,10 @@ TEST(DenseKernels, TriangularInverseAndGramAreTheirDefinitions) {
       const Eigen::MatrixXd original = L;
       L.triangularView<Eigen::StrictlyUpper>().setConstant(7.0);  // must stay untouched
       k->invert_lower(L.data(), n);
-      EXPECT_TRUE((L.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().array() == 7.0 ||
-                   L.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().array() == 0.0)
-                      .all());
+      for (Eigen::Index j = 1; j < n; ++j) {
+        for (Eigen::Index i = 0; i < j; ++i)
+          ASSERT_EQ(L(i, j), 7.0) << k->instruction_set << " the upper part is untouched";
+      }
       L.triangularView<Eigen::StrictlyUpper>().setZero();
       EXPECT_LT((original * L - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff(), 1e-11)
           << k->instruction_set << " n " << n;

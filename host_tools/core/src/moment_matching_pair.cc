@@ -61,10 +61,10 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   const Eigen::MatrixXd& ii = tape.scaled_nu[static_cast<size_t>(a)];  // nu Lambda_a^-1
   const Eigen::MatrixXd& ij = tape.scaled_nu[static_cast<size_t>(b)];
   const Eigen::Index D = ii.cols();
-  const Eigen::MatrixXd Q = 0.5 * pr->Xi;
   const double inf = std::numeric_limits<double>::infinity();
-  // exponent(i, j) = k_a(i) + k_b(j) + z' Q z, z = ii_i + ij_j, expanded: iiQ2 = 2 ii Q = ii Xi,
-  // ea = k_a + ii Q ii', eb = k_b + ij Q ij' (pair_row_products, on copies padded with zero rows).
+  // exponent(i, j) = k_a(i) + k_b(j) + z' Q z, z = ii_i + ij_j, Q = Xi / 2, expanded: iiQ2 = ii Xi,
+  // ea = k_a + ii Xi ii' / 2, eb = k_b + ij Xi ij' / 2 (pair_row_products, on copies padded with
+  // zero rows; halving is exact, so these are the bytes of products with Q).
   pad_rows(ii, n_pad, &ws->ii_pad);
   pad_rows(ij, n_pad, &ws->ij_pad);
   ws->iiQ2.resize(n_pad, D);
@@ -83,11 +83,10 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   ws->ea.head(n) = tape.log_k.col(a) + 0.5 * ws->ea.head(n);
   ws->ea.tail(n_pad - n).setConstant(-inf);
   rp.a = ws->ij_pad.data();
-  rp.m = Q.data();
   rp.am = nullptr;
   rp.quad = ws->eb.data();
   pair_row_products(rp);
-  ws->eb.head(n) += tape.log_k.col(b);
+  ws->eb.head(n) = tape.log_k.col(b) + 0.5 * ws->eb.head(n);
   ws->ba.resize(n_pad);
   ws->ba.head(n) = gp.beta.col(a);
   ws->ba.tail(n_pad - n).setZero();
@@ -224,7 +223,7 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   const Eigen::MatrixXd M = M1 + M2;
   const Eigen::MatrixXd dQ = (0.5 * t) * (M + M.transpose());
   const Eigen::VectorXd ila = tape.inv_lambda.col(a), ilb = tape.inv_lambda.col(b);
-  const Eigen::VectorXd g = 2.0 * Q * (ii.transpose() * r + ij.transpose() * cc);
+  const Eigen::VectorXd g = pr->Xi * (ii.transpose() * r + ij.transpose() * cc);  // 2 Q (...)
   GpMomentTape::PairGradient& u = pr->unit;
   u.dnu_sum = ila.cwiseProduct(g) + ilb.cwiseProduct(g) - ila.cwiseProduct(nu.transpose() * r) -
               ilb.cwiseProduct(nu.transpose() * cc);
@@ -236,8 +235,8 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   u.ds += dR * (ila + ilb).asDiagonal();
   if (!model) return;
   const Eigen::VectorXd dP = tape.s.cwiseProduct(dR).colwise().sum().transpose();
-  const Eigen::MatrixXd dii = 2.0 * (r.asDiagonal() * ii + P1) * Q;
-  const Eigen::MatrixXd dij = 2.0 * (cc.asDiagonal() * ij + t * ws->P2) * Q;
+  const Eigen::MatrixXd dii = (r.asDiagonal() * ii + P1) * pr->Xi;  // 2 (...) Q
+  const Eigen::MatrixXd dij = (cc.asDiagonal() * ij + t * ws->P2) * pr->Xi;
   u.dnu = dii * ila.asDiagonal() + dij * ilb.asDiagonal() - r.asDiagonal() * nu * ila.asDiagonal() -
           cc.asDiagonal() * nu * ilb.asDiagonal();
   const Eigen::MatrixXd nu2 = nu.cwiseProduct(nu);

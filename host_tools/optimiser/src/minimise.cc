@@ -54,10 +54,11 @@ struct SharedState {
 
 // The threads the calling run's next evaluation may use for its own parallel regions: its share
 // of those not running a run, so that a run left alone when the others have finished is not
-// left on one thread while the rest wait.
+// left on one thread while the rest wait. The calling run is one of the active runs, and there
+// are never more of those than threads.
 void share_out_threads(const SharedState& shared) {
 #ifdef _OPENMP
-  if (shared.threads > 1) omp_set_num_threads(std::max(1, shared.threads / std::max(1, shared.active_runs.load())));
+  if (shared.threads > 1) omp_set_num_threads(shared.threads / shared.active_runs.load());
 #else
   (void)shared;
 #endif
