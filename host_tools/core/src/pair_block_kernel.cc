@@ -2,6 +2,7 @@
 // HWY_DYNAMIC_DISPATCH picks the best one the CPU supports at the first call.
 #include "pair_block_kernel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -43,8 +44,8 @@ HWY_INLINE V ExpLikeStd(D d, V x) {
   return hn::IfThenElse(hn::IsNaN(x), x, hn::IfThenElse(hn::Gt(x, highest), hn::Set(d, HUGE_VAL), kept));
 }
 
-// Products are done in groups of k (8, 4, 2, 1 up to `largest`, the largest that fits first), so
-// that a group's columns or accumulators stay in registers during a pass.
+// The mirror's products are done in groups of k (powers of two up to `largest`, the largest that
+// fits first), so that a group's accumulators stay in registers during a pass.
 size_t GroupOf(size_t left, size_t largest) {
   for (size_t group = largest; group > 1; group /= 2) {
     if (left >= group) return group;
@@ -52,18 +53,19 @@ size_t GroupOf(size_t left, size_t largest) {
   return 1;
 }
 
-// f(std::integral_constant<int, K>()) for group = K, one of 8, 4, 2 and 1.
-template <class F>
+// The exponent's and P's passes take up to this many k at once, their K vectors of X (or
+// accumulators) in registers: 16 with 32 vector registers (AVX-512), else 8. D <= 16 is one pass
+// of D independent sums there (a pass of 2 accumulators would wait on its FMAs' latency). Grouping
+// k does not change any sum's order.
+constexpr size_t kLargestGroup = hn::MaxLanes(D()) >= 8 ? 16 : 8;
+
+// f(std::integral_constant<int, K>()) for group = K, K <= kMax.
+template <int K, int kMax, class F>
 HWY_INLINE void WithGroup(size_t group, const F& f) {
-  if (group == 8) {
-    f(std::integral_constant<int, 8>());
-  } else if (group == 4) {
-    f(std::integral_constant<int, 4>());
-  } else if (group == 2) {
-    f(std::integral_constant<int, 2>());
-  } else {
-    f(std::integral_constant<int, 1>());
+  if constexpr (K < kMax) {
+    if (group != static_cast<size_t>(K)) return WithGroup<K + 1, kMax>(group, f);
   }
+  f(std::integral_constant<int, K>());
 }
 
 // For each column j: v = start(j) + sum over the K columns k0 .. k0 + K of X (the chunk's rows at
@@ -94,9 +96,9 @@ HWY_INLINE void StoreProducts(D d, const double* HWY_RESTRICT g, size_t ldg, con
 }
 
 // Chunk by chunk (rows r0 .. r0 + N): the exponent, its k in groups (one load and store of the
-// chunk's partial exponents per group of up to eight products), the first group starting from
-// ea + eb and the last going straight on to exp and G; then P. The chunk's values stay in L1
-// between passes.
+// chunk's partial exponents per group), the first group starting from ea + eb; then exp and G in
+// a pass of their own (exp's registers and long dependency chain beside a group's spilled); then
+// P. The chunk's values stay in L1 between passes.
 void PairBlockKernel(const PairBlockArgs& args) {
   const PairBlockArgs a = args;  // locals: the stores below cannot alias them
   const D d;
@@ -130,27 +132,23 @@ void PairBlockKernel(const PairBlockArgs& args) {
       }
     };
     for (size_t k = 0; k < a.dims;) {
-      const size_t group = GroupOf(a.dims - k, 8);
+      const size_t group = std::min(a.dims - k, kLargestGroup);
       const double* x = a.x + r0 + k * a.ldx;
       const double* y = a.y + k * a.ldy;
-      const auto pass = [&](const auto& start, const auto& sink) {
-        WithGroup(group,
-                  [&](auto size) { AddProducts<decltype(size)::value>(d, x, a.ldx, y, a.ldy, a.cols, start, sink); });
+      const auto pass = [&](const auto& start) {
+        WithGroup<1, kLargestGroup>(
+            group, [&](auto size) { AddProducts<decltype(size)::value>(d, x, a.ldx, y, a.ldy, a.cols, start, store); });
       };
-      const bool first = k == 0, last = k + group == a.dims;
-      if (first) {
-        last ? pass(from_e, finish) : pass(from_e, store);
-      } else {
-        last ? pass(from_g, finish) : pass(from_g, store);
-      }
+      k == 0 ? pass(from_e) : pass(from_g);
       k += group;
     }
+    for (size_t j = 0; j < a.cols; ++j) finish(j, from_g(j));
     hn::StoreU(hn::Add(row_sum_even, row_sum_odd), d, a.row_sum + r0);
 
     if (!a.p) continue;
     for (size_t k = 0; k < a.dims;) {
-      const size_t group = GroupOf(a.dims - k, 8);
-      WithGroup(group, [&](auto size) {
+      const size_t group = std::min(a.dims - k, kLargestGroup);
+      WithGroup<1, kLargestGroup>(group, [&](auto size) {
         StoreProducts<decltype(size)::value>(d, g, ld, a.y + k * a.ldy, a.ldy, a.cols, a.p + r0 + k * a.ldp, a.ldp);
       });
       k += group;
