@@ -44,15 +44,6 @@ HWY_INLINE V ExpLikeStd(D d, V x) {
   return hn::IfThenElse(hn::IsNaN(x), x, hn::IfThenElse(hn::Gt(x, highest), hn::Set(d, HUGE_VAL), kept));
 }
 
-// The mirror's products are done in groups of k (powers of two up to `largest`, the largest that
-// fits first), so that a group's accumulators stay in registers during a pass.
-size_t GroupOf(size_t left, size_t largest) {
-  for (size_t group = largest; group > 1; group /= 2) {
-    if (left >= group) return group;
-  }
-  return 1;
-}
-
 // The exponent's and P's passes take up to this many k at once, their K vectors of X (or
 // accumulators) in registers: 16 with 32 vector registers (AVX-512), else 8. D <= 16 is one pass
 // of D independent sums there (a pass of 2 accumulators would wait on its FMAs' latency). Grouping
@@ -171,12 +162,17 @@ HWY_INLINE double ReducePartialSums(DM d, const VM* acc) {
   return sum_of_partials(l);
 }
 
+// The mirror's and the column dots' passes take up to this many products at once, each with
+// kMirrorVectors accumulators in registers: 16 with 32 vector registers (one vector per row block,
+// AVX-512), else 4. Grouping them does not change any sum's order.
+constexpr size_t kDotGroup = kMirrorVectors == 1 ? 16 : 4;
+
 // out[k ldo] += sum_i W(i, j) Y(i, k) for k < K, and with kSum *sum += sum_i W(i, j), over the
 // row blocks from row begin to rows; w: W(begin, j), the next block's at w + block_stride.
 template <int K, bool kSum>
 HWY_INLINE void MirrorDots(DM d, const double* HWY_RESTRICT w, size_t block_stride, size_t begin, size_t rows,
                            const double* HWY_RESTRICT y, size_t ldy, double* out, size_t ldo, double* sum) {
-  static_assert(K >= 0 && K <= 4 && (K > 0 || kSum), "up to four products per pass");
+  static_assert(K >= 0 && K <= static_cast<int>(kDotGroup) && (K > 0 || kSum), "a pass's accumulators in registers");
   VM acc[K + 1][kMirrorVectors];  // acc[K]: the plain sum
   for (int k = 0; k <= K; ++k) {
     for (size_t m = 0; m < kMirrorVectors; ++m) acc[k][m] = hn::Zero(d);
@@ -195,21 +191,7 @@ HWY_INLINE void MirrorDots(DM d, const double* HWY_RESTRICT w, size_t block_stri
   if constexpr (kSum) *sum += ReducePartialSums(d, acc[K]);
 }
 
-// MirrorDots for a group of g (4, 2 or 1) of P's k.
-template <bool kSum>
-HWY_INLINE void MirrorGroup(size_t g, DM d, const double* HWY_RESTRICT w, size_t block_stride, size_t begin,
-                            size_t rows, const double* HWY_RESTRICT y, size_t ldy, double* HWY_RESTRICT out, size_t ldo,
-                            double* HWY_RESTRICT sum) {
-  if (g == 4) {
-    MirrorDots<4, kSum>(d, w, block_stride, begin, rows, y, ldy, out, ldo, sum);
-  } else if (g == 2) {
-    MirrorDots<2, kSum>(d, w, block_stride, begin, rows, y, ldy, out, ldo, sum);
-  } else {
-    MirrorDots<1, kSum>(d, w, block_stride, begin, rows, y, ldy, out, ldo, sum);
-  }
-}
-
-// P's k in groups of 4, then a 2 and a 1 as needed; the row sum rides on the first pass.
+// P's k in groups of up to kDotGroup; the row sum rides on the first pass.
 template <bool kSum>
 HWY_INLINE void MirrorColumn(DM d, const PairMirrorArgs& a, const double* w, size_t block_stride, size_t begin,
                              size_t j) {
@@ -219,13 +201,19 @@ HWY_INLINE void MirrorColumn(DM d, const PairMirrorArgs& a, const double* w, siz
     if constexpr (kSum) MirrorDots<0, true>(d, w, block_stride, begin, a.rows, a.y, a.ldy, nullptr, a.ldp, sum);
     return;
   }
-  const size_t group = GroupOf(left, 4);
-  MirrorGroup<kSum>(group, d, w, block_stride, begin, a.rows, a.y, a.ldy, a.p + j, a.ldp, sum);
-  for (size_t kk = group; kk < left;) {
-    const size_t g = GroupOf(left - kk, 4);
-    MirrorGroup<false>(g, d, w, block_stride, begin, a.rows, a.y + kk * a.ldy, a.ldy, a.p + j + kk * a.ldp, a.ldp,
-                       nullptr);
-    kk += g;
+  for (size_t kk = 0; kk < left;) {
+    const size_t group = std::min(left - kk, kDotGroup);
+    const double* y = a.y + kk * a.ldy;
+    double* out = a.p + j + kk * a.ldp;
+    WithGroup<1, kDotGroup>(group, [&](auto size) {
+      constexpr int K = decltype(size)::value;
+      if (kk == 0) {
+        MirrorDots<K, kSum>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, sum);
+      } else {
+        MirrorDots<K, false>(d, w, block_stride, begin, a.rows, y, a.ldy, out, a.ldp, nullptr);
+      }
+    });
+    kk += group;
   }
 }
 
@@ -245,23 +233,40 @@ void PairMirrorKernel(const PairMirrorArgs& args) {
   }
 }
 
+// AM's columns l0 .. l0 + K for the chunk at row r0, K independent sums over k (in order), and
+// their terms of quad (in l's order).
+template <int K>
+HWY_INLINE void RowProductGroup(D d, const PairRowProductArgs& a, size_t r0, size_t l0, V* quad) {
+  V acc[K];
+  for (int q = 0; q < K; ++q) acc[q] = hn::Zero(d);
+  for (size_t k = 0; k < a.dims; ++k) {
+    const V ak = hn::LoadU(d, a.a + r0 + k * a.lda);
+    for (int q = 0; q < K; ++q)
+      acc[q] = hn::MulAdd(ak, hn::Set(d, a.m[k + (l0 + static_cast<size_t>(q)) * a.dims]), acc[q]);
+  }
+  for (int q = 0; q < K; ++q) {
+    const size_t l = l0 + static_cast<size_t>(q);
+    if (a.am) hn::StoreU(acc[q], d, a.am + r0 + l * a.ldam);
+    *quad = hn::MulAdd(acc[q], hn::LoadU(d, a.a + r0 + l * a.lda), *quad);
+  }
+}
+
 void PairRowProductsKernel(const PairRowProductArgs& args) {
   const PairRowProductArgs a = args;
   const D d;
   for (size_t r0 = 0; r0 < a.rows; r0 += hn::Lanes(d)) {
     V quad = hn::Zero(d);
-    for (size_t l = 0; l < a.dims; ++l) {
-      V v = hn::Zero(d);
-      for (size_t k = 0; k < a.dims; ++k)
-        v = hn::MulAdd(hn::LoadU(d, a.a + r0 + k * a.lda), hn::Set(d, a.m[k + l * a.dims]), v);
-      if (a.am) hn::StoreU(v, d, a.am + r0 + l * a.ldam);
-      quad = hn::MulAdd(v, hn::LoadU(d, a.a + r0 + l * a.lda), quad);
+    for (size_t l = 0; l < a.dims;) {
+      const size_t group = std::min(a.dims - l, kLargestGroup);
+      WithGroup<1, kLargestGroup>(group,
+                                  [&](auto size) { RowProductGroup<decltype(size)::value>(d, a, r0, l, &quad); });
+      l += group;
     }
     hn::StoreU(quad, d, a.quad + r0);
   }
 }
 
-// Four of out's columns per pass over Z's column k: one load of Z serves four products.
+// Up to kDotGroup of out's columns per pass over Z's column k: one load of Z serves them all.
 template <int K>
 HWY_INLINE void ColumnDots(DM d, const PairColumnDotArgs& a, size_t k, size_t l0) {
   VM acc[K][kMirrorVectors];
@@ -285,9 +290,11 @@ void PairColumnDotsKernel(const PairColumnDotArgs& args) {
   const PairColumnDotArgs a = args;
   const DM d;
   for (size_t k = 0; k < a.dims; ++k) {
-    size_t l = 0;
-    for (; l + 4 <= a.dims; l += 4) ColumnDots<4>(d, a, k, l);
-    for (; l < a.dims; ++l) ColumnDots<1>(d, a, k, l);
+    for (size_t l = 0; l < a.dims;) {
+      const size_t group = std::min(a.dims - l, kDotGroup);
+      WithGroup<1, kDotGroup>(group, [&](auto size) { ColumnDots<decltype(size)::value>(d, a, k, l); });
+      l += group;
+    }
   }
 }
 
