@@ -90,7 +90,10 @@ GpMoments GpMomentMatcher::forward(const Eigen::VectorXd& m, const Eigen::Matrix
   tp.log_k.resize(n, E);
   const Eigen::MatrixXd nu2 = tp.nu.cwiseAbs2();
   for (Eigen::Index a = 0; a < E; ++a) {
-    tp.scaled_nu[static_cast<size_t>(a)] = tp.nu * tp.inv_lambda.col(a).asDiagonal();
+    Eigen::MatrixXd& scaled = tp.scaled_nu[static_cast<size_t>(a)];
+    scaled.resize(padded_rows(n), D);
+    scaled.topRows(n) = tp.nu * tp.inv_lambda.col(a).asDiagonal();
+    scaled.bottomRows(scaled.rows() - n).setZero();
     tp.log_k.col(a) = (2.0 * gp.hyp(D, a)) - 0.5 * (nu2 * tp.inv_lambda.col(a)).array();
   }
 

@@ -14,12 +14,12 @@ constexpr Eigen::Index kRowBlock = 8;  // rows of L per block: one AVX-512 vecto
 static_assert(kRowBlock % static_cast<Eigen::Index>(kPairRowAlign) == 0, "blocks start on a vector");
 static_assert(kRowBlock == static_cast<Eigen::Index>(kPairRowAlign),
               "pair_mirror reads W in blocks of kPairRowAlign rows");
+}  // namespace
 
 Eigen::Index padded_rows(Eigen::Index rows) {
   const auto align = static_cast<Eigen::Index>(kPairRowAlign);
   return (rows + align - 1) / align * align;
 }
-}  // namespace
 
 void setup_pair(const GpMomentTape& tape, Eigen::Index a, Eigen::Index b, GpMomentTape::Pair* pair) {
   const Eigen::Index D = tape.s.rows();
@@ -34,13 +34,6 @@ void setup_pair(const GpMomentTape& tape, Eigen::Index a, Eigen::Index b, GpMome
   const Eigen::MatrixXd Xi = pair->Rinv * tape.s;
   pair->Xi = 0.5 * (Xi + Xi.transpose());
   pair->t = 1.0 / std::sqrt(det);
-}
-
-// m with zero rows below it, n_pad rows in all.
-void pad_rows(const Eigen::MatrixXd& m, Eigen::Index n_pad, Eigen::MatrixXd* padded) {
-  padded->resize(n_pad, m.cols());
-  padded->topRows(m.rows()) = m;
-  padded->bottomRows(n_pad - m.rows()).setZero();
 }
 
 Eigen::VectorXd pack_row_blocks(const Eigen::MatrixXd& m) {
@@ -58,22 +51,21 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
                   GpMomentTape::Pair* pr) {
   const Eigen::Index n = gp.size();
   const Eigen::Index n_pad = padded_rows(n);
-  const Eigen::MatrixXd& ii = tape.scaled_nu[static_cast<size_t>(a)];  // nu Lambda_a^-1
-  const Eigen::MatrixXd& ij = tape.scaled_nu[static_cast<size_t>(b)];
+  const Eigen::MatrixXd& ii_pad = tape.scaled_nu[static_cast<size_t>(a)];  // nu Lambda_a^-1, zero rows to n_pad
+  const Eigen::MatrixXd& ij_pad = tape.scaled_nu[static_cast<size_t>(b)];
+  const auto ii = ii_pad.topRows(n), ij = ij_pad.topRows(n);
   const Eigen::Index D = ii.cols();
   const double inf = std::numeric_limits<double>::infinity();
   // exponent(i, j) = k_a(i) + k_b(j) + z' Q z, z = ii_i + ij_j, Q = Xi / 2, expanded: iiQ2 = ii Xi,
-  // ea = k_a + ii Xi ii' / 2, eb = k_b + ij Xi ij' / 2 (pair_row_products, on copies padded with
-  // zero rows; halving is exact, so these are the bytes of products with Q).
-  pad_rows(ii, n_pad, &ws->ii_pad);
-  pad_rows(ij, n_pad, &ws->ij_pad);
+  // ea = k_a + ii Xi ii' / 2, eb = k_b + ij Xi ij' / 2 (pair_row_products, on the padded rows;
+  // halving is exact, so these are the bytes of products with Q).
   ws->iiQ2.resize(n_pad, D);
   ws->ea.resize(n_pad);
   ws->eb.resize(n_pad);
   PairRowProductArgs rp;
   rp.rows = static_cast<size_t>(n_pad);
   rp.dims = static_cast<size_t>(D);
-  rp.a = ws->ii_pad.data();
+  rp.a = ii_pad.data();
   rp.lda = static_cast<size_t>(n_pad);
   rp.m = pr->Xi.data();
   rp.am = ws->iiQ2.data();
@@ -82,7 +74,7 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   pair_row_products(rp);
   ws->ea.head(n) = tape.log_k.col(a) + 0.5 * ws->ea.head(n);
   ws->ea.tail(n_pad - n).setConstant(-inf);
-  rp.a = ws->ij_pad.data();
+  rp.a = ij_pad.data();
   rp.am = nullptr;
   rp.quad = ws->eb.data();
   pair_row_products(rp);
@@ -106,8 +98,8 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   PairBlockArgs k;
   k.dims = static_cast<size_t>(D);
   k.ldx = static_cast<size_t>(n_pad);
-  k.y = ij.data();
-  k.ldy = static_cast<size_t>(n);
+  k.y = ij_pad.data();
+  k.ldy = static_cast<size_t>(n_pad);
   k.eb = ws->eb.data();
   k.bb = beta_b.data();
   k.ldp = static_cast<size_t>(n_pad);
@@ -167,7 +159,7 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     m.row_sum = ws->r.data();
     if (gradient) {
       m.dims = static_cast<size_t>(D);
-      m.y = ws->ij_pad.data();
+      m.y = ij_pad.data();
       m.ldy = static_cast<size_t>(n_pad);
       m.p = ws->P1.data();
       m.ldp = static_cast<size_t>(n_pad);
@@ -201,7 +193,6 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   const double t = pr->t;
   const auto& nu = tape.nu;
   const Eigen::VectorXd r = t * ws->r.head(n), cc = t * ws->c;
-  const Eigen::MatrixXd P1 = t * ws->P1.topRows(n);
   // dQ = ii' diag(r) ii + ij' diag(c) ij + ii' P1 + P1' ii, t times, as the symmetric part of
   // M = ii' (diag(r) ii + 2 P1) + ij' diag(c) ij (padding rows: r, c, P1 and the copies are 0).
   Eigen::MatrixXd& Wm = ws->dq_rows;
@@ -210,14 +201,14 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   cd.rows = static_cast<size_t>(n_pad);
   cd.dims = static_cast<size_t>(D);
   cd.ldz = cd.ldw = static_cast<size_t>(n_pad);
-  Wm = ws->r.asDiagonal() * ws->ii_pad + 2.0 * ws->P1;
-  cd.z = ws->ii_pad.data();
+  Wm = ws->r.asDiagonal() * ii_pad + 2.0 * ws->P1;
+  cd.z = ii_pad.data();
   cd.w = Wm.data();
   cd.out = M1.data();
   pair_column_dots(cd);
   Wm.topRows(n) = ws->c.asDiagonal() * ij;
   Wm.bottomRows(n_pad - n).setZero();
-  cd.z = ws->ij_pad.data();
+  cd.z = ij_pad.data();
   cd.out = M2.data();
   pair_column_dots(cd);
   const Eigen::MatrixXd M = M1 + M2;
@@ -235,6 +226,7 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   u.ds += dR * (ila + ilb).asDiagonal();
   if (!model) return;
   const Eigen::VectorXd dP = tape.s.cwiseProduct(dR).colwise().sum().transpose();
+  const Eigen::MatrixXd P1 = t * ws->P1.topRows(n);
   const Eigen::MatrixXd dii = (r.asDiagonal() * ii + P1) * pr->Xi;  // 2 (...) Q
   const Eigen::MatrixXd dij = (cc.asDiagonal() * ij + t * ws->P2) * pr->Xi;
   u.dnu = dii * ila.asDiagonal() + dij * ilb.asDiagonal() - r.asDiagonal() * nu * ila.asDiagonal() -

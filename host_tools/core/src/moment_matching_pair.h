@@ -15,21 +15,23 @@ namespace safepilco::core {
 // Per-thread scratch, reused across pairs and calls. Rows padded to kPairRowAlign for the vector
 // kernel. Every value pair_forward reads it wrote first in the same call.
 struct PairWorkspace {
-  Eigen::MatrixXd G, L;            // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
-  Eigen::MatrixXd iiQ2;            // 2 nu Lambda_a^-1 Q (n_pad x D)
-  Eigen::VectorXd ea, ba;          // row part of the exponent, beta_a (padding: -inf, 0)
-  Eigen::VectorXd eb;              // column part of the exponent (n_pad, the first n used)
-  Eigen::MatrixXd ii_pad, ij_pad;  // nu Lambda_a^-1, nu Lambda_b^-1 with zero rows to n_pad
-  Eigen::VectorXd r, c;            // row (n_pad) and column sums of G
-  Eigen::VectorXd c_partial;       // the column sums' partial sums (pair_block's col_sum: n x kPairRowAlign)
-  Eigen::MatrixXd P1, P2;          // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
-  Eigen::VectorXd Lb, La;          // L beta_b, L' beta_a
-  Eigen::MatrixXd dq_rows;         // the right-hand factors of the gradient's D x D sums (n_pad x D)
+  Eigen::MatrixXd G, L;       // one row block of G = (beta_a beta_b' - delta iK_a) .* L and of L
+  Eigen::MatrixXd iiQ2;       // 2 nu Lambda_a^-1 Q (n_pad x D)
+  Eigen::VectorXd ea, ba;     // row part of the exponent, beta_a (padding: -inf, 0)
+  Eigen::VectorXd eb;         // column part of the exponent (n_pad, the first n used)
+  Eigen::VectorXd r, c;       // row (n_pad) and column sums of G
+  Eigen::VectorXd c_partial;  // the column sums' partial sums (pair_block's col_sum: n x kPairRowAlign)
+  Eigen::MatrixXd P1, P2;     // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
+  Eigen::VectorXd Lb, La;     // L beta_b, L' beta_a
+  Eigen::MatrixXd dq_rows;    // the right-hand factors of the gradient's D x D sums (n_pad x D)
   // Diagonal pairs: G and L left of and on the diagonal blocks (row blocks of 8 x n, block i0 at
   // i0 * n; above the diagonal blocks unused) and beta_a padded to n_pad rows.
   Eigen::VectorXd W, WL;
   Eigen::VectorXd bpad;
 };
+
+// rows rounded up to a multiple of kPairRowAlign: the rows the pair kernels work on.
+Eigen::Index padded_rows(Eigen::Index rows);
 
 // R, R^-1, Xi = R^-1 s (symmetrised), t = det(R)^-1/2.
 void setup_pair(const GpMomentTape& tape, Eigen::Index a, Eigen::Index b, GpMomentTape::Pair* pair);

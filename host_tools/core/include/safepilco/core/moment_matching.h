@@ -43,7 +43,7 @@ struct GpMomentTape {
   Eigen::VectorXd c;                       // E
   Eigen::MatrixXd q;                       // n x E
   Eigen::VectorXd M;                       // E (without target_offset)
-  std::vector<Eigen::MatrixXd> scaled_nu;  // E, nu Lambda_a^-1
+  std::vector<Eigen::MatrixXd> scaled_nu;  // E, nu Lambda_a^-1, zero rows below to a multiple of 8
   Eigen::MatrixXd log_k;                   // n x E, log sf_a^2 - nu' Lambda_a^-1 nu / 2
   // Gradient of the pair's covariance term t * sum for a unit adjoint (filled by a forward pass
   // with a tape; the reverse pass scales it by the adjoint of S(a, b)).
