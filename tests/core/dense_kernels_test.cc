@@ -1,5 +1,6 @@
-// The dense kernels (GP fitting's kernel matrix, Cholesky factor, triangular inverse and L'L) in
-// both of their builds, against their definitions, and the run-time choice between the builds.
+// The dense kernels (GP fitting's kernel matrix, Cholesky factor, triangular inverse, L'L and the
+// NLML gradient's sums) in both of their builds, against their definitions, and the run-time
+// choice between the builds.
 #include "dense_kernels.h"
 
 #include <gtest/gtest.h>
@@ -107,6 +108,26 @@ TEST(DenseKernels, TriangularInverseAndGramAreTheirDefinitions) {
             ASSERT_EQ(W(i, j), 7.0) << k->instruction_set << " the upper part is untouched";
           }
         }
+      }
+    }
+  }
+}
+
+TEST(DenseKernels, NlmlGradientSumsAreTheirDefinition) {
+  for (const DenseKernels* k : runnable_builds()) {
+    for (const Eigen::Index n : kSizes) {
+      for (const Eigen::Index dims : {1, 10}) {
+        const Eigen::MatrixXd W = spd_matrix(n, 7), K = spd_matrix(n, 8), xs = random_matrix(n, dims, 9);
+        const Eigen::VectorXd alpha = random_matrix(n, 1, 10);
+        Eigen::MatrixXd w = W;
+        w.triangularView<Eigen::StrictlyUpper>().setConstant(NAN);  // only the lower triangle is read
+        Eigen::MatrixXd got(n, dims + 1);
+        k->nlml_gradient_sums(w.data(), K.data(), alpha.data(), xs.data(), n, dims, got.data());
+        const Eigen::MatrixXd G = (W - alpha * alpha.transpose()).cwiseProduct(K);
+        Eigen::MatrixXd want(n, dims + 1);
+        want << G * xs, G.rowwise().sum();
+        const double scale = G.cwiseAbs().maxCoeff() * static_cast<double>(n);
+        EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-14 * scale) << k->instruction_set << " n " << n;
       }
     }
   }

@@ -57,6 +57,23 @@ TEST(GpFactorisation, InverseFromCholeskyMatchesTheDirectInverse) {
   }
 }
 
+TEST(GpFactorisation, NlmlGradientSumsAreTheirDefinition) {
+  for (const Eigen::Index n : {5, 65, 300}) {
+    const Eigen::MatrixXd xs = uniform_matrix(n, 3, 5);
+    const Eigen::MatrixXd K = se_kernel(xs, xs, 1.5);
+    Eigen::MatrixXd factor, w, sums;
+    ASSERT_TRUE(shifted_cholesky(K, 0.1, factor));
+    const Eigen::VectorXd alpha = solve_with_factor(factor, uniform_matrix(n, 1, 6));
+    const Eigen::MatrixXd W = (K + 0.1 * Eigen::MatrixXd::Identity(n, n)).inverse() - alpha * alpha.transpose();
+    const double trace_w = nlml_gradient_sums(factor, K, alpha, xs, w, sums);
+    const Eigen::MatrixXd G = W.cwiseProduct(K);
+    Eigen::MatrixXd want(n, 4);
+    want << G * xs, G.rowwise().sum();
+    EXPECT_NEAR(trace_w, W.trace(), 1e-10 * std::abs(W.trace())) << n;
+    EXPECT_LT((sums - want).cwiseAbs().maxCoeff(), 1e-9 * want.cwiseAbs().maxCoeff()) << n;
+  }
+}
+
 TEST(GpFactorisation, ShiftedCholeskyRefusesWhatIsNotPositiveDefinite) {
   Eigen::MatrixXd A = Eigen::MatrixXd::Ones(3, 3);  // rank 1
   Eigen::MatrixXd factor;

@@ -2,12 +2,14 @@
 // noise, normalisation, FITC against the full GP, determinism.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "safepilco/core/gp_factorisation.h"
 #include "safepilco/gp/errors.h"
 #include "safepilco/gp/fit.h"
 #include "safepilco/gp/matlab_gp.h"
+#include "jitter.h"
 #include "safepilco/gp/training_data.h"
 #include "test_data.h"
 
@@ -152,6 +154,28 @@ TEST(FullGpFit, DuplicatedInputsWithoutNoiseEscalateJitter) {
   // The reported noise is the jitter the posterior actually carries.
   EXPECT_NEAR(std::exp(2.0 * fit.posterior.hyp(3, 0)), r.jitter, 1e-12 * r.jitter);
   EXPECT_TRUE(predict_points(fit.posterior, d.X).mean.allFinite());
+}
+
+// A kernel matrix or shift that is not finite fails once, with no jitter attempts after it (no
+// jitter makes it factorisable); a finite one that needs jitter gets it.
+TEST(JitteredCholesky, NonFiniteInputFailsAtOnce) {
+  JitterPolicy policy;
+  Eigen::MatrixXd factor;
+  const Eigen::MatrixXd K = Eigen::MatrixXd::Identity(4, 4);
+  for (const double bad : {std::nan(""), HUGE_VAL}) {
+    Eigen::MatrixXd k = K;
+    k(0, 3) = bad;  // the upper triangle, which the factorisation itself never reads
+    const detail::CholeskyOutcome a = detail::jittered_cholesky(k, 0.0, &policy, factor);
+    EXPECT_FALSE(a.ok);
+    EXPECT_EQ(a.failures, 1);
+    const detail::CholeskyOutcome b = detail::jittered_cholesky(K, bad, &policy, factor);
+    EXPECT_FALSE(b.ok);
+    EXPECT_EQ(b.failures, 1);
+  }
+  const detail::CholeskyOutcome singular = detail::jittered_cholesky(Eigen::MatrixXd::Ones(4, 4), 0.0, &policy, factor);
+  EXPECT_TRUE(singular.ok);
+  EXPECT_GT(singular.jitter, 0.0);
+  EXPECT_GT(singular.failures, 0);
 }
 
 // One posterior: a fit's beta and iK are core::full_gp_posterior's at the fitted hyperparameters,

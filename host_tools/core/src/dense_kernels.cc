@@ -74,12 +74,29 @@ void lower_gram(const double* l, double* w, std::ptrdiff_t n) {
   lower_gram_block(ConstMatrixMap(l, n, n), MatrixMap(w, n, n));
 }
 
+void nlml_gradient_sums(double* w, const double* k, const double* alpha, const double* xs, std::ptrdiff_t n,
+                        std::ptrdiff_t dims, double* out) {
+  MatrixMap W(w, n, n);
+  const ConstMatrixMap K(k, n, n), Xs(xs, n, dims);
+  const Eigen::Map<const Eigen::VectorXd> a(alpha, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Eigen::Index below = n - j;
+    W.col(j).tail(below) = (W.col(j).tail(below) - a(j) * a.tail(below)).cwiseProduct(K.col(j).tail(below));
+  }
+  Matrix rhs(n, dims + 1);
+  rhs.leftCols(dims) = Xs;
+  rhs.col(dims).setOnes();
+  MatrixMap(out, n, dims + 1).noalias() = W.selfadjointView<Eigen::Lower>() * rhs;
+}
+
 }  // namespace
 
 #ifdef SAFEPILCO_DENSE_KERNELS_AVX2_FMA
-extern const DenseKernels kAvx2FmaDenseKernels = {"AVX2+FMA", se_kernel, cholesky_lower, invert_lower, lower_gram};
+extern const DenseKernels kAvx2FmaDenseKernels = {"AVX2+FMA",   se_kernel,  cholesky_lower,
+                                                  invert_lower, lower_gram, nlml_gradient_sums};
 #else
-extern const DenseKernels kBaselineDenseKernels = {"baseline", se_kernel, cholesky_lower, invert_lower, lower_gram};
+extern const DenseKernels kBaselineDenseKernels = {"baseline",   se_kernel,  cholesky_lower,
+                                                   invert_lower, lower_gram, nlml_gradient_sums};
 #endif
 
 }  // namespace safepilco::core::dense

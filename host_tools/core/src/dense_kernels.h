@@ -1,10 +1,9 @@
 // The trainer's dense O(n^2)-O(n^3) arithmetic on n x n kernel matrices (the SE kernel matrix, the
-// Cholesky factor, the triangular inverse and L'L), compiled twice: for the baseline x86-64 the
-// default build targets (SSE2) and for AVX2 + FMA. dense_kernels() picks one at run time with
-// the pair kernel's choice (Highway's), so one binary runs everywhere and GP fitting, whose time
-// is these operations, runs at AVX2 speed where the CPU has it. Eigen's own AVX-512 code was
-// slower than its AVX2 code at the GP sizes (n = 150-1,000), so AVX-512 CPUs take the AVX2 build
-// too, and every CPU with FMA gets the same bytes.
+// Cholesky factor, the triangular inverse, L'L and the NLML gradient's sums), compiled twice: for the baseline x86-64
+// the default build targets (SSE2) and for AVX2 + FMA. dense_kernels() picks one at run time with the pair kernel's
+// choice (Highway's), so one binary runs everywhere and GP fitting, whose time is these operations, runs at AVX2 speed
+// where the CPU has it. Eigen's own AVX-512 code was slower than its AVX2 code at the GP sizes (n = 150-1,000), so
+// AVX-512 CPUs take the AVX2 build too, and every CPU with FMA gets the same bytes.
 //
 // Plain pointers, no Eigen types: the AVX2 build compiles Eigen in a namespace of its own
 // (dense_kernels_avx2_fma.cc), and this interface is all the two builds share. Matrices are
@@ -29,6 +28,11 @@ struct DenseKernels {
   void (*invert_lower)(double* l, std::ptrdiff_t n);
   // The lower triangle of L'L for the lower triangle L of l, into w (its upper part untouched).
   void (*lower_gram)(const double* l, double* w, std::ptrdiff_t n);
+  // The full GP's NLML gradient sums: G = (W - alpha alpha') .* K for the symmetric n x n W and K
+  // (W's lower triangle in w, overwritten with G's; k whole), out (n x (dims + 1)) = G [xs 1] for
+  // xs (n x dims).
+  void (*nlml_gradient_sums)(double* w, const double* k, const double* alpha, const double* xs, std::ptrdiff_t n,
+                             std::ptrdiff_t dims, double* out);
 };
 
 extern const DenseKernels kBaselineDenseKernels;

@@ -71,6 +71,19 @@ void inverse_from_factor(Eigen::MatrixXd& factor, Eigen::MatrixXd& inv) {
   inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
 }
 
+double nlml_gradient_sums(Eigen::MatrixXd& factor, const Eigen::MatrixXd& K, const Eigen::VectorXd& alpha,
+                          const Eigen::MatrixXd& xs, Eigen::MatrixXd& w, Eigen::MatrixXd& sums) {
+  const Eigen::Index n = factor.rows();
+  const dense::DenseKernels& kernels = dense::dense_kernels();
+  kernels.invert_lower(factor.data(), n);
+  w.resize(n, n);
+  kernels.lower_gram(factor.data(), w.data(), n);
+  const double trace_w = w.trace() - alpha.squaredNorm();
+  sums.resize(n, xs.cols() + 1);
+  kernels.nlml_gradient_sums(w.data(), K.data(), alpha.data(), xs.data(), n, xs.cols(), sums.data());
+  return trace_w;
+}
+
 GpPosterior full_gp_posterior(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
                               const Eigen::MatrixXd& hyp) {
   const Eigen::Index n = inputs.rows(), D = inputs.cols(), E = targets.cols();

@@ -35,14 +35,9 @@ FullGpEval full_gp_nlml(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, cons
   out.ok = std::isfinite(out.nlml);
   if (!gradient || !out.ok) return out;
 
-  // d nlml / d theta = 1/2 tr(W dK/dtheta), W = (K + sn^2 I)^-1 - alpha alpha'.
-  core::inverse_from_factor(ws.L, ws.W);
-  const double trace_w = ws.W.trace() - alpha.squaredNorm();
-  ws.W.noalias() -= alpha * alpha.transpose();
-  ws.W.array() *= ws.K.array();  // G = W .* K
-  const Eigen::VectorXd g = ws.W.rowwise().sum();
-  ws.GX.resize(n, D);
-  ws.GX.noalias() = ws.W * ws.Xs;
+  // d nlml / d theta = 1/2 tr(W dK/dtheta), W = (K + sn^2 I)^-1 - alpha alpha', G = W .* K.
+  const double trace_w = core::nlml_gradient_sums(ws.L, ws.K, alpha, ws.Xs, ws.W, ws.GX);
+  const auto g = ws.GX.col(D);
   out.dnlml.resize(D + 2);
   // dK/dlog l_d = K .* (xs_id - xs_jd)^2; sum_ij G_ij (a_i - a_j)^2 = 2 sum_i a_i^2 g_i - 2 a'Ga.
   for (Eigen::Index d = 0; d < D; ++d) {

@@ -50,6 +50,14 @@ Eigen::VectorXd solve_with_factor(const Eigen::MatrixXd& factor, const Eigen::Ve
 // solves against the identity). `factor` is overwritten with L^-1.
 void inverse_from_factor(Eigen::MatrixXd& factor, Eigen::MatrixXd& inv);
 
+// The sums of the full GP's NLML gradient (1/2 tr(W dK/dtheta), W = (L L')^-1 - alpha alpha'):
+// trace(W), and G [xs 1] for G = W .* K (written into sums: n x (D + 1), G xs then G 1), where K
+// is the kernel matrix L L' factors less its shift (n x n), xs the scaled inputs (n x D) and
+// alpha = (L L')^-1 y. Reads only the lower triangle of the inverse (in w: n x n scratch), so
+// costs one triangular inverse, one L^-T L^-1 and one symmetric product. `factor` is overwritten.
+double nlml_gradient_sums(Eigen::MatrixXd& factor, const Eigen::MatrixXd& K, const Eigen::VectorXd& alpha,
+                          const Eigen::MatrixXd& xs, Eigen::MatrixXd& w, Eigen::MatrixXd& sums);
+
 // inputs n x D, targets n x E, hyp (D+2) x E. Per output: K = se_kernel(inputs, hyp.col(a)),
 // L = shifted_cholesky(K, sn^2), beta = solve_with_factor(L, y), iK = inverse_from_factor(L).
 // Throws std::runtime_error naming the output when K + sn^2 I is not positive definite (no
