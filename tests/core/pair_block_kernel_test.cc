@@ -302,8 +302,8 @@ MirrorResult run_mirror(const std::vector<double>& w, const std::vector<double>&
 }
 
 TEST(PairMirror, AgreesWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
-  for (size_t dims : {1u, 2u, 3u, 4u, 5u, 10u}) {
-    const size_t rows = 40, cols = 37;  // 5 row blocks; the last block's columns have no rows below
+  for (size_t dims : {1u, 2u, 3u, 4u, 5u, 10u, 17u}) {  // 17: two passes on AVX-512 too
+    const size_t rows = 40, cols = 37;                  // 5 row blocks; the last block's columns have no rows below
     const std::vector<double> w = values(rows * cols, 93 + dims), y = values(rows * dims, 94 + dims);
     const MirrorResult start = run_mirror(std::vector<double>(rows * cols, 0.0), y, rows, cols, dims);
     const auto by_target = on_every_target([&] { return run_mirror(w, y, rows, cols, dims); });
@@ -333,8 +333,8 @@ TEST(PairMirror, AgreesWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
 }
 
 TEST(PairRowProducts, AgreeWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
-  const size_t rows = 24, lda = 27;  // A's leading dimension larger than its rows
-  for (size_t dims : {1u, 3u, 10u}) {
+  const size_t rows = 24, lda = 27;         // A's leading dimension larger than its rows
+  for (size_t dims : {1u, 3u, 10u, 17u}) {  // 17: two groups on every target
     const std::vector<double> a = values(lda * dims, 61 + dims), m = values(dims * dims, 62 + dims);
     const auto by_target = on_every_target([&] {
       std::vector<double> am(rows * dims), quad(rows);
@@ -370,7 +370,7 @@ TEST(PairRowProducts, AgreeWithTheDefinitionAndFmaInstructionSetsGiveTheSameByte
 
 TEST(PairColumnDots, AgreeWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
   const size_t rows = 40;
-  for (size_t dims : {1u, 3u, 5u, 10u}) {  // 5 and 10: groups of four columns and the rest
+  for (size_t dims : {1u, 3u, 5u, 10u, 17u}) {  // groups of four columns and the rest; 17: two passes on AVX-512
     const std::vector<double> z = values(rows * dims, 71 + dims), w = values(rows * dims, 72 + dims);
     const auto by_target = on_every_target([&] {
       std::vector<double> out(dims * dims);
@@ -396,6 +396,44 @@ TEST(PairColumnDots, AgreeWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes
     }
     const std::vector<const std::vector<double>*> fma = fma_results(by_target);
     for (const std::vector<double>* r : fma) EXPECT_TRUE(same_bytes(*r, *fma[0])) << "dims " << dims;
+  }
+}
+
+TEST(PairScaledRows, AgreeWithTheDefinitionAndFmaInstructionSetsGiveTheSameBytes) {
+  const size_t rows = 24, ld = 27;  // leading dimensions larger than the rows
+  for (const bool with_p : {false, true}) {
+    const size_t dims = 5;
+    const std::vector<double> rho = values(rows, 81), z = values(ld * dims, 82), p = values(ld * dims, 83);
+    const auto by_target = on_every_target([&] {
+      std::vector<double> out(ld * dims, 7.0);
+      PairScaledRowsArgs args;
+      args.rows = rows;
+      args.dims = dims;
+      args.rho = rho.data();
+      args.z = z.data();
+      args.ldz = ld;
+      args.p = with_p ? p.data() : nullptr;
+      args.ldp = ld;
+      args.out = out.data();
+      args.ldo = ld;
+      pair_scaled_rows(args);
+      return out;
+    });
+    for (const auto& [name, got] : by_target) {
+      for (size_t l = 0; l < dims; ++l) {
+        for (size_t i = 0; i < ld; ++i) {
+          const size_t e = i + l * ld;
+          if (i >= rows) {
+            ASSERT_EQ(got[e], 7.0) << name << ": rows past `rows` untouched";
+            continue;
+          }
+          const long double want = static_cast<long double>(rho[i]) * z[e] + (with_p ? 2.0L * p[e] : 0.0L);
+          ASSERT_NEAR(got[e], static_cast<double>(want), 1e-15) << name << " " << i << "," << l;
+        }
+      }
+    }
+    const std::vector<const std::vector<double>*> fma = fma_results(by_target);
+    for (const std::vector<double>* r : fma) EXPECT_TRUE(same_bytes(*r, *fma[0])) << "with P " << with_p;
   }
 }
 

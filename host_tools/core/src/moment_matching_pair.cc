@@ -86,7 +86,8 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   ws->r.resize(n_pad);
   const bool mirror = symmetric && a == b;
   if (gradient) {
-    ws->c.resize(n);
+    ws->c.resize(n_pad);
+    ws->c.tail(n_pad - n).setZero();
     ws->P1.resize(n_pad, D);
     if (!mirror) ws->c_partial = Eigen::VectorXd::Zero(n * static_cast<Eigen::Index>(kPairRowAlign));
   }
@@ -180,7 +181,7 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
     }
     // Symmetric G: column sums = row sums, G' nu Lambda_a^-1 = G nu Lambda_b^-1, L' beta = L beta.
     for (Eigen::Index i0 = 0; i0 < n; i0 += kRowBlock) sum += ws->r.segment(i0, std::min(kRowBlock, n - i0)).sum();
-    if (gradient) ws->c = ws->r.head(n);
+    if (gradient) ws->c = ws->r;
     if (model) {
       ws->P2 = ws->P1.topRows(n);
       ws->La = ws->Lb;
@@ -192,23 +193,32 @@ void pair_forward(const GpPosterior& gp, const GpMomentTape& tape, Eigen::Index 
   // Unit adjoint of t * sum: Gamma = t G is the adjoint of the exponent.
   const double t = pr->t;
   const auto& nu = tape.nu;
-  const Eigen::VectorXd r = t * ws->r.head(n), cc = t * ws->c;
+  const Eigen::VectorXd r = t * ws->r.head(n), cc = t * ws->c.head(n);
   // dQ = ii' diag(r) ii + ij' diag(c) ij + ii' P1 + P1' ii, t times, as the symmetric part of
   // M = ii' (diag(r) ii + 2 P1) + ij' diag(c) ij (padding rows: r, c, P1 and the copies are 0).
   Eigen::MatrixXd& Wm = ws->dq_rows;
+  Wm.resize(n_pad, D);
   Eigen::MatrixXd M1(D, D), M2(D, D);
+  PairScaledRowsArgs sr;
+  sr.rows = static_cast<size_t>(n_pad);
+  sr.dims = static_cast<size_t>(D);
+  sr.ldz = sr.ldp = sr.ldo = static_cast<size_t>(n_pad);
+  sr.out = Wm.data();
   PairColumnDotArgs cd;
   cd.rows = static_cast<size_t>(n_pad);
   cd.dims = static_cast<size_t>(D);
   cd.ldz = cd.ldw = static_cast<size_t>(n_pad);
-  Wm = ws->r.asDiagonal() * ii_pad + 2.0 * ws->P1;
-  cd.z = ii_pad.data();
   cd.w = Wm.data();
+  sr.rho = ws->r.data();
+  sr.z = cd.z = ii_pad.data();
+  sr.p = ws->P1.data();
+  pair_scaled_rows(sr);
   cd.out = M1.data();
   pair_column_dots(cd);
-  Wm.topRows(n) = ws->c.asDiagonal() * ij;
-  Wm.bottomRows(n_pad - n).setZero();
-  cd.z = ij_pad.data();
+  sr.rho = ws->c.data();
+  sr.z = cd.z = ij_pad.data();
+  sr.p = nullptr;
+  pair_scaled_rows(sr);
   cd.out = M2.data();
   pair_column_dots(cd);
   const Eigen::MatrixXd M = M1 + M2;

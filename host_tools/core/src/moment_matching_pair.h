@@ -19,7 +19,7 @@ struct PairWorkspace {
   Eigen::MatrixXd iiQ2;       // 2 nu Lambda_a^-1 Q (n_pad x D)
   Eigen::VectorXd ea, ba;     // row part of the exponent, beta_a (padding: -inf, 0)
   Eigen::VectorXd eb;         // column part of the exponent (n_pad, the first n used)
-  Eigen::VectorXd r, c;       // row (n_pad) and column sums of G
+  Eigen::VectorXd r, c;       // row and column sums of G (n_pad: padding rows 0)
   Eigen::VectorXd c_partial;  // the column sums' partial sums (pair_block's col_sum: n x kPairRowAlign)
   Eigen::MatrixXd P1, P2;     // G nu Lambda_b^-1 (n_pad x D), G' nu Lambda_a^-1 (n x D)
   Eigen::VectorXd Lb, La;     // L beta_b, L' beta_a

@@ -298,6 +298,22 @@ void PairColumnDotsKernel(const PairColumnDotArgs& args) {
   }
 }
 
+void PairScaledRowsKernel(const PairScaledRowsArgs& args) {
+  const PairScaledRowsArgs a = args;
+  const D d;
+  const V two = hn::Set(d, 2.0);
+  for (size_t l = 0; l < a.dims; ++l) {
+    const double* z = a.z + l * a.ldz;
+    double* out = a.out + l * a.ldo;
+    for (size_t i = 0; i < a.rows; i += hn::Lanes(d)) {
+      const V rz = hn::LoadU(d, a.rho + i);
+      const V v = a.p ? hn::MulAdd(rz, hn::LoadU(d, z + i), hn::Mul(two, hn::LoadU(d, a.p + i + l * a.ldp)))
+                      : hn::Mul(rz, hn::LoadU(d, z + i));
+      hn::StoreU(v, d, out + i);
+    }
+  }
+}
+
 const char* KernelTargetName() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -311,6 +327,7 @@ HWY_EXPORT(PairBlockKernel);
 HWY_EXPORT(PairMirrorKernel);
 HWY_EXPORT(PairRowProductsKernel);
 HWY_EXPORT(PairColumnDotsKernel);
+HWY_EXPORT(PairScaledRowsKernel);
 HWY_EXPORT(KernelTargetName);
 
 void pair_block(const PairBlockArgs& args) { HWY_DYNAMIC_DISPATCH(PairBlockKernel)(args); }
@@ -320,6 +337,8 @@ void pair_mirror(const PairMirrorArgs& args) { HWY_DYNAMIC_DISPATCH(PairMirrorKe
 void pair_row_products(const PairRowProductArgs& args) { HWY_DYNAMIC_DISPATCH(PairRowProductsKernel)(args); }
 
 void pair_column_dots(const PairColumnDotArgs& args) { HWY_DYNAMIC_DISPATCH(PairColumnDotsKernel)(args); }
+
+void pair_scaled_rows(const PairScaledRowsArgs& args) { HWY_DYNAMIC_DISPATCH(PairScaledRowsKernel)(args); }
 
 const char* pair_block_target() { return HWY_DYNAMIC_DISPATCH(KernelTargetName)(); }
 

@@ -109,6 +109,22 @@ struct PairColumnDotArgs {
 
 void pair_column_dots(const PairColumnDotArgs& args);
 
+// The gradient's right-hand factors for pair_column_dots: out(i, l) = rho_i Z(i, l) + 2 P(i, l)
+// in one rounding (rho_i Z(i, l) alone when p is null) for i < rows (a multiple of
+// kPairRowAlign), l < dims, column-major. The same bytes on every instruction set with FMA.
+struct PairScaledRowsArgs {
+  std::size_t rows = 0, dims = 0;
+  const double* rho = nullptr;  // rows
+  const double* z = nullptr;    // rows x dims, ld = ldz
+  std::size_t ldz = 0;
+  const double* p = nullptr;  // rows x dims, ld = ldp, or null
+  std::size_t ldp = 0;
+  double* out = nullptr;  // rows x dims, ld = ldo
+  std::size_t ldo = 0;
+};
+
+void pair_scaled_rows(const PairScaledRowsArgs& args);
+
 // The instruction set the kernel runs with on this machine (e.g. "AVX3" = AVX-512, "AVX2"), for
 // run records: results can differ in the last bits between machines with and without FMA.
 const char* pair_block_target();
