@@ -61,26 +61,30 @@ Eigen::VectorXd solve_with_factor(const Eigen::MatrixXd& factor, const Eigen::Ve
   return x;
 }
 
-void inverse_from_factor(Eigen::MatrixXd& factor, Eigen::MatrixXd& inv) {
+namespace {
+// The lower triangle of (L L')^-1 into inv (its upper part unset); factor's lower triangle
+// becomes L^-1.
+void lower_inverse_from_factor(Eigen::MatrixXd& factor, Eigen::MatrixXd& inv) {
   const Eigen::Index n = factor.rows();
-  const dense::DenseKernels& kernels = dense::dense_kernels();
-  kernels.invert_lower(factor.data(), n);
-  factor.triangularView<Eigen::StrictlyUpper>().setZero();
+  dense::dense_kernels().invert_lower(factor.data(), n);
   inv.resize(n, n);
-  kernels.lower_gram(factor.data(), inv.data(), n);
+  dense::dense_kernels().lower_gram(factor.data(), inv.data(), n);
+}
+}  // namespace
+
+void inverse_from_factor(Eigen::MatrixXd& factor, Eigen::MatrixXd& inv) {
+  lower_inverse_from_factor(factor, inv);
+  factor.triangularView<Eigen::StrictlyUpper>().setZero();
   inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
 }
 
 double nlml_gradient_sums(Eigen::MatrixXd& factor, const Eigen::MatrixXd& K, const Eigen::VectorXd& alpha,
                           const Eigen::MatrixXd& xs, Eigen::MatrixXd& w, Eigen::MatrixXd& sums) {
-  const Eigen::Index n = factor.rows();
-  const dense::DenseKernels& kernels = dense::dense_kernels();
-  kernels.invert_lower(factor.data(), n);
-  w.resize(n, n);
-  kernels.lower_gram(factor.data(), w.data(), n);
+  lower_inverse_from_factor(factor, w);
   const double trace_w = w.trace() - alpha.squaredNorm();
+  const Eigen::Index n = factor.rows();
   sums.resize(n, xs.cols() + 1);
-  kernels.nlml_gradient_sums(w.data(), K.data(), alpha.data(), xs.data(), n, xs.cols(), sums.data());
+  dense::dense_kernels().nlml_gradient_sums(w.data(), K.data(), alpha.data(), xs.data(), n, xs.cols(), sums.data());
   return trace_w;
 }
 

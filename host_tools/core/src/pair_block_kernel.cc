@@ -59,17 +59,17 @@ HWY_INLINE void WithGroup(size_t group, const F& f) {
   f(std::integral_constant<int, K>());
 }
 
-// For each column j: v = start(j) + sum over the K columns k0 .. k0 + K of X (the chunk's rows at
-// x) times Y(j, k), k in order, handed to sink(j, v).
-template <int K, class Start, class Sink>
+// For each column j: start(j) + sum over the K columns k0 .. k0 + K of X (the chunk's rows at x)
+// times Y(j, k), k in order, stored at g + j ldg.
+template <int K, class Start>
 HWY_INLINE void AddProducts(D d, const double* HWY_RESTRICT x, size_t ldx, const double* HWY_RESTRICT y, size_t ldy,
-                            size_t cols, const Start& start, const Sink& sink) {
+                            size_t cols, const Start& start, double* HWY_RESTRICT g, size_t ldg) {
   V xk[K];
   for (int k = 0; k < K; ++k) xk[k] = hn::LoadU(d, x + static_cast<size_t>(k) * ldx);
   for (size_t j = 0; j < cols; ++j) {
     V v = start(j);
     for (int k = 0; k < K; ++k) v = hn::MulAdd(xk[k], hn::Set(d, y[j + static_cast<size_t>(k) * ldy]), v);
-    sink(j, v);
+    hn::StoreU(v, d, g + j * ldg);
   }
 }
 
@@ -104,9 +104,19 @@ void PairBlockKernel(const PairBlockArgs& args) {
     V row_sum_even = hn::Zero(d), row_sum_odd = hn::Zero(d);
     const auto from_e = [&](size_t j) { return hn::Add(ea, hn::Set(d, a.eb[j])); };
     const auto from_g = [&](size_t j) { return hn::LoadU(d, g + j * ld); };
-    const auto store = [&](size_t j, V v) { hn::StoreU(v, d, g + j * ld); };
-    const auto finish = [&](size_t j, V e) {
-      const V l = ExpLikeStd(d, e);
+    for (size_t k = 0; k < a.dims;) {
+      const size_t group = std::min(a.dims - k, kLargestGroup);
+      const double* x = a.x + r0 + k * a.ldx;
+      const double* y = a.y + k * a.ldy;
+      const auto pass = [&](const auto& start) {
+        WithGroup<1, kLargestGroup>(
+            group, [&](auto size) { AddProducts<decltype(size)::value>(d, x, a.ldx, y, a.ldy, a.cols, start, g, ld); });
+      };
+      k == 0 ? pass(from_e) : pass(from_g);
+      k += group;
+    }
+    for (size_t j = 0; j < a.cols; ++j) {
+      const V l = ExpLikeStd(d, from_g(j));
       if (a.l) hn::StoreU(l, d, a.l + r0 + j * ld);
       V w = hn::Mul(ba, hn::Set(d, a.bb[j]));
       if (a.t) w = hn::Sub(w, hn::LoadU(d, a.t + r0 + j * a.ldt));
@@ -121,19 +131,7 @@ void PairBlockKernel(const PairBlockArgs& args) {
       } else {
         row_sum_odd = hn::Add(row_sum_odd, gj);
       }
-    };
-    for (size_t k = 0; k < a.dims;) {
-      const size_t group = std::min(a.dims - k, kLargestGroup);
-      const double* x = a.x + r0 + k * a.ldx;
-      const double* y = a.y + k * a.ldy;
-      const auto pass = [&](const auto& start) {
-        WithGroup<1, kLargestGroup>(
-            group, [&](auto size) { AddProducts<decltype(size)::value>(d, x, a.ldx, y, a.ldy, a.cols, start, store); });
-      };
-      k == 0 ? pass(from_e) : pass(from_g);
-      k += group;
     }
-    for (size_t j = 0; j < a.cols; ++j) finish(j, from_g(j));
     hn::StoreU(hn::Add(row_sum_even, row_sum_odd), d, a.row_sum + r0);
 
     if (!a.p) continue;
@@ -306,9 +304,8 @@ void PairScaledRowsKernel(const PairScaledRowsArgs& args) {
     const double* z = a.z + l * a.ldz;
     double* out = a.out + l * a.ldo;
     for (size_t i = 0; i < a.rows; i += hn::Lanes(d)) {
-      const V rz = hn::LoadU(d, a.rho + i);
-      const V v = a.p ? hn::MulAdd(rz, hn::LoadU(d, z + i), hn::Mul(two, hn::LoadU(d, a.p + i + l * a.ldp)))
-                      : hn::Mul(rz, hn::LoadU(d, z + i));
+      const V rho = hn::LoadU(d, a.rho + i), zi = hn::LoadU(d, z + i);
+      const V v = a.p ? hn::MulAdd(rho, zi, hn::Mul(two, hn::LoadU(d, a.p + i + l * a.ldp))) : hn::Mul(rho, zi);
       hn::StoreU(v, d, out + i);
     }
   }
